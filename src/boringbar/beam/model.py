@@ -1,0 +1,163 @@
+"""Description of a uniform bar on discrete supports (the input of every beam solver).
+
+All quantities are SI: m, kg, Pa, N/m, N m/rad.  The bar axis is z, from the clamped end
+(z = 0) to the tool end (z = length).  Bending "in y" uses ``Ix``, bending "in x" uses ``Iy``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+from ..errors import InputError
+
+SupportKind = Literal["clamped", "pinned", "elastic"]
+Direction = Literal["y", "x"]
+DIRECTIONS: tuple[Direction, ...] = ("y", "x")
+
+
+def _positive(value: float, name: str) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
+    return value
+
+
+def _non_negative(value: float, name: str) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value < 0.0:
+        raise InputError(f"{name} must be a non-negative finite number, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Bar:
+    """A straight uniform bar.
+
+    Parameters
+    ----------
+    length : float
+        Total length in m.
+    youngs_modulus : float
+        E in Pa.
+    density : float
+        rho in kg/m^3.
+    area : float
+        Cross-sectional area A in m^2.
+    Ix, Iy : float
+        Second moments of area in m^4; ``Ix`` governs bending in y, ``Iy`` bending in x.
+    poissons_ratio : float
+        nu, used only by Timoshenko theory (shear modulus G = E / (2 (1 + nu))).
+    """
+
+    length: float
+    youngs_modulus: float
+    density: float
+    area: float
+    Ix: float
+    Iy: float
+    poissons_ratio: float = 0.3
+
+    def __post_init__(self) -> None:
+        for name in ("length", "youngs_modulus", "density", "area", "Ix", "Iy"):
+            object.__setattr__(self, name, _positive(getattr(self, name), f"bar.{name}"))
+        nu = float(self.poissons_ratio)
+        if not -1.0 < nu < 0.5:
+            raise InputError(f"bar.poissons_ratio must lie in (-1, 0.5), got {nu!r}")
+        object.__setattr__(self, "poissons_ratio", nu)
+
+    def second_moment(self, direction: Direction) -> float:
+        """Second moment of area in m^4 for bending in ``direction`` ("y" or "x")."""
+        if direction == "y":
+            return self.Ix
+        if direction == "x":
+            return self.Iy
+        raise InputError(f"direction must be 'y' or 'x', got {direction!r}")
+
+    @property
+    def shear_modulus(self) -> float:
+        """G in Pa."""
+        return self.youngs_modulus / (2.0 * (1.0 + self.poissons_ratio))
+
+
+@dataclass(frozen=True)
+class Support:
+    """A support at station ``z`` (m).
+
+    ``kind`` is "clamped" (no deflection, no rotation), "pinned" (no deflection) or
+    "elastic" (a transverse spring ``kT`` in N/m and a rotational spring ``kR`` in
+    N m/rad, either of which may be zero).
+    """
+
+    z: float
+    kind: SupportKind = "elastic"
+    kT: float = 0.0
+    kR: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("clamped", "pinned", "elastic"):
+            raise InputError(
+                f"support at z={self.z}: kind must be 'clamped', 'pinned' or 'elastic', got {self.kind!r}"
+            )
+        object.__setattr__(self, "z", _non_negative(self.z, "support.z"))
+        object.__setattr__(self, "kT", _non_negative(self.kT, f"support at z={self.z}: kT"))
+        object.__setattr__(self, "kR", _non_negative(self.kR, f"support at z={self.z}: kR"))
+        if self.kind != "elastic" and (self.kT or self.kR):
+            raise InputError(f"support at z={self.z}: kT and kR apply only to kind 'elastic'")
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A rigid point mass (kg) at station ``z`` (m), e.g. an accelerometer.
+
+    ``rotary_inertia`` (kg m^2) about the bending axis is optional.
+    """
+
+    z: float
+    mass: float
+    rotary_inertia: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "z", _non_negative(self.z, "mass.z"))
+        object.__setattr__(self, "mass", _non_negative(self.mass, f"mass at z={self.z}: mass"))
+        object.__setattr__(
+            self, "rotary_inertia", _non_negative(self.rotary_inertia, f"mass at z={self.z}: rotary_inertia")
+        )
+
+
+@dataclass(frozen=True)
+class BeamModel:
+    """A bar with supports and point masses; unsupported ends are free."""
+
+    bar: Bar
+    supports: tuple[Support, ...] = ()
+    masses: tuple[PointMass, ...] = ()
+    name: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        supports = tuple(sorted(self.supports, key=lambda s: s.z))
+        masses = tuple(sorted(self.masses, key=lambda m: m.z))
+        length = self.bar.length
+        for s in supports:
+            if s.z > length:
+                raise InputError(f"support at z={s.z} m lies outside the bar (length {length} m)")
+        for m in masses:
+            if m.z > length:
+                raise InputError(f"mass at z={m.z} m lies outside the bar (length {length} m)")
+        for a, b in zip(supports, supports[1:]):
+            if a.z == b.z:
+                raise InputError(f"two supports at the same station z={a.z} m")
+        object.__setattr__(self, "supports", supports)
+        object.__setattr__(self, "masses", masses)
+
+    def stations(self) -> tuple[float, ...]:
+        """Sorted distinct z (m) of the ends, the supports and the masses."""
+        zs = {0.0, self.bar.length}
+        zs.update(s.z for s in self.supports)
+        zs.update(m.z for m in self.masses)
+        return tuple(sorted(zs))
+
+    def with_bar(self, bar: Bar) -> "BeamModel":
+        """The same supports and masses on another bar."""
+        return replace(self, bar=bar)

@@ -1,0 +1,128 @@
+"""Exact dynamic stiffness of a uniform beam segment, in scaled (dimensionless) form.
+
+Scaling, with reference length ``Lref`` (the bar length) and bending stiffness ``EI``:
+z~ = z/Lref, v~ = v/Lref, psi (rad), M~ = M Lref/EI, Q~ = Q Lref^2/EI and the frequency
+parameter ``w2 = rho A omega^2 Lref^4 / EI``.  The harmonic Timoshenko equations as a
+first-order system y' = A(w2) y in the state y = [v, psi, M, Q] read
+
+    v'   = psi + s Q           s = EI / (kappa G A Lref^2)   (shear flexibility)
+    psi' = M
+    M'   = -Q - g w2 psi       g = I / (A Lref^2)            (rotary inertia)
+    Q'   = -w2 v
+
+with M = EI psi' and Q = kappa G A (v' - psi).  Euler-Bernoulli theory is s = g = 0.  The
+generalised nodal forces conjugate to [v, psi] are [-Q, -M] at the start of a segment and
+[Q, M] at its end (boundary terms of the strain energy), which makes the dynamic stiffness
+matrix symmetric.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+# Largest |eigenvalue of A| times segment length for which the transfer matrix is
+# evaluated directly.  exp(4) ~ 55 costs under two digits inside one segment, while
+# fewer segments keep the assembled matrix small and well scaled; on closed-form cases
+# roots come out within ~1e-14 relative (shorter segments: ~1e-11, longer: worse).
+# Below 4.73, the first clamped-clamped root, a segment never has an interior pole.
+MAX_SEGMENT_EXPONENT = 4.0
+
+_SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])  # [M, Q] -> [Q, M]
+
+
+@dataclass(frozen=True)
+class ScaledSection:
+    """Dimensionless section parameters of one bending plane (0, 0 for Euler-Bernoulli)."""
+
+    shear: float = 0.0
+    rotary: float = 0.0
+
+
+def state_matrix(w2: float, sec: ScaledSection) -> np.ndarray:
+    """A(w2) of the scaled first-order system (4 x 4)."""
+    return np.array(
+        [
+            [0.0, 1.0, 0.0, sec.shear],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, -sec.rotary * w2, 0.0, -1.0],
+            [-w2, 0.0, 0.0, 0.0],
+        ]
+    )
+
+
+def spectral_radius(w2: float, sec: ScaledSection) -> float:
+    """Largest |eigenvalue| of A(w2): the fastest spatial wave number (scaled)."""
+    return float(np.max(np.abs(np.linalg.eigvals(state_matrix(w2, sec)))))
+
+
+def transfer_matrix(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
+    """T = expm(A length): y(length) = T y(0)."""
+    return expm(state_matrix(w2, sec) * length)
+
+
+def segment_dsm(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
+    """Scaled dynamic stiffness matrix of a segment, DOFs [v0, psi0, vL, psiL].
+
+    Valid away from the segment's clamped-clamped natural frequencies, where the block
+    T12 of the transfer matrix is singular; segments are kept short enough for that.
+    """
+    t = transfer_matrix(w2, length, sec)
+    t11, t12, t21, t22 = t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:]
+    inv12 = np.linalg.inv(t12)
+    f0_d0 = -inv12 @ t11          # f0 = f0_d0 d0 + f0_dL dL
+    f0_dl = inv12
+    fl_d0 = t21 + t22 @ f0_d0      # fL = fl_d0 d0 + fl_dL dL
+    fl_dl = t22 @ f0_dl
+    k = np.empty((4, 4))
+    k[:2, :2] = -_SWAP @ f0_d0
+    k[:2, 2:] = -_SWAP @ f0_dl
+    k[2:, :2] = _SWAP @ fl_d0
+    k[2:, 2:] = _SWAP @ fl_dl
+    return 0.5 * (k + k.T)
+
+
+def clamped_frequency_lower_bound(length: float, sec: ScaledSection) -> float:
+    """A rigorous lower bound of w2 for the first clamped-clamped mode of a segment.
+
+    From the Rayleigh quotient with the Poincare inequalities ||v|| <= (L/pi)||v'||,
+    ||psi|| <= (L/pi)||psi'|| and ||v'||^2 <= 2||v' - psi||^2 + 2||psi||^2:
+    w2 >= (pi/L)^2 min(1/(2 s), 1/(2 (L/pi)^2 + g)).
+    """
+    a = (math.pi / length) ** 2
+    shear_term = math.inf if sec.shear == 0.0 else 1.0 / (2.0 * sec.shear)
+    bend_term = 1.0 / (2.0 / a + sec.rotary)
+    return a * min(shear_term, bend_term)
+
+
+def clamped_count(w2: float, length: float, sec: ScaledSection) -> int:
+    """J0: the number of clamped-clamped natural frequencies of a segment below w2.
+
+    Wittrick-Williams applied recursively: a segment is two halves joined at a free node,
+    so J0(L) = 2 J0(L/2) + s{K_mid}, with s{} the count of negative eigenvalues of the
+    2 x 2 stiffness at the middle node.  The recursion ends where w2 lies below the lower
+    bound of the first clamped-clamped frequency, where J0 = 0.
+    """
+    if w2 < clamped_frequency_lower_bound(length, sec):
+        return 0
+    if sec.shear == 0.0 and sec.rotary == 0.0:
+        return euler_bernoulli_clamped_count(w2, length)
+    half = 0.5 * length
+    k = segment_dsm(w2, half, sec)
+    k_mid = k[2:, 2:] + k[:2, :2]
+    return 2 * clamped_count(w2, half, sec) + int(np.sum(np.linalg.eigvalsh(k_mid) < 0.0))
+
+
+def euler_bernoulli_clamped_count(w2: float, length: float) -> int:
+    """J0 of an Euler-Bernoulli segment in closed form (Williams & Wittrick).
+
+    With lambda = w2^(1/4) L and i = floor(lambda / pi):
+    J0 = i - (1 - (-1)^i sgn(1 - cos(lambda) cosh(lambda))) / 2.
+    """
+    lam = w2**0.25 * length
+    i = int(lam // math.pi)
+    sign = math.copysign(1.0, 1.0 - math.cos(lam) * math.cosh(lam))
+    return i - int((1 - (-1) ** i * sign) // 2)

@@ -1,0 +1,1 @@
+"""Clamp screws: ISO thread data, spring stiffness, torque to preload, house layouts."""

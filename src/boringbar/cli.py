@@ -1,0 +1,183 @@
+"""The ``boringbar`` command: parses, calls the library, prints.  No science here."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from .errors import BoringBarError
+from .report.text import format_table
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def _kappa(text: str) -> float | str:
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+# ---------------------------------------------------------------------------- beam
+def _cmd_beam(args: argparse.Namespace) -> int:
+    from .beam.config import load_model
+    from .beam.model import DIRECTIONS
+    from .beam.solver import natural_modes
+    from .presets import beam_preset
+
+    model = beam_preset(args.preset) if args.preset else load_model(args.config)
+    results = {
+        d: natural_modes(model, d, args.modes, args.theory, args.kappa, args.shapes) for d in DIRECTIONS
+    }
+    if args.json:
+        out = {"theory": args.theory, "model": model.name or (args.config or ""), "directions": {}}
+        for d, m in results.items():
+            entry = {"frequencies_hz": [float(f) for f in m.frequencies_hz]}
+            if m.shapes is not None:
+                entry["shapes"] = {"z": m.z.tolist(), "modes": m.shapes.tolist()}
+            out["directions"][d] = entry
+        print(json.dumps(out, indent=2))
+        return 0
+    rows = [
+        (r + 1, f"{results['y'].frequencies_hz[r]:.2f}", f"{results['x'].frequencies_hz[r]:.2f}")
+        for r in range(args.modes)
+    ]
+    title = f"{model.name or args.config}: {args.theory} natural frequencies"
+    print(format_table(("mode", "y (cutting speed) [Hz]", "x (cutting depth) [Hz]"), rows, title))
+    if args.shapes:
+        for d, m in results.items():
+            print(f"\nmode shapes in {d} (normalised, max |u| = 1):")
+            step = max(1, len(m.z) // 10)
+            idx = list(range(0, len(m.z), step))
+            if idx[-1] != len(m.z) - 1:
+                idx.append(len(m.z) - 1)
+            shape_rows = [(f"{m.z[i] * 1e3:.1f}", *(f"{m.shapes[r, i]:+.4f}" for r in range(args.modes))) for i in idx]
+            print(format_table(("z [mm]", *(f"mode {r + 1}" for r in range(args.modes))), shape_rows))
+    return 0
+
+
+# ---------------------------------------------------------------------------- clamp
+def _cmd_clamp(args: argparse.Namespace) -> int:
+    from .clamping.preload import preload
+    from .clamping.stiffness import ScrewSpring
+
+    spring = ScrewSpring(args.screw, args.overhang)
+    forces = [
+        preload(t, spring.size, args.mu_thread, args.mu_contact, args.lead_diameter) for t in args.torque
+    ]
+    th = spring.thread
+    if args.json:
+        print(json.dumps({
+            "screw": spring.size,
+            "pitch_m": th.P, "d2_m": th.d2, "d3_m": th.d3, "H_m": th.H,
+            "overhang_m": spring.overhang,
+            "area_m2": th.stress_area, "inertia_m4": th.stress_inertia,
+            "kT_N_per_m": spring.kT, "kR_Nm_per_rad": spring.kR,
+            "plane_kT_N_per_m": 2 * spring.kT, "plane_kR_Nm_per_rad": 2 * spring.kR,
+            "preload": [{"torque_Nm": t, "force_N": f} for t, f in zip(args.torque, forces)],
+        }, indent=2))
+        return 0
+    print(format_table(
+        ("screw", "P [mm]", "d2 [mm]", "d3 [mm]", "A [m2]", "I [m4]", "l [m]", "kT [N/m]", "kR [Nm/rad]"),
+        [(spring.size, f"{th.P * 1e3:.3g}", f"{th.d2 * 1e3:.3f}", f"{th.d3 * 1e3:.3f}", f"{th.stress_area:.4e}",
+          f"{th.stress_inertia:.4e}", f"{spring.overhang:.3g}", f"{spring.kT:.4e}", f"{spring.kR:.4e}")],
+        "one screw (a plane of two screws in parallel has twice kT and kR)",
+    ))
+    print()
+    print(format_table(
+        ("torque [Nm]", "preload [kN]"),
+        [(f"{t:g}", f"{f / 1e3:.2f}") for t, f in zip(args.torque, forces)],
+        f"torque to preload, mu_thread = {args.mu_thread}, mu_contact = {args.mu_contact}",
+    ))
+    return 0
+
+
+# ---------------------------------------------------------------------------- reproduce
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from . import reproduce
+
+    rows = reproduce.analytical()
+    if args.json:
+        print(json.dumps([
+            {"table": r.table, "item": r.item, "ours": r.ours, "report": r.report, "deviation": r.deviation,
+             "relative": r.relative, "tolerance": r.tolerance, "ok": r.ok, "note": r.note} for r in rows
+        ], indent=2))
+    else:
+        for table in dict.fromkeys(r.table for r in rows):
+            sub = [r for r in rows if r.table == table]
+            body = []
+            for r in sub:
+                dev = f"{r.deviation:+.3%}" if r.relative else f"{r.deviation:+.3f}"
+                tol = f"{r.tolerance:.1%}" if r.relative else f"{r.tolerance:g} Hz"
+                body.append((r.item, f"{r.ours:.6g}", f"{r.report:.6g}", dev, tol, "ok" if r.ok else "FAIL", r.note))
+            print(format_table(("item", "boringbar", "report", "deviation", "tolerance", "", "note"), body,
+                               f"Table {table}"))
+            print()
+        failed = sum(not r.ok for r in rows)
+        print(f"{len(rows) - failed} of {len(rows)} values within tolerance")
+    return 0 if all(r.ok for r in rows) else 1
+
+
+# ---------------------------------------------------------------------------- parser
+def build_parser() -> argparse.ArgumentParser:
+    from .beam.theory import THEORIES
+    from .clamping.stiffness import DEFAULT_OVERHANG
+    from .presets import BEAM_PRESETS
+
+    parser = argparse.ArgumentParser(prog="boringbar", description="Dynamics of clamped boring bars.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    beam = sub.add_parser("beam", help="natural frequencies and mode shapes of a clamped bar")
+    src = beam.add_mutually_exclusive_group(required=True)
+    src.add_argument("--preset", choices=BEAM_PRESETS, help="a model from the report")
+    src.add_argument("--config", metavar="FILE.toml", help="a model described in TOML")
+    beam.add_argument("--modes", type=_positive_int, default=3, help="modes per direction (default 3)")
+    beam.add_argument("--theory", choices=THEORIES, default="euler-bernoulli")
+    beam.add_argument("--kappa", type=_kappa, default="cowper-circle",
+                      help="Timoshenko shear coefficient: a number, cowper-circle (default) or cowper-rectangle")
+    beam.add_argument("--shapes", type=_positive_int, metavar="NPTS", help="sample mode shapes on NPTS stations")
+    beam.add_argument("--json", action="store_true", help="machine-readable output")
+    beam.set_defaults(func=_cmd_beam)
+
+    clamp = sub.add_parser("clamp", help="clamp-screw stiffness and torque-to-preload")
+    clamp.add_argument("--screw", required=True, help="ISO metric coarse size, M4..M24")
+    clamp.add_argument("--torque", type=float, nargs="+", default=[10, 15, 20, 25, 30], metavar="NM")
+    clamp.add_argument("--overhang", type=float, default=DEFAULT_OVERHANG, help="free screw length in m")
+    clamp.add_argument("--mu-thread", type=float, default=0.14)
+    clamp.add_argument("--mu-contact", type=float, default=0.14)
+    clamp.add_argument("--lead-diameter", choices=("pitch", "nominal"), default="pitch",
+                       help="diameter of the lead angle: d2 (Eq. 2.66) or d (as the report's Table 2.6)")
+    clamp.add_argument("--json", action="store_true")
+    clamp.set_defaults(func=_cmd_clamp)
+
+    rep = sub.add_parser("reproduce", help="reproduce the report's tables")
+    rep.add_argument("what", choices=("analytical",))
+    rep.add_argument("--json", action="store_true")
+    rep.set_defaults(func=_cmd_reproduce)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except BoringBarError as exc:
+        print(f"boringbar: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

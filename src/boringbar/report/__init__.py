@@ -1,0 +1,1 @@
+"""Presentation: text tables now; plots and HTML reports later."""
