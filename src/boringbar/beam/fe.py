@@ -3,17 +3,22 @@
 The element is the "interdependent interpolation" element: its shape functions are the
 exact static solution of the Timoshenko beam (v cubic, psi quadratic), so with zero shear
 flexibility it is the Hermite cubic Euler-Bernoulli element, and it does not lock.  Mass is
-consistent (translation and rotary inertia).  All matrices are in the dimensionless
-units of ``segment.py``; element matrices are built on a unit element and scaled to each
-element length, and the eigenproblem is solved for the *largest* eigenvalues mu of
-(M, K + sigma M), mu = 1 / (w2 + sigma), so the lowest frequencies keep their relative
-accuracy however fine the mesh (the plain (K, M) problem loses digits as N^4).
+consistent (translation and rotary inertia).  Its frequencies converge as h^4 for
+Euler-Bernoulli and as h^2 with shear flexibility (the element's shear strain is constant).
+
+Conditioning.  Assembling K and solving (K, M) loses digits as N^4: K's rounding error is
+eps ||K|| ~ eps N^4, fatal for soft or near-rigid modes on fine meshes.  Instead the
+stiffness is kept in factored form K = B^T B (B maps DOFs to element strain measures and
+spring elongations), rotations are scaled by the local element length so that M is well
+conditioned, and the eigenvalues are the squared singular values of B L^-T with
+M = L L^T.  The error of w2 is then about eps sqrt(w2_max / w2) relative.  All matrices are
+in the dimensionless units of ``segment.py``.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import eigh
+from scipy.linalg import cholesky, solve_triangular, svd
 
 from ..errors import InputError
 from .model import BeamModel, Direction
@@ -27,9 +32,10 @@ _GAUSS_W = 0.5 * _GAUSS_W
 
 
 def unit_element(shear: float, rotary: float) -> tuple[np.ndarray, np.ndarray]:
-    """Stiffness and mass of a unit-length element, DOFs [v0, psi0, v1, psi1].
+    """Strain factor B (2 x 4, K = B^T B) and mass of a unit-length element.
 
-    ``shear`` and ``rotary`` are the section parameters relative to the element length.
+    DOFs [v0, psi0, v1, psi1]; ``shear`` and ``rotary`` are the section parameters
+    relative to the element length.
     """
     # v = a0 + b1 x + b2 x^2/2 + b3 (x^3/3 - 2 s x),  psi = b1 + b2 x + b3 x^2
     s = shear
@@ -42,25 +48,24 @@ def unit_element(shear: float, rotary: float) -> tuple[np.ndarray, np.ndarray]:
         ]
     )
     g_inv = np.linalg.inv(g_mat)
-    k_c = np.zeros((4, 4))
-    k_c[2:, 2:] = [[1.0, 1.0], [1.0, 4.0 / 3.0]]  # bending: int (b2 + 2 b3 x)^2
-    k_c[3, 3] += 4.0 * s                           # shear: (v' - psi)^2 / s = 4 s b3^2
+    # energy int (b2 + 2 b3 x)^2 + 4 s b3^2 = (b2 + b3)^2 + (1/3 + 4 s) b3^2
+    r_c = np.array([[0.0, 0.0, 1.0, 1.0], [0.0, 0.0, 0.0, np.sqrt(1.0 / 3.0 + 4.0 * s)]])
     m_c = np.zeros((4, 4))
     for x, w in zip(_GAUSS_X, _GAUSS_W):
         nv = np.array([1.0, x, 0.5 * x * x, x**3 / 3.0 - 2.0 * s * x])
         npsi = np.array([0.0, 1.0, x, x * x])
         m_c += w * (np.outer(nv, nv) + rotary * np.outer(npsi, npsi))
-    return g_inv.T @ k_c @ g_inv, g_inv.T @ m_c @ g_inv
+    return r_c @ g_inv, g_inv.T @ m_c @ g_inv
 
 
 def element_matrices(length: float, sec: ScaledSection) -> tuple[np.ndarray, np.ndarray]:
-    """Scaled stiffness and mass of an element of scaled ``length``."""
-    k1, m1 = unit_element(sec.shear / length**2, sec.rotary / length**2)
+    """Scaled strain factor B (K = B^T B) and mass of an element of scaled ``length``."""
+    b1, m1 = unit_element(sec.shear / length**2, sec.rotary / length**2)
     t = np.array([1.0 / length, 1.0, 1.0 / length, 1.0])
-    k = k1 * np.outer(t, t) / length
+    b = b1 * t / np.sqrt(length)
     s = np.array([1.0, length, 1.0, length])
     m = m1 * np.outer(s, s) * length
-    return k, m
+    return b, m
 
 
 class FiniteElementModel:
@@ -104,14 +109,21 @@ class FiniteElementModel:
         z[np.searchsorted(z, stations[-1] - 1e-12):] = stations[-1]
         self.z = z
         n_nodes = len(z)
-        k = np.zeros((2 * n_nodes, 2 * n_nodes))
-        m = np.zeros_like(k)
-        for e in range(n_nodes - 1):
-            ke, me = element_matrices(z[e + 1] - z[e], self.section)
-            sl = slice(2 * e, 2 * e + 4)
-            k[sl, sl] += ke
-            m[sl, sl] += me
+        n_el = n_nodes - 1
+        # rotation DOFs scaled by the local element length: x = D y makes M well conditioned
+        h = np.diff(z)
+        h_node = np.concatenate([[h[0]], 0.5 * (h[:-1] + h[1:]), [h[-1]]])
+        d = np.ones(2 * n_nodes)
+        d[1::2] = 1.0 / h_node
         node_of = {float(s): int(np.argmin(np.abs(z - s))) for s in stations}
+        springs = [sup for sup in model.supports if sup.kind == "elastic"]
+        b = np.zeros((2 * n_el + 2 * len(springs), 2 * n_nodes))
+        m = np.zeros((2 * n_nodes, 2 * n_nodes))
+        for e in range(n_el):
+            be, me = element_matrices(h[e], self.section)
+            sl = slice(2 * e, 2 * e + 4)
+            b[2 * e : 2 * e + 2, sl] = be
+            m[sl, sl] += me
         fixed = np.zeros(2 * n_nodes, dtype=bool)
         for sup in model.supports:
             node = node_of[float(sup.z / length)]
@@ -119,26 +131,43 @@ class FiniteElementModel:
                 fixed[2 * node : 2 * node + 2] = True
             elif sup.kind == "pinned":
                 fixed[2 * node] = True
-            else:
-                k[2 * node, 2 * node] += sup.kT * length**3 / ei
-                k[2 * node + 1, 2 * node + 1] += sup.kR * length / ei
+        for i, sup in enumerate(springs):
+            node = node_of[float(sup.z / length)]
+            b[2 * n_el + 2 * i, 2 * node] = np.sqrt(sup.kT * length**3 / ei)
+            b[2 * n_el + 2 * i + 1, 2 * node + 1] = np.sqrt(sup.kR * length / ei)
         for pm in model.masses:
             node = node_of[float(pm.z / length)]
             m[2 * node, 2 * node] += pm.mass / (rho_a * length)
             m[2 * node + 1, 2 * node + 1] += pm.rotary_inertia / (rho_a * length**3)
         self._free = np.flatnonzero(~fixed)
-        self.stiffness = k[np.ix_(self._free, self._free)]
-        self.mass = m[np.ix_(self._free, self._free)]
+        self._scale = d[self._free]
+        self._strain = b[:, self._free] * self._scale
+        self._mass = m[np.ix_(self._free, self._free)] * np.outer(self._scale, self._scale)
+
+    @property
+    def stiffness(self) -> np.ndarray:
+        """Assembled scaled stiffness over the free DOFs [v, psi] (for inspection)."""
+        k = self._strain.T @ self._strain
+        return k / np.outer(self._scale, self._scale)
+
+    @property
+    def mass(self) -> np.ndarray:
+        """Assembled scaled mass over the free DOFs [v, psi]."""
+        return self._mass / np.outer(self._scale, self._scale)
 
     def roots(self, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
-        """The lowest ``n_modes`` scaled eigenvalues w2 and their eigenvectors (free DOFs)."""
-        n = self.stiffness.shape[0]
+        """The lowest ``n_modes`` scaled eigenvalues w2 and eigenvectors (free DOFs [v, psi])."""
+        n = self._mass.shape[0]
         if not 1 <= n_modes <= n:
             raise InputError(f"number of modes must lie in 1..{n} for this mesh, got {n_modes}")
-        sigma = 1.0
-        mu, vec = eigh(self.mass, self.stiffness + sigma * self.mass, subset_by_index=[n - n_modes, n - 1])
-        w2 = 1.0 / mu[::-1] - sigma
-        return np.maximum(w2, 0.0), vec[:, ::-1]
+        chol = cholesky(self._mass, lower=True)
+        c = solve_triangular(chol, self._strain.T, lower=True).T   # B L^-T
+        if c.shape[0] < n:
+            c = np.vstack([c, np.zeros((n - c.shape[0], n))])
+        _, sigma, vt = svd(c, full_matrices=False)
+        order = np.argsort(sigma)[:n_modes]
+        y = solve_triangular(chol, vt[order].T, lower=True, trans="T")
+        return sigma[order] ** 2, y * self._scale[:, None]
 
     def modes(self, n_modes: int) -> BeamModes:
         """Frequencies in Hz and nodal deflection shapes (normalised to max |u| = 1)."""
