@@ -119,7 +119,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
             for r in sub:
                 dev = f"{r.deviation:+.3%}" if r.relative else f"{r.deviation:+.3f}"
                 tol = f"{r.tolerance:.1%}" if r.relative else f"{r.tolerance:g} Hz"
-                body.append((r.item, f"{r.ours:.6g}", f"{r.report:.6g}", dev, tol, "ok" if r.ok else "FAIL", r.note))
+                ours, theirs = (f"{r.ours:.6g}", f"{r.report:.6g}") if r.relative else (f"{r.ours:.3f}", f"{r.report:.2f}")
+                body.append((r.item, ours, theirs, dev, tol, "ok" if r.ok else "FAIL", r.note))
             print(format_table(("item", "boringbar", "report", "deviation", "tolerance", "", "note"), body,
                                f"Table {table}"))
             print()
