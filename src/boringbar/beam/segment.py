@@ -24,12 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
-# Largest |eigenvalue of A| times segment length for which the transfer matrix is
-# evaluated directly.  exp(4) ~ 55 costs under two digits inside one segment, while
-# fewer segments keep the assembled matrix small and well scaled; on closed-form cases
-# roots come out within ~1e-14 relative (shorter segments: ~1e-11, longer: worse).
-# Below 4.73, the first clamped-clamped root, a segment never has an interior pole.
-MAX_SEGMENT_EXPONENT = 4.0
+# Largest |eigenvalue of A| times segment length allowed in one segment.  Fewer, longer
+# segments keep the assembled matrix small and well scaled (on closed-form cases roots
+# come out within ~1e-14 relative); exp(4.5) ~ 90 costs the transfer matrix under two
+# digits; and below 4.730, the first clamped-clamped root of an Euler-Bernoulli segment,
+# no segment has a pole (J0 = 0) in the range it is used for.
+MAX_SEGMENT_EXPONENT = 4.5
 
 _SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])  # [M, Q] -> [Q, M]
 
@@ -69,7 +69,62 @@ def segment_dsm(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
 
     Valid away from the segment's clamped-clamped natural frequencies, where the block
     T12 of the transfer matrix is singular; segments are kept short enough for that.
+    Euler-Bernoulli segments use the closed form (faster), others the transfer matrix.
     """
+    if sec.shear == 0.0 and sec.rotary == 0.0 and w2 > 0.0:
+        return euler_bernoulli_dsm(w2**0.25, length)
+    return transfer_matrix_dsm(w2, length, sec)
+
+
+def _series(x: float, first: int, step_sign: int, scale: int) -> float:
+    """sum_n (step_sign)^n scale^n x^(first + 4n) / (first + 4n)!  (n = 0.. until negligible)."""
+    total, n = 0.0, 0
+    while True:
+        p = first + 4 * n
+        term = (step_sign * scale) ** n * x**p / math.factorial(p)
+        total += term
+        if abs(term) <= 1e-17 * abs(total) or n > 12:
+            return total
+        n += 1
+
+
+def euler_bernoulli_dsm(beta: float, length: float) -> np.ndarray:
+    """Closed-form Euler-Bernoulli dynamic stiffness (scaled, EI = 1), DOFs [v0, psi0, vL, psiL].
+
+    The combinations that cancel for small beta L (1 - cos cosh ~ x^4/6, sin cosh - cos sinh
+    ~ 2x^3/3, sinh - sin ~ x^3/3, cosh - cos ~ x^2) come from their Taylor series there.
+    """
+    x = beta * length
+    c, s_, ch, sh = math.cos(x), math.sin(x), math.cosh(x), math.sinh(x)
+    if x < 1.0:
+        delta = 4.0 * _series(x, 4, -1, 4)     # 1 - cos cosh = 4 sum_n (-4)^n x^(4n+4)/(4n+4)!
+        n22 = 4.0 * _series(x, 3, -1, 4)       # sin cosh - cos sinh
+        n24 = 2.0 * _series(x, 3, 1, 1)        # sinh - sin (odd powers 3, 7, 11, ...)
+        n14 = 2.0 * _series(x, 2, 1, 1)        # cosh - cos (even powers 2, 6, 10, ...)
+    else:
+        delta = 1.0 - c * ch
+        n22 = s_ * ch - c * sh
+        n24 = sh - s_
+        n14 = ch - c
+    b1, b2, b3 = beta / delta, beta**2 / delta, beta**3 / delta
+    k11 = b3 * (c * sh + s_ * ch)
+    k12 = b2 * s_ * sh
+    k13 = -b3 * (sh + s_)
+    k14 = b2 * n14
+    k22 = b1 * n22
+    k24 = b1 * n24
+    return np.array(
+        [
+            [k11, k12, k13, k14],
+            [k12, k22, -k14, k24],
+            [k13, -k14, k11, -k12],
+            [k14, k24, -k12, k22],
+        ]
+    )
+
+
+def transfer_matrix_dsm(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
+    """Dynamic stiffness from the transfer matrix (any theory), DOFs [v0, psi0, vL, psiL]."""
     t = transfer_matrix(w2, length, sec)
     t11, t12, t21, t22 = t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:]
     inv12 = np.linalg.inv(t12)

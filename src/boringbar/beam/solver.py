@@ -137,28 +137,37 @@ class DynamicStiffnessSolver:
         self._dof_of = -np.ones((len(node_station), 2), dtype=int)
         free = ~fixed
         self._dof_of[free] = np.arange(int(free.sum()))
-        self._n_dof = int(free.sum())
+        self._n_dof = n = int(free.sum())
+        # scatter plan: entry (a, b) of piece p's 4x4 matrix (taken from its span's DSM)
+        # adds into K[dof_a, dof_b]; constrained DOFs are dropped
+        flat, src = [], []
+        node = 0
+        for span, pieces in enumerate(self._pieces):
+            for _ in range(pieces):
+                dofs = np.concatenate([self._dof_of[node], self._dof_of[node + 1]])
+                a, b = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
+                keep = (dofs[a] >= 0) & (dofs[b] >= 0)
+                flat.append(dofs[a[keep]] * n + dofs[b[keep]])
+                src.append(span * 16 + a[keep] * 4 + b[keep])
+                node += 1
+        self._scatter_flat = np.concatenate(flat) if flat else np.zeros(0, dtype=int)
+        self._scatter_src = np.concatenate(src) if src else np.zeros(0, dtype=int)
+        # springs and point masses on the diagonal
+        nodes = np.flatnonzero(self._node_station >= 0)
+        stations = self._node_station[nodes]
+        dofs = self._dof_of[nodes]
+        keep = dofs >= 0
+        self._diag_dof = dofs[keep]
+        self._diag_spring = self._spring[stations][keep]
+        self._diag_inertia = self._inertia[stations][keep]
         self._mesh_w2 = w2_max
 
     def stiffness(self, w2: float) -> np.ndarray:
         """Scaled global dynamic stiffness K(w2) over the free DOFs."""
-        k = np.zeros((self._n_dof, self._n_dof))
-        node = 0
-        for span, p in enumerate(self._pieces):
-            ke = segment_dsm(w2, self._piece_length[span], self.section)
-            for _ in range(p):
-                dofs = np.concatenate([self._dof_of[node], self._dof_of[node + 1]])
-                keep = dofs >= 0
-                d = dofs[keep]
-                k[np.ix_(d, d)] += ke[np.ix_(keep, keep)]
-                node += 1
-        stations = np.flatnonzero(self._node_station >= 0)
-        for node in stations:
-            st = self._node_station[node]
-            for j in range(2):
-                d = self._dof_of[node, j]
-                if d >= 0:
-                    k[d, d] += self._spring[st, j] - w2 * self._inertia[st, j]
+        n = self._n_dof
+        dsm = np.stack([segment_dsm(w2, length, self.section) for length in self._piece_length])
+        k = np.bincount(self._scatter_flat, dsm.reshape(-1)[self._scatter_src], minlength=n * n).reshape(n, n)
+        k[self._diag_dof, self._diag_dof] += self._diag_spring - w2 * self._diag_inertia
         return k
 
     def _clamped_total(self, w2: float) -> int:

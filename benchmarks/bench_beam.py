@@ -1,0 +1,64 @@
+"""Benchmark: `boringbar beam` (exact dynamic stiffness) against the FE cross-check at equal accuracy.
+
+The six-screw elastic model (elastic-6-M8), all three modes in both planes.  For each
+target accuracy the FE mesh is doubled until its worst relative frequency error (against
+the exact solver) is within the target; both are then timed (best of several runs, in
+this process, so the ratio is insensitive to machine load).  Prints ratios FE / exact.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import time
+
+import numpy as np
+
+from boringbar.beam.fe import FiniteElementModel
+from boringbar.beam.solver import natural_modes
+from boringbar.cli import main
+from boringbar.presets import beam_preset
+
+PRESET = "elastic-6-M8"
+TARGETS = (1e-6, 1e-8, 1e-9)
+REPEATS = 5
+
+
+def best_time(fn, repeats: int = REPEATS) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def run_cli() -> None:
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(["beam", "--preset", PRESET, "--json"]) == 0
+
+
+def fe_frequencies(model, n_elements: int) -> dict[str, np.ndarray]:
+    return {d: FiniteElementModel(model, d, n_elements=n_elements).modes(3).frequencies_hz for d in "yx"}
+
+
+def main_bench() -> None:
+    model = beam_preset(PRESET)
+    exact = {d: natural_modes(model, d, 3).frequencies_hz for d in "yx"}
+    t_exact = best_time(run_cli)
+    print(f"boringbar beam --preset {PRESET} (3 modes, y and x): {t_exact * 1e3:.1f} ms")
+    print(f"{'target':>8} {'FE elements':>11} {'FE error':>10} {'FE time':>9} {'ratio FE/exact':>15}")
+    for target in TARGETS:
+        n = 25
+        while True:
+            f = fe_frequencies(model, n)
+            err = max(float(np.max(np.abs(f[d] / exact[d] - 1))) for d in "yx")
+            if err <= target or n >= 3200:
+                break
+            n *= 2
+        t_fe = best_time(lambda: fe_frequencies(model, n), repeats=3 if n > 200 else REPEATS)
+        print(f"{target:8.0e} {n:11d} {err:10.2e} {t_fe * 1e3:7.1f}ms {t_fe / t_exact:15.1f}")
+
+
+if __name__ == "__main__":
+    main_bench()
