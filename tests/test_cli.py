@@ -110,3 +110,11 @@ def test_module_entry_point_runs():
     proc = subprocess.run([sys.executable, "-m", "boringbar", "beam", "--preset", "pinned-6", "--json"],
                           capture_output=True, text=True, check=True)
     assert json.loads(proc.stdout)["directions"]["y"]["frequencies_hz"][0] == pytest.approx(566.92, abs=0.05)
+
+
+@pytest.mark.parametrize("argv", [["beam", "--preset", "pinned-4", "--modes", "0"],
+                                  ["beam", "--preset", "nope"], ["beam"], []])
+def test_usage_errors_are_one_line(argv):
+    proc = subprocess.run([sys.executable, "-m", "boringbar", *argv], capture_output=True, text=True)
+    assert proc.returncode == 2 and proc.stdout == ""
+    assert proc.stderr.count("\n") == 1 and "error:" in proc.stderr

@@ -11,6 +11,13 @@ from .errors import BoringBarError
 from .report.text import format_table
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors as one line on stderr and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def _positive_int(text: str) -> int:
     try:
         value = int(text)
@@ -107,26 +114,39 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from . import reproduce
 
     rows = reproduce.analytical()
+    theory = reproduce.theory_differences()
     if args.json:
-        print(json.dumps([
-            {"table": r.table, "item": r.item, "ours": r.ours, "report": r.report, "deviation": r.deviation,
-             "relative": r.relative, "tolerance": r.tolerance, "ok": r.ok, "note": r.note} for r in rows
-        ], indent=2))
-    else:
-        for table in dict.fromkeys(r.table for r in rows):
-            sub = [r for r in rows if r.table == table]
-            body = []
-            for r in sub:
-                dev = f"{r.deviation:+.3%}" if r.relative else f"{r.deviation:+.3f}"
-                tol = f"{r.tolerance:.1%}" if r.relative else f"{r.tolerance:g} Hz"
-                ours, theirs = (f"{r.ours:.6g}", f"{r.report:.6g}") if r.relative else (f"{r.ours:.3f}", f"{r.report:.2f}")
-                body.append((r.item, ours, theirs, dev, tol, "ok" if r.ok else "FAIL", r.note))
-            print(format_table(("item", "boringbar", "report", "deviation", "tolerance", "", "note"), body,
-                               f"Table {table}"))
-            print()
-        failed = sum(not r.ok for r in rows)
-        print(f"{len(rows) - failed} of {len(rows)} values within tolerance")
-    return 0 if all(r.ok for r in rows) else 1
+        print(json.dumps({
+            "comparisons": [
+                {"table": r.table, "item": r.item, "ours": r.ours, "report": r.report, "deviation": r.deviation,
+                 "relative": r.relative, "tolerance": r.tolerance, "ok": r.ok, "note": r.note} for r in rows
+            ],
+            "timoshenko": [
+                {"preset": t.preset, "direction": t.direction, "mode": t.mode, "euler_bernoulli_hz": t.euler_bernoulli_hz,
+                 "timoshenko_hz": t.timoshenko_hz, "overestimate": t.overestimate} for t in theory
+            ],
+        }, indent=2))
+        return 0 if all(r.ok for r in rows) else 1
+    for table in dict.fromkeys(r.table for r in rows):
+        body = []
+        for r in (r for r in rows if r.table == table):
+            dev = f"{r.deviation:+.3%}" if r.relative else f"{r.deviation:+.3f}"
+            tol = f"{r.tolerance:.1%}" if r.relative else f"{r.tolerance:g} Hz"
+            ours, theirs = (f"{r.ours:.6g}", f"{r.report:.6g}") if r.relative else (f"{r.ours:.3f}", f"{r.report:.2f}")
+            body.append((r.item, ours, theirs, dev, tol, "ok" if r.ok else "FAIL", r.note))
+        print(format_table(("item", "boringbar", "report", "deviation", "tolerance", "", "note"), body,
+                           f"Table {table}"))
+        print()
+    print(format_table(
+        ("model", "mode", "Euler-Bernoulli [Hz]", "Timoshenko [Hz]", "EB overestimates"),
+        [(t.preset, t.mode, f"{t.euler_bernoulli_hz:.2f}", f"{t.timoshenko_hz:.2f}", f"{t.overestimate:+.1%}")
+         for t in theory],
+        "Beyond the report: shear and rotary inertia (Timoshenko, Cowper kappa, nu = 0.3), y direction",
+    ))
+    print()
+    failed = sum(not r.ok for r in rows)
+    print(f"{len(rows) - failed} of {len(rows)} values within tolerance")
+    return 0 if failed == 0 else 1
 
 
 # ---------------------------------------------------------------------------- parser
@@ -135,8 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
     from .clamping.stiffness import DEFAULT_OVERHANG
     from .presets import BEAM_PRESETS
 
-    parser = argparse.ArgumentParser(prog="boringbar", description="Dynamics of clamped boring bars.")
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="boringbar", description="Dynamics of clamped boring bars.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     beam = sub.add_parser("beam", help="natural frequencies and mode shapes of a clamped bar")
     src = beam.add_mutually_exclusive_group(required=True)

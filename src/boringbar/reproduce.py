@@ -8,7 +8,7 @@ from . import reference
 from .beam.solver import natural_modes
 from .clamping.preload import preload
 from .clamping.stiffness import ScrewSpring
-from .presets import beam_preset
+from .presets import BEAM_PRESETS, beam_preset
 
 FREQUENCY_TOLERANCE_HZ = 0.05
 TABLE_2_5_TOLERANCE = 0.005   # relative
@@ -85,3 +85,32 @@ def frequency_tables() -> list[Comparison]:
 def analytical() -> list[Comparison]:
     """All comparisons of ``boringbar reproduce analytical``."""
     return table_2_5() + table_2_6() + frequency_tables()
+
+
+@dataclass(frozen=True)
+class TheoryDifference:
+    """Euler-Bernoulli against Timoshenko for one preset, mode and direction."""
+
+    preset: str
+    direction: str
+    mode: int
+    euler_bernoulli_hz: float
+    timoshenko_hz: float
+
+    @property
+    def overestimate(self) -> float:
+        """(EB - TB) / TB: how much Euler-Bernoulli overestimates."""
+        return (self.euler_bernoulli_hz - self.timoshenko_hz) / self.timoshenko_hz
+
+
+def theory_differences(direction: str = "y", n_modes: int = 3) -> list[TheoryDifference]:
+    """EB and Timoshenko (Cowper shear coefficient, nu = 0.3) for every preset."""
+    rows = []
+    for preset in BEAM_PRESETS:
+        model = beam_preset(preset)
+        eb = natural_modes(model, direction, n_modes).frequencies_hz
+        tb = natural_modes(model, direction, n_modes, "timoshenko").frequencies_hz
+        rows.extend(
+            TheoryDifference(preset, direction, r + 1, float(a), float(b)) for r, (a, b) in enumerate(zip(eb, tb))
+        )
+    return rows
