@@ -96,9 +96,9 @@ class FiniteElementModel:
         self.theory = theory
         self.section = scaled_section(bar, direction, theory, kappa)
         length = bar.length
-        ei = bar.youngs_modulus * bar.second_moment(direction)
-        rho_a = bar.density * bar.area
-        self._omega2_per_w2 = ei / (rho_a * length**4)
+        ei = bar.bending_stiffness(direction)
+        rho_a = bar.mass_per_length
+        self._omega2_per_w2 = bar.omega2_per_w2(direction)
         stations = np.array(model.stations()) / length
         spans = np.diff(stations)
         per_span = np.maximum(1, np.round(spans * n_elements).astype(int))

@@ -75,6 +75,19 @@ class Bar:
             return self.Iy
         raise InputError(f"direction must be 'y' or 'x', got {direction!r}")
 
+    def bending_stiffness(self, direction: Direction) -> float:
+        """EI in N m^2 for bending in ``direction``."""
+        return self.youngs_modulus * self.second_moment(direction)
+
+    @property
+    def mass_per_length(self) -> float:
+        """rho A in kg/m."""
+        return self.density * self.area
+
+    def omega2_per_w2(self, direction: Direction) -> float:
+        """omega^2 (rad^2/s^2) per unit of the dimensionless w2 = rho A omega^2 L^4 / EI."""
+        return self.bending_stiffness(direction) / (self.mass_per_length * self.length**4)
+
     @property
     def shear_modulus(self) -> float:
         """G in Pa."""

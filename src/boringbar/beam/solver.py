@@ -92,9 +92,9 @@ class DynamicStiffnessSolver:
         self.theory = theory
         self.section: ScaledSection = scaled_section(bar, direction, theory, kappa)
         length = bar.length
-        ei = bar.youngs_modulus * bar.second_moment(direction)
-        rho_a = bar.density * bar.area
-        self._omega2_per_w2 = ei / (rho_a * length**4)
+        ei = bar.bending_stiffness(direction)
+        rho_a = bar.mass_per_length
+        self._omega2_per_w2 = bar.omega2_per_w2(direction)
         self._stations = np.array(model.stations()) / length
         n = len(self._stations)
         self._fixed = np.zeros((n, 2), dtype=bool)      # constrained [v, psi] per station
@@ -280,7 +280,10 @@ class DynamicStiffnessSolver:
         n_nodes = len(self._node_station)
         if self._n_dof == 0:
             return np.zeros((multiplicity, n_nodes, 2))
-        vals, vecs = np.linalg.eigh(self.stiffness(w2))
+        k = self.stiffness(w2)
+        d = _jacobi(k)
+        vals, vecs = np.linalg.eigh(_congruent(k, d))
+        vecs = vecs * d[:, None]  # null vectors of D K D map back as x = D y
         order = np.argsort(np.abs(vals))[:multiplicity]
         out = np.zeros((multiplicity, n_nodes, 2))
         free = self._dof_of >= 0
