@@ -71,3 +71,24 @@ def test_shapes_match_fe():
             assert mac > 0.99999
         checked += 1
     assert checked >= 10
+
+
+def test_fine_fe_mesh_keeps_its_digits():
+    """800 elements: the factored FE still agrees to 1e-9 (an assembled K would lose ~1e-5)."""
+    from boringbar.presets import beam_preset
+
+    model = beam_preset("elastic-6-M8")
+    exact = natural_modes(model, "y", 3).frequencies_hz
+    fe = FiniteElementModel(model, "y", n_elements=800).modes(3).frequencies_hz
+    np.testing.assert_allclose(fe, exact, rtol=1e-9)
+
+
+def test_soft_spring_mode_on_fine_mesh():
+    """A near-mechanism (pin plus a soft spring): w2 = 0.1087 kept on 640 elements."""
+    from boringbar.beam.model import Bar, BeamModel, Support
+
+    bar = Bar(0.45, 175e9, 4518.0, 3.186e-3, 8.818e-7, 8.286e-7)
+    model = BeamModel(bar, (Support(0.01125, "pinned"), Support(0.1013, "elastic", 1.425e6, 0.0)))
+    exact = DynamicStiffnessSolver(model).roots(2)
+    fe, _ = FiniteElementModel(model, n_elements=640).roots(2)
+    np.testing.assert_allclose(fe, exact, rtol=1e-7)
