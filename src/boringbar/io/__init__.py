@@ -1,0 +1,1 @@
+"""File formats: UFF datasets 58 / 58b, atomic writes."""

@@ -1,0 +1,543 @@
+"""Universal File Format dataset 58 (function at nodal DOF), ASCII and binary 58b.
+
+Read: every 58/58b record of a file; other datasets (geometry 15/2411, units 164, ...)
+are skipped and counted.  Binary records are not loaded: their data are read from the
+file on demand (``Function58.read(start, stop)``), so files larger than memory stream.
+ASCII data are parsed with numpy, including Fortran fields that touch ("1.0E+00-2.0E+00")
+and D exponents.  Write: ASCII or binary, double precision by default, through a
+temporary file and a rename; an existing file is never replaced unless asked.
+
+Record layout (per the UFF 58 definition): ID lines 1-5; record 6 function type, IDs,
+response and reference entity/node/direction (directions signed: -2 is -y); record 7
+ordinate data type (2 real single, 4 real double, 5 complex single, 6 complex double),
+number of points, spacing, abscissa start and increment; records 8-11 abscissa,
+ordinate (numerator), denominator and z-axis data characteristics (specific data type:
+8 displacement, 11 velocity, 12 acceleration, 13 force, 17 time, 18 frequency, ...).
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field, replace
+from datetime import datetime
+from pathlib import Path
+from typing import BinaryIO
+
+import numpy as np
+
+from ..errors import InputError
+from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData
+from .atomic import write_atomic
+
+FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: "cross spectrum", 4: "frf",
+                  5: "transmissibility", 6: "coherence", 9: "psd", 21: "partial coherence",
+                  26: "multiple coherence"}
+_ORDINATE = {2: (False, False), 4: (False, True), 5: (True, False), 6: (True, True)}  # (complex, double)
+_TOUCHING = re.compile(rb"\d[+-]")
+_FLOAT = re.compile(rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?")
+
+
+@dataclass(frozen=True)
+class AxisInfo:
+    """A data-characteristics record (records 8-11): specific data type, unit exponents, labels."""
+
+    spec_type: int = 0
+    length_exp: int = 0
+    force_exp: int = 0
+    temp_exp: int = 0
+    label: str = "NONE"
+    units: str = "NONE"
+
+    @property
+    def quantity(self) -> str:
+        return QUANTITY_OF_CODE.get(self.spec_type, "unknown")
+
+
+_EXPONENTS = {"displacement": (1, 0, 0), "velocity": (1, 0, 0), "acceleration": (1, 0, 0), "force": (0, 1, 0)}
+
+
+def axis_for(quantity: str, label: str | None = None, units: str | None = None) -> AxisInfo:
+    """AxisInfo for a quantity name ("force", "acceleration", "time", ...), SI units."""
+    code = CODE_OF_QUANTITY.get(quantity, 0)
+    exps = _EXPONENTS.get(quantity, (0, 0, 0))
+    return AxisInfo(code, *exps, label or quantity.capitalize() or "NONE", units or SI_UNITS.get(quantity, "NONE"))
+
+
+@dataclass(frozen=True)
+class _BinaryData:
+    path: Path
+    offset: int
+    count: int      # numbers stored (2 per complex point)
+    dtype: np.dtype
+
+    def read(self, first: int, n: int) -> np.ndarray:
+        n = max(0, min(n, self.count - first))
+        return np.fromfile(self.path, dtype=self.dtype, count=n, offset=self.offset + first * self.dtype.itemsize)
+
+
+@dataclass(frozen=True)
+class Function58:
+    """One dataset-58 record.  Even spacing: abscissa x0 + k dx; uneven: ``abscissa_values``."""
+
+    func_type: int
+    response: Dof
+    reference: Dof
+    n_points: int
+    x0: float = 0.0
+    dx: float = 1.0
+    is_complex: bool = False
+    double: bool = True
+    ordinate: AxisInfo = AxisInfo()
+    abscissa: AxisInfo = AxisInfo()
+    denominator: AxisInfo = AxisInfo()
+    z_axis: AxisInfo = AxisInfo()
+    ids: tuple[str, str, str, str, str] = ("NONE", "NONE", "NONE", "NONE", "NONE")
+    func_id: int = 0
+    version: int = 0
+    load_case: int = 0
+    response_entity: str = "NONE"
+    reference_entity: str = "NONE"
+    z_value: float = 0.0
+    binary: bool = False
+    abscissa_values: np.ndarray | None = field(default=None, compare=False, repr=False)
+    _values: np.ndarray | None = field(default=None, compare=False, repr=False)
+    _lazy: _BinaryData | None = field(default=None, compare=False, repr=False)
+    source: str = field(default="", compare=False)
+
+    @property
+    def even(self) -> bool:
+        return self.abscissa_values is None
+
+    @property
+    def kind(self) -> str:
+        return FUNCTION_TYPES.get(self.func_type, f"type {self.func_type}")
+
+    @property
+    def x(self) -> np.ndarray:
+        """Abscissa values (s or Hz)."""
+        if self.abscissa_values is not None:
+            return self.abscissa_values
+        return self.x0 + self.dx * np.arange(self.n_points)
+
+    def read(self, start: int = 0, stop: int | None = None) -> np.ndarray:
+        """Ordinates of points [start, stop) (float64 or complex128)."""
+        stop = self.n_points if stop is None else min(stop, self.n_points)
+        start = max(0, start)
+        if self._values is not None:
+            return self._values[start:stop]
+        if self._lazy is None:
+            raise InputError(f"{self.source}: record {self.response.label} holds no data")
+        if not self.even:  # interleaved with abscissa: load whole
+            return self.values[start:stop]
+        per = 2 if self.is_complex else 1
+        raw = self._lazy.read(start * per, (stop - start) * per).astype(np.float64)
+        return np.ascontiguousarray(raw).view(np.complex128) if self.is_complex else raw
+
+    @property
+    def values(self) -> np.ndarray:
+        """All ordinates."""
+        if self._values is not None:
+            return self._values
+        if self.even:
+            return self.read(0, self.n_points)
+        raw = self._lazy.read(0, self._lazy.count).astype(np.float64)
+        per = 3 if self.is_complex else 2
+        raw = raw[: per * self.n_points].reshape(-1, per)
+        return raw[:, 1] + 1j * raw[:, 2] if self.is_complex else raw[:, 1]
+
+    def with_values(self, values: np.ndarray) -> "Function58":
+        return replace(self, _values=np.asarray(values), _lazy=None, n_points=len(values))
+
+
+# ----------------------------------------------------------------------------- reading
+def _fields(line: str, widths: Sequence[int]) -> list[str]:
+    out, pos = [], 0
+    for w in widths:
+        out.append(line[pos : pos + w])
+        pos += w
+    return out
+
+
+def _number(text: str, kind: type, where: str):
+    try:
+        return kind(float(text.strip().replace("D", "E").replace("d", "e"))) if kind is int else kind(
+            text.strip().replace("D", "E").replace("d", "e"))
+    except ValueError:
+        raise InputError(f"{where}: cannot read {text.strip()!r} as a number") from None
+
+
+def _axis(line: str, where: str) -> AxisInfo:
+    f = _fields(line.rstrip("\r\n"), [10, 5, 5, 5, 21, 21])
+    try:
+        ints = [int(x) for x in f[:4]]
+    except ValueError:
+        tokens = line.split()
+        try:
+            ints = [int(t) for t in tokens[:4]]
+        except ValueError:
+            raise InputError(f"{where}: malformed data-characteristics record {line.strip()!r}") from None
+    return AxisInfo(*ints, f[4].strip() or "NONE", f[5].strip() or "NONE")
+
+
+def _parse_header(lines: list[str], where: str, binary: bool) -> dict:
+    """Records 1-11 (the 11 lines after the dataset-number line)."""
+    if len(lines) < 11:
+        raise InputError(f"{where}: dataset 58 ends after {len(lines)} header lines (11 needed)")
+    ids = tuple(l.rstrip("\r\n").rstrip() or "NONE" for l in lines[:5])
+    r6 = _fields(lines[5].rstrip("\r\n"), [5, 10, 5, 10, 11, 10, 4, 11, 10, 4])
+    try:
+        func_type, func_id, version, load_case = (int(r6[i]) for i in range(4))
+        rsp_node, rsp_dir, ref_node, ref_dir = int(r6[5]), int(r6[6]), int(r6[8]), int(r6[9])
+    except ValueError:
+        raise InputError(f"{where}: malformed record 6 (function identification) {lines[5].strip()!r}") from None
+    r7 = _fields(lines[6].rstrip("\r\n"), [10, 10, 10, 13, 13, 13])
+    try:
+        ord_type, n_points, spacing = int(r7[0]), int(r7[1]), int(r7[2])
+        x0, dx, z_value = (float(r7[i].replace("D", "E")) for i in (3, 4, 5))
+    except ValueError:
+        tokens = lines[6].split()
+        if len(tokens) < 5:
+            raise InputError(f"{where}: malformed record 7 (data form) {lines[6].strip()!r}") from None
+        ord_type, n_points, spacing = (int(t) for t in tokens[:3])
+        x0, dx = (float(t.replace("D", "E")) for t in tokens[3:5])
+        z_value = float(tokens[5].replace("D", "E")) if len(tokens) > 5 else 0.0
+    dx = _restore_increment(dx, r7[4] if len(r7) > 4 else "")
+    if ord_type not in _ORDINATE:
+        raise InputError(f"{where}: ordinate data type {ord_type} unknown (2, 4, 5 or 6 expected)")
+    if n_points < 0:
+        raise InputError(f"{where}: negative number of points {n_points}")
+    is_complex, double = _ORDINATE[ord_type]
+    return dict(
+        func_type=func_type, func_id=func_id, version=version, load_case=load_case,
+        response_entity=r6[4].strip() or "NONE", reference_entity=r6[7].strip() or "NONE",
+        response=_dof(rsp_node, rsp_dir, where), reference=_dof(ref_node, ref_dir, where),
+        n_points=n_points, x0=x0, dx=dx, z_value=z_value, is_complex=is_complex, double=double,
+        abscissa=_axis(lines[7], where), ordinate=_axis(lines[8], where), denominator=_axis(lines[9], where),
+        z_axis=_axis(lines[10], where), ids=ids, binary=binary, _even=spacing == 1,
+    )
+
+
+def _restore_increment(dx: float, text: str) -> float:
+    """Undo the rounding of E13.5: an increment written with <= 6 significant digits whose
+    inverse is within 1e-5 of a whole number of Hz (or s) is taken as that exact inverse,
+    e.g. 9.76563E-05 -> 1/10240."""
+    mantissa = text.strip().upper().replace("D", "E").split("E")[0].replace("-", "").replace("+", "").replace(".", "")
+    if not dx > 0 or len(mantissa.lstrip("0")) > 6:
+        return dx
+    inverse = 1.0 / dx
+    whole = round(inverse)
+    return 1.0 / whole if whole >= 1 and abs(inverse - whole) <= 1e-5 * inverse else dx
+
+
+def _dof(node: int, direction: int, where: str) -> Dof:
+    try:
+        return Dof(max(node, 0), direction if -6 <= direction <= 6 else 0)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+
+
+def _parse_ascii_values(text: bytes, where: str) -> np.ndarray:
+    if not _TOUCHING.search(text.replace(b"E-", b"").replace(b"E+", b"").replace(b"e-", b"").replace(b"e+", b"")
+                            .replace(b"D-", b"").replace(b"D+", b"")):
+        try:
+            return np.array(text.replace(b"D", b"E").replace(b"d", b"e").split(), dtype=float)
+        except ValueError:
+            pass
+    tokens = _FLOAT.findall(text)
+    try:
+        return np.array([t.replace(b"D", b"E").replace(b"d", b"e") for t in tokens], dtype=float)
+    except ValueError:
+        raise InputError(f"{where}: data values are not numbers") from None
+
+
+def _finish(header: dict, path: Path, where: str, values: np.ndarray | None, lazy: _BinaryData | None) -> Function58:
+    even = header.pop("_even")
+    n, cplx = header["n_points"], header["is_complex"]
+    per = (2 if cplx else 1) + (0 if even else 1)
+    if values is not None:
+        if values.size < per * n:
+            if values.size < per:
+                raise InputError(f"{where}: no data values for {n} points")
+            warnings.warn(f"{where}: record declares {n} points but holds {values.size // per}; "
+                          f"the file is truncated, reading {values.size // per}", stacklevel=3)
+            n = header["n_points"] = values.size // per
+        values = values[: per * n]
+        if even:
+            vals = values[0::2] + 1j * values[1::2] if cplx else values
+            return Function58(**header, _values=vals, source=str(path))
+        pts = values.reshape(n, per)
+        vals = pts[:, 1] + 1j * pts[:, 2] if cplx else pts[:, 1]
+        return Function58(**header, abscissa_values=pts[:, 0].copy(), _values=vals, source=str(path))
+    if lazy.count < per * n:
+        raise InputError(f"{where}: binary block holds {lazy.count} values for {n} points (need {per * n})")
+    func = Function58(**header, _lazy=lazy, source=str(path))
+    if not even:
+        raw = lazy.read(0, per * n).astype(float).reshape(n, per)
+        func = replace(func, abscissa_values=raw[:, 0].copy())
+    return func
+
+
+def read_uff(path: str | Path) -> list[Function58]:
+    """All dataset-58 records of a UFF file (ASCII and binary), in file order."""
+    path = Path(path)
+    try:
+        fh = open(path, "rb")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    functions: list[Function58] = []
+    with fh:
+        while True:
+            line = fh.readline()
+            if not line:
+                break
+            if line.strip() != b"-1":
+                continue
+            start = fh.tell()
+            ident = fh.readline()
+            if not ident:
+                break
+            where = f"{path}: dataset at byte {start}"
+            number = ident[:6].strip()
+            if number != b"58":
+                _skip_to_end(fh)
+                continue
+            binary = ident[6:7].lower() == b"b"
+            if binary:
+                head = _fields(ident.decode("latin-1").rstrip("\r\n"), [6, 1, 6, 6, 12, 12, 6, 6, 12, 12])
+                try:
+                    order, fmt, n_ascii, n_bytes = int(head[2]), int(head[3]), int(head[4]), int(head[5])
+                except ValueError:
+                    raise InputError(f"{where}: malformed 58b identifier line {ident.strip()!r}") from None
+                if fmt not in (0, 2):
+                    raise InputError(f"{where}: floating-point format {fmt} not supported (2 = IEEE 754)")
+                lines = [_text(fh.readline()) for _ in range(n_ascii)]
+                header = _parse_header(lines, where, True)
+                single = not header["double"]
+                dtype = np.dtype(("<" if order != 2 else ">") + ("f4" if single else "f8"))
+                offset = fh.tell()
+                size = path.stat().st_size
+                if offset + n_bytes > size:
+                    raise InputError(f"{where}: binary block of {n_bytes} bytes runs past the end of the file")
+                lazy = _BinaryData(path, offset, n_bytes // dtype.itemsize, dtype)
+                fh.seek(n_bytes, 1)
+                functions.append(_finish(header, path, where, None, lazy))
+                _skip_to_end(fh)
+            else:
+                lines = [_text(fh.readline()) for _ in range(11)]
+                header = _parse_header(lines, where, False)
+                body = _read_to_end(fh)
+                functions.append(_finish(header, path, where, _parse_ascii_values(body, where), None))
+    return functions
+
+
+def _text(line: bytes) -> str:
+    """Header text: UTF-8 if it is, else Latin-1 (writers use either for unit labels)."""
+    try:
+        return line.decode("utf-8")
+    except UnicodeDecodeError:
+        return line.decode("latin-1")
+
+
+def _skip_to_end(fh: BinaryIO) -> None:
+    while True:
+        line = fh.readline()
+        if not line or line.strip() == b"-1":
+            return
+
+
+def _read_to_end(fh: BinaryIO) -> bytes:
+    chunks = []
+    while True:
+        line = fh.readline()
+        if not line or line.strip() == b"-1":
+            return b"".join(chunks)
+        chunks.append(line)
+
+
+# ----------------------------------------------------------------------------- time data
+@dataclass(frozen=True)
+class UffTimeSource:
+    """Time records (function type 1) of a UFF file as one multi-channel source.
+
+    Data are read from disk on demand: ``read(start, stop)`` returns (channels, n).
+    """
+
+    functions: tuple[Function58, ...]
+    path: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.functions:
+            raise InputError(f"{self.path}: no time records (dataset 58, function type 1)")
+        first = self.functions[0]
+        for f in self.functions:
+            if not f.even:
+                raise InputError(f"{self.path}: time record {f.response.label} has uneven sampling")
+            if f.n_points != first.n_points:
+                raise InputError(f"{self.path}: time record {f.response.label} has {f.n_points} samples, "
+                                 f"{first.response.label} has {first.n_points}")
+            if abs(f.dx - first.dx) > 1e-6 * first.dx:
+                raise InputError(f"{self.path}: time record {f.response.label} has time step {f.dx}, "
+                                 f"{first.response.label} has {first.dx}")
+            if f.is_complex:
+                raise InputError(f"{self.path}: time record {f.response.label} is complex")
+        dofs = [f.response for f in self.functions]
+        dup = {d for d in dofs if dofs.count(d) > 1}
+        if dup:
+            raise InputError(f"{self.path}: more than one time record for DOF {sorted(dup)[0].label}")
+
+    @property
+    def dt(self) -> float:
+        return self.functions[0].dx
+
+    @property
+    def fs(self) -> float:
+        return 1.0 / self.dt
+
+    @property
+    def n_samples(self) -> int:
+        return self.functions[0].n_points
+
+    @property
+    def dofs(self) -> tuple[Dof, ...]:
+        return tuple(f.response for f in self.functions)
+
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        return tuple(f.ordinate.quantity for f in self.functions)
+
+    @property
+    def units(self) -> tuple[str, ...]:
+        return tuple(f.ordinate.units for f in self.functions)
+
+    def read(self, start: int, stop: int) -> np.ndarray:
+        return np.vstack([f.read(start, stop) for f in self.functions])
+
+    def load(self) -> TimeData:
+        """Everything in memory as :class:`TimeData`."""
+        return TimeData(self.read(0, self.n_samples), self.dt, self.dofs, self.quantities, self.units)
+
+
+def read_time(path: str | Path) -> UffTimeSource:
+    """The time records of a UFF file (other functions ignored) as one source."""
+    funcs = [f for f in read_uff(path) if f.func_type == 1]
+    return UffTimeSource(tuple(funcs), str(path))
+
+
+def _stamp() -> str:
+    return datetime.now().strftime("%d-%b-%y %H:%M:%S")
+
+
+def time_functions(td: TimeData, description: str = "boringbar time data") -> list[Function58]:
+    """Dataset-58 records (function type 1) of each channel of ``td``."""
+    out = []
+    for i, (dof, q, unit) in enumerate(zip(td.dofs, td.quantities, td.units)):
+        out.append(Function58(
+            func_type=1, response=dof, reference=Dof(0, 0), n_points=td.n_samples, dx=td.dt,
+            ordinate=axis_for(q, units=unit), abscissa=axis_for("time", "Time", "s"),
+            ids=(f"{description} {dof.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
+            func_id=i + 1, response_entity=f"{dof.label}"[:10], _values=np.asarray(td.data[i], dtype=float),
+        ))
+    return out
+
+
+def frf_functions(frf: FRF, response_quantity: str = "acceleration", reference_quantity: str = "force",
+                  description: str = "boringbar FRF") -> list[Function58]:
+    """Dataset-58 records (function type 4) of every (response, reference) pair."""
+    out = []
+    df = float(frf.frequencies[1] - frf.frequencies[0]) if frf.frequencies.size > 1 else 1.0
+    for p, rsp in enumerate(frf.responses):
+        for q, ref in enumerate(frf.references):
+            out.append(Function58(
+                func_type=4, response=rsp, reference=ref, n_points=frf.frequencies.size,
+                x0=float(frf.frequencies[0]), dx=df, is_complex=True,
+                ordinate=axis_for(response_quantity), denominator=axis_for(reference_quantity),
+                abscissa=axis_for("frequency", "Frequency", "Hz"),
+                ids=(f"{description} {frf.kind} {rsp.label}/{ref.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
+                func_id=len(out) + 1, response_entity=rsp.label[:10], reference_entity=ref.label[:10],
+                _values=np.asarray(frf.values[:, p, q], dtype=complex),
+            ))
+    return out
+
+
+def coherence_functions(frequencies: np.ndarray, values: np.ndarray, responses: Sequence[Dof],
+                        references: Sequence[Dof] | None = None, description: str = "") -> list[Function58]:
+    """Multiple coherence (type 26, values (F, P)) or ordinary coherence (type 6, values (F, P, Q))."""
+    out = []
+    df = float(frequencies[1] - frequencies[0]) if frequencies.size > 1 else 1.0
+    pairs = ([(p, rsp, None, Dof(0, 0)) for p, rsp in enumerate(responses)] if references is None else
+             [(p, rsp, q, ref) for p, rsp in enumerate(responses) for q, ref in enumerate(references)])
+    for p, rsp, q, ref in pairs:
+        data = values[:, p] if q is None else values[:, p, q]
+        name = "multiple coherence" if q is None else "coherence"
+        out.append(Function58(
+            func_type=26 if q is None else 6, response=rsp, reference=ref, n_points=frequencies.size,
+            x0=float(frequencies[0]), dx=df, ordinate=AxisInfo(0, 0, 0, 0, name.capitalize(), "NONE"),
+            abscissa=axis_for("frequency", "Frequency", "Hz"),
+            ids=(f"{description or name} {rsp.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
+            func_id=len(out) + 1, response_entity=rsp.label[:10],
+            _values=np.asarray(data, dtype=float),
+        ))
+    return out
+
+
+# ----------------------------------------------------------------------------- writing
+def _axis_line(a: AxisInfo) -> str:
+    return "%10i%5i%5i%5i %-20s %-20s\n" % (a.spec_type, a.length_exp, a.force_exp, a.temp_exp,
+                                           a.label[:20], a.units[:20])
+
+
+def _encode_values(func: Function58, binary: bool, double: bool) -> bytes:
+    vals = func.values
+    if func.is_complex:
+        flat = np.ascontiguousarray(vals, dtype=np.complex128).view(np.float64)
+    else:
+        if np.iscomplexobj(vals):
+            raise InputError(f"record {func.response.label}: complex values in a real function")
+        flat = np.asarray(vals, dtype=np.float64)
+    if not np.all(np.isfinite(flat)):
+        raise InputError(f"record {func.response.label}/{func.reference.label}: NaN or infinite values cannot be "
+                         f"written to UFF (they would read back as numbers)")
+    if binary:
+        return flat.astype("<f8" if double else "<f4").tobytes()
+    per_line, fmt = (4, "%20.12E") if double else (6, "%13.5E")
+    n_full = flat.size // per_line
+    body = (fmt * per_line + "\n") * n_full % tuple(flat[: n_full * per_line])
+    rest = flat[n_full * per_line :]
+    if rest.size:
+        body += (fmt * rest.size + "\n") % tuple(rest)
+    return body.encode("ascii")
+
+
+def _encode(func: Function58, binary: bool, double: bool) -> bytes:
+    if not func.even:
+        raise InputError(f"record {func.response.label}: writing uneven abscissa is not supported")
+    ord_type = {(False, False): 2, (False, True): 4, (True, False): 5, (True, True): 6}[(func.is_complex, double)]
+    data = _encode_values(func, binary, double)
+    head = []
+    if binary:
+        head.append("%6i\n%6ib%6i%6i%12i%12i%6i%6i%12i%12i\n" % (-1, 58, 1, 2, 11, len(data), 0, 0, 0, 0))
+    else:
+        head.append("%6i\n%6i\n" % (-1, 58))
+    head.extend("%-80s\n" % i[:80] for i in func.ids)
+    head.append("%5i%10i%5i%10i %-10s%10i%4i %-10s%10i%4i\n" % (
+        func.func_type, func.func_id, func.version, func.load_case, func.response_entity[:10], func.response.node,
+        func.response.direction, func.reference_entity[:10], func.reference.node, func.reference.direction))
+    head.append("%10i%10i%10i%13.6e%13.6e%13.6e\n" % (ord_type, func.n_points, 1, func.x0, func.dx, func.z_value))
+    head.extend(_axis_line(a) for a in (func.abscissa, func.ordinate, func.denominator, func.z_axis))
+    return "".join(head).encode("utf-8") + data + b"%6i\n" % -1
+
+
+def write_uff(path: str | Path, functions: Iterable[Function58], binary: bool = True, double: bool = True,
+              overwrite: bool = False) -> Path:
+    """Write dataset-58 records (58b binary by default, double precision)."""
+    funcs = list(functions)
+    if not funcs:
+        raise InputError(f"{path}: nothing to write")
+
+    def write(fh: BinaryIO) -> None:
+        for func in funcs:
+            fh.write(_encode(func, binary, double))
+
+    return write_atomic(path, write, overwrite)

@@ -1,0 +1,36 @@
+"""Normalised random errors of FRF and multiple-coherence estimates (report Eqs. 2.11-2.13).
+
+``n`` is the number of uncorrelated averages (Welch's effective count), Q the number of
+references.  Each error is one standard deviation of the estimate, relative to its value.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .coherence import multiple_coherence, partial_coherence
+from .welch import SpectralMatrices
+
+
+def _dof(spec: SpectralMatrices) -> float:
+    return spec.effective_averages + 1.0 - spec.n_references
+
+
+def magnitude_error(spec: SpectralMatrices) -> np.ndarray:
+    """eps(|H_pq|) ~ sqrt((1 - gamma^2_{p:x}) / (2 (n + 1 - Q) gamma^2_{pq.rest})), shape (F, P, Q)."""
+    g_mult = multiple_coherence(spec)[:, :, None]
+    g_part = partial_coherence(spec)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sqrt(np.clip(1.0 - g_mult, 0.0, None) / (2.0 * _dof(spec) * g_part))
+
+
+def phase_error(spec: SpectralMatrices) -> np.ndarray:
+    """eps(theta_pq) ~ arcsin(eps(|H_pq|)) in rad (pi/2 where the magnitude error exceeds 1)."""
+    return np.arcsin(np.clip(magnitude_error(spec), 0.0, 1.0))
+
+
+def coherence_error(spec: SpectralMatrices) -> np.ndarray:
+    """eps(gamma^2_{p:x}) ~ sqrt(2) (1 - gamma^2) / (|gamma| sqrt(n + 1 - Q)), shape (F, P)."""
+    g = multiple_coherence(spec)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sqrt(2.0) * np.clip(1.0 - g, 0.0, None) / (np.sqrt(g) * np.sqrt(_dof(spec)))

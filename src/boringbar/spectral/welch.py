@@ -1,0 +1,348 @@
+"""The streaming spectral engine: Welch-averaged Gxx (Q x Q), Gyx (P x Q) and diag Gyy.
+
+Blocks are windowed, Fourier transformed in batches and added into running sums, so any
+source can be consumed piece by piece: arrays, memory maps, file readers (``feed``) or
+separate records such as hammer hits (``add_record``).  Spectra are one-sided densities
+scaled like ``scipy.signal.csd`` (scaling="density"): G = 2 / (fs sum(w^2)) mean(X* Y),
+not doubled at 0 Hz and Nyquist.  Conventions, with X, Y the block spectra:
+
+    Gxx[f, q, r] = E[X_q conj(X_r)],  Gyx[f, p, q] = E[Y_p conj(X_q)],  Gyy[f, p] = E[|Y_p|^2]
+
+so that H1 = Gyx Gxx^-1 (report Eq. 2.6).  With different reference and response
+windows every spectrum is scaled by the reference window, so ratios (FRFs, coherences)
+are those of the windowed signals.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+import scipy.fft
+
+from ..errors import InputError
+from ..types import Dof, TimeSource
+from ._kernels import accumulate_spectra
+from .windows import Window, get_window
+
+
+@dataclass(frozen=True)
+class SpectralMatrices:
+    """Averaged spectral matrices of Q references and P responses.
+
+    Attributes
+    ----------
+    frequencies : ndarray (F,)
+        Hz.
+    gxx : ndarray (F, Q, Q) complex
+        Reference auto and cross spectra (Hermitian per line), EU^2/Hz.
+    gyx : ndarray (F, P, Q) complex
+        Response-reference cross spectra.
+    gyy : ndarray (F, P) real
+        Response autospectra.
+    n_averages : int
+        Number of blocks averaged.
+    effective_averages : float
+        Welch's equivalent number of independent averages (overlap reduces it).
+    """
+
+    frequencies: np.ndarray
+    gxx: np.ndarray
+    gyx: np.ndarray
+    gyy: np.ndarray
+    n_averages: int
+    effective_averages: float
+    fs: float
+    nfft: int
+    references: tuple[Dof, ...]
+    responses: tuple[Dof, ...]
+    reference_quantities: tuple[str, ...]
+    response_quantities: tuple[str, ...]
+    window: str = "rectangular"
+    overlap: float = 0.0
+
+    def __post_init__(self) -> None:
+        f, q, p = self.frequencies.size, len(self.references), len(self.responses)
+        if self.gxx.shape != (f, q, q) or self.gyx.shape != (f, p, q) or self.gyy.shape != (f, p):
+            raise InputError(
+                f"spectral matrices have inconsistent shapes {self.gxx.shape}, {self.gyx.shape}, {self.gyy.shape}"
+                f" for {f} lines, {q} references, {p} responses"
+            )
+
+    @property
+    def n_references(self) -> int:
+        return len(self.references)
+
+    @property
+    def n_responses(self) -> int:
+        return len(self.responses)
+
+    @property
+    def df(self) -> float:
+        """Line spacing in Hz."""
+        return self.fs / self.nfft
+
+    def band(self, lo: float, hi: float) -> "SpectralMatrices":
+        """The lines with lo <= f <= hi (Hz)."""
+        if not lo < hi:
+            raise InputError(f"band must have low < high, got {lo} .. {hi} Hz")
+        keep = (self.frequencies >= lo) & (self.frequencies <= hi)
+        if not np.any(keep):
+            raise InputError(
+                f"band {lo}..{hi} Hz holds no line (lines are {self.frequencies[0]}..{self.frequencies[-1]} Hz)"
+            )
+        return replace(self, frequencies=self.frequencies[keep], gxx=self.gxx[keep], gyx=self.gyx[keep],
+                       gyy=self.gyy[keep])
+
+
+def welch_effective_averages(n_segments: int, window: Window, hop: int) -> float:
+    """Welch (1967): L / (1 + 2 sum_k (1 - k/L) rho(k)^2) for L overlapped segments."""
+    if n_segments <= 1:
+        return float(n_segments)
+    rho = window.overlap_correlation(hop)
+    k = np.arange(1, min(rho.size, n_segments - 1) + 1)
+    return n_segments / (1.0 + 2.0 * float(np.sum((1.0 - k / n_segments) * rho[: k.size] ** 2)))
+
+
+class SpectralEstimator:
+    """Accumulates spectral matrices block by block.
+
+    Parameters
+    ----------
+    fs : float
+        Sampling frequency in Hz.
+    nfft : int
+        Block length in samples.
+    n_references, n_responses : int
+        Q and P; every call passes references first, then responses.
+    window : str
+        Window of the reference blocks (and of the responses unless ``response_window``).
+    response_window : str, optional
+        A different window for the response blocks (impact testing: "force:0.05" on the
+        force, "exponential:0.01" on the responses).
+    overlap : float
+        Fraction of a block shared with the next one, 0 <= overlap < 1.
+    workers : int
+        Threads for the FFT.
+    batch_blocks : int
+        Blocks transformed together (memory ~ batch x channels x nfft x 24 bytes).
+    """
+
+    def __init__(
+        self,
+        fs: float,
+        nfft: int,
+        n_references: int,
+        n_responses: int,
+        window: str = "rectangular",
+        response_window: str | None = None,
+        overlap: float = 0.0,
+        workers: int = 1,
+        batch_blocks: int = 8,
+    ) -> None:
+        if not fs > 0:
+            raise InputError(f"sampling frequency must be positive, got {fs}")
+        if int(nfft) < 2:
+            raise InputError(f"block length (nfft) must be at least 2, got {nfft}")
+        if n_references < 1:
+            raise InputError("at least one reference channel is needed")
+        if n_responses < 0:
+            raise InputError(f"number of responses must be >= 0, got {n_responses}")
+        if not 0.0 <= overlap < 1.0:
+            raise InputError(f"overlap must lie in [0, 1), got {overlap}")
+        self.fs = float(fs)
+        self.nfft = int(nfft)
+        self.n_references = int(n_references)
+        self.n_responses = int(n_responses)
+        self.hop = max(1, int(round(self.nfft * (1.0 - overlap))))
+        self.overlap = 1.0 - self.hop / self.nfft
+        self.window = get_window(window, self.nfft)
+        self.response_window = get_window(response_window, self.nfft) if response_window else self.window
+        self.workers = int(workers)
+        self.batch_blocks = max(1, int(batch_blocks))
+        n_freq = self.nfft // 2 + 1
+        q, p = self.n_references, self.n_responses
+        self._gxx = np.zeros((q, q, n_freq), dtype=complex)
+        self._gyx = np.zeros((p, q, n_freq), dtype=complex)
+        self._gyy = np.zeros((p, n_freq))
+        self._weights = np.concatenate(
+            [np.tile(self.window.values, (q, 1)), np.tile(self.response_window.values, (p, 1))]
+        )
+        self._n_blocks = 0
+        self._runs: list[int] = []      # segments per contiguous run, for the effective count
+        self._pending: np.ndarray | None = None
+        self._run_open = False
+
+    @property
+    def n_channels(self) -> int:
+        return self.n_references + self.n_responses
+
+    def _check(self, data: np.ndarray, where: str) -> np.ndarray:
+        data = np.asarray(data, dtype=float)
+        if data.ndim != 2 or data.shape[0] != self.n_channels:
+            raise InputError(f"{where}: expected ({self.n_channels} channels, samples), got shape {data.shape}")
+        if not np.all(np.isfinite(data)):
+            ch, idx = np.argwhere(~np.isfinite(data))[0]
+            raise InputError(f"{where}: channel {ch} has a non-finite sample at index {idx}")
+        return data
+
+    def _transform(self, frames: np.ndarray) -> None:
+        """frames (b, channels, nfft) -> window, rfft, accumulate."""
+        for start in range(0, frames.shape[0], self.batch_blocks):
+            batch = frames[start : start + self.batch_blocks] * self._weights
+            z = scipy.fft.rfft(batch, axis=-1, workers=self.workers)
+            accumulate_spectra(z, self.n_references, self._gxx, self._gyx, self._gyy)
+        self._n_blocks += frames.shape[0]
+
+    def add_blocks(self, blocks: np.ndarray) -> None:
+        """Independent blocks, shape (b, channels, nfft) (each its own record)."""
+        blocks = np.asarray(blocks, dtype=float)
+        if blocks.ndim != 3 or blocks.shape[1:] != (self.n_channels, self.nfft):
+            raise InputError(f"blocks must be (b, {self.n_channels}, {self.nfft}), got shape {blocks.shape}")
+        self._transform(blocks)
+        self._runs.extend([1] * blocks.shape[0])
+
+    def _segments(self, data: np.ndarray) -> tuple[np.ndarray, int]:
+        """All complete (overlapped) blocks of a (channels, n) array and samples consumed."""
+        n = data.shape[1]
+        if n < self.nfft:
+            return np.empty((0, self.n_channels, self.nfft)), 0
+        count = 1 + (n - self.nfft) // self.hop
+        view = np.lib.stride_tricks.sliding_window_view(data, self.nfft, axis=1)[:, :: self.hop][:, :count]
+        return view.transpose(1, 0, 2), count * self.hop
+
+    def feed(self, chunk: np.ndarray) -> None:
+        """The next piece of one continuous stream, (channels, n) with references first."""
+        chunk = self._check(chunk, "stream chunk")
+        data = chunk if self._pending is None else np.concatenate([self._pending, chunk], axis=1)
+        frames, used = self._segments(data)
+        if frames.shape[0]:
+            self._transform(frames)
+            if not self._run_open:
+                self._runs.append(0)
+                self._run_open = True
+            self._runs[-1] += frames.shape[0]
+        self._pending = data[:, used:].copy()
+
+    def end_stream(self) -> None:
+        """Close the current stream: its unfinished tail block is dropped."""
+        self._pending = None
+        self._run_open = False
+
+    def add_record(self, record: np.ndarray) -> None:
+        """A separate record (e.g. one hammer hit), segmented on its own; tail dropped."""
+        record = self._check(record, "record")
+        if record.shape[1] < self.nfft:
+            raise InputError(f"record of {record.shape[1]} samples is shorter than the block length {self.nfft}")
+        self.end_stream()
+        frames, _ = self._segments(record)
+        self._transform(frames)
+        self._runs.append(frames.shape[0])
+
+    def effective_averages(self) -> float:
+        """Welch's equivalent number of independent averages over all runs so far."""
+        return float(sum(welch_effective_averages(n, self.window, self.hop) for n in self._runs))
+
+    def result(
+        self,
+        references: Sequence[Dof] | None = None,
+        responses: Sequence[Dof] | None = None,
+        reference_quantities: Sequence[str] | None = None,
+        response_quantities: Sequence[str] | None = None,
+    ) -> SpectralMatrices:
+        """The averaged spectral matrices of everything added so far."""
+        if self._n_blocks == 0:
+            raise InputError(f"no complete block of {self.nfft} samples was seen: the data are too short")
+        q, p = self.n_references, self.n_responses
+        references = tuple(references) if references is not None else tuple(Dof(i + 1, 0) for i in range(q))
+        responses = tuple(responses) if responses is not None else tuple(Dof(q + i + 1, 0) for i in range(p))
+        scale = np.full(self.nfft // 2 + 1, 2.0 / (self.fs * float(np.sum(self.window.values**2)) * self._n_blocks))
+        scale[0] /= 2.0
+        if self.nfft % 2 == 0:
+            scale[-1] /= 2.0
+        window = self.window.name if self.response_window is self.window else (
+            f"{self.window.name}/{self.response_window.name}")
+        return SpectralMatrices(
+            frequencies=np.fft.rfftfreq(self.nfft, 1.0 / self.fs),
+            gxx=np.ascontiguousarray((self._gxx * scale).transpose(2, 0, 1)),
+            gyx=np.ascontiguousarray((self._gyx * scale).transpose(2, 0, 1)),
+            gyy=np.ascontiguousarray((self._gyy * scale).T),
+            n_averages=self._n_blocks,
+            effective_averages=self.effective_averages(),
+            fs=self.fs,
+            nfft=self.nfft,
+            references=references,
+            responses=responses,
+            reference_quantities=tuple(reference_quantities or ("unknown",) * q),
+            response_quantities=tuple(response_quantities or ("unknown",) * p),
+            window=window,
+            overlap=self.overlap,
+        )
+
+
+def _channel_order(source: TimeSource, references: Sequence[Dof] | None) -> tuple[list[int], list[int]]:
+    """Indices of reference and response channels: named references, else the force channels."""
+    dofs = list(source.dofs)
+    if references:
+        ref_idx = []
+        for dof in references:
+            if dof not in dofs:
+                raise InputError(f"reference {dof.label} is not among the channels ({', '.join(d.label for d in dofs)})")
+            ref_idx.append(dofs.index(dof))
+    else:
+        ref_idx = [i for i, q in enumerate(source.quantities) if q == "force"]
+        if not ref_idx:
+            raise InputError("no force channel to use as reference: name the references (e.g. --references 6-Y)")
+    resp_idx = [i for i in range(len(dofs)) if i not in ref_idx]
+    return ref_idx, resp_idx
+
+
+def estimate(
+    source: TimeSource | Iterable[TimeSource],
+    nfft: int,
+    references: Sequence[Dof] | None = None,
+    window: str = "rectangular",
+    response_window: str | None = None,
+    overlap: float = 0.0,
+    chunk_blocks: int = 16,
+    workers: int = 1,
+    progress: Callable[[int, int], None] | None = None,
+) -> SpectralMatrices:
+    """Spectral matrices of a continuous source, or of separate records (an iterable).
+
+    The source is read ``chunk_blocks`` blocks at a time, so memory stays small however
+    long it is.  References are the named DOFs, or the force channels.
+    """
+    records = list(source) if not hasattr(source, "read") else [source]
+    first = records[0] if records else None
+    if first is None:
+        raise InputError("no time data given")
+    ref_idx, resp_idx = _channel_order(first, references)
+    order = ref_idx + resp_idx
+    fs = 1.0 / first.dt
+    est = SpectralEstimator(fs, nfft, len(ref_idx), len(resp_idx), window, response_window, overlap, workers)
+    continuous = len(records) == 1
+    total = sum(r.n_samples for r in records)
+    done = 0
+    for rec in records:
+        if list(rec.dofs) != list(first.dofs) or abs(rec.dt - first.dt) > 1e-9 * first.dt:
+            raise InputError("all records must have the same channels and sampling interval")
+        if continuous:
+            step = chunk_blocks * est.hop
+            for start in range(0, rec.n_samples, step):
+                est.feed(rec.read(start, min(start + step, rec.n_samples))[order])
+                done = min(start + step, rec.n_samples)
+                if progress:
+                    progress(done, total)
+            est.end_stream()
+        else:
+            est.add_record(rec.read(0, rec.n_samples)[order])
+            done += rec.n_samples
+            if progress:
+                progress(done, total)
+    dofs, quantities = list(first.dofs), list(first.quantities)
+    return est.result(
+        [dofs[i] for i in ref_idx], [dofs[i] for i in resp_idx],
+        [quantities[i] for i in ref_idx], [quantities[i] for i in resp_idx],
+    )
