@@ -1,23 +1,40 @@
 """boringbar: dynamics of boring bars in their clamping houses.
 
-The public API, re-exported from the modules that own it.
+The public API, re-exported lazily from the modules that own it (so that importing one
+part, e.g. ``boringbar.io.uff``, does not load every other part and its dependencies).
 """
 
-from .beam.fe import FiniteElementModel
-from .beam.model import Bar, BeamModel, PointMass, Support
-from .beam.solver import BeamModes, DynamicStiffnessSolver, natural_modes
-from .clamping.house import ClampingHouse, clamped_bar, house_supports
-from .clamping.preload import preload
-from .clamping.stiffness import ScrewSpring, plane_stiffness
-from .clamping.threads import SCREW_SIZES, thread
-from .errors import BoringBarError, ConvergenceError, InputError
-from .presets import BEAM_PRESETS, STANDARD_BAR, beam_preset
+from importlib import import_module
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "BEAM_PRESETS", "Bar", "BeamModel", "BeamModes", "BoringBarError", "ClampingHouse", "ConvergenceError",
-    "DynamicStiffnessSolver", "FiniteElementModel", "InputError", "PointMass", "SCREW_SIZES", "STANDARD_BAR",
-    "ScrewSpring", "Support", "beam_preset", "clamped_bar", "house_supports", "natural_modes", "plane_stiffness",
-    "preload", "thread",
-]
+_EXPORTS = {
+    "FiniteElementModel": "beam.fe",
+    "Bar": "beam.model", "BeamModel": "beam.model", "PointMass": "beam.model", "Support": "beam.model",
+    "BeamModes": "beam.solver", "DynamicStiffnessSolver": "beam.solver", "natural_modes": "beam.solver",
+    "ClampingHouse": "clamping.house", "clamped_bar": "clamping.house", "house_supports": "clamping.house",
+    "preload": "clamping.preload",
+    "ScrewSpring": "clamping.stiffness", "plane_stiffness": "clamping.stiffness",
+    "SCREW_SIZES": "clamping.threads", "thread": "clamping.threads",
+    "BoringBarError": "errors", "ConvergenceError": "errors", "InputError": "errors",
+    "BEAM_PRESETS": "presets", "STANDARD_BAR": "presets", "beam_preset": "presets",
+    "Dof": "types", "FRF": "types", "TimeData": "types",
+    "SpectralEstimator": "spectral.welch", "SpectralMatrices": "spectral.welch", "estimate": "spectral.welch",
+    "read_uff": "io.uff", "write_uff": "io.uff", "read_time": "io.uff",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'boringbar' has no attribute {name!r}") from None
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return __all__

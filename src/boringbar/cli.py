@@ -149,6 +149,59 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0 if failed == 0 else 1
 
 
+# ---------------------------------------------------------------------------- frf
+def _cmd_frf(args: argparse.Namespace) -> int:
+    from .io.uff import read_time_records
+    from .progress import Progress
+    from .spectral.pipeline import frf_from_time, write_frf_file
+    from .types import Dof
+
+    records = read_time_records(args.time_file)
+    source = records[0] if len(records) == 1 else records
+    nfft = args.nfft or min(8192, records[0].n_samples)
+    references = [Dof.parse(r) for r in args.references] if args.references else None
+    result = frf_from_time(
+        source, nfft, references, args.window, args.response_window, args.overlap, args.estimator,
+        tuple(args.band) if args.band else None, progress=Progress("spectral estimation"),
+    )
+    write_frf_file(result, args.output, binary=not args.ascii, overwrite=args.force)
+    summary = {"input": args.time_file, "output": args.output, "records": len(records), **result.summary()}
+    if args.plot:
+        from .report.plots import plot_driving_points, plot_multiple_coherence
+
+        s = result.spectra
+        summary["plots"] = [
+            str(plot_driving_points(result.frf, f"{args.plot}_driving_points.png")),
+            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses,
+                                        f"{args.plot}_multiple_coherence.png")),
+        ]
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"{args.time_file} -> {args.output}: {len(summary['references'])} references "
+          f"({', '.join(summary['references'])}), {len(summary['responses'])} responses, {summary['kind']} "
+          f"{summary['estimator']}")
+    print(f"fs = {summary['fs_hz']:g} Hz, nfft = {summary['nfft']}, df = {summary['df_hz']:g} Hz, window "
+          f"{summary['window']}, overlap {summary['overlap']:.0%}, {summary['averages']} averages "
+          f"({summary['effective_averages']:.1f} effective), band {summary['band_hz'][0]:g}-"
+          f"{summary['band_hz'][1]:g} Hz")
+    rows = [(label, f"{v['min']:.4f}", f"{v['at_hz']:g}") for label, v in summary["min_multiple_coherence"].items()]
+    print(format_table(("response", "min multiple coherence", "at [Hz]"), rows))
+    for plot in summary.get("plots", []):
+        print(f"wrote {plot}")
+    return 0
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1), got {text!r}") from None
+    if not 0.0 <= value < 1.0:
+        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1), got {text!r}")
+    return value
+
+
 # ---------------------------------------------------------------------------- parser
 def build_parser() -> argparse.ArgumentParser:
     from .beam.theory import THEORIES
@@ -180,6 +233,24 @@ def build_parser() -> argparse.ArgumentParser:
                        help="diameter of the lead angle: d2 (Eq. 2.66) or d (as the report's Table 2.6)")
     clamp.add_argument("--json", action="store_true")
     clamp.set_defaults(func=_cmd_clamp)
+
+    frf = sub.add_parser("frf", help="FRFs and multiple coherence from UFF time data")
+    frf.add_argument("time_file", metavar="TIME.uff", help="UFF 58/58b time records (function type 1)")
+    frf.add_argument("-o", "--output", required=True, metavar="FRF.uff")
+    frf.add_argument("--nfft", type=_positive_int, help="block length in samples (default min(8192, record))")
+    frf.add_argument("--window", default="rectangular",
+                     help="rectangular, hann, flattop, force:WIDTH, exponential:END (default rectangular)")
+    frf.add_argument("--response-window", help="a different window for the responses (impact testing)")
+    frf.add_argument("--overlap", type=_fraction, default=0.0, help="block overlap fraction (default 0)")
+    frf.add_argument("--estimator", choices=("H1", "H2", "Hv"), default="H1")
+    frf.add_argument("--references", nargs="+", metavar="NODE±DIR",
+                     help="reference DOFs, e.g. 6-Y 6-X (default: the force channels)")
+    frf.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
+    frf.add_argument("--plot", metavar="PREFIX", help="write PREFIX_driving_points.png and PREFIX_multiple_coherence.png")
+    frf.add_argument("--ascii", action="store_true", help="write ASCII 58 instead of binary 58b")
+    frf.add_argument("--force", action="store_true", help="replace the output file if it exists")
+    frf.add_argument("--json", action="store_true")
+    frf.set_defaults(func=_cmd_frf)
 
     rep = sub.add_parser("reproduce", help="reproduce the report's tables")
     rep.add_argument("what", choices=("analytical",))

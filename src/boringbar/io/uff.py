@@ -382,10 +382,6 @@ class UffTimeSource:
                                  f"{first.response.label} has {first.dx}")
             if f.is_complex:
                 raise InputError(f"{self.path}: time record {f.response.label} is complex")
-        dofs = [f.response for f in self.functions]
-        dup = {d for d in dofs if dofs.count(d) > 1}
-        if dup:
-            raise InputError(f"{self.path}: more than one time record for DOF {sorted(dup)[0].label}")
 
     @property
     def dt(self) -> float:
@@ -423,6 +419,24 @@ def read_time(path: str | Path) -> UffTimeSource:
     """The time records of a UFF file (other functions ignored) as one source."""
     funcs = [f for f in read_uff(path) if f.func_type == 1]
     return UffTimeSource(tuple(funcs), str(path))
+
+
+def read_time_records(path: str | Path) -> list[UffTimeSource]:
+    """Time records grouped into measurements: a file that is the same sequence of DOFs
+    repeated (e.g. one group per hammer hit) gives one source per repetition, any other
+    file one source (which may hold two channels of one DOF)."""
+    funcs = [f for f in read_uff(path) if f.func_type == 1]
+    if not funcs:
+        raise InputError(f"{path}: no time records (dataset 58, function type 1)")
+    groups: list[list[Function58]] = [[]]
+    for f in funcs:
+        if any(g.response == f.response for g in groups[-1]):
+            groups.append([])
+        groups[-1].append(f)
+    dofs = [g.response for g in groups[0]]
+    if len(groups) > 1 and all([f.response for f in g] == dofs for g in groups):
+        return [UffTimeSource(tuple(g), str(path)) for g in groups]
+    return [UffTimeSource(tuple(funcs), str(path))]
 
 
 def _stamp() -> str:
@@ -531,13 +545,18 @@ def _encode(func: Function58, binary: bool, double: bool) -> bytes:
 
 def write_uff(path: str | Path, functions: Iterable[Function58], binary: bool = True, double: bool = True,
               overwrite: bool = False) -> Path:
-    """Write dataset-58 records (58b binary by default, double precision)."""
-    funcs = list(functions)
-    if not funcs:
-        raise InputError(f"{path}: nothing to write")
+    """Write dataset-58 records (58b binary by default, double precision).
+
+    ``functions`` may be a generator: records are encoded one at a time, so a file far
+    larger than memory can be written.
+    """
 
     def write(fh: BinaryIO) -> None:
-        for func in funcs:
+        count = 0
+        for func in functions:
             fh.write(_encode(func, binary, double))
+            count += 1
+        if count == 0:
+            raise InputError(f"{path}: nothing to write")
 
     return write_atomic(path, write, overwrite)

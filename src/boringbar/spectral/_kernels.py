@@ -1,35 +1,33 @@
-"""Compiled inner loop of the spectral engine (numba); checked against a plain version in tests."""
+"""Compiled inner loop of the spectral engine (numba); checked against a numpy version in tests."""
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
+
+TILE = 256  # frequency lines per parallel work item: accumulators and inputs stay in cache
 
 
-@njit(cache=True, nogil=True)
-def accumulate_spectra(z, n_ref, gxx, gyx, gyy):  # pragma: no cover - compiled
-    """Add the block spectra z (blocks, channels, freq) into the running sums.
+@njit(parallel=True, fastmath=True, cache=True)
+def accumulate_pairs(z, first, second, sums):  # pragma: no cover - compiled
+    """sums[k, f] += sum_b z[b, first[k], f] conj(z[b, second[k], f]).
 
-    The first ``n_ref`` channels are references x, the rest responses y:
-    gxx[q, r, f] += x_q conj(x_r), gyx[p, q, f] += y_p conj(x_q), gyy[p, f] += |y_p|^2.
+    z is (blocks, channels, freq) of block spectra; each k is one needed channel pair
+    (reference-reference, response-reference, response-response auto).  Work is split
+    over frequency tiles, so threads never write the same line.
     """
-    n_blocks, n_channels, n_freq = z.shape
-    n_resp = n_channels - n_ref
-    for b in range(n_blocks):
-        for q in range(n_ref):
-            for r in range(n_ref):
-                for f in range(n_freq):
-                    gxx[q, r, f] += z[b, q, f] * z[b, r, f].conjugate()
-            for p in range(n_resp):
-                for f in range(n_freq):
-                    gyx[p, q, f] += z[b, n_ref + p, f] * z[b, q, f].conjugate()
-        for p in range(n_resp):
-            for f in range(n_freq):
-                v = z[b, n_ref + p, f]
-                gyy[p, f] += v.real * v.real + v.imag * v.imag
+    n_blocks, _, n_freq = z.shape
+    n_pairs = first.size
+    n_tiles = (n_freq + TILE - 1) // TILE
+    for t in prange(n_tiles):
+        f0 = t * TILE
+        f1 = min(n_freq, f0 + TILE)
+        for b in range(n_blocks):
+            for k in range(n_pairs):
+                a = first[k]
+                c = second[k]
+                for f in range(f0, f1):
+                    sums[k, f] += z[b, a, f] * z[b, c, f].conjugate()
 
 
-def accumulate_spectra_reference(z: np.ndarray, n_ref: int, gxx, gyx, gyy) -> None:
+def accumulate_pairs_reference(z: np.ndarray, first: np.ndarray, second: np.ndarray, sums: np.ndarray) -> None:
     """The same sums with numpy, for tests."""
-    x, y = z[:, :n_ref], z[:, n_ref:]
-    gxx += np.einsum("bqf,brf->qrf", x, x.conj())
-    gyx += np.einsum("bpf,bqf->pqf", y, x.conj())
-    gyy += np.sum(y.real**2 + y.imag**2, axis=0)
+    sums += np.einsum("bkf,bkf->kf", z[:, first], z[:, second].conj())

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .coherence import multiple_coherence, partial_coherence
+from .coherence import multiple_coherence
+from .frf import h1
 from .welch import SpectralMatrices
 
 
@@ -16,12 +17,25 @@ def _dof(spec: SpectralMatrices) -> float:
     return spec.effective_averages + 1.0 - spec.n_references
 
 
-def magnitude_error(spec: SpectralMatrices) -> np.ndarray:
-    """eps(|H_pq|) ~ sqrt((1 - gamma^2_{p:x}) / (2 (n + 1 - Q) gamma^2_{pq.rest})), shape (F, P, Q)."""
-    g_mult = multiple_coherence(spec)[:, :, None]
-    g_part = partial_coherence(spec)
+def conditioned_coherence(spec: SpectralMatrices) -> np.ndarray:
+    """gamma^2_{q y . rest}: input q with the other inputs removed, against the *total* output.
+
+    |H_pq|^2 G_qq.rest / Gyy_pp with G_qq.rest = 1 / [Gxx^-1]_qq, the coherence in the
+    denominator of Eq. 2.11 (Bendat & Piersol's gamma^2_{iy.(i-1)!} for the last input);
+    for one reference it is the ordinary coherence.  Shape (F, P, Q).
+    """
+    h = h1(spec).values
+    inv_diag = np.real(np.einsum("fqq->fq", np.linalg.inv(spec.gxx)))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.sqrt(np.clip(1.0 - g_mult, 0.0, None) / (2.0 * _dof(spec) * g_part))
+        return np.abs(h) ** 2 / (inv_diag[:, None, :] * spec.gyy[:, :, None])
+
+
+def magnitude_error(spec: SpectralMatrices) -> np.ndarray:
+    """eps(|H_pq|) ~ sqrt((1 - gamma^2_{p:x}) / (2 (n + 1 - Q) gamma^2_{qp.rest})), shape (F, P, Q)."""
+    g_mult = multiple_coherence(spec)[:, :, None]
+    g_cond = conditioned_coherence(spec)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.sqrt(np.clip(1.0 - g_mult, 0.0, None) / (2.0 * _dof(spec) * g_cond))
 
 
 def phase_error(spec: SpectralMatrices) -> np.ndarray:

@@ -23,7 +23,7 @@ import scipy.fft
 
 from ..errors import InputError
 from ..types import Dof, TimeSource
-from ._kernels import accumulate_spectra
+from ._kernels import accumulate_pairs
 from .windows import Window, get_window
 
 
@@ -163,12 +163,17 @@ class SpectralEstimator:
         self.batch_blocks = max(1, int(batch_blocks))
         n_freq = self.nfft // 2 + 1
         q, p = self.n_references, self.n_responses
-        self._gxx = np.zeros((q, q, n_freq), dtype=complex)
-        self._gyx = np.zeros((p, q, n_freq), dtype=complex)
-        self._gyy = np.zeros((p, n_freq))
+        # the needed channel pairs: Gxx (q, r), Gyx (Q + p, q), diag Gyy (Q + p, Q + p)
+        pairs = [(a, b) for a in range(q) for b in range(q)]
+        pairs += [(q + a, b) for a in range(p) for b in range(q)]
+        pairs += [(q + a, q + a) for a in range(p)]
+        self._first = np.array([a for a, _ in pairs], dtype=np.int64)
+        self._second = np.array([b for _, b in pairs], dtype=np.int64)
+        self._sums = np.zeros((len(pairs), n_freq), dtype=complex)
         self._weights = np.concatenate(
             [np.tile(self.window.values, (q, 1)), np.tile(self.response_window.values, (p, 1))]
         )
+        self._rectangular = bool(np.all(self._weights == 1.0))
         self._n_blocks = 0
         self._runs: list[int] = []      # segments per contiguous run, for the effective count
         self._pending: np.ndarray | None = None
@@ -182,17 +187,21 @@ class SpectralEstimator:
         data = np.asarray(data, dtype=float)
         if data.ndim != 2 or data.shape[0] != self.n_channels:
             raise InputError(f"{where}: expected ({self.n_channels} channels, samples), got shape {data.shape}")
-        if not np.all(np.isfinite(data)):
-            ch, idx = np.argwhere(~np.isfinite(data))[0]
-            raise InputError(f"{where}: channel {ch} has a non-finite sample at index {idx}")
         return data
 
-    def _transform(self, frames: np.ndarray) -> None:
+    def _transform(self, frames: np.ndarray, where: str = "data") -> None:
         """frames (b, channels, nfft) -> window, rfft, accumulate."""
         for start in range(0, frames.shape[0], self.batch_blocks):
-            batch = frames[start : start + self.batch_blocks] * self._weights
+            batch = frames[start : start + self.batch_blocks]
+            if not self._rectangular:
+                batch = batch * self._weights
             z = scipy.fft.rfft(batch, axis=-1, workers=self.workers)
-            accumulate_spectra(z, self.n_references, self._gxx, self._gyx, self._gyy)
+            if not np.all(np.isfinite(z[:, :, 0])):  # a NaN or inf sample spoils its whole spectrum
+                b, ch = np.argwhere(~np.isfinite(z[:, :, 0]))[0]
+                idx = int(np.flatnonzero(~np.isfinite(batch[b, ch]))[0])
+                raise InputError(f"{where}: channel {ch} has a non-finite sample at index {idx} of block "
+                                 f"{self._n_blocks + start + b + 1}")
+            accumulate_pairs(z, self._first, self._second, self._sums)
         self._n_blocks += frames.shape[0]
 
     def add_blocks(self, blocks: np.ndarray) -> None:
@@ -215,15 +224,16 @@ class SpectralEstimator:
     def feed(self, chunk: np.ndarray) -> None:
         """The next piece of one continuous stream, (channels, n) with references first."""
         chunk = self._check(chunk, "stream chunk")
-        data = chunk if self._pending is None else np.concatenate([self._pending, chunk], axis=1)
+        pending = self._pending
+        data = chunk if pending is None or pending.shape[1] == 0 else np.concatenate([pending, chunk], axis=1)
         frames, used = self._segments(data)
         if frames.shape[0]:
-            self._transform(frames)
+            self._transform(frames, "stream chunk")
             if not self._run_open:
                 self._runs.append(0)
                 self._run_open = True
             self._runs[-1] += frames.shape[0]
-        self._pending = data[:, used:].copy()
+        self._pending = data[:, used:].copy() if used < data.shape[1] else None
 
     def end_stream(self) -> None:
         """Close the current stream: its unfinished tail block is dropped."""
@@ -237,7 +247,7 @@ class SpectralEstimator:
             raise InputError(f"record of {record.shape[1]} samples is shorter than the block length {self.nfft}")
         self.end_stream()
         frames, _ = self._segments(record)
-        self._transform(frames)
+        self._transform(frames, "record")
         self._runs.append(frames.shape[0])
 
     def effective_averages(self) -> float:
@@ -263,11 +273,13 @@ class SpectralEstimator:
             scale[-1] /= 2.0
         window = self.window.name if self.response_window is self.window else (
             f"{self.window.name}/{self.response_window.name}")
+        sums = self._sums * scale
+        n_xx, n_yx = q * q, p * q
         return SpectralMatrices(
             frequencies=np.fft.rfftfreq(self.nfft, 1.0 / self.fs),
-            gxx=np.ascontiguousarray((self._gxx * scale).transpose(2, 0, 1)),
-            gyx=np.ascontiguousarray((self._gyx * scale).transpose(2, 0, 1)),
-            gyy=np.ascontiguousarray((self._gyy * scale).T),
+            gxx=np.ascontiguousarray(sums[:n_xx].T.reshape(-1, q, q)),
+            gyx=np.ascontiguousarray(sums[n_xx : n_xx + n_yx].T.reshape(-1, p, q)),
+            gyy=np.ascontiguousarray(sums[n_xx + n_yx :].real.T),
             n_averages=self._n_blocks,
             effective_averages=self.effective_averages(),
             fs=self.fs,
@@ -289,6 +301,8 @@ def _channel_order(source: TimeSource, references: Sequence[Dof] | None) -> tupl
         for dof in references:
             if dof not in dofs:
                 raise InputError(f"reference {dof.label} is not among the channels ({', '.join(d.label for d in dofs)})")
+            if dofs.count(dof) > 1:
+                raise InputError(f"reference {dof.label} names {dofs.count(dof)} channels; it must name one")
             ref_idx.append(dofs.index(dof))
     else:
         ref_idx = [i for i, q in enumerate(source.quantities) if q == "force"]
@@ -305,7 +319,7 @@ def estimate(
     window: str = "rectangular",
     response_window: str | None = None,
     overlap: float = 0.0,
-    chunk_blocks: int = 16,
+    chunk_blocks: int = 8,
     workers: int = 1,
     progress: Callable[[int, int], None] | None = None,
 ) -> SpectralMatrices:
@@ -314,12 +328,16 @@ def estimate(
     The source is read ``chunk_blocks`` blocks at a time, so memory stays small however
     long it is.  References are the named DOFs, or the force channels.
     """
-    records = list(source) if not hasattr(source, "read") else [source]
+    records = [source] if hasattr(source, "read") else list(source)
     first = records[0] if records else None
     if first is None:
         raise InputError("no time data given")
     ref_idx, resp_idx = _channel_order(first, references)
     order = ref_idx + resp_idx
+    identity = order == list(range(len(order)))
+
+    def take(block: np.ndarray) -> np.ndarray:
+        return block if identity else block[order]
     fs = 1.0 / first.dt
     est = SpectralEstimator(fs, nfft, len(ref_idx), len(resp_idx), window, response_window, overlap, workers)
     continuous = len(records) == 1
@@ -331,13 +349,13 @@ def estimate(
         if continuous:
             step = chunk_blocks * est.hop
             for start in range(0, rec.n_samples, step):
-                est.feed(rec.read(start, min(start + step, rec.n_samples))[order])
+                est.feed(take(rec.read(start, min(start + step, rec.n_samples))))
                 done = min(start + step, rec.n_samples)
                 if progress:
                     progress(done, total)
             est.end_stream()
         else:
-            est.add_record(rec.read(0, rec.n_samples)[order])
+            est.add_record(take(rec.read(0, rec.n_samples)))
             done += rec.n_samples
             if progress:
                 progress(done, total)

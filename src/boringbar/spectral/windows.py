@@ -12,11 +12,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.signal import get_window as _scipy_window
 
 from ..errors import InputError
 
 WINDOW_NAMES = ("rectangular", "hann", "flattop", "force:WIDTH", "exponential:END")
+# flat top (HFT, D'Antona & Ferrero): w = sum_k (-1)^k a_k cos(2 pi k n / N), as scipy's "flattop"
+_FLATTOP = (0.21557895, 0.41663158, 0.277263158, 0.083578947, 0.006947368)
+
+
+def _cosine_sum(n: int, coefficients) -> np.ndarray:
+    """Periodic (DFT-even) cosine-sum window of n samples."""
+    phase = 2.0 * np.pi * np.arange(n) / n
+    return sum((-1) ** k * a * np.cos(k * phase) for k, a in enumerate(coefficients))
 
 
 @dataclass(frozen=True)
@@ -82,9 +89,9 @@ def get_window(name: str, n: int) -> Window:
     if base in ("rectangular", "boxcar", "none", "rect"):
         w = np.ones(n)
     elif base in ("hann", "hanning"):
-        w = _scipy_window("hann", n)
+        w = _cosine_sum(n, (0.5, 0.5))
     elif base == "flattop":
-        w = _scipy_window("flattop", n)
+        w = _cosine_sum(n, _FLATTOP)
     elif base == "force":
         width = _parameter(name, arg, None, 0.0, 1.0)
         w = np.zeros(n)

@@ -1,0 +1,90 @@
+"""Time data to FRFs in one call: the measurement chain behind ``boringbar frf``."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..io.uff import coherence_functions, frf_functions, write_uff
+from ..types import FRF, Dof, TimeSource
+from .coherence import multiple_coherence
+from .frf import estimate_frf
+from .welch import SpectralMatrices, estimate
+
+
+@dataclass(frozen=True)
+class FrfResult:
+    """Spectral matrices, FRFs and multiple coherence of one measurement (in the band)."""
+
+    spectra: SpectralMatrices
+    frf: FRF
+    multiple_coherence: np.ndarray   # (F, P)
+    estimator: str
+
+    def summary(self) -> dict:
+        """Channels, averages, resolution and the worst multiple coherence per response."""
+        s = self.spectra
+        worst = {}
+        for p, dof in enumerate(s.responses):
+            k = int(np.nanargmin(self.multiple_coherence[:, p]))
+            worst[dof.label] = {"min": float(self.multiple_coherence[k, p]), "at_hz": float(s.frequencies[k])}
+        return {
+            "references": [d.label for d in s.references],
+            "responses": [d.label for d in s.responses],
+            "fs_hz": s.fs, "nfft": s.nfft, "df_hz": s.df, "window": s.window, "overlap": s.overlap,
+            "estimator": self.estimator, "averages": s.n_averages, "effective_averages": s.effective_averages,
+            "band_hz": [float(s.frequencies[0]), float(s.frequencies[-1])], "lines": int(s.frequencies.size),
+            "kind": self.frf.kind, "min_multiple_coherence": worst,
+        }
+
+
+EXCITED_DB = 20.0  # a line is excited while every reference is within this of its median level
+
+
+def excited(spec: SpectralMatrices) -> SpectralMatrices:
+    """The lines from the first to the last where every reference autospectrum lies within
+    20 dB of its median level (burst random leaks ~30 dB below it out of band).
+
+    Burst random band-limited to 0-4000 Hz leaves 4000-5120 Hz with leakage only (and
+    some lines exactly zero): without a band given, FRFs are estimated where the
+    excitation is.
+    """
+    diag = np.real(np.einsum("fqq->fq", spec.gxx))
+    level = np.median(diag[1:], axis=0) if diag.shape[0] > 1 else np.max(diag, axis=0)
+    live = np.all(diag >= level * 10 ** (-EXCITED_DB / 10), axis=1)
+    if not np.any(live):
+        return spec
+    idx = np.flatnonzero(live)
+    f = spec.frequencies
+    return spec.band(f[idx[0]], f[idx[-1]]) if (idx[0] > 0 or idx[-1] < f.size - 1) else spec
+
+
+def frf_from_time(
+    source: TimeSource | Sequence[TimeSource],
+    nfft: int,
+    references: Sequence[Dof] | None = None,
+    window: str = "rectangular",
+    response_window: str | None = None,
+    overlap: float = 0.0,
+    estimator: str = "H1",
+    band: tuple[float, float] | None = None,
+    progress=None,
+) -> FrfResult:
+    """Spectral estimation, FRF estimator and multiple coherence in ``band`` (default: the
+    excited band, see :func:`excited`)."""
+    spec = estimate(source, nfft, references, window, response_window, overlap, progress=progress)
+    spec = spec.band(*band) if band is not None else excited(spec)
+    return FrfResult(spec, estimate_frf(spec, estimator), multiple_coherence(spec), estimator.upper())
+
+
+def write_frf_file(result: FrfResult, path: str | Path, binary: bool = True, overwrite: bool = False) -> Path:
+    """One FRF record per (response, reference) pair and one multiple-coherence record per response."""
+    s = result.spectra
+    response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
+    reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
+    funcs = frf_functions(result.frf, response_q, reference_q, description=f"boringbar {result.estimator}")
+    funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)
+    return write_uff(path, funcs, binary=binary, overwrite=overwrite)
