@@ -1,7 +1,6 @@
 """Real data: five measured hammer hits (peer data from pyFRF), H1 side by side with pyFRF."""
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,15 +9,12 @@ from scipy.signal import find_peaks
 from boringbar.spectral import estimate, h1, ordinary_coherence
 from boringbar.types import Dof, TimeData
 
-FOLDER = Path(__file__).resolve().parents[2] / "shared" / "peer-data" / "pyfrf"
 FS = 25600
 
 
 @pytest.fixture(scope="module")
-def hits():
-    if not FOLDER.is_dir():
-        pytest.skip("peer data not present")
-    raw = [np.load(FOLDER / f"measurements_{k}.npy") for k in range(1, 6)]
+def hits(peer_data):
+    raw = [np.load(peer_data / "pyfrf" / f"measurements_{k}.npy") for k in range(1, 6)]
     assert all(r.shape == (3, 25600) for r in raw)
     np.testing.assert_allclose(1 / np.diff(raw[0][0]).mean(), FS, rtol=1e-6)
     return raw

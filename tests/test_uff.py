@@ -1,7 +1,6 @@
 """UFF 58 / 58b: round trips with pyuff, files other programs wrote, and bad input."""
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,15 +18,12 @@ from boringbar.io.uff import (
 )
 from boringbar.types import FRF, Dof, TimeData
 
-PEER = Path(__file__).resolve().parents[2] / "shared" / "peer-data" / "pyuff"
-if not PEER.is_dir():  # CI clones next to shared/
-    PEER = Path(__file__).resolve().parents[1].parent / "shared" / "peer-data" / "pyuff"
-
-
-def peer(name):
-    path = PEER / name
-    if not path.exists():
-        pytest.skip(f"peer data {name} not present")
+@pytest.fixture
+def peer(peer_data):
+    def path(name):
+        full = peer_data / "pyuff" / name
+        assert full.exists(), f"peer file {full} missing"
+        return full
     return path
 
 
@@ -101,7 +97,7 @@ def test_reads_what_pyuff_writes(tmp_path, time_data, binary):
     np.testing.assert_allclose(back.data, time_data.data, rtol=tol, atol=tol)
 
 
-def test_peer_ascii_and_binary_58_are_the_same_signal():
+def test_peer_ascii_and_binary_58_are_the_same_signal(peer):
     ascii_ = read_time(peer("Sample_UFF58_ascii.uff")).load()
     binary = read_time(peer("Sample_UFF58b_bin.uff")).load()
     assert ascii_.n_samples == binary.n_samples == 79292
@@ -113,7 +109,7 @@ def test_peer_ascii_and_binary_58_are_the_same_signal():
     np.testing.assert_array_equal(binary.data[0], s["data"])
 
 
-def test_peer_binary_file_pyuff_once_could_not_read():
+def test_peer_binary_file_pyuff_once_could_not_read(peer):
     src = read_time(peer("MPSTD#Set001_2024_10_08_10_27_07.uff"))
     assert len(src.dofs) == 4 and src.n_samples == 222400 and 1 / src.dt == pytest.approx(3200)
     assert src.dofs[0] == Dof(1, 3) and src.quantities == ("acceleration",) * 4
@@ -128,24 +124,24 @@ def test_peer_binary_file_pyuff_once_could_not_read():
     ("time-history-not-all-columns-filled.uff", 13, -3.81956),
     ("non_ascii_header.uff", 6, 0.407994),
 ])
-def test_unusual_but_legal_peer_files(name, n, first):
+def test_unusual_but_legal_peer_files(peer, name, n, first):
     funcs = read_uff(peer(name))
     assert len(funcs) == 1 and funcs[0].n_points == n
     assert funcs[0].values[0] == pytest.approx(first)
 
 
-def test_units_label_in_latin1_is_kept():
+def test_units_label_in_latin1_is_kept(peer):
     funcs = read_uff(peer("non_ascii_header.uff"))
     assert "²" in funcs[0].ordinate.units
 
 
-def test_truncated_record_warns_and_reads_what_is_there():
+def test_truncated_record_warns_and_reads_what_is_there(peer):
     with pytest.warns(UserWarning, match="declares 2508876 points but holds 42"):
         funcs = read_uff(peer("dataset_milestone_in_header.uff"))
     assert funcs[0].n_points == 42 and funcs[0].reference == Dof(0, 0)
 
 
-def test_geometry_only_files_have_no_time_records():
+def test_geometry_only_files_have_no_time_records(peer):
     assert read_uff(peer("TestLab 161 164 18 15 82.uff")) == []
     with pytest.raises(InputError, match="no time records"):
         read_time(peer("mesh_Oros-modal_uff15_uff2412.uff"))
