@@ -1,6 +1,5 @@
 """UFF 58 / 58b: round trips with pyuff, files other programs wrote, and bad input."""
 
-import warnings
 
 import numpy as np
 import pytest

@@ -170,10 +170,11 @@ def _cmd_frf(args: argparse.Namespace) -> int:
         from .report.plots import plot_driving_points, plot_multiple_coherence
 
         s = result.spectra
+        zoom = tuple(args.plot_band) if args.plot_band else None
         summary["plots"] = [
-            str(plot_driving_points(result.frf, f"{args.plot}_driving_points.png")),
+            str(plot_driving_points(result.frf, f"{args.plot}_driving_points.png", zoom)),
             str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses,
-                                        f"{args.plot}_multiple_coherence.png")),
+                                        f"{args.plot}_multiple_coherence.png", zoom)),
         ]
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -247,6 +248,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="reference DOFs, e.g. 6-Y 6-X (default: the force channels)")
     frf.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
     frf.add_argument("--plot", metavar="PREFIX", help="write PREFIX_driving_points.png and PREFIX_multiple_coherence.png")
+    frf.add_argument("--plot-band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency range of the plots")
     frf.add_argument("--ascii", action="store_true", help="write ASCII 58 instead of binary 58b")
     frf.add_argument("--force", action="store_true", help="replace the output file if it exists")
     frf.add_argument("--json", action="store_true")
