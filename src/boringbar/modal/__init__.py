@@ -1,0 +1,1 @@
+"""Experimental modal analysis: MIF, PolyLSCE, p-LSCF, stability, LSFD, MAC, mode angles."""

@@ -1,0 +1,72 @@
+"""Polyreference least-squares complex exponential (PolyLSCE, Vold) from FRFs of a band.
+
+The impulse responses of the band are its inverse DFT.  From 0 Hz they are real (the
+Hermitian spectrum is implied); a band starting above 0 Hz gives the complex impulse
+response of the band shifted down by its lower edge, whose poles are shifted back, so a
+zoomed band estimates the same poles.  Each response row satisfies
+h_p[t + n] = -sum_k h_p[t + k] W_k (W_k: Q x Q); W comes from one Gram matrix of the
+largest order (lower orders use its leading blocks), poles from the companion matrix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import solve
+
+from ..errors import InputError
+from ..types import FRF
+from .stability import OrderPoles
+
+
+def impulse_responses(frf: FRF) -> tuple[np.ndarray, float, float]:
+    """(h (T, P, Q), dt, frequency shift in Hz) of the FRF band."""
+    f = frf.frequencies
+    df = float(f[1] - f[0])
+    if not np.allclose(np.diff(f), df, rtol=1e-6):
+        raise InputError("PolyLSCE needs equally spaced frequency lines")
+    start = int(round(f[0] / df))
+    if start == 0:
+        h = np.fft.irfft(frf.values, axis=0)
+        return h, 1.0 / (df * h.shape[0]), 0.0
+    h = np.fft.ifft(frf.values, axis=0)
+    return h, 1.0 / (df * h.shape[0]), float(f[0])
+
+
+def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, samples: int | None = None) -> list[OrderPoles]:
+    """Poles and participation vectors for orders min_order..max_order (n Q poles each)."""
+    h, dt, shift = impulse_responses(frf)
+    n_t, p_count, q_count = h.shape
+    use = samples or min(n_t, max_order + max(4 * (max_order + 1) * q_count // max(p_count, 1), 4 * max_order))
+    use = min(use, n_t)
+    rows = use - max_order
+    if rows < 1:
+        raise InputError(f"PolyLSCE: {n_t} impulse-response samples cannot support order {max_order}")
+    scale = 1.0 / np.sqrt(np.mean(np.abs(h[:use]) ** 2, axis=(0, 2)))
+    hs = h[:use] * scale[None, :, None]
+    # Hankel blocks for all responses: columns (k, q) = h_p[t + k, q]
+    blocks = np.stack([hs[k : k + rows] for k in range(max_order + 1)], axis=2)  # (rows, P, n+1, Q)
+    a = blocks.reshape(rows * p_count, (max_order + 1) * q_count)
+    gram = a.conj().T @ a
+    gram = np.real(gram) if np.isrealobj(h) else gram
+    out = []
+    for n in range(min_order, max_order + 1, step):
+        size = n * q_count
+        g_aa = gram[:size, :size]
+        g_ab = gram[:size, size : size + q_count]
+        try:
+            w = -solve(g_aa, g_ab, assume_a="her")      # W_0..W_{n-1} stacked, (nQ, Q)
+        except np.linalg.LinAlgError:
+            continue
+        comp = np.zeros((size, size), dtype=w.dtype)
+        if n > 1:
+            comp[q_count:, : size - q_count] = np.eye(size - q_count)
+        comp[:, size - q_count :] = -w
+        # rows x satisfy x C = z x (left eigenvectors): eigen of C^T
+        z, vec = np.linalg.eig(comp.T)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if shift:   # complex band IRF: shifted frequencies lie in [0, 1/dt), not (-1/2dt, 1/2dt]
+                lam = (np.log(np.abs(z)) + 1j * np.mod(np.angle(z), 2 * np.pi)) / dt + 2j * np.pi * shift
+            else:
+                lam = np.log(z.astype(complex)) / dt
+        out.append(OrderPoles(n, lam, vec[:q_count, :]))
+    return out

@@ -1,0 +1,81 @@
+"""Polyreference least-squares complex frequency-domain estimator (p-LSCF, "PolyMAX").
+
+Right matrix-fraction model per output o:  H_o(w) = B_o(w) A(w)^-1  with
+A(w) = sum_r Omega^r alpha_r (Q x Q), Omega = exp(-j (w - w_lo) dt), dt = 1 / (2 (f_hi - f_lo)):
+the band is mapped onto the upper half of the unit circle whatever its lower edge, so the
+basis stays well conditioned and a zoomed band gives the same poles.  The
+linearised least-squares problem is reduced to the denominator coefficients (Peeters et
+al., 2004): M = sum_o (T_o - S_o^T R^-1 S_o), solved with alpha_n = I.  All R, S, T are
+Toeplitz in the polynomial degree, so they are built from moments
+sum_k Omega_k^m (...) for m = -n..n: one matrix product for all outputs and orders.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import cho_factor, cho_solve, solve
+
+from ..errors import InputError
+from ..types import FRF
+from .stability import OrderPoles
+
+
+def _toeplitz_blocks(moments: np.ndarray, n: int) -> np.ndarray:
+    """Re(moments[s - r]) for r, s = 0..n as an (n+1, n+1, ...) array; moments indexed m + N."""
+    center = (moments.shape[0] - 1) // 2
+    idx = np.arange(n + 1)
+    return np.real(moments[center + idx[None, :] - idx[:, None]])
+
+
+def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[OrderPoles]:
+    """Poles and participation vectors for polynomial orders min_order..max_order.
+
+    Each order n gives n*Q poles (physical and computational); stability sorts them out.
+    """
+    f = frf.frequencies
+    if f.size < 2 * max_order:
+        raise InputError(f"p-LSCF: {f.size} lines cannot support order {max_order}; narrow the order or widen the band")
+    h = frf.values                                   # (F, P, Q)
+    nf, p_count, q_count = h.shape
+    dt = 1.0 / (2.0 * (f[-1] - f[0]))
+    weight = 1.0 / np.sqrt(np.mean(np.abs(h) ** 2, axis=(0, 2)))  # per output
+    hw = h * weight[None, :, None]
+    m = np.arange(-max_order, max_order + 1)
+    omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * m[None, :])   # Omega_k^m, (F, 2n+1)
+    r_mom = omega.sum(axis=0)                                        # (2n+1,)
+    s_mom = -np.einsum("km,kpq->mpq", omega, hw)                     # sum Omega^m H   (2n+1, P, Q)
+    t_mom = np.einsum("km,kpa,kpb->mab", omega, np.conj(hw), hw)     # sum_o sum_k Omega^m conj(H_a) H_b
+    out = []
+    for n in range(min_order, max_order + 1, step):
+        r = _toeplitz_blocks(r_mom, n)                               # (n+1, n+1)
+        s = _toeplitz_blocks(s_mom, n)                               # (n+1, n+1, P, Q)
+        t = _toeplitz_blocks(t_mom, n)                               # (n+1, n+1, Q, Q)
+        size = (n + 1) * q_count
+        t_sum = t.transpose(0, 2, 1, 3).reshape(size, size)
+        # S_o as (n+1) x (n+1)Q for every output, reduced through R^-1
+        s_o = s.transpose(2, 0, 1, 3).reshape(p_count, n + 1, size)
+        chol = cho_factor(r)
+        v = np.stack([cho_solve(chol, s_o[o]) for o in range(p_count)])   # R^-1 S_o
+        reduced = t_sum - np.einsum("oia,oib->ab", s_o, v)
+        reduced = 0.5 * (reduced + reduced.T)
+        a_blk, b_blk = reduced[: n * q_count, : n * q_count], reduced[: n * q_count, n * q_count :]
+        try:
+            alpha = -solve(a_blk, b_blk, assume_a="sym")              # alpha_0..alpha_{n-1}, (nQ, Q)
+        except np.linalg.LinAlgError:
+            continue
+        out.append(_companion_poles(alpha, n, q_count, dt, n, float(f[0])))
+    return out
+
+
+def _companion_poles(alpha: np.ndarray, n: int, q: int, dt: float, order: int, shift_hz: float) -> OrderPoles:
+    """Roots of sum_r alpha_r w^r (alpha_n = I) in w = Omega; lambda = -ln(w) / dt + j w_lo."""
+    comp = np.zeros((n * q, n * q))
+    if n > 1:
+        comp[: (n - 1) * q, q:] = np.eye((n - 1) * q)
+    comp[(n - 1) * q :, :] = -alpha.reshape(n, q, q).transpose(1, 0, 2).reshape(q, n * q)
+    # participation factors are the left null vectors u of A(w) (residue = psi u^T): the last
+    # block of the companion's left eigenvectors
+    w, vec = np.linalg.eig(comp.T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lam = -np.log(w.astype(complex)) / dt + 2j * np.pi * shift_hz
+    return OrderPoles(order, lam, vec[-q:, :])

@@ -1,0 +1,90 @@
+"""Mode shapes: modal phase collinearity, real-ified shapes, and the mode angle in the x-y plane.
+
+Mode angles follow the report's Tables 3.7-3.10: the direction of a node's deflection
+measured from +x towards +y, in (-180, 0] degrees (a deflection line has no sign).  UFF
+direction signs are honoured: a -y accelerometer's value is negated to +y.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..types import Dof
+
+
+def _scatter(shape: np.ndarray) -> np.ndarray:
+    re, im = np.real(shape), np.imag(shape)
+    return np.array([[re @ re, re @ im], [re @ im, im @ im]])
+
+
+def mpc(shape: np.ndarray) -> float:
+    """Modal phase collinearity ((l1 - l2) / (l1 + l2))^2 of the real/imag scatter: 1 for a real mode."""
+    lam = np.linalg.eigvalsh(_scatter(np.asarray(shape)))
+    total = lam.sum()
+    return float(((lam[1] - lam[0]) / total) ** 2) if total > 0 else 0.0
+
+
+def realify(shape: np.ndarray) -> np.ndarray:
+    """The shape rotated in phase so that its principal axis is real; the real part returned."""
+    shape = np.asarray(shape, dtype=complex)
+    _, vec = np.linalg.eigh(_scatter(shape))
+    major = vec[:, 1]
+    phase = np.arctan2(major[1], major[0])
+    real = np.real(shape * np.exp(-1j * phase))
+    k = int(np.argmax(np.abs(real)))
+    return real * np.sign(real[k]) if real[k] != 0 else real
+
+
+def _line_angle(deg: float) -> float:
+    """A direction without sign, in (-180, 0]."""
+    a = (deg + 180.0) % 180.0 - 180.0      # [-180, 0)
+    return 0.0 if np.isclose(a, -180.0) else float(a)
+
+
+def node_angles(shape: np.ndarray, dofs: tuple[Dof, ...]) -> dict[int, tuple[float, float]]:
+    """Per node with both an x and a y DOF: (angle in degrees, deflection amplitude)."""
+    real = realify(shape)
+    by_node: dict[int, dict[str, float]] = {}
+    for value, dof in zip(real, dofs):
+        if dof.axis in ("X", "Y"):
+            by_node.setdefault(dof.node, {})[dof.axis] = dof.sign * value
+    out = {}
+    for node, comp in sorted(by_node.items()):
+        if "X" in comp and "Y" in comp:
+            ux, uy = comp["X"], comp["Y"]
+            out[node] = (_line_angle(np.degrees(np.arctan2(uy, ux))), float(np.hypot(ux, uy)))
+    return out
+
+
+def mode_angle(shape: np.ndarray, dofs: tuple[Dof, ...]) -> float | None:
+    """Amplitude-weighted mean direction over the nodes (axial mean of doubled angles)."""
+    angles = node_angles(shape, dofs)
+    if not angles:
+        return None
+    a = np.radians([v[0] for v in angles.values()])
+    w = np.array([v[1] for v in angles.values()]) ** 2
+    mean = 0.5 * np.arctan2(np.sum(w * np.sin(2 * a)), np.sum(w * np.cos(2 * a)))
+    return _line_angle(np.degrees(mean))
+
+
+def scale_to_unit_modal_mass(residues: np.ndarray, pole: complex, responses: tuple[Dof, ...],
+                             references: tuple[Dof, ...]) -> tuple[np.ndarray, int] | None:
+    """Shape psi (P,) with A_pq = psi_p psi_q / (2 j w_d), from a driving point; None if there is none.
+
+    ``residues`` are the receptance residues of one mode, (P, Q).  Returns (psi, q used).
+    """
+    wd = pole.imag
+    best = None
+    for q, ref in enumerate(references):
+        if ref in responses:
+            d = responses.index(ref)
+            strength = abs(residues[d, q])
+            if best is None or strength > best[0]:
+                best = (strength, q, d)
+    if best is None or best[0] == 0:
+        return None
+    _, q, d = best
+    psi_q = np.sqrt(2j * wd * residues[d, q])
+    if psi_q.real < 0:
+        psi_q = -psi_q
+    return 2j * wd * residues[:, q] / psi_q, q
