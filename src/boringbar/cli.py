@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+
+import numpy as np
 from collections.abc import Sequence
 
 from .errors import BoringBarError
@@ -193,6 +195,41 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- identify
+def _cmd_identify(args: argparse.Namespace) -> int:
+    from .io.uff import read_frf
+    from .modal.identify import identify
+
+    frf = read_frf(args.frf_file)
+    result = identify(frf, tuple(args.band) if args.band else None, args.max_order, args.method,
+                      args.modes if args.modes else None, real_modes=args.real_modes, refine=args.refine)
+    summary = {"input": args.frf_file, **result.as_dict()}
+    if args.plot:
+        from .modal.mac import mac
+        from .report.plots import plot_mac, plot_stability, plot_synthesis
+
+        shapes = np.array([m.shape for m in result.modes]).T
+        labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
+        summary["plots"] = [
+            str(plot_stability(result.diagram, result.mif, result.frf.frequencies, f"{args.plot}_stability.png",
+                               [m.pole for m in result.modes])),
+            str(plot_synthesis(result.frf, result.fit.fitted, f"{args.plot}_synthesis.png")),
+            str(plot_mac(mac(shapes), labels, f"{args.plot}_mac.png")),
+        ]
+    if args.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"{args.frf_file}: {len(result.modes)} modes in {result.diagram.band[0]:g}-{result.diagram.band[1]:g} Hz "
+          f"({args.method}, orders up to {args.max_order}); synthesis error {result.fit.relative_error:.2%}")
+    rows = [(k + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}",
+             "" if m.angle_deg is None else f"{m.angle_deg:.1f}", f"{m.mpc:.3f}")
+            for k, m in enumerate(result.modes)]
+    print(format_table(("mode", "frequency [Hz]", "damping [%]", "angle [deg]", "MPC"), rows))
+    for plot in summary.get("plots", []):
+        print(f"wrote {plot}")
+    return 0
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -253,6 +290,20 @@ def build_parser() -> argparse.ArgumentParser:
     frf.add_argument("--force", action="store_true", help="replace the output file if it exists")
     frf.add_argument("--json", action="store_true")
     frf.set_defaults(func=_cmd_frf)
+
+    ident = sub.add_parser("identify", help="modal parameters from UFF FRFs")
+    ident.add_argument("frf_file", metavar="FRF.uff", help="UFF 58/58b FRF records (function type 4)")
+    ident.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
+    ident.add_argument("--max-order", type=_positive_int, default=40, help="highest model order (default 40)")
+    ident.add_argument("--method", choices=("polylsce", "plscf"), default="polylsce")
+    pick = ident.add_mutually_exclusive_group()
+    pick.add_argument("--modes", type=float, nargs="+", metavar="F", help="pick the stable poles nearest these (Hz)")
+    pick.add_argument("--auto", action="store_true", help="automatic selection (the default)")
+    ident.add_argument("--real-modes", action="store_true", help="fit real (normal) modes")
+    ident.add_argument("--refine", action="store_true", help="refine the poles by nonlinear least squares")
+    ident.add_argument("--plot", metavar="PREFIX", help="write PREFIX_stability.png, _synthesis.png, _mac.png")
+    ident.add_argument("--json", action="store_true")
+    ident.set_defaults(func=_cmd_identify)
 
     rep = sub.add_parser("reproduce", help="reproduce the report's tables")
     rep.add_argument("what", choices=("analytical",))

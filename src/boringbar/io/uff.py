@@ -560,3 +560,31 @@ def write_uff(path: str | Path, functions: Iterable[Function58], binary: bool = 
             raise InputError(f"{path}: nothing to write")
 
     return write_atomic(path, write, overwrite)
+
+
+def read_frf(path: str | Path) -> FRF:
+    """The FRF records (function type 4) of a UFF file as one (F, P, Q) set.
+
+    Every (response, reference) pair must be present once, on one frequency axis.
+    """
+    funcs = [f for f in read_uff(path) if f.func_type == 4]
+    if not funcs:
+        raise InputError(f"{path}: no FRF records (dataset 58, function type 4)")
+    responses = list(dict.fromkeys(f.response for f in funcs))
+    references = list(dict.fromkeys(f.reference for f in funcs))
+    first = funcs[0]
+    x = first.x
+    h = np.full((x.size, len(responses), len(references)), np.nan, dtype=complex)
+    for f in funcs:
+        if f.n_points != first.n_points or not np.allclose(f.x, x, rtol=1e-9, atol=1e-9):
+            raise InputError(f"{path}: FRF {f.response.label}/{f.reference.label} has another frequency axis")
+        h[:, responses.index(f.response), references.index(f.reference)] = f.values
+    missing = np.argwhere(np.isnan(h[0]))
+    if missing.size:
+        p, q = missing[0]
+        raise InputError(f"{path}: no FRF for response {responses[p].label} and reference {references[q].label}")
+    numerator, denominator = first.ordinate.quantity, first.denominator.quantity
+    kind = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}.get(numerator, "general")
+    if denominator != "force":
+        kind = "general"
+    return FRF(x, h, tuple(responses), tuple(references), kind)

@@ -75,6 +75,26 @@ class ModalResult:
                 "fit_error": self.fit.relative_error, "modes": [m.as_dict() for m in self.modes]}
 
 
+SIGNIFICANCE = 0.05  # a mode must carry this fraction of the FRFs around its own resonance
+
+
+def _significant(data: FRF, fit: LsfdResult) -> np.ndarray:
+    """Modes whose synthesised contribution is at least 5 % of the measured FRFs over their
+    own half-power band (x 3): stable noise poles carry almost nothing and are dropped."""
+    f = data.frequencies
+    jw = 2j * np.pi * f
+    power = {"receptance": 0, "mobility": 1, "accelerance": 2}.get(data.kind, 0)
+    keep = []
+    for r, lam in enumerate(fit.poles):
+        fr, zeta = float(natural_frequency_hz(lam)), float(damping_ratio(lam))
+        near = np.abs(f - fr) <= max(3 * zeta * fr, 2 * (f[1] - f[0]))
+        res = fit.residues[:, :, r]
+        contrib = (res[None] / (jw[near, None, None] - lam) + np.conj(res)[None] / (jw[near, None, None] - np.conj(lam)))
+        contrib *= (jw[near] ** power)[:, None, None]
+        keep.append(np.linalg.norm(contrib) >= SIGNIFICANCE * np.linalg.norm(data.values[near]))
+    return np.array(keep)
+
+
 def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
     if band is None:
         keep = frf.frequencies > 0
@@ -116,6 +136,11 @@ def identify(frf: FRF, band: tuple[float, float] | None = None, max_order: int =
         poles = refine_poles(data, poles, real_modes)
     poles = poles[np.argsort(natural_frequency_hz(poles))]
     fit = lsfd(data, poles, real_modes)
+    if not modes:
+        significant = _significant(data, fit)
+        if not np.all(significant) and np.any(significant):
+            poles = poles[significant]
+            fit = lsfd(data, poles, real_modes)
     out = []
     for r, lam in enumerate(poles):
         res = fit.residues[:, :, r]

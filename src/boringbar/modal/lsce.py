@@ -41,7 +41,8 @@ def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, sample
     rows = use - max_order
     if rows < 1:
         raise InputError(f"PolyLSCE: {n_t} impulse-response samples cannot support order {max_order}")
-    scale = 1.0 / np.sqrt(np.mean(np.abs(h[:use]) ** 2, axis=(0, 2)))
+    rms = np.sqrt(np.mean(np.abs(h[:use]) ** 2, axis=(0, 2)))
+    scale = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)   # silent responses carry no weight
     hs = h[:use] * scale[None, :, None]
     # Hankel blocks for all responses: columns (k, q) = h_p[t + k, q]
     blocks = np.stack([hs[k : k + rows] for k in range(max_order + 1)], axis=2)  # (rows, P, n+1, Q)

@@ -38,7 +38,8 @@ def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[O
     h = frf.values                                   # (F, P, Q)
     nf, p_count, q_count = h.shape
     dt = 1.0 / (2.0 * (f[-1] - f[0]))
-    weight = 1.0 / np.sqrt(np.mean(np.abs(h) ** 2, axis=(0, 2)))  # per output
+    rms = np.sqrt(np.mean(np.abs(h) ** 2, axis=(0, 2)))
+    weight = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)  # per output; silent ones drop out
     hw = h * weight[None, :, None]
     m = np.arange(-max_order, max_order + 1)
     omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * m[None, :])   # Omega_k^m, (F, 2n+1)

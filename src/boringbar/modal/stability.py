@@ -73,7 +73,11 @@ class StabilityDiagram:
                     if not f_ok:
                         continue
                     d_ok = abs(pz[j] - zeta[i]) <= crit.damping * zeta[i]
-                    v_ok = vec.shape[0] < 2 or float(mac(vec[:, i], pv[:, j])[0, 0]) >= crit.vector_mac
+                    near = np.flatnonzero(np.abs(pf - fr[i]) <= crit.frequency * fr[i])
+                    # a repeated root (two previous poles at this frequency) has no unique
+                    # participation vectors: any pair spanning the same plane is as good
+                    v_ok = (vec.shape[0] < 2 or near.size >= 2
+                            or float(mac(vec[:, i], pv[:, j])[0, 0]) >= crit.vector_mac)
                     labels[i] = "s" if d_ok and v_ok else ("d" if d_ok else ("v" if v_ok else "f"))
             diagram.orders.append(est.order)
             diagram.frequencies.append(fr)
@@ -102,6 +106,11 @@ class StabilityDiagram:
         mode is represented by its pole at the median frequency of the cluster.
         """
         orders, freqs, poles = self.stable()
+        # a mode's half-power band must lie inside the analysis band: poles at the edges
+        # (a known artefact of band-limited fits) are not modes
+        half_power = damping_ratio(poles) * freqs
+        inside = (freqs - self.band[0] > half_power) & (self.band[1] - freqs > half_power)
+        orders, freqs, poles = orders[inside], freqs[inside], poles[inside]
         if freqs.size == 0:
             return np.zeros(0, complex)
         need = min_count if min_count is not None else max(3, len(self.orders) // 3)
@@ -110,23 +119,40 @@ class StabilityDiagram:
         breaks = np.flatnonzero(np.diff(freqs) > 0.5 * self.criteria.frequency * freqs[1:]) + 1
         out = []
         for group in np.split(np.arange(freqs.size), breaks):
-            if np.unique(orders[group]).size < need:
+            group_orders = orders[group]
+            if np.unique(group_orders).size < need:
                 continue
+            # a repeated root shows as m stable poles per order: keep m of them
+            counts = np.bincount(np.unique(group_orders, return_inverse=True)[1])
+            m = int(np.bincount(counts).argmax())
             med = np.median(freqs[group])
-            out.append(poles[group][int(np.argmin(np.abs(freqs[group] - med)))])
+            best = None
+            for o in np.unique(group_orders):
+                members = group[group_orders == o]
+                if members.size == m:
+                    score = float(np.max(np.abs(freqs[members] - med)))
+                    if best is None or score < best[0]:
+                        best = (score, members)
+            out.extend(poles[best[1]] if best is not None else [poles[group][int(np.argmin(np.abs(freqs[group] - med)))]])
         return np.array(out)
 
     def pick(self, frequencies_hz) -> np.ndarray:
-        """Manual selection: for each frequency the stable pole nearest to it (highest order wins ties)."""
-        orders, freqs, poles = self.stable()
+        """Manual selection: for each frequency the nearest cluster of stable poles (seen in at
+        least 2 orders), else the nearest single stable pole, within 2 %."""
+        clusters = self.select(min_count=2)
+        _, freqs, poles = self.stable()
         if freqs.size == 0:
             raise InputError("the stability diagram has no stable pole to pick")
+        candidates = clusters if clusters.size else poles
+        cand_f = np.abs(candidates) / (2 * np.pi)
         out = []
         for target in frequencies_hz:
-            d = np.abs(freqs - target)
-            best = np.flatnonzero(d <= d.min() * (1 + 1e-9) + 1e-12)
-            k = best[np.argmax(orders[best])]
-            if d[k] > 0.02 * target:
-                raise InputError(f"no stable pole within 2 % of {target} Hz (nearest {freqs[k]:.2f} Hz)")
-            out.append(poles[k])
+            k = int(np.argmin(np.abs(cand_f - target)))
+            if abs(cand_f[k] - target) > 0.02 * target:
+                j = int(np.argmin(np.abs(freqs - target)))
+                if abs(freqs[j] - target) > 0.02 * target:
+                    raise InputError(f"no stable pole within 2 % of {target} Hz (nearest {freqs[j]:.2f} Hz)")
+                out.append(poles[j])
+            else:
+                out.append(candidates[k])
         return np.array(out)

@@ -78,3 +78,75 @@ def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, resp
     if title:
         ax.set_title(title)
     return save_figure(fig, path)
+
+
+def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str | Path, selected=None,
+                   title: str = "") -> Path:
+    """Stability diagram with the multivariate MIF overlaid (Fig. 3.2 style)."""
+    from ..modal.poles import natural_frequency_hz
+
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    marks = {"o": ("o", "0.7", 3), "f": ("x", "tab:orange", 4), "d": ("d", "tab:blue", 4),
+             "v": ("v", "tab:purple", 4), "s": ("+", "tab:red", 7)}
+    names = {"o": "new", "f": "frequency", "d": "freq. + damping", "v": "freq. + vector", "s": "stable"}
+    seen = set()
+    for order, fr, labels in zip(diagram.orders, diagram.frequencies, diagram.labels):
+        for key, (m, c, size) in marks.items():
+            sel = labels == key
+            if np.any(sel):
+                ax.plot(fr[sel], np.full(sel.sum(), order), m, color=c, ms=size, mew=1.2, ls="none",
+                        label=names[key] if key not in seen else None)
+                seen.add(key)
+    if selected is not None and len(selected):
+        for f0 in natural_frequency_hz(np.asarray(selected)):
+            ax.axvline(f0, color="tab:red", lw=0.6, alpha=0.5)
+    ax.set_xlabel("Frequency [Hz]")
+    ax.set_ylabel("Model order")
+    ax.set_xlim(frequencies[0], frequencies[-1])
+    ax2 = ax.twinx()
+    for q in range(mif.shape[1]):
+        ax2.plot(frequencies, mif[:, q], "k-", lw=0.8, alpha=0.8 if q == 0 else 0.45)
+    ax2.set_ylim(0, 1.05)
+    ax2.set_ylabel("Multivariate MIF")
+    ax.legend(loc="lower left", fontsize=7, ncol=5)
+    if title:
+        ax.set_title(title)
+    return save_figure(fig, path)
+
+
+def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, pairs=None, title: str = "") -> Path:
+    """Measured and synthesised FRFs (Fig. 3.24 style) with the fit error per line."""
+    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    f = frf.frequencies
+    pairs = pairs or driving_points(frf) or [(0, 0)]
+    for k, (p, q) in enumerate(pairs):
+        label = f"{frf.responses[p].label} / {frf.references[q].label}"
+        ax.plot(f, 20 * np.log10(np.abs(frf.values[:, p, q])), "-", lw=1.2, label=f"measured {label}")
+        ax.plot(f, 20 * np.log10(np.abs(fitted[:, p, q])), "--", lw=1.2, label=f"synthesised {label}")
+    err = np.linalg.norm((frf.values - fitted).reshape(f.size, -1), axis=1) / np.linalg.norm(
+        frf.values.reshape(f.size, -1), axis=1)
+    ax_err.semilogy(f, err, "k-", lw=0.8)
+    ax_err.set_ylabel("relative error")
+    ax_err.set_xlabel("Frequency [Hz]")
+    ax.set_ylabel("FRF [dB]")
+    ax.grid(True, alpha=0.4)
+    ax_err.grid(True, alpha=0.4)
+    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title)
+    return save_figure(fig, path)
+
+
+def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, title: str = "AutoMAC") -> Path:
+    """MAC matrix as a 3-D-like bar image (Fig. 3.18 style: a heat map with values)."""
+    fig, ax = plt.subplots(figsize=(4.5, 4))
+    im = ax.imshow(matrix, vmin=0, vmax=1, cmap="viridis")
+    ax.set_xticks(range(len(labels)), labels, rotation=45, fontsize=8)
+    ax.set_yticks(range(len(labels)), labels, fontsize=8)
+    for i in range(matrix.shape[0]):
+        for j in range(matrix.shape[1]):
+            ax.text(j, i, f"{matrix[i, j]:.2f}", ha="center", va="center", color="w" if matrix[i, j] < 0.6 else "k",
+                    fontsize=8)
+    fig.colorbar(im, ax=ax, fraction=0.046)
+    ax.set_title(title)
+    return save_figure(fig, path)
