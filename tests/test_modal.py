@@ -190,3 +190,25 @@ def test_identify_cli_json(tmp_path, capsys):
     assert "520.000" in capsys.readouterr().out
     assert main(["identify", str(path), "--modes", "610", "--band", "400", "800"]) == 2
     assert "no stable pole within 2 % of 610" in capsys.readouterr().err
+
+
+def test_real_measured_frfs_end_to_end(peer_data, tmp_path, capsys):
+    """pyuff's measured accelerances (one response, three roving-hammer references, 1 Hz lines)."""
+    from boringbar.cli import main
+    from boringbar.io.uff import frf_functions, write_uff
+
+    h = np.array([[complex(line) for line in open(peer_data / "pyuff" / f"meas_point_{k}.txt")] for k in (1, 2, 3)]).T
+    f = np.arange(h.shape[0], dtype=float)
+    frf = FRF(f, h[:, None, :], (Dof(1, 3),), (Dof(1, 3), Dof(2, 3), Dof(3, 3)), "accelerance")
+    peaks = [52, 142, 279, 460, 687, 959]
+    result = identify(frf, (20, 980), 50, modes=peaks)
+    found = [m.frequency_hz for m in result.modes]
+    np.testing.assert_allclose(found, peaks, atol=1.0)
+    assert result.fit.relative_error < 0.05      # synthesis against the measurement
+    assert all(0 < m.damping_ratio < 0.01 for m in result.modes)
+    path = tmp_path / "meas.uff"
+    write_uff(path, frf_functions(frf))
+    assert main(["identify", str(path), "--band", "20", "980", "--max-order", "50", "--modes", *map(str, peaks),
+                 "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["modes"]) == 6 and data["fit_error"] < 0.05

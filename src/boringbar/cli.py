@@ -206,7 +206,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     summary = {"input": args.frf_file, **result.as_dict()}
     if args.plot:
         from .modal.mac import mac
-        from .report.plots import plot_mac, plot_stability, plot_synthesis
+        from .report.plots import plot_mac, plot_mode_shapes, plot_stability, plot_synthesis
 
         shapes = np.array([m.shape for m in result.modes]).T
         labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
@@ -215,6 +215,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
                                [m.pole for m in result.modes])),
             str(plot_synthesis(result.frf, result.fit.fitted, f"{args.plot}_synthesis.png")),
             str(plot_mac(mac(shapes), labels, f"{args.plot}_mac.png")),
+            str(plot_mode_shapes(result.modes, f"{args.plot}_shapes.png")),
         ]
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -300,8 +301,10 @@ def build_parser() -> argparse.ArgumentParser:
     pick.add_argument("--modes", type=float, nargs="+", metavar="F", help="pick the stable poles nearest these (Hz)")
     pick.add_argument("--auto", action="store_true", help="automatic selection (the default)")
     ident.add_argument("--real-modes", action="store_true", help="fit real (normal) modes")
-    ident.add_argument("--refine", action="store_true", help="refine the poles by nonlinear least squares")
-    ident.add_argument("--plot", metavar="PREFIX", help="write PREFIX_stability.png, _synthesis.png, _mac.png")
+    ident.add_argument("--refine", action="store_true", default=None,
+                       help="refine the poles by nonlinear least squares (default: when a mode is under-resolved)")
+    ident.add_argument("--plot", metavar="PREFIX",
+                       help="write PREFIX_stability.png, _synthesis.png, _mac.png, _shapes.png")
     ident.add_argument("--json", action="store_true")
     ident.set_defaults(func=_cmd_identify)
 

@@ -110,14 +110,15 @@ def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
 
 def identify(frf: FRF, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
              modes: Sequence[float] | None = None, criteria: StabilityCriteria | None = None,
-             real_modes: bool = False, refine: bool = False) -> ModalResult:
+             real_modes: bool = False, refine: bool | None = None) -> ModalResult:
     """Identify the modes of ``frf`` in ``band`` (Hz).
 
     ``modes``: frequencies (Hz) to pick by hand; default: automatic selection.  The
     physical damping floor is half a line spacing over the frequency: a "mode" narrower
     than one line (a periodic disturbance) is not a mode.  ``refine`` adjusts the poles by
-    nonlinear least squares (useful with noise; with strong out-of-band modes the
-    residual terms limit it).
+    nonlinear least squares; by default (None) it is done when a mode is under-resolved
+    (half-power bandwidth 2 zeta f below two line spacings), where the rational fits'
+    damping is biased.  With strong out-of-band modes the residual terms limit it.
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
@@ -132,6 +133,8 @@ def identify(frf: FRF, band: tuple[float, float] | None = None, max_order: int =
     if poles.size == 0:
         raise InputError(f"no stable physical pole in {lo:g}-{hi:g} Hz up to order {max_order}; "
                          "raise --max-order or pick modes with --modes")
+    if refine is None:
+        refine = bool(np.any(2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df))
     if refine:
         poles = refine_poles(data, poles, real_modes)
     poles = poles[np.argsort(natural_frequency_hz(poles))]

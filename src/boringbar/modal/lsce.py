@@ -11,10 +11,11 @@ largest order (lower orders use its leading blocks), poles from the companion ma
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve
+from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
+from .lscf import left_null_vectors
 from .stability import OrderPoles
 
 
@@ -50,24 +51,33 @@ def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, sample
     gram = a.conj().T @ a
     gram = np.real(gram) if np.isrealobj(h) else gram
     out = []
-    for n in range(min_order, max_order + 1, step):
-        size = n * q_count
-        g_aa = gram[:size, :size]
-        g_ab = gram[:size, size : size + q_count]
-        try:
-            w = -solve(g_aa, g_ab, assume_a="her")      # W_0..W_{n-1} stacked, (nQ, Q)
-        except np.linalg.LinAlgError:
-            continue
-        comp = np.zeros((size, size), dtype=w.dtype)
-        if n > 1:
-            comp[q_count:, : size - q_count] = np.eye(size - q_count)
-        comp[:, size - q_count :] = -w
-        # rows x satisfy x C = z x (left eigenvectors): eigen of C^T
-        z, vec = np.linalg.eig(comp.T)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            if shift:   # complex band IRF: shifted frequencies lie in [0, 1/dt), not (-1/2dt, 1/2dt]
-                lam = (np.log(np.abs(z)) + 1j * np.mod(np.angle(z), 2 * np.pi)) / dt + 2j * np.pi * shift
-            else:
-                lam = np.log(z.astype(complex)) / dt
-        out.append(OrderPoles(n, lam, vec[:q_count, :]))
+    with threadpool_limits(1, "blas"):  # many small factorisations: threads only contend
+        for n in range(min_order, max_order + 1, step):
+            est = _order(gram, n, q_count, dt, shift)
+            if est is not None:
+                out.append(est)
     return out
+
+
+def _order(gram: np.ndarray, n: int, q_count: int, dt: float, shift: float) -> OrderPoles | None:
+    """Poles of order n from the leading blocks of the Gram matrix."""
+    size = n * q_count
+    g_aa = gram[:size, :size]
+    g_ab = gram[:size, size : size + q_count]
+    try:
+        w = -np.linalg.solve(g_aa, g_ab)            # W_0..W_{n-1} stacked, (nQ, Q)
+    except np.linalg.LinAlgError:
+        return None
+    comp = np.zeros((size, size), dtype=w.dtype)
+    if n > 1:
+        comp[q_count:, : size - q_count] = np.eye(size - q_count)
+    comp[:, size - q_count :] = -w
+    z = np.linalg.eigvals(comp)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if shift:   # complex band IRF: shifted frequencies lie in [0, 1/dt), not (-1/2dt, 1/2dt]
+            lam = (np.log(np.abs(z)) + 1j * np.mod(np.angle(z), 2 * np.pi)) / dt + 2j * np.pi * shift
+        else:
+            lam = np.log(z.astype(complex)) / dt
+    # the row eigenvector [l, z l, ...] of x C = z x: l^T (sum_k W_k z^k + z^n I) = 0
+    coefficients = np.concatenate([w.reshape(n, q_count, q_count), np.eye(q_count)[None]])
+    return OrderPoles(n, lam, left_null_vectors(coefficients, z, lam.imag > 0))

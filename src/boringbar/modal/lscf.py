@@ -13,7 +13,8 @@ sum_k Omega_k^m (...) for m = -n..n: one matrix product for all outputs and orde
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve, solve
+from scipy.linalg import cholesky, solve, solve_triangular
+from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
@@ -44,39 +45,65 @@ def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[O
     m = np.arange(-max_order, max_order + 1)
     omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * m[None, :])   # Omega_k^m, (F, 2n+1)
     r_mom = omega.sum(axis=0)                                        # (2n+1,)
-    s_mom = -np.einsum("km,kpq->mpq", omega, hw)                     # sum Omega^m H   (2n+1, P, Q)
-    t_mom = np.einsum("km,kpa,kpb->mab", omega, np.conj(hw), hw)     # sum_o sum_k Omega^m conj(H_a) H_b
+    s_mom = -(omega.T @ hw.reshape(nf, -1)).reshape(-1, p_count, q_count)  # sum Omega^m H  (2n+1, P, Q)
+    cross = np.einsum("kpa,kpb->kab", np.conj(hw), hw).reshape(nf, -1)    # sum_o conj(H_oa) H_ob per line
+    t_mom = (omega.T @ cross).reshape(-1, q_count, q_count)
     out = []
-    for n in range(min_order, max_order + 1, step):
-        r = _toeplitz_blocks(r_mom, n)                               # (n+1, n+1)
-        s = _toeplitz_blocks(s_mom, n)                               # (n+1, n+1, P, Q)
-        t = _toeplitz_blocks(t_mom, n)                               # (n+1, n+1, Q, Q)
-        size = (n + 1) * q_count
-        t_sum = t.transpose(0, 2, 1, 3).reshape(size, size)
-        # S_o as (n+1) x (n+1)Q for every output, reduced through R^-1
-        s_o = s.transpose(2, 0, 1, 3).reshape(p_count, n + 1, size)
-        chol = cho_factor(r)
-        v = np.stack([cho_solve(chol, s_o[o]) for o in range(p_count)])   # R^-1 S_o
-        reduced = t_sum - np.einsum("oia,oib->ab", s_o, v)
-        reduced = 0.5 * (reduced + reduced.T)
-        a_blk, b_blk = reduced[: n * q_count, : n * q_count], reduced[: n * q_count, n * q_count :]
-        try:
-            alpha = -solve(a_blk, b_blk, assume_a="sym")              # alpha_0..alpha_{n-1}, (nQ, Q)
-        except np.linalg.LinAlgError:
-            continue
-        out.append(_companion_poles(alpha, n, q_count, dt, n, float(f[0])))
+    with threadpool_limits(1, "blas"):  # many small factorisations: threads only contend
+        for n in range(min_order, max_order + 1, step):
+            est = _order(n, r_mom, s_mom, t_mom, p_count, q_count, dt, float(f[0]))
+            if est is not None:
+                out.append(est)
     return out
 
 
+def _order(n, r_mom, s_mom, t_mom, p_count, q_count, dt, f_lo):
+    """Poles of polynomial order n from the moment arrays."""
+    r = _toeplitz_blocks(r_mom, n)                               # (n+1, n+1)
+    s = _toeplitz_blocks(s_mom, n)                               # (n+1, n+1, P, Q)
+    t = _toeplitz_blocks(t_mom, n)                               # (n+1, n+1, Q, Q)
+    size = (n + 1) * q_count
+    t_sum = t.transpose(0, 2, 1, 3).reshape(size, size)
+    # S_o as (n+1) x (n+1)Q for every output, reduced through R^-1
+    s_o = s.transpose(2, 0, 1, 3).reshape(p_count, n + 1, size)
+    # sum_o S_o^T R^-1 S_o = V^T V with V = L^-1 [S_1 ... S_P] (R = L L^T)
+    chol = cholesky(r, lower=True)
+    v = solve_triangular(chol, s_o.transpose(1, 0, 2).reshape(n + 1, -1), lower=True)
+    v = v.reshape(n + 1, p_count, size).transpose(1, 0, 2).reshape(-1, size)
+    reduced = t_sum - v.T @ v
+    reduced = 0.5 * (reduced + reduced.T)
+    a_blk, b_blk = reduced[: n * q_count, : n * q_count], reduced[: n * q_count, n * q_count :]
+    try:
+        alpha = -np.linalg.solve(a_blk, b_blk)                     # alpha_0..alpha_{n-1}, (nQ, Q)
+    except np.linalg.LinAlgError:
+        return None
+    return _companion_poles(alpha, n, q_count, dt, n, f_lo)
+
+
 def _companion_poles(alpha: np.ndarray, n: int, q: int, dt: float, order: int, shift_hz: float) -> OrderPoles:
-    """Roots of sum_r alpha_r w^r (alpha_n = I) in w = Omega; lambda = -ln(w) / dt + j w_lo."""
+    """Roots of sum_r alpha_r w^r (alpha_n = I) in w = Omega; lambda = -ln(w) / dt + j w_lo.
+
+    Participation factors are the left null vectors u of A(w) (residue = psi u^T),
+    computed only for the roots that can be physical (positive frequency after the shift).
+    """
     comp = np.zeros((n * q, n * q))
     if n > 1:
         comp[: (n - 1) * q, q:] = np.eye((n - 1) * q)
     comp[(n - 1) * q :, :] = -alpha.reshape(n, q, q).transpose(1, 0, 2).reshape(q, n * q)
-    # participation factors are the left null vectors u of A(w) (residue = psi u^T): the last
-    # block of the companion's left eigenvectors
-    w, vec = np.linalg.eig(comp.T)
+    w = np.linalg.eigvals(comp)
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = -np.log(w.astype(complex)) / dt + 2j * np.pi * shift_hz
-    return OrderPoles(order, lam, vec[-q:, :])
+    coefficients = np.concatenate([alpha.reshape(n, q, q), np.eye(q)[None]])
+    return OrderPoles(order, lam, left_null_vectors(coefficients, w, lam.imag > 0))
+
+
+def left_null_vectors(coefficients: np.ndarray, roots: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """u with u^T sum_r C_r x^r = 0 at each wanted root x (others NaN); coefficients (n+1, Q, Q)."""
+    q = coefficients.shape[1]
+    out = np.full((q, roots.size), np.nan, dtype=complex)
+    powers = np.arange(coefficients.shape[0])
+    for k in np.flatnonzero(wanted & np.isfinite(roots)):
+        m = np.tensordot(roots[k] ** powers, coefficients, axes=1)
+        _, _, vh = np.linalg.svd(m.T)
+        out[:, k] = vh[-1].conj()
+    return out

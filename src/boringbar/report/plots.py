@@ -150,3 +150,53 @@ def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, title:
     fig.colorbar(im, ax=ax, fraction=0.046)
     ax.set_title(title)
     return save_figure(fig, path)
+
+
+def plot_mode_shapes(modes, path: str | Path, positions: dict[int, float] | None = None, title: str = "") -> Path:
+    """Mode shapes in the zy and xy planes (Figs. 3.14-3.16 style).
+
+    ``positions`` maps node -> z (m); by default node numbers are used.  Shapes are made
+    real (phase-rotated), signs of -x/-y sensors honoured, and scaled to max deflection 1.
+    """
+    from ..modal.shapes import realify
+
+    fig, (ax_zy, ax_xy) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.6, 1]})
+    for k, mode in enumerate(modes):
+        real = realify(mode.shape)
+        comp: dict[int, dict[str, float]] = {}
+        for value, dof in zip(real, mode.dofs):
+            if dof.axis in ("X", "Y"):
+                comp.setdefault(dof.node, {})[dof.axis] = dof.sign * value
+        nodes = sorted(n for n, c in comp.items() if "X" in c and "Y" in c)
+        if not nodes:
+            continue
+        ux = np.array([comp[n]["X"] for n in nodes])
+        uy = np.array([comp[n]["Y"] for n in nodes])
+        scale = np.max(np.hypot(ux, uy)) or 1.0
+        ux, uy = ux / scale, uy / scale
+        z = np.array([positions.get(n, n) if positions else n for n in nodes], dtype=float)
+        angle = mode.angle_deg
+        label = f"{mode.frequency_hz:.1f} Hz" + (f", {angle:.1f}°" if angle is not None else "")
+        line, = ax_zy.plot(z, uy, "o-", lw=1.2, ms=3, label=f"{label} (y)")
+        ax_zy.plot(z, ux, "s--", lw=1.0, ms=3, color=line.get_color(), alpha=0.7, label=f"{label} (x)")
+        ax_xy.plot(ux, uy, "o", ms=4, color=line.get_color())
+        if angle is not None:
+            a = np.radians(angle)
+            ax_xy.plot([-np.cos(a), np.cos(a)], [-np.sin(a), np.sin(a)], "-", color=line.get_color(), lw=1.5,
+                       label=label)
+    ax_zy.set_xlabel("z [m]" if positions else "node")
+    ax_zy.set_ylabel("normalised deflection")
+    ax_zy.grid(True, alpha=0.4)
+    ax_zy.legend(fontsize=7)
+    ax_xy.set_xlabel("x (cutting depth)")
+    ax_xy.set_ylabel("y (reversed cutting speed)")
+    ax_xy.set_xlim(-1.1, 1.1)
+    ax_xy.set_ylim(-1.1, 1.1)
+    ax_xy.set_aspect("equal")
+    ax_xy.axhline(0, color="0.6", lw=0.6)
+    ax_xy.axvline(0, color="0.6", lw=0.6)
+    ax_xy.grid(True, alpha=0.4)
+    ax_xy.legend(fontsize=7, loc="lower left")
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)
