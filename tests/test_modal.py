@@ -212,3 +212,18 @@ def test_real_measured_frfs_end_to_end(peer_data, tmp_path, capsys):
                  "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert len(data["modes"]) == 6 and data["fit_error"] < 0.05
+
+
+def test_unit_modal_mass_scaling_and_real_modes():
+    """Residues A_pq = psi_p psi_q / (2 j w_d): shapes scaled at the driving point equal psi."""
+    frf, truth = modal_frf()
+    complex_fit = identify(frf, BAND, 40)
+    real_fit = identify(frf, BAND, 40, real_modes=True)
+    for m_c, m_r, r in zip(complex_fit.modes, real_fit.modes, range(IN_BAND.start, IN_BAND.stop)):
+        assert m_c.scaled and m_r.scaled
+        psi = truth["shapes"][:, r]
+        sign = np.sign(np.real(m_c.shape[np.argmax(np.abs(psi))] / psi[np.argmax(np.abs(psi))]))
+        np.testing.assert_allclose(m_c.shape * sign, psi, rtol=1e-3, atol=1e-3 * np.abs(psi).max())
+        np.testing.assert_allclose(np.abs(m_r.shape), np.abs(psi), rtol=1e-3, atol=1e-3 * np.abs(psi).max())
+        assert np.allclose(np.real(m_r.residues), 0.0)        # real modes: imaginary residues
+        assert abs(m_r.frequency_hz - m_c.frequency_hz) < 1e-9 * m_c.frequency_hz
