@@ -8,6 +8,8 @@ compared (bar: 0.01 % where both find them).
 
 from __future__ import annotations
 
+import contextlib
+import io
 import time
 import warnings
 
@@ -58,7 +60,7 @@ def main() -> None:
     except ImportError:
         print("sdypy-EMA not installed: peer comparison skipped")
         return
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):  # the peer's progress bars
         warnings.simplefilter("ignore")
         model = EMA.Model(frf=frf.values[:, :, 0].T, freq=frf.frequencies, lower=band[0], upper=band[1],
                           pol_order_high=60, frf_form="accelerance")

@@ -1,23 +1,24 @@
 """Compiled inner loop of the spectral engine (numba); checked against a numpy version in tests."""
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 TILE = 256  # frequency lines per parallel work item: accumulators and inputs stay in cache
 
 
-@njit(parallel=True, fastmath=True, cache=True)
+@njit(nogil=True, fastmath=True, cache=True)
 def accumulate_pairs(z, first, second, sums):  # pragma: no cover - compiled
     """sums[k, f] += sum_b z[b, first[k], f] conj(z[b, second[k], f]).
 
     z is (blocks, channels, freq) of block spectra; each k is one needed channel pair
-    (reference-reference, response-reference, response-response auto).  Work is split
-    over frequency tiles, so threads never write the same line.
+    (reference-reference, response-reference, response-response auto).  Frequency tiles
+    keep the accumulators in cache.  It releases the GIL: the engine runs it in a worker
+    thread while the next batch is Fourier transformed.
     """
     n_blocks, _, n_freq = z.shape
     n_pairs = first.size
     n_tiles = (n_freq + TILE - 1) // TILE
-    for t in prange(n_tiles):
+    for t in range(n_tiles):
         f0 = t * TILE
         f1 = min(n_freq, f0 + TILE)
         for b in range(n_blocks):

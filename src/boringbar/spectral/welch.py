@@ -16,6 +16,7 @@ are those of the windowed signals.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -25,6 +26,9 @@ from ..errors import InputError
 from ..types import Dof, TimeSource
 from ._kernels import accumulate_pairs
 from .windows import Window, get_window
+
+# one worker accumulates the spectra of a batch while the caller transforms the next
+_WORKER = ThreadPoolExecutor(max_workers=1, thread_name_prefix="boringbar-spectra")
 
 
 @dataclass(frozen=True)
@@ -174,6 +178,7 @@ class SpectralEstimator:
             [np.tile(self.window.values, (q, 1)), np.tile(self.response_window.values, (p, 1))]
         )
         self._rectangular = bool(np.all(self._weights == 1.0))
+        self._pending_sum = None
         self._n_blocks = 0
         self._runs: list[int] = []      # segments per contiguous run, for the effective count
         self._pending: np.ndarray | None = None
@@ -189,6 +194,17 @@ class SpectralEstimator:
             raise InputError(f"{where}: expected ({self.n_channels} channels, samples), got shape {data.shape}")
         return data
 
+    def _accumulate(self, z: np.ndarray) -> None:
+        """Add block spectra into the sums, in the worker thread (overlaps the next FFT)."""
+        if self._pending_sum is not None:
+            self._pending_sum.result()
+        self._pending_sum = _WORKER.submit(accumulate_pairs, z, self._first, self._second, self._sums)
+
+    def _settle(self) -> None:
+        if self._pending_sum is not None:
+            self._pending_sum.result()
+            self._pending_sum = None
+
     def _transform(self, frames: np.ndarray, where: str = "data") -> None:
         """frames (b, channels, nfft) -> window, rfft, accumulate."""
         for start in range(0, frames.shape[0], self.batch_blocks):
@@ -201,7 +217,7 @@ class SpectralEstimator:
                 idx = int(np.flatnonzero(~np.isfinite(batch[b, ch]))[0])
                 raise InputError(f"{where}: channel {ch} has a non-finite sample at index {idx} of block "
                                  f"{self._n_blocks + start + b + 1}")
-            accumulate_pairs(z, self._first, self._second, self._sums)
+            self._accumulate(z)
         self._n_blocks += frames.shape[0]
 
     def add_blocks(self, blocks: np.ndarray) -> None:
@@ -262,6 +278,7 @@ class SpectralEstimator:
         response_quantities: Sequence[str] | None = None,
     ) -> SpectralMatrices:
         """The averaged spectral matrices of everything added so far."""
+        self._settle()
         if self._n_blocks == 0:
             raise InputError(f"no complete block of {self.nfft} samples was seen: the data are too short")
         q, p = self.n_references, self.n_responses
