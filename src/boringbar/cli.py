@@ -201,8 +201,11 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .modal.identify import identify
 
     frf = read_frf(args.frf_file)
+    from .modal.stability import StabilityCriteria
+
+    criteria = StabilityCriteria(args.tol_frequency, args.tol_damping, args.tol_mac)
     result = identify(frf, tuple(args.band) if args.band else None, args.max_order, args.method,
-                      args.modes if args.modes else None, real_modes=args.real_modes, refine=args.refine)
+                      args.modes if args.modes else None, criteria, real_modes=args.real_modes, refine=args.refine)
     summary = {"input": args.frf_file, **result.as_dict()}
     if args.plot:
         from .modal.mac import mac
@@ -300,6 +303,9 @@ def build_parser() -> argparse.ArgumentParser:
     pick = ident.add_mutually_exclusive_group()
     pick.add_argument("--modes", type=float, nargs="+", metavar="F", help="pick the stable poles nearest these (Hz)")
     pick.add_argument("--auto", action="store_true", help="automatic selection (the default)")
+    ident.add_argument("--tol-frequency", type=float, default=0.01, help="stability: relative frequency change")
+    ident.add_argument("--tol-damping", type=float, default=0.05, help="stability: relative damping change")
+    ident.add_argument("--tol-mac", type=float, default=0.98, help="stability: participation-vector MAC")
     ident.add_argument("--real-modes", action="store_true", help="fit real (normal) modes")
     ident.add_argument("--refine", action="store_true", default=None,
                        help="refine the poles by nonlinear least squares (default: when a mode is under-resolved)")
