@@ -234,6 +234,43 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- simulate
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .nonlinear.experiment import REPORT_KC, REPORT_KS, level_sweep
+    from .nonlinear.models import ModalSystem, Nonlinearity
+    from .progress import Progress
+
+    if args.mass is not None or args.damping is not None or args.stiffness is not None:
+        if None in (args.mass, args.damping, args.stiffness):
+            raise BoringBarError("give all of --mass, --damping and --stiffness, or none")
+        system = ModalSystem.sdof(args.mass, args.damping, args.stiffness)
+    else:
+        system = ModalSystem.from_pole(args.f0, args.zeta, complex(args.residue.replace(" ", "")))
+    knl = args.knl if args.knl is not None else {"squared": REPORT_KS, "cubic": REPORT_KC, "linear": 0.0}[args.model]
+    result = level_sweep(system, Nonlinearity.named(args.model, knl), args.levels, args.method, args.fs, args.nfft,
+                         args.averages, tuple(args.band), args.reading, args.seed, args.model,
+                         progress=Progress(f"simulating {args.model} ({args.method})"))
+    out = result.as_dict()
+    if args.plot:
+        from .report.plots import plot_level_sweep
+
+        out["plots"] = [str(p) for p in plot_level_sweep(result, args.plot, tuple(args.band))]
+    if args.json:
+        print(json.dumps(out, indent=2))
+        return 0
+    mck = system.mck() if system.poles.size == 1 else None
+    head = f"{args.model} spring (k_nl = {knl:g}), {args.method} method, {result.samples} samples per level"
+    if mck:
+        head += f"; m = {mck.mass:.4g} kg, c = {mck.damping:.5g} N s/m, k = {mck.stiffness:.5g} N/m"
+    rows = [(f"{r.level:g}", f"{r.frequency_hz:.2f}", f"{100 * r.damping_ratio:.3f}", f"{r.coherence_min:.4f}")
+            for r in result.levels]
+    print(format_table(("level [N]", "frequency [Hz]", "damping [%]", "min coherence"), rows, head))
+    print(f"simulation {result.simulation_seconds:.2f} s")
+    for plot in out.get("plots", []):
+        print(f"wrote {plot}")
+    return 0
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -313,6 +350,28 @@ def build_parser() -> argparse.ArgumentParser:
                        help="write PREFIX_stability.png, _synthesis.png, _mac.png, _shapes.png")
     ident.add_argument("--json", action="store_true")
     ident.set_defaults(func=_cmd_identify)
+
+    sim = sub.add_parser("simulate", help="nonlinear clamp: level sweep by the filter or ODE method")
+    sim.add_argument("--model", choices=("linear", "squared", "cubic"), default="squared")
+    sim.add_argument("--method", choices=("filter", "ode"), default="filter")
+    sim.add_argument("--mass", type=float, help="kg (with --damping and --stiffness instead of a pole)")
+    sim.add_argument("--damping", type=float, help="N s/m")
+    sim.add_argument("--stiffness", type=float, help="N/m")
+    sim.add_argument("--f0", type=float, default=555.675, help="natural frequency in Hz (default 555.675)")
+    sim.add_argument("--zeta", type=float, default=0.00966, help="damping ratio (default 0.00966)")
+    sim.add_argument("--residue", default="-1.001e-4j", help="receptance residue (default -1.001e-4j)")
+    sim.add_argument("--knl", type=float, help="nonlinear stiffness (default 8e12 N/m2 squared, 4e19 N/m3 cubic)")
+    sim.add_argument("--levels", type=float, nargs="+", default=[0.1, 0.2, 0.3, 0.4], metavar="N")
+    sim.add_argument("--reading", choices=("std", "peak"), default="std",
+                     help="what a level means for Gaussian noise (default: its standard deviation)")
+    sim.add_argument("--fs", type=float, default=10000.0)
+    sim.add_argument("--nfft", type=_positive_int, default=20480)
+    sim.add_argument("--averages", type=_positive_int, default=800)
+    sim.add_argument("--band", type=float, nargs=2, default=[450.0, 650.0], metavar=("LO", "HI"))
+    sim.add_argument("--seed", type=int, default=1)
+    sim.add_argument("--plot", metavar="PREFIX", help="write PREFIX_frf.png and PREFIX_coherence.png")
+    sim.add_argument("--json", action="store_true")
+    sim.set_defaults(func=_cmd_simulate)
 
     rep = sub.add_parser("reproduce", help="reproduce the report's tables")
     rep.add_argument("what", choices=("analytical",))

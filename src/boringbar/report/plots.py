@@ -200,3 +200,29 @@ def plot_mode_shapes(modes, path: str | Path, positions: dict[int, float] | None
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)
+
+
+def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Path]:
+    """Accelerance per level (Fig. 3.25 style) and coherence per level (Figs. 3.26-3.27)."""
+    f = result.frequencies
+    keep = (f >= band[0]) & (f <= band[1])
+    w2 = (2 * np.pi * f[keep]) ** 2
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for r, h in zip(result.levels, result.frfs):
+        ax.plot(f[keep], 20 * np.log10(np.abs(h[keep]) * w2), lw=1.0, label=f"{r.level:g} N: {r.frequency_hz:.2f} Hz")
+    ax.set_xlabel("Frequency [Hz]")
+    ax.set_ylabel("Accelerance [dB rel 1 (m/s²)/N]")
+    ax.set_title(f"{result.model} spring, {result.method} method")
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=8)
+    paths = [save_figure(fig, f"{prefix}_frf.png")]
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for r, c in zip(result.levels, result.coherences):
+        ax.plot(f[keep], c[keep], lw=1.0, label=f"{r.level:g} N")
+    ax.set_xlabel("Frequency [Hz]")
+    ax.set_ylabel("Coherence γ²")
+    ax.set_title(f"{result.model} spring, {result.method} method")
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=8)
+    paths.append(save_figure(fig, f"{prefix}_coherence.png"))
+    return paths

@@ -1,0 +1,368 @@
+"""Compiled per-sample loops of the filter method and the ODE solvers (numba).
+
+A pure-Python reference of the filter loop lives in the tests.
+"""
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def _g(c, y):
+    """Polynomial restoring force with the x^2 term signed (x|x|)."""
+    out = 0.0
+    power = 1.0
+    for i in range(c.size):
+        if i == 2:
+            out += c[i] * y * abs(y)
+        else:
+            out += c[i] * power
+        power *= y
+    return out
+
+
+@njit(cache=True, inline="always")
+def _dg(c, y):
+    out = 0.0
+    power = 1.0
+    for i in range(1, c.size):
+        if i == 2:
+            out += c[i] * 2.0 * abs(y)
+        else:
+            out += c[i] * i * power
+        power *= y
+    return out
+
+
+@njit(cache=True)
+def _solve(c, b0, k, guess):
+    """Root of phi(y) = y - b0 g(y) - k on the branch through 0 (Newton, then bisection).
+
+    Returns (y, ok)."""
+    y = guess
+    for _ in range(30):
+        phi = y - b0 * _g(c, y) - k
+        dphi = 1.0 - b0 * _dg(c, y)
+        if dphi <= 0.0:
+            break
+        step = phi / dphi
+        y -= step
+        if abs(step) <= 1e-14 * (abs(y) + 1e-300):
+            return y, True
+    # bracketing: phi(0) = -g(0) b0 - k has the sign of -k; walk out from 0 towards k
+    lo = 0.0
+    f_lo = -b0 * _g(c, 0.0) - k
+    if f_lo == 0.0:
+        return 0.0, True
+    hi = k if k != 0.0 else 1e-300
+    for _ in range(200):
+        f_hi = hi - b0 * _g(c, hi) - k
+        if f_hi * f_lo <= 0.0:
+            break
+        if 1.0 - b0 * _dg(c, hi) <= 0.0:   # past the fold: no solution on this branch
+            return y, False
+        hi *= 2.0
+    else:
+        return y, False
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        f_mid = mid - b0 * _g(c, mid) - k
+        if f_mid * f_lo > 0.0:
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+        if abs(hi - lo) <= 1e-15 * (abs(mid) + 1e-300):
+            break
+    return 0.5 * (lo + hi), True
+
+
+@njit(cache=True, inline="always")
+def _g_fast(kind, k, c, y):
+    if kind == 1:
+        return k * y * abs(y)
+    if kind == 2:
+        return k * y * y * y
+    if kind == 0:
+        return 0.0
+    return _g(c, y)
+
+
+@njit(cache=True, inline="always")
+def _dg_fast(kind, k, c, y):
+    if kind == 1:
+        return 2.0 * k * abs(y)
+    if kind == 2:
+        return 3.0 * k * y * y
+    if kind == 0:
+        return 0.0
+    return _dg(c, y)
+
+
+@njit(cache=True)
+def filter_driving_point(f, b, a, kind, k_nl, c, x):  # pragma: no cover - compiled
+    """Filter method when force and nonlinearity act at the response DOF: one section per
+    mode on the total input u = f + g(x); x(n) solves x - B0 g(x) = B0 f(n) + S(n).
+
+    kind: 0 linear, 1 signed square k x|x|, 2 cubic k x^3, 3 polynomial c.  Returns -1,
+    or the sample index where no solution exists (past the fold)."""
+    n_modes = a.shape[0]
+    s1 = np.zeros(n_modes)
+    s2 = np.zeros(n_modes)
+    b0 = 0.0
+    for r in range(n_modes):
+        b0 += b[r, 0]
+    y = 0.0
+    gy = 0.0
+    for n in range(f.size):
+        state = 0.0
+        for r in range(n_modes):
+            state += s1[r]
+        known = b0 * f[n] + state
+        # predictor: one fixed-point step from the previous sample, then Newton; a step
+        # below 1e-7 |y| leaves an error ~ step^2 (quadratic convergence): accept it, and
+        # carry g to the new y to first order (error of the same size)
+        y = known + b0 * gy
+        ok = False
+        for _ in range(8):
+            gy = _g_fast(kind, k_nl, c, y)
+            dg = _dg_fast(kind, k_nl, c, y)
+            dphi = 1.0 - b0 * dg
+            if dphi <= 0.0:
+                break
+            step = (y - b0 * gy - known) / dphi
+            y -= step
+            gy -= dg * step
+            if abs(step) <= 1e-7 * abs(y) or step == 0.0:
+                ok = True
+                break
+        if not ok:
+            y, ok = _solve(c if kind == 3 else _poly(kind, k_nl), b0, known, y)
+            if not ok:
+                return n
+            gy = _g_fast(kind, k_nl, c, y)
+        u = f[n] + gy
+        for r in range(n_modes):
+            yr = b[r, 0] * u + s1[r]
+            s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
+            s2[r] = b[r, 2] * u - a[r, 2] * yr
+        x[n] = y
+    return -1
+
+
+@njit(cache=True, fastmath=False)
+def filter_sdof(f, b0, b1, b2, a1, a2, kind, k_nl, x):  # pragma: no cover - compiled
+    """The driving-point filter method for one mode with scalar states (the hot path).
+
+    kind 0, 1, 2 as in :func:`filter_driving_point`; returns -1 or the failing index."""
+    s1 = 0.0
+    s2 = 0.0
+    y = 0.0
+    gy = 0.0
+    for n in range(f.size):
+        fn = f[n]
+        known = b0 * fn + s1
+        y = known + b0 * gy
+        ok = False
+        for _ in range(8):
+            if kind == 1:
+                ay = abs(y)
+                gy = k_nl * y * ay
+                dg = 2.0 * k_nl * ay
+                ddg = 2.0 * k_nl
+            elif kind == 2:
+                gy = k_nl * y * y * y
+                dg = 3.0 * k_nl * y * y
+                ddg = 6.0 * k_nl * abs(y)
+            else:
+                gy = 0.0
+                dg = 0.0
+                ddg = 0.0
+            dphi = 1.0 - b0 * dg
+            if dphi <= 0.0:
+                break
+            step = (y - b0 * gy - known) / dphi
+            y -= step
+            gy -= dg * step
+            # Newton's error after this step ~ b0 g'' step^2 / (2 phi'): accept below 1e-13 |y|
+            if 0.5 * b0 * ddg * step * step <= 1e-13 * abs(y) * dphi + 1e-300:
+                ok = True
+                break
+        if not ok:
+            return n
+        u = fn + gy
+        yr = b0 * u + s1
+        s1 = b1 * u - a1 * yr + s2
+        s2 = b2 * u - a2 * yr
+        x[n] = y
+    return -1
+
+
+@njit(cache=True)
+def _poly(kind, k):
+    out = np.zeros(4)
+    if kind == 1:
+        out[2] = k
+    elif kind == 2:
+        out[3] = k
+    return out
+
+
+@njit(cache=True)
+def filter_nonlinear(f, bf, bg, a, c, x):  # pragma: no cover - compiled
+    """Filter method: second-order sections per mode from the force (bf) and from the
+    nonlinear force (bg), common denominators a; the response x[n] at the nonlinear DOF
+    solves x - B0 g(x) = K per sample.  Returns -1, or the index where no solution exists."""
+    n_modes = a.shape[0]
+    sf = np.zeros((n_modes, 2))
+    sg = np.zeros((n_modes, 2))
+    b0g = 0.0
+    for r in range(n_modes):
+        b0g += bg[r, 0]
+    y = 0.0
+    for n in range(f.size):
+        k = 0.0
+        for r in range(n_modes):
+            k += bf[r, 0] * f[n] + sf[r, 0] + sg[r, 0]
+        y, ok = _solve(c, b0g, k, y)
+        if not ok:
+            return n
+        gn = _g(c, y)
+        for r in range(n_modes):
+            yf = bf[r, 0] * f[n] + sf[r, 0]
+            sf[r, 0] = bf[r, 1] * f[n] - a[r, 1] * yf + sf[r, 1]
+            sf[r, 1] = bf[r, 2] * f[n] - a[r, 2] * yf
+            yg = bg[r, 0] * gn + sg[r, 0]
+            sg[r, 0] = bg[r, 1] * gn - a[r, 1] * yg + sg[r, 1]
+            sg[r, 1] = bg[r, 2] * gn - a[r, 2] * yg
+        x[n] = y
+    return -1
+
+
+# ----------------------------------------------------------------------------- ODE
+# Dormand-Prince 5(4) tableau
+_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+_A = np.array([
+    [0, 0, 0, 0, 0, 0],
+    [1 / 5, 0, 0, 0, 0, 0],
+    [3 / 40, 9 / 40, 0, 0, 0, 0],
+    [44 / 45, -56 / 15, 32 / 9, 0, 0, 0],
+    [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0, 0],
+    [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0],
+    [35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+])
+_B5 = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0])
+_B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+
+
+@njit(cache=True, inline="always")
+def _rhs(state, lam_re, lam_im, a_re, a_im, c, u_ext, out):
+    """Modal first-order form: q_r' = l_r q_r + u, x = sum 2 Re(A_r q_r), u = f + g(x)."""
+    n = lam_re.size
+    x = 0.0
+    for r in range(n):
+        x += 2.0 * (a_re[r] * state[2 * r] - a_im[r] * state[2 * r + 1])
+    u = u_ext + _g(c, x)
+    for r in range(n):
+        qr, qi = state[2 * r], state[2 * r + 1]
+        out[2 * r] = lam_re[r] * qr - lam_im[r] * qi + u
+        out[2 * r + 1] = lam_re[r] * qi + lam_im[r] * qr
+
+
+@njit(cache=True, inline="always")
+def _output(state, a_re, a_im):
+    x = 0.0
+    for r in range(a_re.size):
+        x += 2.0 * (a_re[r] * state[2 * r] - a_im[r] * state[2 * r + 1])
+    return x
+
+
+@njit(cache=True)
+def dopri_modal(f, dt, lam_re, lam_im, a_re, a_im, c, rtol, atol, x):  # pragma: no cover - compiled
+    """Adaptive Dormand-Prince 5(4) from sample to sample; f linear between samples.
+
+    Returns (status, steps): status -1 on success, else the sample index where the step
+    size collapsed or the state diverged."""
+    n_state = 2 * lam_re.size
+    state = np.zeros(n_state)
+    k = np.zeros((7, n_state))
+    tmp = np.zeros(n_state)
+    y5 = np.zeros(n_state)
+    h = dt
+    steps = 0
+    x[0] = 0.0
+    for n in range(f.size - 1):
+        t = 0.0
+        f0, f1 = f[n], f[n + 1]
+        slope = (f1 - f0) / dt
+        while t < dt * (1.0 - 1e-12):
+            h = min(h, dt - t)
+            for s in range(7):
+                for i in range(n_state):
+                    acc = state[i]
+                    for j in range(s):
+                        acc += h * _A[s, j] * k[j, i]
+                    tmp[i] = acc
+                _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f0 + slope * (t + _C[s] * h), k[s])
+            err = 0.0
+            for i in range(n_state):
+                acc5 = state[i]
+                acc4 = state[i]
+                for s in range(7):
+                    acc5 += h * _B5[s] * k[s, i]
+                    acc4 += h * _B4[s] * k[s, i]
+                y5[i] = acc5
+                scale = atol + rtol * max(abs(state[i]), abs(acc5))
+                e = (acc5 - acc4) / scale
+                err += e * e
+            err = np.sqrt(err / n_state)
+            if err <= 1.0 or h < 1e-12 * dt:
+                if not np.isfinite(err):
+                    return n, steps
+                t += h
+                for i in range(n_state):
+                    state[i] = y5[i]
+                steps += 1
+                factor = 5.0 if err == 0.0 else min(5.0, 0.9 * err ** -0.2)
+                h = h * max(factor, 0.2)
+            else:
+                h = h * max(0.2, 0.9 * err ** -0.2)
+                if h < 1e-12 * dt:
+                    return n, steps
+        x[n + 1] = _output(state, a_re, a_im)
+        if not np.isfinite(x[n + 1]):
+            return n + 1, steps
+    return -1, steps
+
+
+@njit(cache=True)
+def rk4_modal(f, dt, substeps, lam_re, lam_im, a_re, a_im, c, x):  # pragma: no cover - compiled
+    """Classic fixed-step RK4, ``substeps`` steps per sample interval."""
+    n_state = 2 * lam_re.size
+    state = np.zeros(n_state)
+    k1 = np.zeros(n_state)
+    k2 = np.zeros(n_state)
+    k3 = np.zeros(n_state)
+    k4 = np.zeros(n_state)
+    tmp = np.zeros(n_state)
+    h = dt / substeps
+    x[0] = 0.0
+    for n in range(f.size - 1):
+        slope = (f[n + 1] - f[n]) / dt
+        for m in range(substeps):
+            t = m * h
+            _rhs(state, lam_re, lam_im, a_re, a_im, c, f[n] + slope * t, k1)
+            for i in range(n_state):
+                tmp[i] = state[i] + 0.5 * h * k1[i]
+            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + 0.5 * h), k2)
+            for i in range(n_state):
+                tmp[i] = state[i] + 0.5 * h * k2[i]
+            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + 0.5 * h), k3)
+            for i in range(n_state):
+                tmp[i] = state[i] + h * k3[i]
+            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + h), k4)
+            for i in range(n_state):
+                state[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i])
+        x[n + 1] = _output(state, a_re, a_im)
+        if not np.isfinite(x[n + 1]):
+            return n + 1
+    return -1

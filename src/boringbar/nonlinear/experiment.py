@@ -1,0 +1,99 @@
+"""The level-sweep experiment of the report's section 3.3 (Tables 3.14-3.15, Figs. 3.25-3.30).
+
+Gaussian force at several levels drives the softening SDOF system; each response is
+analysed with Table 2.7's settings (fs 10 kHz, Hann, 50 % overlap, 800 averages of 20480
+samples: 8.2 M samples) into H1 and coherence, and an SDOF least-squares fit in a band
+gives the resonance frequency and damping per level.
+
+"Peak levels 100-400 mN of normally distributed noise": a Gaussian signal has no peak, so
+the reading is a parameter.  ``"std"``: the level is the standard deviation (what
+``level * randn`` gives); ``"peak"``: the level is the largest |f| of the record.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..modal.sdof import sdof_fit
+from ..spectral.coherence import ordinary_coherence
+from ..spectral.frf import h1
+from ..spectral.welch import SpectralEstimator
+from .models import ModalSystem, Nonlinearity
+from .simulate import simulate_filter, simulate_ode
+
+REPORT_LEVELS = (0.1, 0.2, 0.3, 0.4)   # N
+REPORT_KS = 8e12                        # N/m^2, signed square
+REPORT_KC = 4e19                        # N/m^3, cubic
+READINGS = ("std", "peak")
+
+
+@dataclass(frozen=True)
+class LevelResult:
+    level: float
+    frequency_hz: float
+    damping_ratio: float
+    coherence_min: float
+    response_rms: float
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    model: str
+    method: str
+    levels: list[LevelResult]
+    samples: int
+    simulation_seconds: float
+    frequencies: np.ndarray
+    frfs: list[np.ndarray]
+    coherences: list[np.ndarray]
+
+    def as_dict(self) -> dict:
+        return {"model": self.model, "method": self.method, "samples": self.samples,
+                "simulation_seconds": self.simulation_seconds,
+                "levels": [{"level": r.level, "frequency_hz": r.frequency_hz, "damping_ratio": r.damping_ratio,
+                            "coherence_min": r.coherence_min} for r in self.levels]}
+
+
+def gaussian_force(n: int, level: float, reading: str, seed: int) -> np.ndarray:
+    """Normally distributed force of ``level`` N in the given reading ("std" or "peak")."""
+    if reading not in READINGS:
+        raise InputError(f"level reading must be one of {READINGS}, got {reading!r}")
+    f = np.random.default_rng(seed).standard_normal(n)
+    return f * level if reading == "std" else f * (level / np.max(np.abs(f)))
+
+
+def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_LEVELS, method: str = "filter",
+                fs: float = 10000.0, nfft: int = 20480, averages: int = 800, band: tuple[float, float] = (450.0, 650.0),
+                reading: str = "std", seed: int = 1, model_name: str = "", progress=None) -> SweepResult:
+    """Simulate every level, estimate H1 (receptance) and coherence, fit one mode in ``band``."""
+    hop = nfft // 2
+    n = nfft + (averages - 1) * hop
+    dt = 1.0 / fs
+    out, frfs, cohs = [], [], []
+    sim_seconds = 0.0
+    freqs = None
+    for k, level in enumerate(levels):
+        force = gaussian_force(n, level, reading, seed)
+        t0 = time.perf_counter()
+        x = simulate_filter(system, nonlinearity, force, dt) if method == "filter" else simulate_ode(
+            system, nonlinearity, force, dt)
+        sim_seconds += time.perf_counter() - t0
+        est = SpectralEstimator(fs, nfft, 1, 1, "hann", overlap=0.5)
+        est.feed(np.vstack([force, x]))
+        spec = est.result(reference_quantities=("force",), response_quantities=("displacement",))
+        freqs = spec.frequencies
+        h = h1(spec).values[:, 0, 0]
+        coh = ordinary_coherence(spec)[:, 0, 0]
+        fit = sdof_fit(freqs, h, band, "receptance")
+        in_band = (freqs >= band[0]) & (freqs <= band[1])
+        out.append(LevelResult(float(level), fit.frequency_hz, fit.damping_ratio, float(np.min(coh[in_band])),
+                               float(np.std(x))))
+        frfs.append(h)
+        cohs.append(coh)
+        if progress:
+            progress(k + 1, len(levels))
+    return SweepResult(model_name, method, out, n, sim_seconds, freqs, frfs, cohs)

@@ -1,0 +1,106 @@
+"""Systems to simulate: modal linear part plus a restoring-force nonlinearity at one DOF.
+
+The equation of motion at the nonlinear DOF d is the linear system driven by the external
+force f plus the nonlinear force g(x_d): for the report's softening springs (Eqs. 2.70-2.71)
+
+    m x'' + c x' + k x - ks x|x| = f      ->  g(x) = +ks x|x|
+    m x'' + c x' + k x - kc x^3  = f      ->  g(x) = +kc x^3
+
+A polynomial g(x) = sum_i c_i x^i (c_2 taken as the signed square x|x|) covers all of them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..modal.poles import SdofParameters, mck_from_pole, pole
+
+
+@dataclass(frozen=True)
+class Nonlinearity:
+    """g(x) = sum_i coefficients[i] x^i, with the x^2 term signed: c_2 x|x|.
+
+    Attributes
+    ----------
+    coefficients : tuple of float
+        c_0 .. c_n in N / m^i.
+    """
+
+    coefficients: tuple[float, ...] = ()
+
+    @classmethod
+    def named(cls, model: str, k_nl: float = 0.0) -> "Nonlinearity":
+        """"linear", "squared" (g = k x|x|, N/m^2) or "cubic" (g = k x^3, N/m^3)."""
+        if model == "linear":
+            return cls(())
+        if model == "squared":
+            return cls((0.0, 0.0, float(k_nl)))
+        if model == "cubic":
+            return cls((0.0, 0.0, 0.0, float(k_nl)))
+        raise InputError(f"unknown nonlinear model {model!r}; choose linear, squared or cubic")
+
+    def fast_form(self) -> tuple[int, float]:
+        """(kind, k) for the compiled kernels: 0 linear, 1 k x|x|, 2 k x^3, 3 general polynomial."""
+        nonzero = [(i, c) for i, c in enumerate(self.coefficients) if c != 0.0]
+        if not nonzero:
+            return 0, 0.0
+        if len(nonzero) == 1 and nonzero[0][0] in (2, 3):
+            return nonzero[0][0] - 1, float(nonzero[0][1])
+        return 3, 0.0
+
+    def array(self) -> np.ndarray:
+        return np.array(self.coefficients if self.coefficients else (0.0,), dtype=float)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        out = np.zeros_like(x)
+        for i, c in enumerate(self.coefficients):
+            out += c * (x * np.abs(x) if i == 2 else x**i)
+        return out
+
+
+@dataclass(frozen=True)
+class ModalSystem:
+    """Linear part as poles (rad/s) and receptance residues from the force and from the
+    nonlinear force to the response DOF (Eq. 2.86).  For the report's case both act at the
+    driving point and the two residue sets are equal."""
+
+    poles: np.ndarray
+    residues_force: np.ndarray
+    residues_nonlinear: np.ndarray = field(default=None)
+
+    def __post_init__(self) -> None:
+        p = np.atleast_1d(np.asarray(self.poles, dtype=complex))
+        a = np.atleast_1d(np.asarray(self.residues_force, dtype=complex))
+        b = a if self.residues_nonlinear is None else np.atleast_1d(np.asarray(self.residues_nonlinear, complex))
+        if not (p.shape == a.shape == b.shape):
+            raise InputError(f"poles {p.shape} and residues {a.shape}/{b.shape} must have the same length")
+        if np.any(p.imag <= 0) or np.any(p.real >= 0):
+            raise InputError("poles must be stable (negative real part) with positive imaginary parts")
+        object.__setattr__(self, "poles", p)
+        object.__setattr__(self, "residues_force", a)
+        object.__setattr__(self, "residues_nonlinear", b)
+
+    @classmethod
+    def sdof(cls, mass: float, damping: float, stiffness: float) -> "ModalSystem":
+        params = SdofParameters(mass, damping, stiffness)
+        lam, a = params.pole_residue()
+        return cls(np.array([lam]), np.array([a]))
+
+    @classmethod
+    def from_pole(cls, frequency_hz: float, damping_ratio: float, residue: complex) -> "ModalSystem":
+        return cls(np.array([complex(pole(frequency_hz, damping_ratio))]), np.array([complex(residue)]))
+
+    def mck(self) -> SdofParameters:
+        """m, c, k of a single-mode system (Eqs. 3.4-3.6)."""
+        if self.poles.size != 1:
+            raise InputError("m, c, k are defined for a single mode")
+        return mck_from_pole(self.poles[0], self.residues_force[0])
+
+    def receptance(self, frequencies_hz: np.ndarray) -> np.ndarray:
+        jw = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)[:, None]
+        a, lam = self.residues_force[None], self.poles[None]
+        return np.sum(a / (jw - lam) + np.conj(a) / (jw - np.conj(lam)), axis=1)

@@ -1,0 +1,72 @@
+"""Simulate the nonlinear system: the filter method (ramp invariant + Newton per sample) and
+the ODE method (compiled Dormand-Prince 5(4), or RK4), both in modal coordinates.
+
+Derivation of the filter method (the report's Eq. 2.91 has x and f swapped): the linear
+part maps the total force u = f + g(x) to x through second-order sections
+x(n) = sum_m b_m u(n - m) - sum_k a_k x(n - k).  Only b_0 u(n) = b_0 (f(n) + g(x(n))) involves
+the unknown sample, so x(n) solves x - b_0 g(x) = K(n), K collecting everything known.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ConvergenceError, InputError
+from . import _kernels
+from .discretize import modal_sections
+from .models import ModalSystem, Nonlinearity
+
+
+def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
+                    method: str = "ramp") -> np.ndarray:
+    """Response (m) at the nonlinear DOF to ``force`` (N) sampled every ``dt`` s."""
+    force = np.ascontiguousarray(force, dtype=float)
+    if force.ndim != 1 or not np.all(np.isfinite(force)):
+        raise InputError("force must be a finite 1-D array")
+    bf, a = modal_sections(system.poles, system.residues_force, dt, method)
+    x = np.empty_like(force)
+    kind, k_nl = nonlinearity.fast_form()
+    same_dof = np.array_equal(system.residues_force, system.residues_nonlinear)
+    status = -1
+    if same_dof and system.poles.size == 1 and kind < 3:
+        status = _kernels.filter_sdof(force, *bf[0], a[0, 1], a[0, 2], kind, k_nl, x)
+        if status >= 0:  # Newton could not step: retry with the safeguarded general loop
+            status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
+    elif same_dof:
+        status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
+    else:
+        bg, _ = modal_sections(system.poles, system.residues_nonlinear, dt, method)
+        status = _kernels.filter_nonlinear(force, bf, bg, a, nonlinearity.array(), x)
+    if status >= 0:
+        raise ConvergenceError(
+            f"filter method: no response at sample {status} (t = {status * dt:.6g} s): the softening spring "
+            f"is driven past its fold (x - b0 g(x) = K has no solution); lower the level or the nonlinearity")
+    return x
+
+
+def simulate_ode(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
+                 method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
+                 substeps: int = 4) -> np.ndarray:
+    """Response at the nonlinear DOF by integrating the ODE, force linear between samples."""
+    if np.any(system.residues_force != system.residues_nonlinear):
+        raise InputError("the ODE method needs the force and the nonlinearity at the same DOF")
+    # the same input as the filter method's triangle hold: it ramps in from 0 one sample
+    # before the first, so integrate from there and drop that sample
+    force = np.concatenate([[0.0], np.asarray(force, dtype=float)])
+    lam, a = system.poles, system.residues_force
+    x = np.empty_like(force)
+    if atol is None:
+        # state magnitude ~ |q| ~ force / |lambda|: absolute tolerance relative to that scale
+        atol = rtol * max(float(np.max(np.abs(force))), 1e-300) / float(np.max(np.abs(lam)))
+    if method == "dopri":
+        status, _ = _kernels.dopri_modal(force, dt, lam.real.copy(), lam.imag.copy(), a.real.copy(), a.imag.copy(),
+                                         nonlinearity.array(), rtol, atol, x)
+    elif method == "rk4":
+        status = _kernels.rk4_modal(force, dt, int(substeps), lam.real.copy(), lam.imag.copy(), a.real.copy(),
+                                    a.imag.copy(), nonlinearity.array(), x)
+    else:
+        raise InputError(f"unknown ODE method {method!r}; choose dopri or rk4")
+    if status >= 0:
+        raise ConvergenceError(f"ODE method: the solution diverged at sample {status - 1} "
+                               f"(t = {(status - 1) * dt:.6g} s): the softening spring is driven past its fold")
+    return x[1:]
