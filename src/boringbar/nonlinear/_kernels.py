@@ -4,7 +4,7 @@ A pure-Python reference of the filter loop lives in the tests.
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True, inline="always")
@@ -195,6 +195,90 @@ def filter_sdof(f, b0, b1, b2, a1, a2, kind, k_nl, x):  # pragma: no cover - com
         s2 = b2 * u - a2 * yr
         x[n] = y
     return -1
+
+
+@njit(cache=True)
+def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x):  # pragma: no cover - compiled
+    """:func:`filter_sdof` on several stretches of the record at once.
+
+    Chain c computes samples [starts[c], starts[c + 1]) after starting from rest ``warm``
+    samples earlier: a damped system forgets its initial state (the caller makes the
+    transient decay below rounding), and independent chains interleaved in one loop run
+    in parallel in the processor instead of waiting on one long dependency chain.
+    Returns -1 or the first index where no solution exists."""
+    n_chains = starts.size - 1
+    s1 = np.zeros(n_chains)
+    s2 = np.zeros(n_chains)
+    ys = np.zeros(n_chains)
+    gs = np.zeros(n_chains)
+    longest = 0
+    for c in range(n_chains):
+        longest = max(longest, starts[c + 1] - starts[c] + min(warm, starts[c]))
+    failed = f.size
+    for i in range(longest):
+        for c in range(n_chains):
+            begin = starts[c] - min(warm, starts[c])
+            n = begin + i
+            if n >= starts[c + 1]:
+                continue
+            fn = f[n]
+            known = b0 * fn + s1[c]
+            y = known + b0 * gs[c]
+            gy = 0.0
+            ok = False
+            for _ in range(8):
+                if kind == 1:
+                    ay = abs(y)
+                    gy = k_nl * y * ay
+                    dg = 2.0 * k_nl * ay
+                    ddg = 2.0 * k_nl
+                elif kind == 2:
+                    gy = k_nl * y * y * y
+                    dg = 3.0 * k_nl * y * y
+                    ddg = 6.0 * k_nl * abs(y)
+                else:
+                    gy = 0.0
+                    dg = 0.0
+                    ddg = 0.0
+                dphi = 1.0 - b0 * dg
+                if dphi <= 0.0:
+                    break
+                step = (y - b0 * gy - known) / dphi
+                y -= step
+                gy -= dg * step
+                if 0.5 * b0 * ddg * step * step <= 1e-13 * abs(y) * dphi + 1e-300:
+                    ok = True
+                    break
+            if not ok:
+                failed = min(failed, n)
+                continue
+            u = fn + gy
+            yr = b0 * u + s1[c]
+            s1[c] = b1 * u - a1 * yr + s2[c]
+            s2[c] = b2 * u - a2 * yr
+            ys[c] = y
+            gs[c] = gy
+            if n >= starts[c]:
+                x[n] = y
+    return -1 if failed == f.size else failed
+
+
+@njit(cache=True, parallel=True)
+def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups, x):  # pragma: no cover
+    """:func:`filter_sdof_chains` with the chains split into ``groups`` run on separate cores."""
+    n_chains = starts.size - 1
+    per = (n_chains + groups - 1) // groups
+    status = np.full(groups, -1)
+    for g in prange(groups):
+        lo = g * per
+        hi = min(n_chains, lo + per)
+        if lo < hi:
+            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts[lo : hi + 1], warm, x)
+    first = -1
+    for g in range(groups):
+        if status[g] >= 0 and (first < 0 or status[g] < first):
+            first = status[g]
+    return first
 
 
 @njit(cache=True)

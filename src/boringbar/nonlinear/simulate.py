@@ -9,12 +9,28 @@ the unknown sample, so x(n) solves x - b_0 g(x) = K(n), K collecting everything 
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ..errors import ConvergenceError, InputError
 from . import _kernels
 from .discretize import modal_sections
 from .models import ModalSystem, Nonlinearity
+
+
+CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
+CORES = max(1, min(2, os.cpu_count() or 1))  # groups of stretches on separate cores
+FORGET_DECADES = 17.0 # warm-up per stretch: the free response decays by 10^-17, below rounding
+
+
+def _forgetting_samples(system: ModalSystem, dt: float) -> int:
+    """Samples for the slowest mode's free response to decay by 10^-FORGET_DECADES.
+
+    Valid for the softening springs while the response stays well inside the fold: the
+    linearised system at any state is damped like the linear one to first order."""
+    decay = float(np.min(-system.poles.real))
+    return int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt)))
 
 
 def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
@@ -29,7 +45,11 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     same_dof = np.array_equal(system.residues_force, system.residues_nonlinear)
     status = -1
     if same_dof and system.poles.size == 1 and kind < 3:
-        status = _kernels.filter_sdof(force, *bf[0], a[0, 1], a[0, 2], kind, k_nl, x)
+        warm = _forgetting_samples(system, dt)
+        chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
+        starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
+        groups = min(CORES, chains)
+        status = _kernels.filter_sdof_parallel(force, *bf[0], a[0, 1], a[0, 2], kind, k_nl, starts, warm, groups, x)
         if status >= 0:  # Newton could not step: retry with the safeguarded general loop
             status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
     elif same_dof:

@@ -226,3 +226,31 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
     ax.legend(fontsize=8)
     paths.append(save_figure(fig, f"{prefix}_coherence.png"))
     return paths
+
+
+def plot_discretisation_errors(path: str | Path, f0: float = 555.675, zeta: float = 0.00966,
+                               fs: float = 10000.0) -> Path:
+    """Relative FRF error of each discretisation of one mode, as the mode moves towards Nyquist."""
+    from ..modal.poles import pole
+    from ..nonlinear.discretize import METHODS, frequency_response, modal_sections
+
+    ratios = np.linspace(0.02, 0.48, 47)            # f0 / fs
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for method in METHODS:
+        errors = []
+        for r in ratios:
+            lam = pole(r * fs, zeta)
+            res = -1j / (2 * lam.imag)
+            b, a = modal_sections(np.array([lam]), np.array([res]), 1 / fs, method)
+            f = np.linspace(0.5 * r * fs, min(1.5 * r * fs, 0.499 * fs), 400)
+            exact = res / (2j * np.pi * f - lam) + np.conj(res) / (2j * np.pi * f - np.conj(lam))
+            errors.append(np.max(np.abs(frequency_response(b, a, f, 1 / fs) / exact - 1)))
+        ax.semilogy(ratios, errors, lw=1.4, label=method)
+    ax.axvline(f0 / fs, color="0.5", ls=":", lw=1)
+    ax.text(f0 / fs, ax.get_ylim()[0] * 3, " report: 555.7 Hz at 10 kHz", fontsize=8, color="0.4")
+    ax.set_xlabel("mode frequency / sampling frequency")
+    ax.set_ylabel("max relative FRF error around the mode")
+    ax.set_title(f"discretisation of one mode (zeta = {zeta:.2%})")
+    ax.grid(True, which="both", alpha=0.4)
+    ax.legend()
+    return save_figure(fig, path)
