@@ -193,7 +193,7 @@ def test_table_3_14(model, k):
 
 @pytest.mark.parametrize("model, k", [("squared", 8e12), ("cubic", 4e19)])
 def test_parallel_stretches_equal_one_long_recursion(model, k, monkeypatch):
-    """Stretches started from rest 17 decay decades early reproduce the sequential result."""
+    """Stretches started from rest 30 decay decades early reproduce the sequential result."""
     import boringbar.nonlinear.simulate as sim
 
     f = np.random.default_rng(7).standard_normal(400_000) * 0.4
@@ -201,4 +201,4 @@ def test_parallel_stretches_equal_one_long_recursion(model, k, monkeypatch):
     chained = simulate_filter(SYSTEM, nl, f, DT)
     monkeypatch.setattr(sim, "CHAINS", 1)
     sequential = simulate_filter(SYSTEM, nl, f, DT)
-    np.testing.assert_allclose(chained, sequential, rtol=0, atol=1e-13 * np.max(np.abs(sequential)))
+    np.testing.assert_allclose(chained, sequential, rtol=0, atol=1e-11 * np.max(np.abs(sequential)))

@@ -198,13 +198,15 @@ def filter_sdof(f, b0, b1, b2, a1, a2, kind, k_nl, x):  # pragma: no cover - com
 
 
 @njit(cache=True)
-def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x):  # pragma: no cover - compiled
+def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail):  # pragma: no cover - compiled
     """:func:`filter_sdof` on several stretches of the record at once.
 
     Chain c computes samples [starts[c], starts[c + 1]) after starting from rest ``warm``
     samples earlier: a damped system forgets its initial state (the caller makes the
     transient decay below rounding), and independent chains interleaved in one loop run
     in parallel in the processor instead of waiting on one long dependency chain.
+    ``tail[c]`` receives chain c's last warm-up samples, to be compared with chain c - 1's
+    output there (the proof that the initial state was forgotten).
     Returns -1 or the first index where no solution exists."""
     n_chains = starts.size - 1
     s1 = np.zeros(n_chains)
@@ -260,11 +262,13 @@ def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x):  # p
             gs[c] = gy
             if n >= starts[c]:
                 x[n] = y
+            elif n >= starts[c] - tail.shape[1]:
+                tail[c, n - starts[c] + tail.shape[1]] = y
     return -1 if failed == f.size else failed
 
 
 @njit(cache=True, parallel=True)
-def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups, x):  # pragma: no cover
+def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups, x, tail):  # pragma: no cover
     """:func:`filter_sdof_chains` with the chains split into ``groups`` run on separate cores."""
     n_chains = starts.size - 1
     per = (n_chains + groups - 1) // groups
@@ -273,7 +277,8 @@ def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups
         lo = g * per
         hi = min(n_chains, lo + per)
         if lo < hi:
-            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts[lo : hi + 1], warm, x)
+            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts[lo : hi + 1], warm, x,
+                                           tail[lo:hi])
     first = -1
     for g in range(groups):
         if status[g] >= 0 and (first < 0 or status[g] < first):

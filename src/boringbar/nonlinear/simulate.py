@@ -21,7 +21,8 @@ from .models import ModalSystem, Nonlinearity
 
 CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
 CORES = max(1, min(2, os.cpu_count() or 1))  # groups of stretches on separate cores
-FORGET_DECADES = 17.0 # warm-up per stretch: the free response decays by 10^-17, below rounding
+CHECK_SAMPLES = 64    # samples at each stretch boundary compared with the previous stretch
+FORGET_DECADES = 30.0 # warm-up per stretch: the linear free response decays by 10^-30 (margin for the nonlinear)
 
 
 def _forgetting_samples(system: ModalSystem, dt: float) -> int:
@@ -31,6 +32,25 @@ def _forgetting_samples(system: ModalSystem, dt: float) -> int:
     linearised system at any state is damped like the linear one to first order."""
     decay = float(np.min(-system.poles.real))
     return int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt)))
+
+
+def _chained(force, b, a, kind, k_nl, warm, x) -> int:
+    """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
+    on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles."""
+    while True:
+        chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
+        starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
+        tail = np.zeros((chains, CHECK_SAMPLES))
+        status = _kernels.filter_sdof_parallel(force, b[0], b[1], b[2], a[1], a[2], kind, k_nl, starts, warm,
+                                               min(CORES, chains), x, tail)
+        if status >= 0 or chains == 1:
+            return status
+        peak = float(np.max(np.abs(x))) or 1.0
+        mismatch = max(float(np.max(np.abs(tail[c] - x[starts[c] - CHECK_SAMPLES : starts[c]])))
+                       for c in range(1, chains))
+        if mismatch <= 1e-12 * peak:  # the per-sample Newton tolerance, times the resonance gain
+            return status
+        warm *= 2
 
 
 def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
@@ -45,11 +65,7 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     same_dof = np.array_equal(system.residues_force, system.residues_nonlinear)
     status = -1
     if same_dof and system.poles.size == 1 and kind < 3:
-        warm = _forgetting_samples(system, dt)
-        chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
-        starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
-        groups = min(CORES, chains)
-        status = _kernels.filter_sdof_parallel(force, *bf[0], a[0, 1], a[0, 2], kind, k_nl, starts, warm, groups, x)
+        status = _chained(force, bf[0], a[0], kind, k_nl, _forgetting_samples(system, dt), x)
         if status >= 0:  # Newton could not step: retry with the safeguarded general loop
             status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
     elif same_dof:
