@@ -14,6 +14,8 @@ import time
 
 import numpy as np
 
+from _timing import best_time
+
 from boringbar.beam.fe import FiniteElementModel
 from boringbar.beam.solver import natural_modes
 from boringbar.cli import main
@@ -23,14 +25,6 @@ PRESET = "elastic-6-M8"
 TARGETS = (1e-6, 1e-8, 1e-9)
 REPEATS = 5
 
-
-def best_time(fn, repeats: int = REPEATS) -> float:
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def run_cli() -> None:

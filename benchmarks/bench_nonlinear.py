@@ -15,6 +15,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.signal import lfilter
 
+from _timing import best_time
+
 from boringbar.nonlinear.discretize import mode_section
 from boringbar.nonlinear.experiment import REPORT_KC, REPORT_KS, level_sweep
 from boringbar.nonlinear.models import ModalSystem, Nonlinearity
@@ -25,14 +27,6 @@ FS = 10000.0
 N = 8_202_240
 
 
-def best(fn, repeats=3):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
 
 def main() -> None:
     rng = np.random.default_rng(1)
@@ -40,8 +34,8 @@ def main() -> None:
     squared = Nonlinearity.named("squared", REPORT_KS)
     simulate_filter(SYSTEM, squared, force[:1000], 1 / FS)   # compile
     b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], 1 / FS, "ramp")
-    t_lfilter = best(lambda: lfilter(b, a, force))
-    t_filter = best(lambda: simulate_filter(SYSTEM, squared, force, 1 / FS))
+    t_lfilter = best_time(lambda: lfilter(b, a, force))
+    t_filter = best_time(lambda: simulate_filter(SYSTEM, squared, force, 1 / FS))
     print(f"filter method, signed square, {N / 1e6:.1f} M samples: {t_filter:.3f} s; lfilter (linear) "
           f"{t_lfilter:.3f} s -> ratio {t_lfilter / t_filter:.2f} (bar >= 0.4)")
 
@@ -51,7 +45,7 @@ def main() -> None:
     reference = simulate_ode(SYSTEM, cubic, f, 1 / FS, rtol=1e-11)
     ours = simulate_ode(SYSTEM, cubic, f, 1 / FS)
     err_ours = np.sqrt(np.mean((ours - reference) ** 2)) / np.std(reference)
-    t_ours = best(lambda: simulate_ode(SYSTEM, cubic, force * 0.25, 1 / FS), repeats=1)
+    t_ours = best_time(lambda: simulate_ode(SYSTEM, cubic, force * 0.25, 1 / FS), repeats=1)
     p = SYSTEM.mck()
     t = np.arange(n) / FS
     padded_t = np.concatenate([[-1 / FS], t])

@@ -25,6 +25,8 @@ import numpy as np
 import scipy.fft
 import scipy.signal as ss
 
+from _timing import best_time
+
 from boringbar.io.uff import Function58, axis_for, write_uff
 from boringbar.signals import burst_random
 from boringbar.spectral import estimate
@@ -84,14 +86,6 @@ print(json.dumps({"rss_mb": peak_rss_mb(), "rss_imports_mb": rss_imports, "secon
 """ % NFFT
 
 
-def best(fn, repeats=3):
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
-
 
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
@@ -111,14 +105,14 @@ def main() -> None:
     dofs = (Dof(6, -2), Dof(6, -1)) + tuple(Dof(p // 2 + 1, -2 if p % 2 == 0 else -1) for p in range(N_RESP))
     td = TimeData(data, 1 / FS, dofs, ("force", "force") + ("acceleration",) * N_RESP)
     estimate(TimeData(data[:, : 4 * NFFT], td.dt, td.dofs, td.quantities), NFFT)  # compile
-    t_engine = best(lambda: estimate(td, NFFT))
+    t_engine = best_time(lambda: estimate(td, NFFT))
 
     def bare_rfft():
         for start in range(0, BLOCKS, 8):
             frames = data[:, start * NFFT : (start + 8) * NFFT].reshape(16, -1, NFFT).transpose(1, 0, 2)
             scipy.fft.rfft(frames, axis=-1)
 
-    t_rfft = best(bare_rfft)
+    t_rfft = best_time(bare_rfft)
 
     def scipy_pairs():
         kw = dict(fs=FS, window="boxcar", nperseg=NFFT, noverlap=0, detrend=False)
@@ -130,7 +124,7 @@ def main() -> None:
             for q in range(2):
                 ss.csd(data[q], data[p], **kw)
 
-    t_scipy = best(scipy_pairs, repeats=1)
+    t_scipy = best_time(scipy_pairs, repeats=1)
     print(f"in memory: engine {t_engine:.2f} s, bare batched rfft {t_rfft:.2f} s -> ratio engine/rfft "
           f"{t_engine / t_rfft:.2f} (bar <= 1.5)")
     print(f"scipy.signal.csd/welch for the 45 needed pairs {t_scipy:.2f} s -> engine is {t_scipy / t_engine:.1f}x "

@@ -149,57 +149,9 @@ def filter_driving_point(f, b, a, kind, k_nl, c, x):  # pragma: no cover - compi
     return -1
 
 
-@njit(cache=True, fastmath=False)
-def filter_sdof(f, b0, b1, b2, a1, a2, kind, k_nl, x):  # pragma: no cover - compiled
-    """The driving-point filter method for one mode with scalar states (the hot path).
-
-    kind 0, 1, 2 as in :func:`filter_driving_point`; returns -1 or the failing index."""
-    s1 = 0.0
-    s2 = 0.0
-    y = 0.0
-    gy = 0.0
-    for n in range(f.size):
-        fn = f[n]
-        known = b0 * fn + s1
-        y = known + b0 * gy
-        ok = False
-        for _ in range(8):
-            if kind == 1:
-                ay = abs(y)
-                gy = k_nl * y * ay
-                dg = 2.0 * k_nl * ay
-                ddg = 2.0 * k_nl
-            elif kind == 2:
-                gy = k_nl * y * y * y
-                dg = 3.0 * k_nl * y * y
-                ddg = 6.0 * k_nl * abs(y)
-            else:
-                gy = 0.0
-                dg = 0.0
-                ddg = 0.0
-            dphi = 1.0 - b0 * dg
-            if dphi <= 0.0:
-                break
-            step = (y - b0 * gy - known) / dphi
-            y -= step
-            gy -= dg * step
-            # Newton's error after this step ~ b0 g'' step^2 / (2 phi'): accept below 1e-13 |y|
-            if 0.5 * b0 * ddg * step * step <= 1e-13 * abs(y) * dphi + 1e-300:
-                ok = True
-                break
-        if not ok:
-            return n
-        u = fn + gy
-        yr = b0 * u + s1
-        s1 = b1 * u - a1 * yr + s2
-        s2 = b2 * u - a2 * yr
-        x[n] = y
-    return -1
-
-
 @njit(cache=True)
 def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail):  # pragma: no cover - compiled
-    """:func:`filter_sdof` on several stretches of the record at once.
+    """The driving-point filter method for one mode (scalar states), on several stretches at once.
 
     Chain c computes samples [starts[c], starts[c + 1]) after starting from rest ``warm``
     samples earlier: a damped system forgets its initial state (the caller makes the
