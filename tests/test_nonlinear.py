@@ -202,3 +202,16 @@ def test_parallel_stretches_equal_one_long_recursion(model, k, monkeypatch):
     monkeypatch.setattr(sim, "CHAINS", 1)
     sequential = simulate_filter(SYSTEM, nl, f, DT)
     np.testing.assert_allclose(chained, sequential, rtol=0, atol=1e-11 * np.max(np.abs(sequential)))
+
+
+def test_callable_restoring_force_matches_the_polynomial():
+    from boringbar.nonlinear.simulate import simulate_filter_callable
+
+    f = np.random.default_rng(4).standard_normal(20_000) * 0.3
+    poly = simulate_filter(SYSTEM, Nonlinearity.named("cubic", 4e19), f, DT)
+    callable_ = simulate_filter_callable(SYSTEM, lambda x: 4e19 * x * x * x, f, DT)
+    np.testing.assert_allclose(callable_, poly, rtol=0, atol=1e-10 * np.max(np.abs(poly)))
+    tanh = simulate_filter_callable(SYSTEM, lambda x: 1e5 * np.tanh(x / 1e-8) * 1e-8 - 1e5 * x, f, DT)
+    assert np.all(np.isfinite(tanh))
+    with pytest.raises(InputError, match="cannot be compiled"):
+        simulate_filter_callable(SYSTEM, lambda x: {"a": x}["a"] * object(), f, DT)

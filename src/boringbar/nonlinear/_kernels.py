@@ -407,3 +407,43 @@ def rk4_modal(f, dt, substeps, lam_re, lam_im, a_re, a_im, c, x):  # pragma: no 
         if not np.isfinite(x[n + 1]):
             return n + 1
     return -1
+
+
+@njit(cache=False)
+def filter_callable(f, b, a, g, dg, x):  # pragma: no cover - compiled per callable
+    """Filter method with a user restoring force g (and derivative dg), both compiled."""
+    n_modes = a.shape[0]
+    s1 = np.zeros(n_modes)
+    s2 = np.zeros(n_modes)
+    b0 = 0.0
+    for r in range(n_modes):
+        b0 += b[r, 0]
+    y = 0.0
+    gy = 0.0
+    for n in range(f.size):
+        known = b0 * f[n]
+        for r in range(n_modes):
+            known += s1[r]
+        y = known + b0 * gy
+        ok = False
+        for _ in range(50):
+            gy = g(y)
+            d = dg(y)
+            dphi = 1.0 - b0 * d
+            if dphi <= 0.0:
+                break
+            step = (y - b0 * gy - known) / dphi
+            y -= step
+            if abs(step) <= 1e-14 * (abs(y) + 1e-300):
+                ok = True
+                break
+        if not ok:
+            return n
+        gy = g(y)
+        u = f[n] + gy
+        for r in range(n_modes):
+            yr = b[r, 0] * u + s1[r]
+            s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
+            s2[r] = b[r, 2] * u - a[r, 2] * yr
+        x[n] = y
+    return -1

@@ -80,6 +80,39 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     return x
 
 
+def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: float, dg=None,
+                             method: str = "ramp") -> np.ndarray:
+    """Filter method for any restoring force ``g(x)`` (N, with x in m) at the driving point.
+
+    ``g`` (and ``dg``, its derivative; numerical if omitted) are compiled with numba when
+    they can be (plain arithmetic and math/numpy functions); otherwise an InputError says so.
+    """
+    from numba import njit
+
+    if not np.array_equal(system.residues_force, system.residues_nonlinear):
+        raise InputError("a callable restoring force is supported at the driving point only")
+    try:
+        g_c = njit(g)
+        if dg is None:
+            def dg(y, _g=g_c):  # central difference on the compiled g
+                h = 1e-7 * abs(y) + 1e-14
+                return (_g(y + h) - _g(y - h)) / (2.0 * h)
+        dg_c = njit(dg)
+        g_c(0.0)
+        dg_c(0.0)
+    except Exception as exc:  # numba's typing errors are long: report one line
+        raise InputError(f"the restoring force cannot be compiled by numba ({type(exc).__name__}); "
+                         "write it with plain arithmetic and math functions") from None
+    force = np.ascontiguousarray(force, dtype=float)
+    b, a = modal_sections(system.poles, system.residues_force, dt, method)
+    x = np.empty_like(force)
+    status = _kernels.filter_callable(force, b, a, g_c, dg_c, x)
+    if status >= 0:
+        raise ConvergenceError(f"filter method: no response at sample {status} (t = {status * dt:.6g} s): "
+                               "the restoring force has no solution there (past a fold)")
+    return x
+
+
 def simulate_ode(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
                  method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
                  substeps: int = 4) -> np.ndarray:
