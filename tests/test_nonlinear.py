@@ -105,17 +105,19 @@ def test_kernel_matches_plain_python(model, k):
                                rtol=1e-9, atol=1e-18)
 
 
-@pytest.mark.parametrize("model, k, fs, bound", [("cubic", 4e19, 10000.0, 1e-3), ("squared", 8e12, 20000.0, 1e-3),
-                                                 ("squared", 8e12, 10000.0, 6e-3)])
-def test_filter_and_ode_agree(model, k, fs, bound):
-    """Same input: agreement to 1e-3 RMS where the sampling resolves the nonlinear force.
+@pytest.mark.parametrize("model, k, hold, fs, bound", [
+    ("cubic", 4e19, "quadratic", 10000.0, 1e-3), ("squared", 8e12, "quadratic", 10000.0, 1e-3),
+    ("cubic", 4e19, "linear", 10000.0, 1e-3), ("squared", 8e12, "linear", 20000.0, 1e-3),
+    ("squared", 8e12, "linear", 10000.0, 6e-3)])
+def test_filter_and_ode_agree(model, k, hold, fs, bound):
+    """Same input: within 1e-3 RMS with the quadratic hold of the nonlinear force at 10 kHz.
 
-    The signed square has a kink at x = 0 that the ramp-invariant assumption (total force
-    linear between samples) does not follow: at 10 kHz it differs by 0.45 %, at 20 kHz 0.08 %.
+    The report's linear hold assumes the total force linear between samples; the signed
+    square's kink at x = 0 breaks that: 0.45 % at 10 kHz (0.08 % at 20 kHz).
     """
     f = np.random.default_rng(0).standard_normal(100_000) * 0.1
     nl = Nonlinearity.named(model, k)
-    xf = simulate_filter(SYSTEM, nl, f, 1 / fs)
+    xf = simulate_filter(SYSTEM, nl, f, 1 / fs, hold=hold)
     xo = simulate_ode(SYSTEM, nl, f, 1 / fs)
     assert np.sqrt(np.mean((xf - xo) ** 2)) / np.std(xo) < bound
     rk4 = simulate_ode(SYSTEM, nl, f, 1 / fs, method="rk4", substeps=8)

@@ -249,7 +249,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     knl = args.knl if args.knl is not None else {"squared": REPORT_KS, "cubic": REPORT_KC, "linear": 0.0}[args.model]
     result = level_sweep(system, Nonlinearity.named(args.model, knl), args.levels, args.method, args.fs, args.nfft,
                          args.averages, tuple(args.band), args.reading, args.seed, args.model,
-                         progress=Progress(f"simulating {args.model} ({args.method})"))
+                         progress=Progress(f"simulating {args.model} ({args.method})"), hold=args.hold)
     out = result.as_dict()
     if args.plot:
         from .report.plots import plot_level_sweep
@@ -354,6 +354,9 @@ def build_parser() -> argparse.ArgumentParser:
     sim = sub.add_parser("simulate", help="nonlinear clamp: level sweep by the filter or ODE method")
     sim.add_argument("--model", choices=("linear", "squared", "cubic"), default="squared")
     sim.add_argument("--method", choices=("filter", "ode"), default="filter")
+    sim.add_argument("--hold", choices=("linear", "quadratic"), default="linear",
+                     help="filter method: the report's linear hold of the total force, or a quadratic hold of "
+                          "the nonlinear force (more accurate)")
     sim.add_argument("--mass", type=float, help="kg (with --damping and --stiffness instead of a pole)")
     sim.add_argument("--damping", type=float, help="N s/m")
     sim.add_argument("--stiffness", type=float, help="N/m")

@@ -447,3 +447,52 @@ def filter_callable(f, b, a, g, dg, x):  # pragma: no cover - compiled per calla
             s2[r] = b[r, 2] * u - a[r, 2] * yr
         x[n] = y
     return -1
+
+
+@njit(cache=True)
+def filter_quadratic_hold(f, p, r0, r1, wm, w0, w1, res, kind, k_nl, c, x):  # pragma: no cover - compiled
+    """Filter method in complex modal states with the force held linearly (ramp invariant)
+    and the nonlinear force held quadratically through its last three samples.
+
+    q_n = p q_{n-1} + r0 f_{n-1} + r1 f_n + wm g_{n-2} + w0 g_{n-1} + w1 g_n,
+    x_n = sum 2 Re(A q_n); x_n - B g(x_n) = K with B = sum 2 Re(A w1).  Returns -1 or the
+    index where no solution exists."""
+    n_modes = p.size
+    q = np.zeros(n_modes, dtype=np.complex128)
+    qk = np.zeros(n_modes, dtype=np.complex128)
+    big_b = 0.0
+    for r in range(n_modes):
+        big_b += 2.0 * (res[r] * w1[r]).real
+    f_prev = 0.0
+    g1 = 0.0
+    g2 = 0.0
+    gy = 0.0
+    for n in range(f.size):
+        known = 0.0
+        for r in range(n_modes):
+            qk[r] = p[r] * q[r] + r0[r] * f_prev + r1[r] * f[n] + wm[r] * g2 + w0[r] * g1
+            known += 2.0 * (res[r] * qk[r]).real
+        y = known + big_b * gy
+        ok = False
+        for _ in range(30):
+            gy = _g_fast(kind, k_nl, c, y)
+            dphi = 1.0 - big_b * _dg_fast(kind, k_nl, c, y)
+            if dphi <= 0.0:
+                break
+            step = (y - big_b * gy - known) / dphi
+            y -= step
+            if abs(step) <= 1e-14 * abs(y) or step == 0.0:
+                ok = True
+                break
+        if not ok:
+            return n
+        gy = _g_fast(kind, k_nl, c, y)
+        out = 0.0
+        for r in range(n_modes):
+            q[r] = qk[r] + w1[r] * gy
+            out += 2.0 * (res[r] * q[r]).real
+        x[n] = out
+        g2 = g1
+        g1 = gy
+        f_prev = f[n]
+    return -1

@@ -53,3 +53,22 @@ def frequency_response(b: np.ndarray, a: np.ndarray, frequencies_hz: np.ndarray,
     num = b[None, :, 0] + b[None, :, 1] * z1 + b[None, :, 2] * z1**2
     den = a[None, :, 0] + a[None, :, 1] * z1 + a[None, :, 2] * z1**2
     return np.sum(num / den, axis=1)
+
+
+def quadratic_hold_weights(lam: np.ndarray, dt: float) -> tuple[np.ndarray, ...]:
+    """Exact one-step weights of q' = l q + u for the modal state q.
+
+    With I_k = int_0^T exp(l (T - t)) t^k dt: p = exp(l T); the force held linearly
+    between f_{n-1} and f_n gives r0 = I0 - I1/T, r1 = I1/T; the nonlinear force held by
+    the parabola through g_{n-2}, g_{n-1}, g_n (at t = -T, 0, T) gives
+    wm = (I2 - T I1)/(2T^2), w0 = -(I2 - T^2 I0)/T^2, w1 = (I2 + T I1)/(2T^2).
+    """
+    lam = np.asarray(lam, dtype=complex)
+    t = float(dt)
+    e = np.exp(lam * t)
+    j0 = (e - 1.0) / lam
+    j1 = (t * e - j0) / lam
+    j2 = (t * t * e - 2.0 * j1) / lam
+    i0, i1, i2 = j0, t * j0 - j1, t * t * j0 - 2.0 * t * j1 + j2
+    return (e, i0 - i1 / t, i1 / t, (i2 - t * i1) / (2 * t * t), -(i2 - t * t * i0) / (t * t),
+            (i2 + t * i1) / (2 * t * t))

@@ -68,7 +68,8 @@ def gaussian_force(n: int, level: float, reading: str, seed: int) -> np.ndarray:
 
 def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_LEVELS, method: str = "filter",
                 fs: float = 10000.0, nfft: int = 20480, averages: int = 800, band: tuple[float, float] = (450.0, 650.0),
-                reading: str = "std", seed: int = 1, model_name: str = "", progress=None) -> SweepResult:
+                reading: str = "std", seed: int = 1, model_name: str = "", progress=None,
+                hold: str = "linear") -> SweepResult:
     """Simulate every level, estimate H1 (receptance) and coherence, fit one mode in ``band``."""
     hop = nfft // 2
     n = nfft + (averages - 1) * hop
@@ -79,7 +80,7 @@ def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_L
     for k, level in enumerate(levels):
         force = gaussian_force(n, level, reading, seed)
         t0 = time.perf_counter()
-        x = simulate_filter(system, nonlinearity, force, dt) if method == "filter" else simulate_ode(
+        x = simulate_filter(system, nonlinearity, force, dt, hold=hold) if method == "filter" else simulate_ode(
             system, nonlinearity, force, dt)
         sim_seconds += time.perf_counter() - t0
         est = SpectralEstimator(fs, nfft, 1, 1, "hann", overlap=0.5)
