@@ -217,3 +217,22 @@ def test_callable_restoring_force_matches_the_polynomial():
     assert np.all(np.isfinite(tanh))
     with pytest.raises(InputError, match="cannot be compiled"):
         simulate_filter_callable(SYSTEM, lambda x: {"a": x}["a"] * object(), f, DT)
+
+
+def test_simulate_cli_contract(capsys, tmp_path):
+    import json
+
+    from boringbar.cli import main
+
+    assert main(["simulate", "--model", "cubic", "--averages", "20", "--levels", "0.1", "0.4", "--json",
+                 "--plot", str(tmp_path / "sim")]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["samples"] == 20480 + 19 * 10240 and data["simulation_seconds"] > 0
+    assert [set(lv) >= {"level", "frequency_hz", "damping_ratio", "coherence_min"} for lv in data["levels"]] == [True] * 2
+    assert data["levels"][0]["frequency_hz"] > data["levels"][1]["frequency_hz"]
+    assert (tmp_path / "sim_frf.png").exists() and (tmp_path / "sim_coherence.png").exists()
+    assert main(["simulate", "--mass", "1.431", "--damping", "96.503", "--stiffness", "17.44e6", "--model", "linear",
+                 "--averages", "10", "--levels", "0.1"]) == 0
+    assert "555.6" in capsys.readouterr().out
+    assert main(["simulate", "--levels", "50", "--averages", "4"]) == 2
+    assert "past its fold" in capsys.readouterr().err

@@ -245,7 +245,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise BoringBarError("give all of --mass, --damping and --stiffness, or none")
         system = ModalSystem.sdof(args.mass, args.damping, args.stiffness)
     else:
-        system = ModalSystem.from_pole(args.f0, args.zeta, complex(args.residue.replace(" ", "")))
+        try:
+            residue = complex(args.residue.replace(" ", ""))
+        except ValueError:
+            raise BoringBarError(f"--residue {args.residue!r} is not a complex number (e.g. -1.001e-4j)") from None
+        system = ModalSystem.from_pole(args.f0, args.zeta, residue)
     knl = args.knl if args.knl is not None else {"squared": REPORT_KS, "cubic": REPORT_KC, "linear": 0.0}[args.model]
     result = level_sweep(system, Nonlinearity.named(args.model, knl), args.levels, args.method, args.fs, args.nfft,
                          args.averages, tuple(args.band), args.reading, args.seed, args.model,
