@@ -98,6 +98,15 @@ def _dg_fast(kind, k, c, y):
     return _dg(c, y)
 
 
+@njit(cache=True, inline="always")
+def _advance(b, a, s1, s2, u):
+    """Feed input u through every mode's second-order section (transposed direct form II)."""
+    for r in range(a.shape[0]):
+        yr = b[r, 0] * u + s1[r]
+        s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
+        s2[r] = b[r, 2] * u - a[r, 2] * yr
+
+
 @njit(cache=True)
 def filter_driving_point(f, b, a, kind, k_nl, c, x):  # pragma: no cover - compiled
     """Filter method when force and nonlinearity act at the response DOF: one section per
@@ -140,11 +149,7 @@ def filter_driving_point(f, b, a, kind, k_nl, c, x):  # pragma: no cover - compi
             if not ok:
                 return n
             gy = _g_fast(kind, k_nl, c, y)
-        u = f[n] + gy
-        for r in range(n_modes):
-            yr = b[r, 0] * u + s1[r]
-            s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
-            s2[r] = b[r, 2] * u - a[r, 2] * yr
+        _advance(b, a, s1, s2, f[n] + gy)
         x[n] = y
     return -1
 
@@ -440,11 +445,7 @@ def filter_callable(f, b, a, g, dg, x):  # pragma: no cover - compiled per calla
         if not ok:
             return n
         gy = g(y)
-        u = f[n] + gy
-        for r in range(n_modes):
-            yr = b[r, 0] * u + s1[r]
-            s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
-            s2[r] = b[r, 2] * u - a[r, 2] * yr
+        _advance(b, a, s1, s2, f[n] + gy)
         x[n] = y
     return -1
 
