@@ -275,6 +275,29 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- rig
+def _cmd_rig(args: argparse.Namespace) -> int:
+    from .rig.clamp import SETUP_1, as_dict, calibrate, comparison
+
+    model = calibrate(SETUP_1) if args.action == "calibrate" else SETUP_1
+    rows = comparison(model)
+    if args.json:
+        print(json.dumps({"parameters": as_dict(model), "comparison": rows}, indent=2))
+        return 0
+    print(f"clamp joint ({'fitted now' if args.action == 'calibrate' else 'stored'}): kt = {model.kt:.4g} N/m, "
+          f"kr = {model.kr_major:.4g} / {model.kr_minor:.4g} N m/rad along/across {model.angle_deg:.1f} deg, "
+          f"F_half = {model.preload_half:.4g} N ({model.screw})")
+    body = []
+    for r in rows:
+        f, ft, a, at = r["frequency_hz"], r["report_frequency_hz"], r["angle_deg"], r["report_angle_deg"]
+        body.append((f"{r['torque_Nm']:g}", *(f"{x:.2f}" for x in (f[0], ft[0])), f"{100 * (f[0] / ft[0] - 1):+.2f}%",
+                     *(f"{x:.1f}" for x in (a[0], at[0])), *(f"{x:.2f}" for x in (f[1], ft[1])),
+                     f"{100 * (f[1] / ft[1] - 1):+.2f}%", *(f"{x:.1f}" for x in (a[1], at[1]))))
+    print(format_table(("torque", "f1 twin", "f1 report", "dev", "angle1", "report", "f2 twin", "f2 report", "dev",
+                        "angle2", "report"), body, "setup 1, level 1: twin against Tables 3.2 and 3.7"))
+    return 0
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -379,6 +402,12 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--plot", metavar="PREFIX", help="write PREFIX_frf.png and PREFIX_coherence.png")
     sim.add_argument("--json", action="store_true")
     sim.set_defaults(func=_cmd_simulate)
+
+    rig = sub.add_parser("rig", help="the digital twin of the test rig")
+    rig.add_argument("action", choices=("calibrate", "show"),
+                     help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration")
+    rig.add_argument("--json", action="store_true")
+    rig.set_defaults(func=_cmd_rig)
 
     rep = sub.add_parser("reproduce", help="reproduce the report's tables")
     rep.add_argument("what", choices=("analytical",))
