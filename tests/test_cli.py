@@ -118,3 +118,10 @@ def test_usage_errors_are_one_line(argv):
     proc = subprocess.run([sys.executable, "-m", "boringbar", *argv], capture_output=True, text=True)
     assert proc.returncode == 2 and proc.stdout == ""
     assert proc.stderr.count("\n") == 1 and "error:" in proc.stderr
+
+
+def test_beam_plot_writes_the_mode_shapes(capsys, tmp_path):
+    path = tmp_path / "shapes.png"
+    assert main(["beam", "--preset", "pinned-6", "--plot", str(path)]) == 0
+    assert f"wrote {path}" in capsys.readouterr().out
+    assert path.stat().st_size > 20000

@@ -48,8 +48,17 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     results = {
         d: natural_modes(model, d, args.modes, args.theory, args.kappa, args.shapes) for d in DIRECTIONS
     }
+    plot = None
+    if args.plot:
+        from .report.plots import plot_beam_shapes
+
+        shaped = results if args.shapes else {
+            d: natural_modes(model, d, args.modes, args.theory, args.kappa, 201) for d in DIRECTIONS}
+        plot = plot_beam_shapes(shaped, args.plot, f"{model.name or args.config}: {args.theory}")
     if args.json:
         out = {"theory": args.theory, "model": model.name or (args.config or ""), "directions": {}}
+        if plot:
+            out["plot"] = str(plot)
         for d, m in results.items():
             entry = {"frequencies_hz": [float(f) for f in m.frequencies_hz]}
             if m.shapes is not None:
@@ -63,6 +72,8 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     ]
     title = f"{model.name or args.config}: {args.theory} natural frequencies"
     print(format_table(("mode", "y (cutting speed) [Hz]", "x (cutting depth) [Hz]"), rows, title))
+    if plot:
+        print(f"wrote {plot}")
     if args.shapes:
         for d, m in results.items():
             print(f"\nmode shapes in {d} (normalised, max |u| = 1):")
@@ -326,6 +337,7 @@ def build_parser() -> argparse.ArgumentParser:
     beam.add_argument("--kappa", type=_kappa, default="cowper-circle",
                       help="Timoshenko shear coefficient: a number, cowper-circle (default) or cowper-rectangle")
     beam.add_argument("--shapes", type=_positive_int, metavar="NPTS", help="sample mode shapes on NPTS stations")
+    beam.add_argument("--plot", metavar="FILE.png", help="plot the mode shapes of both planes")
     beam.add_argument("--json", action="store_true", help="machine-readable output")
     beam.set_defaults(func=_cmd_beam)
 

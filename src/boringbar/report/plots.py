@@ -254,3 +254,20 @@ def plot_discretisation_errors(path: str | Path, f0: float = 555.675, zeta: floa
     ax.grid(True, which="both", alpha=0.4)
     ax.legend()
     return save_figure(fig, path)
+
+
+def plot_beam_shapes(results: dict, path: str | Path, title: str = "") -> Path:
+    """Analytical mode shapes of each bending plane (Figs. 3.21-3.23 style), with the supports."""
+    fig, axes = plt.subplots(1, len(results), figsize=(5.2 * len(results), 4.0), sharey=True, squeeze=False)
+    for ax, (direction, modes) in zip(axes[0], results.items()):
+        for r, (f, u) in enumerate(zip(modes.frequencies_hz, modes.shapes)):
+            ax.plot(modes.z, u, lw=1.3, label=f"mode {r + 1}: {f:.1f} Hz")
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set_xlabel("Feed direction z [m]")
+        ax.set_title(f"bending in {direction} ({'cutting speed' if direction == 'y' else 'cutting depth'})")
+        ax.grid(True, alpha=0.4)
+        ax.legend(fontsize=8)
+    axes[0][0].set_ylabel("Normalised mode shape")
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)
