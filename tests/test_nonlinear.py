@@ -236,3 +236,15 @@ def test_simulate_cli_contract(capsys, tmp_path):
     assert "555.6" in capsys.readouterr().out
     assert main(["simulate", "--levels", "50", "--averages", "4"]) == 2
     assert "past its fold" in capsys.readouterr().err
+
+
+def test_ode_and_filter_agree_with_force_and_nonlinearity_at_different_dofs():
+    lam = np.array([SYSTEM.poles[0], ModalSystem.from_pole(700.0, 0.01, -1e-4j).poles[0]])
+    system = ModalSystem(lam, np.array([-0.6e-4j, 0.4e-4j]), np.array([-1.0e-4j, -0.5e-4j]))
+    f = np.random.default_rng(8).standard_normal(50_000) * 0.1
+    nl = Nonlinearity.named("cubic", 4e19)
+    xf = simulate_filter(system, nl, f, DT)
+    xo = simulate_ode(system, nl, f, DT)
+    assert np.sqrt(np.mean((xf - xo) ** 2)) / np.std(xo) < 2e-3
+    xl = simulate_ode(system, Nonlinearity(()), f, DT, rtol=1e-10)
+    np.testing.assert_allclose(xl, simulate_filter(system, Nonlinearity(()), f, DT), atol=1e-8 * np.std(xl))

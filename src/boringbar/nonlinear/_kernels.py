@@ -301,34 +301,37 @@ _B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 /
 
 
 @njit(cache=True, inline="always")
-def _rhs(state, lam_re, lam_im, a_re, a_im, c, u_ext, out):
-    """Modal first-order form: q_r' = l_r q_r + u, x = sum 2 Re(A_r q_r), u = f + g(x)."""
+def _rhs(state, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, u_ext, out):
+    """Modal first-order form with a force path and a nonlinear-force path per mode:
+    qf' = l qf + Af f,  qg' = l qg + Ag g(x),  x = sum 2 Re(qf + qg)  (state: 4 reals a mode)."""
     n = lam_re.size
     x = 0.0
     for r in range(n):
-        x += 2.0 * (a_re[r] * state[2 * r] - a_im[r] * state[2 * r + 1])
-    u = u_ext + _g(c, x)
+        x += 2.0 * (state[4 * r] + state[4 * r + 2])
+    gx = _g(c, x)
     for r in range(n):
-        qr, qi = state[2 * r], state[2 * r + 1]
-        out[2 * r] = lam_re[r] * qr - lam_im[r] * qi + u
-        out[2 * r + 1] = lam_re[r] * qi + lam_im[r] * qr
+        fr, fi, gr, gi = state[4 * r], state[4 * r + 1], state[4 * r + 2], state[4 * r + 3]
+        out[4 * r] = lam_re[r] * fr - lam_im[r] * fi + af_re[r] * u_ext
+        out[4 * r + 1] = lam_re[r] * fi + lam_im[r] * fr + af_im[r] * u_ext
+        out[4 * r + 2] = lam_re[r] * gr - lam_im[r] * gi + ag_re[r] * gx
+        out[4 * r + 3] = lam_re[r] * gi + lam_im[r] * gr + ag_im[r] * gx
 
 
 @njit(cache=True, inline="always")
-def _output(state, a_re, a_im):
+def _output(state):
     x = 0.0
-    for r in range(a_re.size):
-        x += 2.0 * (a_re[r] * state[2 * r] - a_im[r] * state[2 * r + 1])
+    for r in range(state.size // 4):
+        x += 2.0 * (state[4 * r] + state[4 * r + 2])
     return x
 
 
 @njit(cache=True)
-def dopri_modal(f, dt, lam_re, lam_im, a_re, a_im, c, rtol, atol, x):  # pragma: no cover - compiled
+def dopri_modal(f, dt, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, rtol, atol, x):  # pragma: no cover
     """Adaptive Dormand-Prince 5(4) from sample to sample; f linear between samples.
 
     Returns (status, steps): status -1 on success, else the sample index where the step
     size collapsed or the state diverged."""
-    n_state = 2 * lam_re.size
+    n_state = 4 * lam_re.size
     state = np.zeros(n_state)
     k = np.zeros((7, n_state))
     tmp = np.zeros(n_state)
@@ -348,7 +351,7 @@ def dopri_modal(f, dt, lam_re, lam_im, a_re, a_im, c, rtol, atol, x):  # pragma:
                     for j in range(s):
                         acc += h * _A[s, j] * k[j, i]
                     tmp[i] = acc
-                _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f0 + slope * (t + _C[s] * h), k[s])
+                _rhs(tmp, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, f0 + slope * (t + _C[s] * h), k[s])
             err = 0.0
             for i in range(n_state):
                 acc5 = state[i]
@@ -374,16 +377,16 @@ def dopri_modal(f, dt, lam_re, lam_im, a_re, a_im, c, rtol, atol, x):  # pragma:
                 h = h * max(0.2, 0.9 * err ** -0.2)
                 if h < 1e-12 * dt:
                     return n, steps
-        x[n + 1] = _output(state, a_re, a_im)
+        x[n + 1] = _output(state)
         if not np.isfinite(x[n + 1]):
             return n + 1, steps
     return -1, steps
 
 
 @njit(cache=True)
-def rk4_modal(f, dt, substeps, lam_re, lam_im, a_re, a_im, c, x):  # pragma: no cover - compiled
+def rk4_modal(f, dt, substeps, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, x):  # pragma: no cover
     """Classic fixed-step RK4, ``substeps`` steps per sample interval."""
-    n_state = 2 * lam_re.size
+    n_state = 4 * lam_re.size
     state = np.zeros(n_state)
     k1 = np.zeros(n_state)
     k2 = np.zeros(n_state)
@@ -396,19 +399,19 @@ def rk4_modal(f, dt, substeps, lam_re, lam_im, a_re, a_im, c, x):  # pragma: no 
         slope = (f[n + 1] - f[n]) / dt
         for m in range(substeps):
             t = m * h
-            _rhs(state, lam_re, lam_im, a_re, a_im, c, f[n] + slope * t, k1)
+            _rhs(state, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, f[n] + slope * t, k1)
             for i in range(n_state):
                 tmp[i] = state[i] + 0.5 * h * k1[i]
-            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + 0.5 * h), k2)
+            _rhs(tmp, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, f[n] + slope * (t + 0.5 * h), k2)
             for i in range(n_state):
                 tmp[i] = state[i] + 0.5 * h * k2[i]
-            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + 0.5 * h), k3)
+            _rhs(tmp, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, f[n] + slope * (t + 0.5 * h), k3)
             for i in range(n_state):
                 tmp[i] = state[i] + h * k3[i]
-            _rhs(tmp, lam_re, lam_im, a_re, a_im, c, f[n] + slope * (t + h), k4)
+            _rhs(tmp, lam_re, lam_im, af_re, af_im, ag_re, ag_im, c, f[n] + slope * (t + h), k4)
             for i in range(n_state):
                 state[i] += h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i])
-        x[n + 1] = _output(state, a_re, a_im)
+        x[n + 1] = _output(state)
         if not np.isfinite(x[n + 1]):
             return n + 1
     return -1

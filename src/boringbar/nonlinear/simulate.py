@@ -142,23 +142,24 @@ def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: floa
 def simulate_ode(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
                  method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
                  substeps: int = 4) -> np.ndarray:
-    """Response at the nonlinear DOF by integrating the ODE, force linear between samples."""
-    if np.any(system.residues_force != system.residues_nonlinear):
-        raise InputError("the ODE method needs the force and the nonlinearity at the same DOF")
+    """Response at the nonlinear DOF by integrating the ODE, force linear between samples.
+
+    Modal first-order form with a force path and a nonlinear-force path per mode, so the
+    force and the nonlinearity may act at different DOFs (their residues to the response)."""
     # the same input as the filter method's triangle hold: it ramps in from 0 one sample
     # before the first, so integrate from there and drop that sample
     force = np.concatenate([[0.0], np.asarray(force, dtype=float)])
-    lam, a = system.poles, system.residues_force
+    lam, af, ag = system.poles, system.residues_force, system.residues_nonlinear
     x = np.empty_like(force)
     if atol is None:
-        # state magnitude ~ |q| ~ force / |lambda|: absolute tolerance relative to that scale
-        atol = rtol * max(float(np.max(np.abs(force))), 1e-300) / float(np.max(np.abs(lam)))
+        # state magnitude ~ |A f / lambda| (a displacement): absolute tolerance relative to that
+        scale = float(np.max(np.abs(force))) * float(np.max(np.abs(af))) / float(np.min(np.abs(lam)))
+        atol = rtol * max(scale, 1e-300)
+    parts = (lam.real.copy(), lam.imag.copy(), af.real.copy(), af.imag.copy(), ag.real.copy(), ag.imag.copy())
     if method == "dopri":
-        status, _ = _kernels.dopri_modal(force, dt, lam.real.copy(), lam.imag.copy(), a.real.copy(), a.imag.copy(),
-                                         nonlinearity.array(), rtol, atol, x)
+        status, _ = _kernels.dopri_modal(force, dt, *parts, nonlinearity.array(), rtol, atol, x)
     elif method == "rk4":
-        status = _kernels.rk4_modal(force, dt, int(substeps), lam.real.copy(), lam.imag.copy(), a.real.copy(),
-                                    a.imag.copy(), nonlinearity.array(), x)
+        status = _kernels.rk4_modal(force, dt, int(substeps), *parts, nonlinearity.array(), x)
     else:
         raise InputError(f"unknown ODE method {method!r}; choose dopri or rk4")
     if status >= 0:
