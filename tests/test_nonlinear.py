@@ -246,5 +246,7 @@ def test_ode_and_filter_agree_with_force_and_nonlinearity_at_different_dofs():
     xf = simulate_filter(system, nl, f, DT)
     xo = simulate_ode(system, nl, f, DT)
     assert np.sqrt(np.mean((xf - xo) ** 2)) / np.std(xo) < 2e-3
+    xq = simulate_filter(system, nl, f, DT, hold="quadratic")
+    assert np.sqrt(np.mean((xq - xo) ** 2)) / np.std(xo) < 5e-4
     xl = simulate_ode(system, Nonlinearity(()), f, DT, rtol=1e-10)
     np.testing.assert_allclose(xl, simulate_filter(system, Nonlinearity(()), f, DT), atol=1e-8 * np.std(xl))

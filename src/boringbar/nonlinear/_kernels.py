@@ -454,19 +454,21 @@ def filter_callable(f, b, a, g, dg, x):  # pragma: no cover - compiled per calla
 
 
 @njit(cache=True)
-def filter_quadratic_hold(f, p, r0, r1, wm, w0, w1, res, kind, k_nl, c, x):  # pragma: no cover - compiled
+def filter_quadratic_hold(f, p, r0, r1, wm, w0, w1, res_f, res_g, kind, k_nl, c, x):  # pragma: no cover
     """Filter method in complex modal states with the force held linearly (ramp invariant)
     and the nonlinear force held quadratically through its last three samples.
 
-    q_n = p q_{n-1} + r0 f_{n-1} + r1 f_n + wm g_{n-2} + w0 g_{n-1} + w1 g_n,
-    x_n = sum 2 Re(A q_n); x_n - B g(x_n) = K with B = sum 2 Re(A w1).  Returns -1 or the
-    index where no solution exists."""
+    Per mode a force state and a nonlinear-force state (residues Af, Ag to the response):
+    qf_n = p qf_{n-1} + r0 f_{n-1} + r1 f_n,  qg_n = p qg_{n-1} + wm g_{n-2} + w0 g_{n-1} + w1 g_n,
+    x_n = sum 2 Re(Af qf_n + Ag qg_n); x_n - B g(x_n) = K with B = sum 2 Re(Ag w1).
+    Returns -1 or the index where no solution exists."""
     n_modes = p.size
-    q = np.zeros(n_modes, dtype=np.complex128)
-    qk = np.zeros(n_modes, dtype=np.complex128)
+    qf = np.zeros(n_modes, dtype=np.complex128)
+    qg = np.zeros(n_modes, dtype=np.complex128)
+    qgk = np.zeros(n_modes, dtype=np.complex128)
     big_b = 0.0
     for r in range(n_modes):
-        big_b += 2.0 * (res[r] * w1[r]).real
+        big_b += 2.0 * (res_g[r] * w1[r]).real
     f_prev = 0.0
     g1 = 0.0
     g2 = 0.0
@@ -474,8 +476,9 @@ def filter_quadratic_hold(f, p, r0, r1, wm, w0, w1, res, kind, k_nl, c, x):  # p
     for n in range(f.size):
         known = 0.0
         for r in range(n_modes):
-            qk[r] = p[r] * q[r] + r0[r] * f_prev + r1[r] * f[n] + wm[r] * g2 + w0[r] * g1
-            known += 2.0 * (res[r] * qk[r]).real
+            qf[r] = p[r] * qf[r] + r0[r] * f_prev + r1[r] * f[n]
+            qgk[r] = p[r] * qg[r] + wm[r] * g2 + w0[r] * g1
+            known += 2.0 * (res_f[r] * qf[r] + res_g[r] * qgk[r]).real
         y = known + big_b * gy
         ok = False
         for _ in range(30):
@@ -493,8 +496,8 @@ def filter_quadratic_hold(f, p, r0, r1, wm, w0, w1, res, kind, k_nl, c, x):  # p
         gy = _g_fast(kind, k_nl, c, y)
         out = 0.0
         for r in range(n_modes):
-            q[r] = qk[r] + w1[r] * gy
-            out += 2.0 * (res[r] * q[r]).real
+            qg[r] = qgk[r] + w1[r] * gy
+            out += 2.0 * (res_f[r] * qf[r] + res_g[r] * qg[r]).real
         x[n] = out
         g2 = g1
         g1 = gy

@@ -92,13 +92,11 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
 
 
 def _quadratic_hold(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float) -> np.ndarray:
-    if not np.array_equal(system.residues_force, system.residues_nonlinear):
-        raise InputError("the quadratic hold needs the force and the nonlinearity at the same DOF")
     p, r0, r1, wm, w0, w1 = quadratic_hold_weights(system.poles, dt)
     kind, k_nl = nonlinearity.fast_form()
     x = np.empty_like(force)
-    status = _kernels.filter_quadratic_hold(force, p, r0, r1, wm, w0, w1, system.residues_force, kind, k_nl,
-                                            nonlinearity.array(), x)
+    status = _kernels.filter_quadratic_hold(force, p, r0, r1, wm, w0, w1, system.residues_force,
+                                            system.residues_nonlinear, kind, k_nl, nonlinearity.array(), x)
     if status >= 0:
         raise ConvergenceError(
             f"filter method: no response at sample {status} (t = {status * dt:.6g} s): the softening spring "
