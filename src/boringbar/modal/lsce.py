@@ -15,7 +15,7 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
-from .lscf import left_null_vectors
+from .polynomial import left_null_vectors
 from .stability import OrderPoles
 
 

@@ -18,6 +18,7 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
+from .polynomial import left_null_vectors
 from .stability import OrderPoles
 
 
@@ -95,19 +96,3 @@ def _companion_poles(alpha: np.ndarray, n: int, q: int, dt: float, order: int, s
         lam = -np.log(w.astype(complex)) / dt + 2j * np.pi * shift_hz
     coefficients = np.concatenate([alpha.reshape(n, q, q), np.eye(q)[None]])
     return OrderPoles(order, lam, left_null_vectors(coefficients, w, lam.imag > 0))
-
-
-def left_null_vectors(coefficients: np.ndarray, roots: np.ndarray, wanted: np.ndarray) -> np.ndarray:
-    """u with u^T sum_r C_r x^r = 0 at each wanted root x (others NaN); coefficients (n+1, Q, Q)."""
-    q = coefficients.shape[1]
-    out = np.full((q, roots.size), np.nan, dtype=complex)
-    idx = np.flatnonzero(wanted & np.isfinite(roots))
-    if idx.size:
-        x = roots[idx]
-        # Horner: M(x) = (...(C_n x + C_{n-1}) x + ...) + C_0, for all roots at once
-        m = np.broadcast_to(coefficients[-1].astype(complex), (idx.size, q, q)).copy()
-        for c in coefficients[-2::-1]:
-            m = m * x[:, None, None] + c
-        _, _, vh = np.linalg.svd(np.swapaxes(m, 1, 2))
-        out[:, idx] = vh[:, -1, :].conj().T
-    return out
