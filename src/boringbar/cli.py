@@ -45,23 +45,20 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     from .presets import beam_preset
 
     model = beam_preset(args.preset) if args.preset else load_model(args.config)
-    results = {
-        d: natural_modes(model, d, args.modes, args.theory, args.kappa, args.shapes) for d in DIRECTIONS
-    }
+    points = args.shapes or (201 if args.plot else None)   # a plot needs shapes even if not printed
+    results = {d: natural_modes(model, d, args.modes, args.theory, args.kappa, points) for d in DIRECTIONS}
     plot = None
     if args.plot:
         from .report.plots import plot_beam_shapes
 
-        shaped = results if args.shapes else {
-            d: natural_modes(model, d, args.modes, args.theory, args.kappa, 201) for d in DIRECTIONS}
-        plot = plot_beam_shapes(shaped, args.plot, f"{model.name or args.config}: {args.theory}")
+        plot = plot_beam_shapes(results, args.plot, f"{model.name or args.config}: {args.theory}")
     if args.json:
         out = {"theory": args.theory, "model": model.name or (args.config or ""), "directions": {}}
         if plot:
             out["plot"] = str(plot)
         for d, m in results.items():
             entry = {"frequencies_hz": [float(f) for f in m.frequencies_hz]}
-            if m.shapes is not None:
+            if args.shapes:
                 entry["shapes"] = {"z": m.z.tolist(), "modes": m.shapes.tolist()}
             out["directions"][d] = entry
         print(json.dumps(out, indent=2))

@@ -7,7 +7,7 @@ All quantities are SI: m, kg, Pa, N/m, N m/rad.  The bar axis is z, from the cla
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal
 
 from ..errors import InputError
@@ -170,7 +170,3 @@ class BeamModel:
         zs.update(s.z for s in self.supports)
         zs.update(m.z for m in self.masses)
         return tuple(sorted(zs))
-
-    def with_bar(self, bar: Bar) -> "BeamModel":
-        """The same supports and masses on another bar."""
-        return replace(self, bar=bar)

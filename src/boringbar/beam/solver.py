@@ -220,7 +220,6 @@ class DynamicStiffnessSolver:
             hi *= 4.0
             if hi > 1e30:
                 raise InputError("could not bracket the requested modes: check the model's stiffness values")
-        self._build_mesh(hi)
         stack = [(0.0, hi, self._rigid, self.count(hi))]
         brackets = []
         while stack:

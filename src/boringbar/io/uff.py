@@ -147,9 +147,6 @@ class Function58:
         raw = raw[: per * self.n_points].reshape(-1, per)
         return raw[:, 1] + 1j * raw[:, 2] if self.is_complex else raw[:, 1]
 
-    def with_values(self, values: np.ndarray) -> "Function58":
-        return replace(self, _values=np.asarray(values), _lazy=None, n_points=len(values))
-
 
 # ----------------------------------------------------------------------------- reading
 def _fields(line: str, widths: Sequence[int]) -> list[str]:
@@ -158,14 +155,6 @@ def _fields(line: str, widths: Sequence[int]) -> list[str]:
         out.append(line[pos : pos + w])
         pos += w
     return out
-
-
-def _number(text: str, kind: type, where: str):
-    try:
-        return kind(float(text.strip().replace("D", "E").replace("d", "e"))) if kind is int else kind(
-            text.strip().replace("D", "E").replace("d", "e"))
-    except ValueError:
-        raise InputError(f"{where}: cannot read {text.strip()!r} as a number") from None
 
 
 def _axis(line: str, where: str) -> AxisInfo:

@@ -108,53 +108,6 @@ def _advance(b, a, s1, s2, u):
 
 
 @njit(cache=True)
-def filter_driving_point(f, b, a, kind, k_nl, c, x):  # pragma: no cover - compiled
-    """Filter method when force and nonlinearity act at the response DOF: one section per
-    mode on the total input u = f + g(x); x(n) solves x - B0 g(x) = B0 f(n) + S(n).
-
-    kind: 0 linear, 1 signed square k x|x|, 2 cubic k x^3, 3 polynomial c.  Returns -1,
-    or the sample index where no solution exists (past the fold)."""
-    n_modes = a.shape[0]
-    s1 = np.zeros(n_modes)
-    s2 = np.zeros(n_modes)
-    b0 = 0.0
-    for r in range(n_modes):
-        b0 += b[r, 0]
-    y = 0.0
-    gy = 0.0
-    for n in range(f.size):
-        state = 0.0
-        for r in range(n_modes):
-            state += s1[r]
-        known = b0 * f[n] + state
-        # predictor: one fixed-point step from the previous sample, then Newton; a step
-        # below 1e-7 |y| leaves an error ~ step^2 (quadratic convergence): accept it, and
-        # carry g to the new y to first order (error of the same size)
-        y = known + b0 * gy
-        ok = False
-        for _ in range(8):
-            gy = _g_fast(kind, k_nl, c, y)
-            dg = _dg_fast(kind, k_nl, c, y)
-            dphi = 1.0 - b0 * dg
-            if dphi <= 0.0:
-                break
-            step = (y - b0 * gy - known) / dphi
-            y -= step
-            gy -= dg * step
-            if abs(step) <= 1e-7 * abs(y) or step == 0.0:
-                ok = True
-                break
-        if not ok:
-            y, ok = _solve(c if kind == 3 else _poly(kind, k_nl), b0, known, y)
-            if not ok:
-                return n
-            gy = _g_fast(kind, k_nl, c, y)
-        _advance(b, a, s1, s2, f[n] + gy)
-        x[n] = y
-    return -1
-
-
-@njit(cache=True)
 def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail):  # pragma: no cover - compiled
     """The driving-point filter method for one mode (scalar states), on several stretches at once.
 
@@ -244,23 +197,13 @@ def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups
 
 
 @njit(cache=True)
-def _poly(kind, k):
-    out = np.zeros(4)
-    if kind == 1:
-        out[2] = k
-    elif kind == 2:
-        out[3] = k
-    return out
-
-
-@njit(cache=True)
 def filter_nonlinear(f, bf, bg, a, c, x):  # pragma: no cover - compiled
     """Filter method: second-order sections per mode from the force (bf) and from the
     nonlinear force (bg), common denominators a; the response x[n] at the nonlinear DOF
     solves x - B0 g(x) = K per sample.  Returns -1, or the index where no solution exists."""
     n_modes = a.shape[0]
-    sf = np.zeros((n_modes, 2))
-    sg = np.zeros((n_modes, 2))
+    sf1, sf2 = np.zeros(n_modes), np.zeros(n_modes)
+    sg1, sg2 = np.zeros(n_modes), np.zeros(n_modes)
     b0g = 0.0
     for r in range(n_modes):
         b0g += bg[r, 0]
@@ -268,18 +211,12 @@ def filter_nonlinear(f, bf, bg, a, c, x):  # pragma: no cover - compiled
     for n in range(f.size):
         k = 0.0
         for r in range(n_modes):
-            k += bf[r, 0] * f[n] + sf[r, 0] + sg[r, 0]
+            k += bf[r, 0] * f[n] + sf1[r] + sg1[r]
         y, ok = _solve(c, b0g, k, y)
         if not ok:
             return n
-        gn = _g(c, y)
-        for r in range(n_modes):
-            yf = bf[r, 0] * f[n] + sf[r, 0]
-            sf[r, 0] = bf[r, 1] * f[n] - a[r, 1] * yf + sf[r, 1]
-            sf[r, 1] = bf[r, 2] * f[n] - a[r, 2] * yf
-            yg = bg[r, 0] * gn + sg[r, 0]
-            sg[r, 0] = bg[r, 1] * gn - a[r, 1] * yg + sg[r, 1]
-            sg[r, 1] = bg[r, 2] * gn - a[r, 2] * yg
+        _advance(bf, a, sf1, sf2, f[n])
+        _advance(bg, a, sg1, sg2, _g(c, y))
         x[n] = y
     return -1
 

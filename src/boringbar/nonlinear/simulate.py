@@ -77,12 +77,9 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     status = -1
     if same_dof and system.poles.size == 1 and kind < 3:
         status = _chained(force, bf[0], a[0], kind, k_nl, _forgetting_samples(system, dt), x)
-        if status >= 0:  # Newton could not step: retry with the safeguarded general loop
-            status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
-    elif same_dof:
-        status = _kernels.filter_driving_point(force, bf, a, kind, k_nl, nonlinearity.array(), x)
-    else:
-        bg, _ = modal_sections(system.poles, system.residues_nonlinear, dt, method)
+    if status >= 0 or not (same_dof and system.poles.size == 1 and kind < 3):
+        # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
+        bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
         status = _kernels.filter_nonlinear(force, bf, bg, a, nonlinearity.array(), x)
     if status >= 0:
         raise ConvergenceError(
