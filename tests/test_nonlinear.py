@@ -182,7 +182,8 @@ REPORT_3_14 = {
 def test_table_3_14(model, k):
     """Table 2.7's estimation (800 averages, 8.2 M samples per level), levels read as the
     force's standard deviation.  Frequencies within 0.5 Hz except cubic level 4 (0.58 Hz:
-    our shifts are ~4 % smaller at every level, see the note); damping within 0.05 points."""
+    our shifts are 3 % (squared) and 6 % (cubic) smaller at every level, as from a 3 % smaller
+    response; README, "How close we get"); damping within 0.05 points."""
     result = level_sweep(SYSTEM, Nonlinearity.named(model, k))
     freqs, damps = REPORT_3_14[model]
     got_f = np.array([r.frequency_hz for r in result.levels])
@@ -191,6 +192,25 @@ def test_table_3_14(model, k):
     assert np.all(np.abs(got_f - freqs) <= tolerance), got_f
     np.testing.assert_allclose(got_d, damps, atol=0.05)
     assert result.samples == 8_202_240
+
+
+REPORT_3_15 = {
+    "squared": ([553.73, 551.97, 550.18, 548.36], [0.98, 1.00, 1.02, 1.06]),
+    "cubic": ([555.35, 554.64, 553.44, 551.82], [0.98, 0.98, 1.00, 1.06]),
+}
+
+
+@pytest.mark.parametrize("model, k", [("squared", 8e12), ("cubic", 4e19)])
+def test_table_3_15_is_the_filter_method_with_half_the_nonlinear_force(model, k):
+    """Evidence for why the report's ode45 table differs from its filter table: its shifts are
+    0.51x (squared) and 0.44x (cubic) the filter's at every level, which no change of the
+    excitation explains (that would give the cubic ratio as the square of the squared one,
+    0.26).  The filter method with k_nl halved lands on Table 3.15: all frequencies within
+    0.5 Hz, damping within 0.05 points."""
+    result = level_sweep(SYSTEM, Nonlinearity.named(model, k / 2))
+    freqs, damps = REPORT_3_15[model]
+    np.testing.assert_allclose([r.frequency_hz for r in result.levels], freqs, atol=0.5)
+    np.testing.assert_allclose([100 * r.damping_ratio for r in result.levels], damps, atol=0.05)
 
 
 @pytest.mark.parametrize("model, k", [("squared", 8e12), ("cubic", 4e19)])
