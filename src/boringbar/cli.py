@@ -9,7 +9,7 @@ import sys
 import numpy as np
 from collections.abc import Sequence
 
-from .errors import BoringBarError
+from .errors import BoringBarError, InputError
 from .report.text import format_table
 
 
@@ -285,7 +285,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- rig
 def _cmd_rig(args: argparse.Namespace) -> int:
-    from .rig.clamp import SETUP_1, as_dict, calibrate, comparison
+    if args.action == "measure":
+        return _rig_measure(args)
+    from .rig.calibration import calibrate, comparison
+    from .rig.clamp import SETUP_1, as_dict
 
     model = calibrate(SETUP_1) if args.action == "calibrate" else SETUP_1
     rows = comparison(model)
@@ -294,16 +297,97 @@ def _cmd_rig(args: argparse.Namespace) -> int:
         return 0
     print(f"clamp joint ({'fitted now' if args.action == 'calibrate' else 'stored'}): kt = {model.kt:.4g} N/m, "
           f"kr = {model.kr_major:.4g} / {model.kr_minor:.4g} N m/rad along/across {model.angle_deg:.1f} deg, "
-          f"F_half = {model.preload_half:.4g} N ({model.screw})")
+          f"F_half = {model.preload_half:.4g} N ({model.screw}); softening {model.softening_slack:.4g} N m/rad^3 "
+          f"across, x{model.softening_along:.3g} along; damping {model.zeta_locked} + {model.zeta_slack} (1 - s)")
+    body, worst = [], np.zeros(3)
+    for r in rows:
+        f, ft = np.array(r["frequency_hz"]), np.array(r["report_frequency_hz"])
+        d, dt = 100 * np.array(r["damping_ratio"]), 100 * np.array(r["report_damping_ratio"])
+        a, at = np.array(r["angle_deg"]), np.array(r["report_angle_deg"])
+        df, dd, da = 100 * (f / ft - 1), 100 * (d / dt - 1), (a - at + 90) % 180 - 90
+        cells = [f"{r['torque_nm']:g}", r["level"]]
+        for k in range(2):
+            cells += [f"{f[k]:.2f}", f"{ft[k]:.2f}", f"{df[k]:+.2f}%", f"{d[k]:.2f}", f"{dt[k]:.2f}",
+                      f"{a[k]:.1f}", f"{at[k]:.1f}"]
+        body.append(cells)
+        typo = (r["torque_nm"] == 10 and r["level"] == 4)   # the report's 0.26 % (mode 2) is a misprint
+        worst = np.maximum(worst, [np.max(np.abs(df)), np.max(np.abs(dd[:1] if typo else dd)), np.max(np.abs(da))])
+    heads = ["torque", "level"] + [f"{q}{k}" for k in (1, 2) for q in ("f", "report ", "dev ", "zeta% ", "report ",
+                                                                      "angle ", "report ")]
+    print(format_table(heads, body, "setup 1: twin (equivalent linearisation) against Tables 3.2, 3.3 and 3.7"))
+    print(f"worst: frequency {worst[0]:.2f} % (bar 1.5), damping {worst[1]:.1f} % (bar 25; the misprinted "
+          f"0.26 % left out), angle {worst[2]:.1f} deg (bar 5)")
+    return 0
+
+
+def _rig_measure(args: argparse.Namespace) -> int:
+    from .io.uff import time_functions, write_uff
+    from .rig.acquisition import Acquisition, measure
+    from .rig.setups import SETUPS
+    from .rig.twin import modal_model
+
+    if args.output is None:
+        raise InputError("rig measure needs -o FILE.uff for the time records")
+    if args.setup not in SETUPS:
+        raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
+    acq = Acquisition(averages=args.averages)
+    data = measure(modal_model(SETUPS[args.setup].clamp, args.torque), acq, args.level, args.seed)
+    path = write_uff(args.output, time_functions(data.time, f"boringbar twin setup {args.setup} {args.torque:g} Nm "
+                                                 f"level {args.level}"), overwrite=args.force)
+    print(f"wrote {path}: {data.time.data.shape[0]} channels x {data.time.n_samples} samples at "
+          f"{acq.fs:g} Hz (setup {args.setup}, {args.torque:g} N m, level {args.level})")
+    return 0
+
+
+# ---------------------------------------------------------------------------- campaign, demo
+def _print_campaign(rows: list[dict]) -> None:
     body = []
     for r in rows:
-        f, ft, a, at = r["frequency_hz"], r["report_frequency_hz"], r["angle_deg"], r["report_angle_deg"]
-        body.append((f"{r['torque_Nm']:g}", *(f"{x:.2f}" for x in (f[0], ft[0])), f"{100 * (f[0] / ft[0] - 1):+.2f}%",
-                     *(f"{x:.1f}" for x in (a[0], at[0])), *(f"{x:.2f}" for x in (f[1], ft[1])),
-                     f"{100 * (f[1] / ft[1] - 1):+.2f}%", *(f"{x:.1f}" for x in (a[1], at[1]))))
-    print(format_table(("torque", "f1 twin", "f1 report", "dev", "angle1", "report", "f2 twin", "f2 report", "dev",
-                        "angle2", "report"), body, "setup 1, level 1: twin against Tables 3.2 and 3.7"))
+        cells = [r["setup"], f"{r['torque_nm']:g}", r["level"], r["mode"]]
+        cells += [f"{r['frequency_hz']:.2f}" if r["frequency_hz"] != "" else "-",
+                  f"{r['damping_pct']:.3f}" if r["damping_pct"] != "" else "-",
+                  f"{r['angle_deg']:.1f}" if r["angle_deg"] != "" else "-"]
+        if "truth_frequency_hz" in r:
+            cells += [f"{r['truth_frequency_hz']:.2f}", f"{r['frequency_error_pct']:+.3f}",
+                      f"{r['truth_damping_pct']:.3f}", f"{r['damping_error_pct']:+.2f}", f"{r['truth_angle_deg']:.1f}",
+                      f"{r['angle_error_deg']:+.2f}"]
+        body.append(cells)
+    heads = ["setup", "torque", "level", "mode", "f [Hz]", "zeta [%]", "angle"]
+    if rows and "truth_frequency_hz" in rows[0]:
+        heads += ["truth f", "dev %", "truth zeta", "dev %", "truth angle", "dev deg"]
+    print(format_table(heads, body))
+
+
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from .campaign.config import load_campaign
+    from .campaign.execute import run_campaign, tidy_rows, write_results
+    from .progress import Progress
+
+    campaign = load_campaign(args.config)
+    results = run_campaign(campaign, Progress(f"campaign {campaign.name}"))
+    written = write_results(results, args.output, campaign.name, overwrite=args.force)
+    if args.json:
+        print(json.dumps({"measurements": [r.as_dict() for r in results]}, indent=1))
+        return 0
+    _print_campaign(tidy_rows(results))
+    print(f"wrote {len(written)} files to {args.output}")
     return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from .campaign.demo import run_demo
+    from .progress import Progress
+
+    demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=Progress("demo"))
+    if args.json:
+        print(json.dumps(demo.as_dict(), indent=1))
+        return 0 if all(ok for _, ok, _ in demo.checks) else 1
+    for name in ("3.2", "3.3", "3.7", "analytical"):
+        print(demo.tables[name])
+        print()
+    print(format_table(["check", "passed", "evidence"], [[c, "yes" if ok else "NO", e] for c, ok, e in demo.checks]))
+    print(f"\nreport: {demo.report}")
+    return 0 if all(ok for _, ok, _ in demo.checks) else 1
 
 
 def _fraction(text: str) -> float:
@@ -413,10 +497,33 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(func=_cmd_simulate)
 
     rig = sub.add_parser("rig", help="the digital twin of the test rig")
-    rig.add_argument("action", choices=("calibrate", "show"),
-                     help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration")
+    rig.add_argument("action", choices=("calibrate", "show", "measure"),
+                     help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration; "
+                          "measure: one measurement written as UFF 58b time records")
+    rig.add_argument("--setup", type=int, default=1)
+    rig.add_argument("--torque", type=float, default=30.0, help="N m (measure)")
+    rig.add_argument("--level", type=int, choices=(1, 2, 3, 4), default=1, help="excitation level (measure)")
+    rig.add_argument("--averages", type=_positive_int, default=200, help="blocks of 20480 samples (measure)")
+    rig.add_argument("--seed", type=int, default=1)
+    rig.add_argument("-o", "--output", help="UFF file to write (measure)")
+    rig.add_argument("--force", action="store_true", help="replace an existing output file")
     rig.add_argument("--json", action="store_true")
     rig.set_defaults(func=_cmd_rig)
+
+    camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
+    camp.add_argument("action", choices=("run",))
+    camp.add_argument("config", help="campaign TOML file")
+    camp.add_argument("-o", "--output", default="campaign-output", help="directory for CSV, JSON and FRF files")
+    camp.add_argument("--force", action="store_true", help="replace results already in the output directory")
+    camp.add_argument("--json", action="store_true")
+    camp.set_defaults(func=_cmd_campaign)
+
+    demo = sub.add_parser("demo", help="the report's setup-1 campaign on the twin, with report.html")
+    demo.add_argument("--quick", action="store_true", help="10 and 30 N m x levels 1 and 4, 40 averages")
+    demo.add_argument("-o", "--output", default="boringbar-demo", help="output directory (default boringbar-demo)")
+    demo.add_argument("--force", action="store_true", help="replace an earlier demo's results there")
+    demo.add_argument("--json", action="store_true")
+    demo.set_defaults(func=_cmd_demo)
 
     rep = sub.add_parser("reproduce", help="reproduce the report's tables")
     rep.add_argument("what", choices=("analytical",))

@@ -271,3 +271,48 @@ def plot_beam_shapes(results: dict, path: str | Path, title: str = "") -> Path:
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)
+
+
+def plot_frf_overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path: str | Path,
+                     band: tuple[float, float] | None = None, title: str = "", ylabel: str = "") -> Path:
+    """One FRF per curve (label, frequencies Hz, complex values) in dB (Figs. 3.3-3.4 style)."""
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    for label, f, h in curves:
+        keep = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
+        ax.plot(f[keep], 20 * np.log10(np.maximum(np.abs(h[keep]), 1e-300)), lw=1.0, label=label)
+    ax.set_xlabel("Frequency [Hz]")
+    ax.set_ylabel(ylabel or "|H| [dB]")
+    ax.grid(True, alpha=0.4)
+    ax.legend(fontsize=8)
+    if band is not None:
+        ax.set_xlim(*band)
+    if title:
+        ax.set_title(title)
+    return save_figure(fig, path)
+
+
+def plot_trends(rows: Sequence[dict], path: str | Path, title: str = "") -> Path:
+    """Identified frequency and angle of both fundamentals against torque, one line per level.
+
+    ``rows``: dicts with torque_nm, level, mode, frequency_hz, angle_deg (the tidy table)."""
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    levels = sorted({r["level"] for r in rows})
+    for mode in (1, 2):
+        for level in levels:
+            sel = sorted((r for r in rows if r["mode"] == mode and r["level"] == level and r["frequency_hz"] != ""),
+                         key=lambda r: r["torque_nm"])
+            if not sel:
+                continue
+            t = [r["torque_nm"] for r in sel]
+            axes[0, mode - 1].plot(t, [r["frequency_hz"] for r in sel], "o-", ms=4, label=f"level {level}")
+            axes[1, mode - 1].plot(t, [r["angle_deg"] for r in sel], "o-", ms=4, label=f"level {level}")
+        axes[0, mode - 1].set_title(f"mode {mode}")
+        axes[0, mode - 1].set_ylabel("frequency [Hz]")
+        axes[1, mode - 1].set_ylabel("mode angle [°]")
+        axes[1, mode - 1].set_xlabel("tightening torque [N m]")
+        for ax in axes[:, mode - 1]:
+            ax.grid(True, alpha=0.4)
+            ax.legend(fontsize=7)
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)

@@ -10,24 +10,18 @@ saturates:
 This is a contact stiffness that stiffens with pressure until the joint is locked.  The five
 parameters are fitted to the report's setup 1 (Table 3.2 frequencies and Table 3.7 angles at
 level 1) by :func:`calibrate`; :data:`SETUP_1` holds the result (``boringbar rig calibrate``
-recomputes it).  The level dependence (the softening joint) is not modelled yet.
+recomputes it).  The softening joint and the damping are in the same model (:mod:`~boringbar.rig.calibration`).
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 
 import numpy as np
-from scipy.optimize import least_squares
 
-from .. import reference
 from ..clamping.preload import preload
-from ..modal.shapes import mode_angle
-from ..presets import HOUSE_4_SCREWS, STANDARD_BAR
-from .bar_xy import AnisotropicSupport, BarXY, Sensor
-
-# six accelerometer stations behind and under the bar, z in m (Fig. 2.4 spacing, no masses yet)
-SENSORS = tuple(Sensor(z, 0.0, i) for i, z in enumerate((0.12, 0.16, 0.20, 0.24, 0.28), start=1))
+from ..presets import HOUSE_4_SCREWS
+from .bar_xy import AnisotropicSupport
 
 
 @dataclass(frozen=True)
@@ -41,70 +35,46 @@ class ClampModel:
     angle_deg: float
     screw: str = "M8"
     planes: tuple[float, ...] = HOUSE_4_SCREWS.screw_planes
+    zeta_locked: tuple[float, float] = (0.0080, 0.0085)
+    zeta_slack: tuple[float, float] = (0.0030, 0.0070)
+    zeta_higher: float = 0.010
+    softening_slack: float = 0.0
+    softening_exponent: float = 2.0
+    softening_along: float = 1.0
+
+    def locking(self, torque: float) -> float:
+        """s = F / (F + F_half) in [0, 1): how far the joint is locked at ``torque`` (N m)."""
+        force = float(preload(torque, self.screw))
+        return force / (force + self.preload_half)
 
     def supports(self, torque: float) -> list[AnisotropicSupport]:
-        force = float(preload(torque, self.screw))
-        s = force / (force + self.preload_half)
+        s = self.locking(torque)
         return [AnisotropicSupport(z, self.kt, self.kt, self.kr_major * s, self.kr_minor * s, self.angle_deg)
                 for z in self.planes]
 
-    def modes(self, torque: float, n_modes: int = 2, n_elements: int = 60):
-        """Frequencies (Hz) and mode angles (degrees) of the lowest modes at ``torque`` (N m)."""
-        model = BarXY(STANDARD_BAR, self.supports(torque), list(SENSORS), "timoshenko", n_elements)
-        m = model.modes(n_modes)
-        return m.frequencies_hz, np.array([mode_angle(m.shapes[:, k], m.dofs) for k in range(n_modes)])
+    def damping(self, torque: float, n_modes: int) -> np.ndarray:
+        """Modal damping ratios: the fundamentals' joint damping falls as the joint locks,
+        zeta = zeta_locked + zeta_slack (1 - s); higher modes get ``zeta_higher``."""
+        slack = 1.0 - self.locking(torque)
+        zeta = np.full(n_modes, self.zeta_higher)
+        for r in range(min(2, n_modes)):
+            zeta[r] = self.zeta_locked[r] + self.zeta_slack[r] * slack
+        return zeta
+
+    def joint_softening(self, torque: float) -> tuple[float, float]:
+        """Cubic softening of the front plane's rotation across and along the screws, N m / rad^3:
+        kc_across = kc_slack (1 - s)^p and kc_along = ``softening_along`` kc_across."""
+        across = self.softening_slack * (1.0 - self.locking(torque)) ** self.softening_exponent
+        return across, self.softening_along * across
 
 
-def _targets(level: int = 0):
-    torques = np.array(reference.TORQUES)
-    f = np.array([[reference.TABLE_3_2[t][k][level] for k in range(2)] for t in torques])
-    a = np.array([[reference.TABLE_3_7[t][k][level] for k in range(2)] for t in torques])
-    return torques, f, a
-
-
-def _angle_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Difference of two line directions, in (-90, 90] degrees."""
-    return (a - b + 90.0) % 180.0 - 90.0
-
-
-def comparison(model: ClampModel, level: int = 0) -> list[dict]:
-    """Per torque: the twin's and the report's frequencies and angles of both modes."""
-    torques, f, a = _targets(level)
-    rows = []
-    for t, ft, at in zip(torques, f, a):
-        fm, am = model.modes(float(t))
-        rows.append({"torque_Nm": float(t), "frequency_hz": fm.tolist(), "report_frequency_hz": ft.tolist(),
-                     "angle_deg": am.tolist(), "report_angle_deg": at.tolist()})
-    return rows
-
-
-def calibrate(start: ClampModel | None = None, level: int = 0) -> ClampModel:
-    """Least-squares fit of the five joint parameters to Tables 3.2 and 3.7 (one level)."""
-    start = start or SETUP_1
-    torques, f, a = _targets(level)
-
-    def unpack(p):
-        return replace(start, kt=10 ** p[0], kr_major=10 ** p[1], kr_minor=10 ** p[2], preload_half=10 ** p[3],
-                       angle_deg=p[4])
-
-    def residual(p):
-        model = unpack(p)
-        out = []
-        for t, ft, at in zip(torques, f, a):
-            fm, am = model.modes(float(t))
-            out.extend((fm - ft) / ft * 100.0)           # percent
-            out.extend(_angle_difference(am, at) / 5.0)  # 5 degrees weigh like 1 %
-        return np.array(out)
-
-    p0 = [np.log10(start.kt), np.log10(start.kr_major), np.log10(start.kr_minor), np.log10(start.preload_half),
-          start.angle_deg]
-    sol = least_squares(residual, p0, bounds=([8, 3, 3, 2, -180], [12, 9, 9, 6, 0]), diff_step=1e-4)
-    return unpack(sol.x)
-
-
-# fitted by calibrate() from a rough start (kt 1.6e10, kr 3e6 / 8e5, F_half 1e4 N, -111 deg)
-SETUP_1 = ClampModel(kt=10**9.182, kr_major=10**6.662, kr_minor=10**6.260, preload_half=10**4.220,
-                     angle_deg=-110.5)
+# fitted by rig.calibration.calibrate() (``boringbar rig calibrate``) with the transducers'
+# masses. F_half rests on its upper bound (3.2e4 N): the fit prefers a slower saturation. The
+# softening exponent fits to 0: the torque dependence of the level drop comes from the mode
+# slopes at the front plane alone (a looser joint bends more there).
+SETUP_1 = ClampModel(kt=6.2098e9, kr_major=2.7032e7, kr_minor=5.0723e6, preload_half=3.1623e4,
+                     angle_deg=-110.510, zeta_locked=(0.005341, 0.000889), zeta_slack=(0.006001, 0.016131),
+                     softening_slack=1.3964e16, softening_exponent=0.0, softening_along=43.847)
 
 
 def as_dict(model: ClampModel) -> dict:

@@ -1,0 +1,248 @@
+"""The main job on the built-in twin: the report's setup-1 campaign, end to end, with its report.
+
+Five torques x four levels (``quick``: 10 and 30 N m x levels 1 and 4, 40 averages) are
+measured on the twin, pushed through H1 and PolyLSCE, and set beside the twin's truth, the
+report's Tables 3.2, 3.3 and 3.7 and the analytical Euler-Bernoulli models (Table 3.10, §4).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import reference
+from ..beam.solver import natural_modes
+from ..modal.mac import mac
+from ..presets import beam_preset
+from ..report import plots
+from ..report.html import HtmlReport
+from ..report.text import format_table
+from ..rig.acquisition import Acquisition
+from ..rig.layout import ACCELEROMETER_STATIONS, DRIVING_NODE, DRIVING_Z
+from .config import Campaign
+from .execute import run_campaign, tidy_rows, write_results
+from .run import Identification, MeasurementResult, Point
+
+BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipeline vs twin truth
+ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
+TONES_HZ = (591.0, 600.0)
+
+
+def demo_campaign(quick: bool = False, seed: int = 1) -> Campaign:
+    torques = (10.0, 30.0) if quick else reference.TORQUES
+    levels = (1, 4) if quick else (1, 2, 3, 4)
+    acq = Acquisition(averages=40) if quick else Acquisition()
+    points = tuple(Point(1, t, lv) for t in torques for lv in levels)
+    return Campaign("setup 1 on the twin" + (" (quick)" if quick else ""), points, acq, Identification(), seed)
+
+
+@dataclass
+class DemoResult:
+    results: list[MeasurementResult]
+    rows: list[dict]
+    checks: list[tuple[str, bool, str]]
+    tables: dict[str, str]
+    report: Path | None
+
+    def as_dict(self) -> dict:
+        return {"measurements": [r.as_dict() for r in self.results],
+                "checks": [{"check": c, "passed": ok, "evidence": e} for c, ok, e in self.checks]}
+
+
+def report_tables(rows: list[dict]) -> dict[str, str]:
+    """Tables in the shape of 3.2, 3.3 and 3.7: per torque and mode, a column per level with the
+    identified value, its deviation from the twin's truth, and the report's value."""
+    levels = sorted({r["level"] for r in rows})
+    torques = sorted({r["torque_nm"] for r in rows})
+    specs = {
+        "3.2": ("resonance frequency [Hz]", "frequency_hz", "frequency_error_pct", ".2f", "{:+.3f} %",
+                reference.TABLE_3_2, 1.0),
+        "3.3": ("damping [%]", "damping_pct", "damping_error_pct", ".3f", "{:+.1f} %", reference.TABLE_3_3, 1.0),
+        "3.7": ("mode angle [deg]", "angle_deg", "angle_error_deg", ".1f", "{:+.2f}°", reference.TABLE_3_7, 1.0),
+    }
+    out = {}
+    for name, (what, key, dev_key, fmt, dev_fmt, table, _) in specs.items():
+        body = []
+        for t in torques:
+            for mode in (1, 2):
+                cells = [f"{t:g}", mode]
+                for lv in levels:
+                    r = next((x for x in rows if x["torque_nm"] == t and x["level"] == lv and x["mode"] == mode), None)
+                    if r is None or r[key] == "":
+                        cells.append("-")
+                        continue
+                    rep = table[t][mode - 1][lv - 1]
+                    cells.append(f"{r[key]:{fmt}} ({dev_fmt.format(r[dev_key])}) [{rep:g}]")
+                body.append(cells)
+        headers = ["torque [N m]", "mode"] + [f"level {lv}" for lv in levels]
+        out[name] = format_table(headers, body, title=f"Table {name} on the twin: {what}, identified "
+                                 "(deviation from the twin's truth) [report]")
+    return out
+
+
+def analytical_rows(results: list[MeasurementResult]) -> list[list]:
+    """Euler-Bernoulli f1 in y and x beside the twin's identified fundamentals at 30 N m, max level."""
+    top = max((r for r in results if r.identified[0] is not None),
+              key=lambda r: (r.point.torque_nm, r.point.level), default=None)
+    twin = [m.frequency_hz if m is not None else np.nan for m in top.identified] if top else [np.nan, np.nan]
+    measured = [reference.TABLE_3_10[1][0][0], reference.TABLE_3_10[1][1][0]]
+    rows = []
+    for name in ANALYTICAL:
+        model = beam_preset(name)
+        fy = float(natural_modes(model, "y", 1).frequencies_hz[0])
+        fx = float(natural_modes(model, "x", 1).frequencies_hz[0])
+        rows.append([name, f"{fy:.1f}", f"{fx:.1f}", f"{fy - fx:+.2f}", f"{min(fx, fy) - twin[0]:+.1f}",
+                     f"{max(fx, fy) - twin[1]:+.1f}", f"{min(fx, fy) - measured[0]:+.1f}"])
+    label = f"twin, {top.point.torque_nm:g} N m, level {top.point.level}" if top else "twin"
+    rows.append([label, f"{twin[0]:.1f}", f"{twin[1]:.1f}", f"{twin[1] - twin[0]:+.2f}", "", "", ""])
+    rows.append(["report Table 3.10, setup 1", f"{measured[0]:.1f}", f"{measured[1]:.1f}",
+                 f"{measured[1] - measured[0]:+.2f}", "", "", ""])
+    return rows
+
+
+ANALYTICAL_HEADERS = ["model", "f1 y / mode 1 [Hz]", "f1 x / mode 2 [Hz]", "split [Hz]", "lower - twin mode 1",
+                      "upper - twin mode 2", "lower - report mode 1"]
+
+
+def checks(results: list[MeasurementResult], rows: list[dict]) -> list[tuple[str, bool, str]]:
+    """The issue's acceptance bars and the report's qualitative findings, each with evidence."""
+    out = []
+    for key, bar in BARS.items():
+        col = {"frequency_pct": "frequency_error_pct", "damping_pct": "damping_error_pct",
+               "angle_deg": "angle_error_deg"}[key]
+        values = np.array([abs(r[col]) if r.get(col, "") != "" else np.inf for r in rows])
+        worst = rows[int(np.argmax(values))]
+        out.append((f"identified vs truth, |{key}| <= {bar}", bool(np.all(values <= bar)),
+                    f"worst {values.max():.4g} at {worst['torque_nm']:g} N m, level {worst['level']}, "
+                    f"mode {worst['mode']}"))
+
+    def f_of(t, lv, mode):
+        r = next((x for x in rows if x["torque_nm"] == t and x["level"] == lv and x["mode"] == mode), None)
+        return r["frequency_hz"] if r and r["frequency_hz"] != "" else np.nan
+
+    torques = sorted({r["torque_nm"] for r in rows})
+    levels = sorted({r["level"] for r in rows})
+    rise = [f_of(torques[-1], lv, 1) - f_of(torques[0], lv, 1) for lv in levels]
+    out.append(("mode 1 rises with torque", bool(np.all(np.array(rise) > 0)),
+                f"f({torques[-1]:g} N m) - f({torques[0]:g} N m) = " + ", ".join(f"{d:+.1f}" for d in rise) + " Hz"))
+    fall = [f_of(t, levels[-1], 1) - f_of(t, levels[0], 1) for t in torques]
+    out.append(("mode 1 falls with level", bool(np.all(np.array(fall) < 0)),
+                f"f(level {levels[-1]}) - f(level {levels[0]}) = " + ", ".join(f"{d:+.2f}" for d in fall) + " Hz"))
+    split = [f_of(t, levels[0], 2) - f_of(t, levels[0], 1) for t in torques]
+    out.append(("fundamentals split by tens of Hz", bool(np.all(np.array(split) > 10)),
+                "f2 - f1 = " + ", ".join(f"{d:.1f}" for d in split) + " Hz (Euler-Bernoulli: 0.2 Hz)"))
+    angles = [r["angle_deg"] for r in rows if r["mode"] == 1 and r["angle_deg"] != ""]
+    off_axis = min(min(abs(a) % 90, 90 - abs(a) % 90) for a in angles)
+    out.append(("fundamentals rotate away from the axes", off_axis > 5,
+                f"mode 1 angles {min(angles):.1f} to {max(angles):.1f} deg, at least {off_axis:.1f} deg off an axis"))
+    fixed_free = float(natural_modes(beam_preset("fixed-free"), "y", 1).frequencies_hz[0])
+    f1_max = np.nanmax([f_of(t, lv, 1) for t in torques for lv in levels])
+    out.append(("fixed-free model overestimates", fixed_free > f1_max,
+                f"fixed-free {fixed_free:.1f} Hz vs the twin's highest mode 1 {f1_max:.1f} Hz"))
+    out.append(_tone_check(results))
+    return out
+
+
+def _tone_check(results: list[MeasurementResult]) -> tuple[str, bool, str]:
+    """The hydraulic tones pull the multiple coherence down at 591 and 600 Hz (level 1)."""
+    res = min(results, key=lambda r: (r.point.level, -r.point.torque_nm))
+    f = res.frf.spectra.frequencies
+    coh = res.frf.multiple_coherence
+    dips = []
+    for tone in TONES_HZ:
+        at = int(np.argmin(np.abs(f - tone)))
+        near = (np.abs(f - tone) > 3) & (np.abs(f - tone) < 8)
+        dips.append((float(np.min(coh[at])), float(np.median(coh[near]))))
+    ok = all(d[0] < d[1] - 0.01 for d in dips)
+    text = ", ".join(f"{t:g} Hz: min {d[0]:.3f} vs {d[1]:.3f} beside" for t, d in zip(TONES_HZ, dips))
+    return ("hydraulic tones show in the coherence", ok,
+            f"{text} ({res.point.torque_nm:g} N m, level {res.point.level})")
+
+
+def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> list[tuple[Path, str]]:
+    figs = []
+    band = (440.0, 640.0)
+    lowest = min(r.point.level for r in results)
+    by_torque = [r for r in results if r.point.level == lowest]
+    dp = (0, 0)  # 7-Y / 7-Y: driving point of the -y shaker
+
+    def curve(r, label):
+        return label, r.frf.frf.frequencies, r.frf.frf.values[:, dp[0], dp[1]]
+
+    ylabel = f"|{DRIVING_NODE}-Y / {DRIVING_NODE}-Y| [dB rel 1 (m/s²)/N]"
+    figs.append((plots.plot_frf_overlay([curve(r, f"{r.point.torque_nm:g} N m") for r in by_torque],
+                                        out / "frf_per_torque.png", band,
+                                        f"Driving point, level {lowest}, per torque (Fig. 3.3)", ylabel),
+                 "Driving-point accelerance per tightening torque: the fundamentals rise with torque."))
+    t_low = min(r.point.torque_nm for r in results)
+    by_level = [r for r in results if r.point.torque_nm == t_low]
+    figs.append((plots.plot_frf_overlay([curve(r, f"level {r.point.level}") for r in by_level],
+                                        out / "frf_per_level.png", (470.0, 570.0),
+                                        f"Driving point, {t_low:g} N m, per level (Fig. 3.4)", ylabel),
+                 "Driving-point accelerance per excitation level at the lowest torque: the softening joint."))
+    ref = max((r for r in results if r.point.level == lowest), key=lambda r: r.point.torque_nm)
+    name = f"{ref.point.torque_nm:g} N m, level {ref.point.level}"
+    m = ref.modal
+    figs.append((plots.plot_stability(m.diagram, m.mif, m.frf.frequencies, out / "stability.png",
+                                      [md.pole for md in m.modes], f"Stability diagram and MvMIF, {name}"),
+                 "Stability diagram of PolyLSCE with the multivariate mode indicator function (Fig. 3.2)."))
+    s = ref.frf.spectra
+    figs.append((plots.plot_multiple_coherence(s.frequencies, ref.frf.multiple_coherence, s.responses,
+                                               out / "coherence.png", (20.0, 4000.0),
+                                               f"Multiple coherence, {name} (Fig. 3.17)"),
+                 "Multiple coherence of every response over the excited band."))
+    figs.append((plots.plot_multiple_coherence(s.frequencies, ref.frf.multiple_coherence, s.responses,
+                                               out / "coherence_tones.png", (570.0, 620.0),
+                                               f"Multiple coherence near the hydraulic tones, {name}"),
+                 "The lathe's hydraulic tones at 591 Hz and 600 Hz pull the coherence down."))
+    shapes = np.stack([md.shape for md in m.modes], axis=1)
+    labels = [f"{md.frequency_hz:.1f}" for md in m.modes]
+    figs.append((plots.plot_mac(mac(shapes), labels, out / "mac.png", f"AutoMAC, {name}"),
+                 "AutoMAC of the identified mode shapes (Fig. 3.18)."))
+    positions = dict(ACCELEROMETER_STATIONS)
+    positions[DRIVING_NODE] = DRIVING_Z
+    figs.append((plots.plot_mode_shapes([md for md in ref.identified if md is not None], out / "mode_shapes.png",
+                                        positions, f"Fundamental mode shapes, {name} (Fig. 3.14)"),
+                 "Mode shapes of the fundamentals in the zy plane and seen along the bar (xy)."))
+    figs.append((plots.plot_trends(rows, out / "trends.png", "Identified fundamentals against torque and level"),
+                 "Frequency and mode angle of both fundamentals against torque, one line per level."))
+    return figs
+
+
+def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, progress=None,
+             seed: int = 1) -> DemoResult:
+    campaign = demo_campaign(quick, seed)
+    results = run_campaign(campaign, progress)
+    out = Path(out_dir)
+    write_results(results, out, campaign.name, overwrite)
+    rows = tidy_rows(results)
+    tables = report_tables(rows)
+    found = checks(results, rows)
+    tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical_rows(results),
+                                        title="Analytical Euler-Bernoulli models beside the twin (Table 3.10, §4)")
+    (out / "figures").mkdir(exist_ok=True)
+    figs = _figures(results, rows, out / "figures")
+    report = HtmlReport(f"boringbar: {campaign.name}")
+    acq = campaign.acquisition
+    report.paragraph(f"{len(results)} measurements on the digital twin of the report's rig: burst random "
+                     f"{acq.burst_fraction:.0%}, {acq.band[0]:g}-{acq.band[1]:g} Hz, fs {acq.fs:g} Hz, blocks of "
+                     f"{acq.nfft}, {acq.averages} averages, H1, PolyLSCE up to order "
+                     f"{campaign.identification.max_order} in {campaign.identification.band[0]:g}-"
+                     f"{campaign.identification.band[1]:g} Hz. The truth is the twin's own best linear "
+                     "approximation of each fundamental at that level.")
+    report.heading("Checks")
+    report.table(["check", "passed", "evidence"], [[c, "yes" if ok else "NO", e] for c, ok, e in found],
+                 flagged=[[False, not ok, False] for _, ok, _ in found])
+    for name in ("3.2", "3.3", "3.7"):
+        report.heading(tables[name].splitlines()[0])
+        lines = tables[name].splitlines()[1:]
+        report.parts.append("<pre>" + "\n".join(lines) + "</pre>")
+    report.heading("Analytical models (Table 3.10, §4)")
+    report.table(ANALYTICAL_HEADERS, analytical_rows(results))
+    report.heading("Figures")
+    for png, caption in figs:
+        report.figure(png, caption)
+    path = report.write(out / "report.html", overwrite)
+    return DemoResult(results, rows, found, tables, path)

@@ -1,0 +1,132 @@
+"""One measurement through the whole chain: twin (or UFF file) -> FRFs -> identification.
+
+Per measurement the result holds the FRFs and multiple coherence, the identified modes and,
+on the twin, its truth (the best linear approximation of each fundamental, see
+:mod:`~boringbar.rig.twin`) and its linear modes.  Identified modes are matched to the
+truth by frequency: the nearest identified mode within 2 % of each fundamental.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..io.uff import read_time, time_functions, write_uff
+from ..modal.identify import Mode, ModalResult, identify
+from ..rig.acquisition import Acquisition, measure
+from ..rig.clamp import ClampModel
+from ..rig.twin import FUNDAMENTALS, ModeTruth, best_linear_truth, modal_model
+from ..spectral.pipeline import FrfResult, frf_from_time
+
+MATCH_TOLERANCE = 0.02  # relative frequency window for matching an identified mode to the truth
+
+
+@dataclass(frozen=True)
+class Identification:
+    """Where and how to identify: PolyLSCE up to ``max_order`` in ``band`` (Hz)."""
+
+    band: tuple[float, float] = (440.0, 640.0)
+    max_order: int = 12
+    method: str = "polylsce"
+
+
+@dataclass(frozen=True)
+class Point:
+    """One cell of the experiment matrix."""
+
+    setup: int
+    torque_nm: float
+    level: int
+    source: str = "twin"     # "twin" or the path of a UFF file with time records
+
+
+@dataclass
+class MeasurementResult:
+    point: Point
+    frf: FrfResult
+    modal: ModalResult
+    identified: list[Mode | None]           # matched to each fundamental (None: not found)
+    truth: list[ModeTruth] = field(default_factory=list)
+    linear: list[ModeTruth] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def as_dict(self) -> dict:
+        modes = []
+        for k, mode in enumerate(self.identified):
+            entry = {"identified": None if mode is None else {
+                "frequency_hz": mode.frequency_hz, "damping_ratio": mode.damping_ratio, "angle_deg": mode.angle_deg,
+                "mpc": mode.mpc}}
+            if self.truth:
+                entry["truth"] = self.truth[k].as_dict()
+                entry["linear"] = self.linear[k].as_dict()
+            modes.append(entry)
+        return {"setup": self.point.setup, "torque_nm": self.point.torque_nm, "level": self.point.level,
+                "source": self.point.source, "seconds": self.seconds, "modes": modes,
+                "all_modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
+                               "angle_deg": m.angle_deg} for m in self.modal.modes]}
+
+
+def match(modes: list[Mode], targets: list[float]) -> list[Mode | None]:
+    """The identified mode nearest each target frequency (Hz), within 2 %, each used once."""
+    out, used = [], set()
+    for target in targets:
+        best, gap = None, MATCH_TOLERANCE
+        for i, mode in enumerate(modes):
+            rel = abs(mode.frequency_hz / target - 1)
+            if i not in used and rel < gap:
+                best, gap = i, rel
+        out.append(None if best is None else modes[best])
+        if best is not None:
+            used.add(best)
+    return out
+
+
+def run_twin(point: Point, clamp: ClampModel, acquisition: Acquisition, identification: Identification,
+             seed: int = 0, time_file: str | Path | None = None) -> MeasurementResult:
+    """Measure ``point`` on the twin, estimate FRFs (H1, rectangular window) and identify."""
+    t0 = time.perf_counter()
+    model = modal_model(clamp, point.torque_nm)
+    data = measure(model, acquisition, point.level, seed)
+    if time_file is not None:
+        write_uff(time_file, time_functions(data.time, f"boringbar twin setup {point.setup} "
+                                            f"{point.torque_nm:g} Nm level {point.level}"), overwrite=True)
+    truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, data.skip)
+    linear = [model.truth(r) for r in range(FUNDAMENTALS)]
+    frf = frf_from_time(data.time, acquisition.nfft)
+    modal = _identify(frf, identification)
+    identified = match(modal.modes, [t.frequency_hz for t in truth])
+    return MeasurementResult(point, frf, modal, identified, truth, linear, time.perf_counter() - t0)
+
+
+def run_file(point: Point, nfft: int, identification: Identification, targets: list[float]) -> MeasurementResult:
+    """A measured UFF file of time records (forces as references) through the same chain."""
+    t0 = time.perf_counter()
+    source = read_time(point.source)
+    if source.n_samples < nfft:
+        raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")
+    frf = frf_from_time(source, nfft)
+    modal = _identify(frf, identification)
+    identified = match(modal.modes, targets) if targets else list(modal.modes[:FUNDAMENTALS])
+    return MeasurementResult(point, frf, modal, identified, seconds=time.perf_counter() - t0)
+
+
+def _identify(frf: FrfResult, identification: Identification) -> ModalResult:
+    return identify(frf.frf, band=identification.band, max_order=identification.max_order,
+                    method=identification.method)
+
+
+def deviations(result: MeasurementResult) -> list[dict]:
+    """Per fundamental: identified minus truth (frequency %, damping % relative, angle deg)."""
+    out = []
+    for mode, truth in zip(result.identified, result.truth):
+        if mode is None:
+            out.append({"frequency_pct": np.nan, "damping_pct": np.nan, "angle_deg": np.nan})
+            continue
+        da = (mode.angle_deg - truth.angle_deg + 90.0) % 180.0 - 90.0
+        out.append({"frequency_pct": 100 * (mode.frequency_hz / truth.frequency_hz - 1),
+                    "damping_pct": 100 * (mode.damping_ratio / truth.damping_ratio - 1), "angle_deg": da})
+    return out

@@ -1,0 +1,81 @@
+"""Running one measurement on the twin: shakers, transducers, disturbances, recorder.
+
+Excitation and acquisition follow the report's Table 2.3: two uncorrelated burst-random
+shakers (90 % burst, 0-4000 Hz), fs = 10240 Hz, blocks of 20480 samples, 200 averages and
+four levels in the proportion 1:2:3:4.  The recorder adds what a real one sees: white
+sensor noise on every channel and the lathe's hydraulic tones near 591 Hz and 600 Hz
+(section 3.1.3), which reach the bar through the house and so appear on every acceleration
+channel, growing towards the free end, but not on the shakers' force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..signals import burst_random
+from ..types import TimeData
+from .twin import ModalModel, ModalResponse, accelerations, simulate_modes
+
+
+@dataclass(frozen=True)
+class Acquisition:
+    """Table 2.3's settings and the recorder's imperfections (SI units)."""
+
+    fs: float = 10240.0
+    nfft: int = 20480
+    averages: int = 200
+    burst_fraction: float = 0.9
+    band: tuple[float, float] = (0.0, 4000.0)
+    level_rms: float = 2.0                  # N per shaker during the burst at level 1
+    acceleration_noise: float = 0.02        # m/s^2 rms, every acceleration channel
+    force_noise: float = 0.002              # N rms, every force channel
+    tones: tuple[tuple[float, float], ...] = ((591.0, 0.05), (600.0, 0.08))  # (Hz, m/s^2 at the tip)
+
+    def __post_init__(self) -> None:
+        if self.averages < 1 or self.nfft < 16:
+            raise InputError(f"acquisition needs averages >= 1 and nfft >= 16, got {self.averages}, {self.nfft}")
+
+    def force_psd(self, level: float) -> float:
+        """One-sided PSD (N^2/Hz) of each shaker's force at ``level`` (1..4), block average."""
+        lo, hi = self.band
+        return self.burst_fraction * (level * self.level_rms) ** 2 / (hi - lo)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What the recorder wrote, and the twin's modal records behind it."""
+
+    time: TimeData
+    modal: ModalResponse
+    skip: int            # samples of the lead-in block dropped from ``time``
+
+
+def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int = 0) -> Measurement:
+    """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
+    first recorded block starts with the previous burst's tail, as on the rig."""
+    acq = acquisition
+    rng = np.random.default_rng(seed)
+    n_refs = len(model.layout.references)
+    blocks = acq.averages + 1
+    force = burst_random(blocks, acq.nfft, acq.fs, acq.burst_fraction, n_sources=n_refs,
+                         rms=level * acq.level_rms, band=acq.band, seed=rng)
+    dt = 1.0 / acq.fs
+    modal = simulate_modes(model, force, dt)
+    acc = accelerations(model, modal, dt)
+    n = force.shape[1]
+    t = np.arange(n) * dt
+    reach = np.abs(model.shapes[:, 0]) / np.max(np.abs(model.shapes[:, 0]))   # tones follow the bar's bending
+    for frequency, amplitude in acq.tones:
+        phase = rng.uniform(0, 2 * np.pi, size=acc.shape[0])
+        acc += amplitude * reach[:, None] * np.sin(2 * np.pi * frequency * t[None, :] + phase[:, None])
+    acc += acq.acceleration_noise * rng.standard_normal(acc.shape)
+    force = force + acq.force_noise * rng.standard_normal(force.shape)
+    skip = acq.nfft
+    lay = model.layout
+    data = np.vstack([force[:, skip:], acc[:, skip:]])
+    time = TimeData(data, dt, lay.references + lay.responses,
+                    ("force",) * n_refs + ("acceleration",) * len(lay.responses))
+    return Measurement(time, modal, skip)

@@ -1,0 +1,143 @@
+"""Calibrating the twin's clamp joint to the report's setup 1 (Tables 3.2, 3.3 and 3.7).
+
+Three steps, each a small fit against the report's measurements:
+
+1. stiffness (kt, kr along / across the screws, F_half, screw angle) to the frequencies and
+   angles of both fundamentals at five torques, with the transducers' masses on the bar;
+   the frequencies are those of level 1 corrected by the softening at level 1;
+2. softening (kc_slack, exponent, along/across ratio) to the drop of both fundamentals from level 1 to level 4
+   at every torque, predicted by Gaussian equivalent linearisation of each mode:
+   k_eq = k - 3 kc_r sigma^2 with sigma^2 = G_p / (4 c k_eq) for a white modal force of
+   one-sided PSD G_p (N^2/Hz), so k_eq = (k + sqrt(k^2 - 3 kc_r G_p / c)) / 2;
+3. damping (zeta_locked, zeta_slack per mode, both >= 0) by linear least squares to Table 3.3 at level 1.
+
+``boringbar rig calibrate`` runs all three and prints the comparison.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from scipy.optimize import least_squares, nnls
+
+from .. import reference
+from .acquisition import Acquisition
+from .clamp import ClampModel
+from .twin import ModalModel, modal_model
+
+LEVELS = (1, 2, 3, 4)
+
+
+def _angle_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Difference of two line directions, in (-90, 90] degrees."""
+    return (np.asarray(a) - np.asarray(b) + 90.0) % 180.0 - 90.0
+
+
+def report_values(level_index: int = 0):
+    """Torques (N m) and the report's (torque, mode) frequencies, damping ratios and angles."""
+    torques = np.array(reference.TORQUES)
+    f = np.array([[reference.TABLE_3_2[t][k][level_index] for k in range(2)] for t in torques])
+    d = np.array([[reference.TABLE_3_3[t][k][level_index] for k in range(2)] for t in torques]) / 100
+    a = np.array([[reference.TABLE_3_7[t][k][level_index] for k in range(2)] for t in torques])
+    return torques, f, d, a
+
+
+def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: float) -> np.ndarray:
+    """Fundamentals' frequencies (Hz) at ``level`` by Gaussian equivalent linearisation."""
+    out = []
+    for r in range(2):
+        w = 2 * np.pi * model.frequencies_hz[r]
+        k, c = w * w, 2 * model.damping_ratios[r] * w
+        g = acquisition.force_psd(level) * float(np.sum(model.reference_shapes[:, r] ** 2))
+        disc = max(k * k - 3 * model.softening[r] * g / c, 0.0)
+        out.append(np.sqrt(0.5 * (k + np.sqrt(disc))) / (2 * np.pi))
+    return np.array(out)
+
+
+def predicted(clamp: ClampModel, acquisition: Acquisition, torque: float, level: float):
+    """(frequencies Hz, damping ratios, angles deg) of the fundamentals at ``level``."""
+    model = modal_model(clamp, torque)
+    return equivalent_frequencies(model, acquisition, level), model.damping_ratios[:2], model.angles_deg[:2]
+
+
+def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray, torques) -> ClampModel:
+    def unpack(p):
+        return replace(clamp, kt=10 ** p[0], kr_major=10 ** p[1], kr_minor=10 ** p[2], preload_half=10 ** p[3],
+                       angle_deg=p[4])
+
+    def residual(p):
+        trial = unpack(p)
+        out = []
+        for t, ft, at in zip(torques, f_target, a_target):
+            m = modal_model(trial, float(t))
+            out.extend((m.frequencies_hz[:2] - ft) / ft * 100.0)     # percent
+            out.extend(_angle_difference(m.angles_deg[:2], at) / 5.0)  # 5 degrees weigh like 1 %
+        return np.array(out)
+
+    lower, upper = np.array([8, 3, 3, 3, -180]), np.array([11, 9, 9, 4.5, 0])
+    p0 = [np.log10(clamp.kt), np.log10(clamp.kr_major), np.log10(clamp.kr_minor), np.log10(clamp.preload_half),
+          clamp.angle_deg]
+    sol = least_squares(residual, np.clip(p0, lower, upper), bounds=(lower, upper), diff_step=1e-4)
+    return unpack(sol.x)
+
+
+def _fit_softening(clamp: ClampModel, acquisition: Acquisition, drop: np.ndarray, torques) -> ClampModel:
+    base = [modal_model(clamp, float(t)) for t in torques]
+
+    def residual(p):
+        trial = replace(clamp, softening_slack=10 ** p[0], softening_exponent=p[1], softening_along=10 ** p[2])
+        out = []
+        for t, m0, d in zip(torques, base, drop):
+            kc = np.array(trial.joint_softening(float(t)))
+            m = replace(m0, softening=kc @ m0.joint_slopes**4)
+            out.extend(equivalent_frequencies(m, acquisition, 1) - equivalent_frequencies(m, acquisition, 4) - d)
+        return np.array(out)
+
+    p0 = [np.log10(clamp.softening_slack) if clamp.softening_slack > 0 else 6.0, clamp.softening_exponent,
+          np.log10(clamp.softening_along)]
+    sol = least_squares(residual, p0, bounds=([-6, 0, -4], [20, 12, 6]), diff_step=1e-4)
+    return replace(clamp, softening_slack=10 ** sol.x[0], softening_exponent=sol.x[1], softening_along=10 ** sol.x[2])
+
+
+def _fit_damping(clamp: ClampModel, d_target: np.ndarray, torques) -> ClampModel:
+    slack = np.array([1 - clamp.locking(float(t)) for t in torques])
+    a = np.stack([np.ones_like(slack), slack], axis=1)
+    locked, loose = [], []
+    for r in range(2):
+        coef, _ = nnls(a, d_target[:, r])
+        locked.append(float(coef[0]))
+        loose.append(float(coef[1]))
+    return replace(clamp, zeta_locked=tuple(locked), zeta_slack=tuple(loose))
+
+
+def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds: int = 2) -> ClampModel:
+    """All three steps from ``start``; ``rounds`` alternations of stiffness and softening."""
+    acq = acquisition or Acquisition()
+    torques, f1, d1, a1 = report_values(0)
+    _, f4, _, _ = report_values(3)
+    clamp = _fit_damping(start, d1, torques)
+    shift_1 = np.zeros_like(f1)
+    for _ in range(rounds):
+        clamp = _fit_stiffness(clamp, f1 + shift_1, a1, torques)
+        clamp = _fit_damping(clamp, d1, torques)
+        clamp = _fit_softening(clamp, acq, f1 - f4, torques)
+        for i, t in enumerate(torques):
+            m = modal_model(clamp, float(t))
+            shift_1[i] = m.frequencies_hz[:2] - equivalent_frequencies(m, acq, 1)
+    return clamp
+
+
+def comparison(clamp: ClampModel, acquisition: Acquisition | None = None) -> list[dict]:
+    """Per torque and level: the twin's predicted fundamentals beside the report's."""
+    acq = acquisition or Acquisition()
+    rows = []
+    for li, level in enumerate(LEVELS):
+        torques, f, d, a = report_values(li)
+        for t, ft, dt, at in zip(torques, f, d, a):
+            fm, dm, am = predicted(clamp, acq, float(t), level)
+            rows.append({"torque_nm": float(t), "level": level, "frequency_hz": fm.tolist(),
+                         "report_frequency_hz": ft.tolist(), "damping_ratio": dm.tolist(),
+                         "report_damping_ratio": dt.tolist(), "angle_deg": am.tolist(),
+                         "report_angle_deg": at.tolist()})
+    return rows

@@ -1,0 +1,41 @@
+"""Where the transducers sit on the bar (the report's Fig. 2.4) and what they weigh.
+
+The figure is lost from the text; the layout below follows its description: twelve
+accelerometers at six stations along the overhang (one under the bar, measuring along y,
+one behind it, measuring along x) and two impedance heads at the driving point, where two
+shakers push in -y and -x.  Directions carry the UFF sign: every transducer points along
+the shaker's push, -Y and -X.  Masses are typical of small ICP accelerometers (5 g) and
+impedance heads with their stingers' moving parts (25 g each).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..types import Dof
+from .bar_xy import Sensor
+
+ACCELEROMETER_STATIONS = {1: 0.125, 2: 0.160, 3: 0.195, 4: 0.230, 5: 0.265, 6: 0.300}  # node -> z (m)
+DRIVING_NODE, DRIVING_Z = 7, 0.280
+ACCELEROMETER_MASS = 0.005   # kg, per accelerometer
+IMPEDANCE_HEAD_MASS = 0.025  # kg, per impedance head
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Sensor masses on the bar and the DOFs of the force and response channels."""
+
+    sensors: tuple[Sensor, ...]
+    references: tuple[Dof, ...]     # shaker forces (impedance heads)
+    responses: tuple[Dof, ...]      # accelerations: driving points first, then the accelerometers
+
+
+def report_layout(mass_loading: bool = True) -> Layout:
+    """Fig. 2.4's transducers; ``mass_loading=False`` gives them no mass."""
+    acc = 2 * ACCELEROMETER_MASS if mass_loading else 0.0
+    head = 2 * IMPEDANCE_HEAD_MASS if mass_loading else 0.0
+    sensors = tuple(Sensor(z, acc, node) for node, z in ACCELEROMETER_STATIONS.items())
+    sensors += (Sensor(DRIVING_Z, head, DRIVING_NODE),)
+    references = (Dof(DRIVING_NODE, -2), Dof(DRIVING_NODE, -1))
+    responses = references + tuple(Dof(node, d) for node in ACCELEROMETER_STATIONS for d in (-2, -1))
+    return Layout(sensors, references, responses)

@@ -1,0 +1,150 @@
+"""The test rig's digital twin: the clamped bar as a modal model that shakers drive.
+
+Modes come from the coupled x-y finite-element bar (:mod:`~boringbar.rig.bar_xy`) on the
+clamp joint of :mod:`~boringbar.rig.clamp` at the given torque, with the transducers'
+masses (:mod:`~boringbar.rig.layout`).  Each mode r, scaled to unit modal mass, obeys
+
+    eta_r'' + 2 zeta_r w_r eta_r' + w_r^2 eta_r - kc_r eta_r^3 = phi_r(refs) . f(t)
+
+where the cubic softening is the joint's: rotational springs at the front screw plane, across
+and along the screws, whose moments lose kc theta^3, projected on the mode
+(kc_r = kc_across theta_across,r^4 + kc_along theta_along,r^4 with the mode's slope at that
+plane; coupling between modes through the joint is neglected).  Each
+modal equation is solved by the filter method (ramp invariant, Newton per sample).  The
+accelerations at the sensors are the modal accelerations (spectral second derivative of
+eta_r) combined with the mode shapes.
+
+The twin's truth at a level is, per mode, the best linear approximation of its own modal
+coordinate: the H1 of eta_r over its modal force from the same noise-free records, fitted
+by one SDOF.  A linear FRF measurement of a nonlinear system estimates exactly that.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..beam.model import Bar
+from ..errors import InputError
+from ..modal.sdof import sdof_fit
+from ..modal.shapes import mode_angle
+from ..nonlinear.models import ModalSystem, Nonlinearity
+from ..nonlinear.simulate import simulate_filter
+from ..presets import STANDARD_BAR
+from .bar_xy import BarXY
+from .clamp import ClampModel
+from .layout import Layout, report_layout
+
+FUNDAMENTALS = 2   # the two lowest modes: the pair the report studies
+
+
+@dataclass(frozen=True)
+class ModeTruth:
+    """One mode of the twin: frequency (Hz), damping ratio and angle (degrees from +x)."""
+
+    frequency_hz: float
+    damping_ratio: float
+    angle_deg: float
+
+    def as_dict(self) -> dict:
+        return {"frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio, "angle_deg": self.angle_deg}
+
+
+@dataclass(frozen=True)
+class ModalModel:
+    """The twin's linear modes at one torque and its softening per mode."""
+
+    frequencies_hz: np.ndarray     # (R,)
+    damping_ratios: np.ndarray     # (R,)
+    shapes: np.ndarray             # (n_responses, R), unit modal mass, m per modal unit, along each DOF's sign
+    reference_shapes: np.ndarray   # (n_references, R)
+    softening: np.ndarray          # (R,) kc_r of eta^3, N/m^3 in modal units
+    angles_deg: np.ndarray         # (R,)
+    layout: Layout
+    joint_slopes: np.ndarray       # (2, R): slope at the front plane across and along the screws, rad
+
+    def truth(self, r: int) -> ModeTruth:
+        return ModeTruth(float(self.frequencies_hz[r]), float(self.damping_ratios[r]), float(self.angles_deg[r]))
+
+
+def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = STANDARD_BAR,
+                layout: Layout | None = None, n_elements: int = 60) -> ModalModel:
+    """The twin's modes at ``torque`` (N m): shapes at the layout's DOFs, damping and softening."""
+    layout = layout or report_layout()
+    model = BarXY(bar, clamp.supports(torque), list(layout.sensors), "timoshenko", n_elements)
+    modes = model.modes(n_modes)
+    vec = modes.full_shapes
+    generalised_mass = np.einsum("ir,ij,jr->r", vec, model.mass, vec) * bar.density * bar.area * bar.length
+    vec = vec / np.sqrt(generalised_mass)
+    node = {round(float(z), 12): i for i, z in enumerate(model.z)}
+
+    def rows(dofs):
+        out = np.empty((len(dofs), n_modes))
+        for k, dof in enumerate(dofs):
+            z = next(s.z for s in layout.sensors if s.node == dof.node)
+            i = node[round(float(z), 12)] if round(float(z), 12) in node else int(np.argmin(np.abs(model.z - z)))
+            out[k] = dof.sign * vec[4 * i + (0 if dof.axis == "X" else 2)]
+        return out
+
+    front = int(np.argmin(np.abs(model.z - max(clamp.planes))))
+    slope_x, slope_y = vec[4 * front + 1] / bar.length, vec[4 * front + 3] / bar.length
+    a = np.radians(clamp.angle_deg)
+    along = slope_x * np.cos(a) + slope_y * np.sin(a)
+    across = -slope_x * np.sin(a) + slope_y * np.cos(a)
+    kc_across, kc_along = clamp.joint_softening(torque)
+    shapes = rows(layout.responses)
+    angles = np.array([mode_angle(shapes[:, r], layout.responses) for r in range(n_modes)])
+    zeta = clamp.damping(torque, n_modes)
+    return ModalModel(modes.frequencies_hz, zeta, shapes, rows(layout.references),
+                      kc_across * across**4 + kc_along * along**4, angles, layout, np.array([across, along]))
+
+
+@dataclass(frozen=True)
+class ModalResponse:
+    """Modal coordinates (m in modal units) and modal forces (N) of one simulation."""
+
+    coordinates: np.ndarray  # (R, n)
+    forces: np.ndarray       # (R, n)
+
+
+def simulate_modes(model: ModalModel, force: np.ndarray, dt: float) -> ModalResponse:
+    """Every mode's nonlinear equation driven by the shaker forces ``force`` (n_refs, n), N."""
+    force = np.asarray(force, dtype=float)
+    if force.ndim != 2 or force.shape[0] != model.reference_shapes.shape[0]:
+        raise InputError(f"force must be ({model.reference_shapes.shape[0]} shakers, samples), got {force.shape}")
+    modal_force = model.reference_shapes.T @ force
+    eta = np.empty_like(modal_force)
+    for r, (f0, zeta, kc) in enumerate(zip(model.frequencies_hz, model.damping_ratios, model.softening)):
+        w = 2 * np.pi * f0
+        system = ModalSystem.sdof(1.0, 2 * zeta * w, w * w)
+        eta[r] = simulate_filter(system, Nonlinearity.named("cubic", float(kc)), modal_force[r], dt)
+    return ModalResponse(eta, modal_force)
+
+
+def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.ndarray:
+    """Sensor accelerations (n_responses, n), m/s^2: spectral second derivative per mode.
+
+    The records start and end at rest (the bursts' silent tails), so the periodic
+    extension the FFT assumes holds."""
+    n = response.coordinates.shape[1]
+    w = 2 * np.pi * np.fft.rfftfreq(n, dt)
+    modal_acc = np.fft.irfft(-(w**2) * np.fft.rfft(response.coordinates, axis=1), n=n, axis=1)
+    return model.shapes @ modal_acc
+
+
+def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float, skip: int = 0) -> list[ModeTruth]:
+    """Per fundamental mode: the SDOF fit of H1 = G(p, eta) / G(p, p) over blocks of ``nfft``
+    (rectangular window, the bursts make it leakage free) of the noise-free modal records."""
+    out = []
+    n_blocks = (response.coordinates.shape[1] - skip) // nfft
+    freqs = np.fft.rfftfreq(nfft, 1 / fs)
+    for r in range(FUNDAMENTALS):
+        p = np.fft.rfft(response.forces[r, skip:skip + n_blocks * nfft].reshape(n_blocks, nfft), axis=1)
+        q = np.fft.rfft(response.coordinates[r, skip:skip + n_blocks * nfft].reshape(n_blocks, nfft), axis=1)
+        h = np.sum(np.conj(p) * q, axis=0) / np.sum(np.abs(p) ** 2, axis=0)
+        f0, zeta = model.frequencies_hz[r], model.damping_ratios[r]
+        half = max(8 * zeta * f0, 10 * fs / nfft)
+        fit = sdof_fit(freqs, h, (f0 - half, f0 + half))
+        out.append(ModeTruth(fit.frequency_hz, fit.damping_ratio, float(model.angles_deg[r])))
+    return out
