@@ -14,7 +14,7 @@ $(STAMP): requirements.txt pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/boringbar reproduce analytical
+	$(BIN)/boringbar demo -o build/demo --force
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -135,11 +135,11 @@ def checks(results: list[MeasurementResult], rows: list[dict]) -> list[tuple[str
                 "f2 - f1 = " + ", ".join(f"{d:.1f}" for d in split) + " Hz (Euler-Bernoulli: 0.2 Hz)"))
     angles = [r["angle_deg"] for r in rows if r["mode"] == 1 and r["angle_deg"] != ""]
     off_axis = min(min(abs(a) % 90, 90 - abs(a) % 90) for a in angles)
-    out.append(("fundamentals rotate away from the axes", off_axis > 5,
+    out.append(("fundamentals rotate away from the axes", bool(off_axis > 5),
                 f"mode 1 angles {min(angles):.1f} to {max(angles):.1f} deg, at least {off_axis:.1f} deg off an axis"))
     fixed_free = float(natural_modes(beam_preset("fixed-free"), "y", 1).frequencies_hz[0])
     f1_max = np.nanmax([f_of(t, lv, 1) for t in torques for lv in levels])
-    out.append(("fixed-free model overestimates", fixed_free > f1_max,
+    out.append(("fixed-free model overestimates", bool(fixed_free > f1_max),
                 f"fixed-free {fixed_free:.1f} Hz vs the twin's highest mode 1 {f1_max:.1f} Hz"))
     out.append(_tone_check(results))
     return out
@@ -155,7 +155,7 @@ def _tone_check(results: list[MeasurementResult]) -> tuple[str, bool, str]:
         at = int(np.argmin(np.abs(f - tone)))
         near = (np.abs(f - tone) > 3) & (np.abs(f - tone) < 8)
         dips.append((float(np.min(coh[at])), float(np.median(coh[near]))))
-    ok = all(d[0] < d[1] - 0.01 for d in dips)
+    ok = bool(all(d[0] < d[1] - 0.01 for d in dips))
     text = ", ".join(f"{t:g} Hz: min {d[0]:.3f} vs {d[1]:.3f} beside" for t, d in zip(TONES_HZ, dips))
     return ("hydraulic tones show in the coherence", ok,
             f"{text} ({res.point.torque_nm:g} N m, level {res.point.level})")

@@ -80,8 +80,9 @@ def write_results(results: list[MeasurementResult], out_dir: str | Path, campaig
     written.append(write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite))
     if frf_files:
         (out / "frf").mkdir(exist_ok=True)
-        for r in results:
+        for i, r in enumerate(results):
             p = r.point
-            name = f"setup{p.setup}_{p.torque_nm:g}Nm_level{p.level}.uff"
+            origin = "twin" if p.source == "twin" else Path(p.source).stem
+            name = f"{i + 1:03d}_setup{p.setup}_{p.torque_nm:g}Nm_level{p.level}_{origin}.uff"
             written.append(write_frf_file(r.frf, out / "frf" / name, overwrite=overwrite))
     return written

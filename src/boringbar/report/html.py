@@ -22,6 +22,12 @@ figcaption { font-size: 0.9em; color: #555; }
 """
 
 
+# marks the body with how many embedded figures decoded, for a headless browser's check
+_LOADED = ("window.addEventListener('load', function () { var n = 0; for (var i = 0; i < document.images.length;"
+           " i++) { if (document.images[i].naturalWidth > 0) n++; } document.body.setAttribute('data-figures', n);"
+           " });")
+
+
 class HtmlReport:
     """Build the report piece by piece, then :meth:`write` it."""
 
@@ -65,7 +71,8 @@ class HtmlReport:
     def render(self) -> str:
         body = "\n".join(self.parts)
         return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{html.escape(self.title)}'
-                f"</title><style>{_STYLE}</style></head><body>\n{body}\n</body></html>\n")
+                f"</title><style>{_STYLE}</style></head><body>\n{body}\n<script>{_LOADED}</script>\n"
+                "</body></html>\n")
 
     def write(self, path: str | Path, overwrite: bool = False) -> Path:
         text = self.render().encode("utf-8")

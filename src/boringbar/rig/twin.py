@@ -14,6 +14,10 @@ modal equation is solved by the filter method (ramp invariant, Newton per sample
 accelerations at the sensors are the modal accelerations (spectral second derivative of
 eta_r) combined with the mode shapes.
 
+The records are the sampled ramp-invariant system, with no anti-aliasing filter: the ramp
+hold's images (sinc^2, -40 dB at 2 fs) excite the modes above Nyquist (6.8 kHz), which alias
+into the band by up to 1 % of the FRF above 2.5 kHz and 1e-4 near the fundamentals.
+
 The twin's truth at a level is, per mode, the best linear approximation of its own modal
 coordinate: the H1 of eta_r over its modal force from the same noise-free records, fitted
 by one SDOF.  A linear FRF measurement of a nonlinear system estimates exactly that.

@@ -1,0 +1,127 @@
+"""The main job end to end: the twin's campaign, its results, its report in a browser."""
+
+import csv
+import json
+import os
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from boringbar.campaign.config import campaign_from_dict, load_campaign
+from boringbar.campaign.execute import run_campaign, tidy_rows, write_results
+from boringbar.cli import main
+from boringbar.errors import InputError
+
+
+@pytest.fixture(scope="module")
+def quick_demo(tmp_path_factory):
+    """`boringbar demo --quick --json` once for the module: (output dir, parsed JSON, exit code)."""
+    out = tmp_path_factory.mktemp("demo")
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        code = main(["demo", "--quick", "--json", "-o", str(out), "--force"])
+    return out, json.loads(buf.getvalue()), code
+
+
+def test_quick_demo_json_contract_and_acceptance_bars(quick_demo):
+    out, data, code = quick_demo
+    assert code == 0, [c for c in data["checks"] if not c["passed"]]
+    cells = {(m["torque_nm"], m["level"]) for m in data["measurements"]}
+    assert cells == {(10.0, 1), (10.0, 4), (30.0, 1), (30.0, 4)}
+    for m in data["measurements"]:
+        assert m["setup"] == 1 and len(m["modes"]) == 2
+        for mode in m["modes"]:
+            got, truth = mode["identified"], mode["truth"]
+            assert set(got) >= {"frequency_hz", "damping_ratio", "angle_deg"}
+            assert abs(got["frequency_hz"] / truth["frequency_hz"] - 1) < 1e-3          # 0.1 %
+            assert abs(got["damping_ratio"] / truth["damping_ratio"] - 1) < 0.10        # 10 %
+            assert abs((got["angle_deg"] - truth["angle_deg"] + 90) % 180 - 90) < 2.0   # 2 degrees
+    # the report's findings: mode 1 rises with torque and falls with level
+    f = {(m["torque_nm"], m["level"]): m["modes"][0]["identified"]["frequency_hz"] for m in data["measurements"]}
+    assert f[(30.0, 1)] > f[(10.0, 1)] and f[(10.0, 4)] < f[(10.0, 1)] and f[(30.0, 4)] < f[(30.0, 1)]
+    names = {c["check"] for c in data["checks"] if c["passed"]}
+    assert "hydraulic tones show in the coherence" in names
+
+
+def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
+    out, data, _ = quick_demo
+    with open(out / "measurements.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 8 and {"frequency_error_pct", "truth_frequency_hz", "angle_deg"} <= set(rows[0])
+    assert len(list((out / "frf").glob("*.uff"))) == 4
+    assert main(["demo", "--quick", "-o", str(out)]) == 2          # results there: refused without --force
+
+
+def test_report_is_self_contained(quick_demo):
+    out, _, _ = quick_demo
+    text = (out / "report.html").read_text()
+    assert text.count("data:image/png;base64,") == 8
+    assert "src=\"http" not in text and "href=" not in text
+
+
+def _chromium():
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    if os.environ.get("CI"):
+        pytest.fail("chromium not found in CI (.ci/run installs Debian's chromium)")
+    pytest.skip("chromium not installed")
+
+
+def test_report_renders_in_headless_chromium(quick_demo, tmp_path):
+    browser = _chromium()
+    out, _, _ = quick_demo
+    url = (out / "report.html").as_uri()
+    base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={tmp_path}"]
+    dom = subprocess.run(base + ["--dump-dom", url], capture_output=True, text=True, timeout=120)
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    assert 'data-figures="8"' in dom.stdout          # every embedded figure decoded
+    shot = tmp_path / "report.png"
+    run = subprocess.run(base + ["--window-size=1200,2400", f"--screenshot={shot}", url], capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 0 and shot.stat().st_size > 20_000, run.stderr[-2000:]
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)
+    assert pixels.shape[:2] == (2400, 1200) and float(np.std(pixels[..., :3])) > 0.05   # not blank
+
+
+def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
+    """A campaign that measures on the twin and one that reads the same measurement back from
+    UFF 58b time records (written by `rig measure`) give the same modes."""
+    uff = tmp_path / "s1_30Nm_l1.uff"
+    assert main(["rig", "measure", "--torque", "30", "--level", "1", "--averages", "12", "--seed", "7",
+                 "-o", str(uff)]) == 0
+    capsys.readouterr()
+    config = tmp_path / "c.toml"
+    config.write_text('name = "t"\nseed = 7\n[acquisition]\naverages = 12\n'
+                      '[[setup]]\nnumber = 1\ntorques = [30]\nlevels = [1]\n'
+                      '[[measurement]]\nfile = "s1_30Nm_l1.uff"\nsetup = 1\ntorque_nm = 30\nlevel = 1\n')
+    campaign = load_campaign(config)
+    results = run_campaign(campaign)
+    twin, measured = results
+    for a, b in zip(twin.identified, measured.identified):
+        assert abs(a.frequency_hz - b.frequency_hz) < 1e-6 * a.frequency_hz      # float64 UFF: the same data
+        assert abs(a.damping_ratio - b.damping_ratio) < 1e-6
+    written = write_results(results, tmp_path / "out", campaign.name)
+    assert {p.name for p in written} >= {"measurements.csv", "results.json"}
+    rows = tidy_rows(results)
+    assert rows[0]["truth_frequency_hz"] and "truth_frequency_hz" not in rows[2]
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"setup": [{"number": 9}]}, "number must be one of"),
+    ({"setup": [{"number": 1, "levels": [5]}]}, "level must be 1, 2, 3 or 4"),
+    ({"setup": [{"number": 1, "torque": [30]}]}, "unknown key"),
+    ({"acquisition": {"averagez": 3}, "setup": [{"number": 1}]}, r"\[acquisition\]: unknown key"),
+    ({"measurement": [{"file": "missing.uff"}]}, "does not exist"),
+    ({}, "nothing to run"),
+])
+def test_campaign_file_errors_name_the_field(data, message, tmp_path):
+    with pytest.raises(InputError, match=message):
+        campaign_from_dict(data, "c.toml", tmp_path)
