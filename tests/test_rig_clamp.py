@@ -1,6 +1,7 @@
 """The twin's clamp joint calibrated to setup 1 (Tables 3.2, 3.3 and 3.7, all levels)."""
 
 import numpy as np
+import pytest
 
 from boringbar import reference
 from boringbar.rig.calibration import comparison
@@ -47,3 +48,36 @@ def test_rig_calibrate_command_reproduces_the_stored_fit(capsys):
     np.testing.assert_allclose(p["zeta_locked"] + p["zeta_slack"], SETUP_1.zeta_locked + SETUP_1.zeta_slack,
                                atol=2e-5)
     assert len(data["comparison"]) == 20
+
+
+def test_six_setups_against_table_3_10():
+    """Issue bars for Table 3.10 (30 N m, level 4): frequencies within 3 %; damping (25 %) and
+    angles (5 degrees) held to setup 1's bars too."""
+    from boringbar.rig.calibration import setup_comparison
+    from boringbar.rig.setups import SETUPS
+
+    assert sorted(SETUPS) == [1, 2, 3, 4, 5, 6]
+    for setup in SETUPS.values():
+        row = setup_comparison(setup)
+        f, ft = np.array(row["frequency_hz"]), np.array(row["report_frequency_hz"])
+        assert np.all(np.abs(f / ft - 1) < 0.03), row
+        d, dt = np.array(row["damping_ratio"]), np.array(row["report_damping_ratio"])
+        assert np.all(np.abs(d / dt - 1) < 0.25), row
+        da = (np.array(row["angle_deg"]) - np.array(row["report_angle_deg"]) + 90) % 180 - 90
+        assert np.all(np.abs(da) < 5.0), row
+    # the physics each setup changes: the active bar's cavity softens bending in y
+    assert SETUPS[4].bar.Ix < 0.9 * SETUPS[1].bar.Ix and SETUPS[4].bar.Iy == SETUPS[1].bar.Iy
+    assert SETUPS[6].clamp.softening_slack == 0.0            # linearized: no softening joint
+
+
+@pytest.mark.slow
+def test_rig_setups_fit_reproduces_the_stored_setups():
+    from boringbar.rig.calibration import fit_setup
+    from boringbar.rig.setups import FREE, SETUPS, STARTS
+
+    for n, free in FREE.items():
+        fitted, stored = fit_setup(STARTS[n], free), SETUPS[n]
+        np.testing.assert_allclose([fitted.clamp.kr_major, fitted.clamp.kr_minor, fitted.clamp.kt, fitted.bar.Ix],
+                                   [stored.clamp.kr_major, stored.clamp.kr_minor, stored.clamp.kt, stored.bar.Ix],
+                                   rtol=0.02)
+        assert abs(fitted.clamp.angle_deg - stored.clamp.angle_deg) < 0.1

@@ -287,6 +287,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 def _cmd_rig(args: argparse.Namespace) -> int:
     if args.action == "measure":
         return _rig_measure(args)
+    if args.action == "setups":
+        return _rig_setups(args)
     from .rig.calibration import calibrate, comparison
     from .rig.clamp import SETUP_1, as_dict
 
@@ -320,6 +322,33 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     return 0
 
 
+def _rig_setups(args: argparse.Namespace) -> int:
+    from .rig.calibration import fit_setup, setup_comparison
+    from .rig.setups import FREE, SETUPS, STARTS
+
+    setups = {n: (fit_setup(STARTS[n], FREE[n]) if args.fit and n in FREE else s) for n, s in SETUPS.items()}
+    rows = [setup_comparison(s) for s in setups.values()]
+    if args.json:
+        print(json.dumps({"comparison": rows}, indent=2))
+        return 0
+    body = []
+    for n, r in zip(setups, rows):
+        s = setups[n]
+        cells = [n, s.bar_name, s.screws, s.tightened_first_from]
+        for k in range(2):
+            f, ft = r["frequency_hz"][k], r["report_frequency_hz"][k]
+            da = (r["angle_deg"][k] - r["report_angle_deg"][k] + 90) % 180 - 90
+            cells += [f"{f:.1f}", f"{ft:.2f}", f"{100 * (f / ft - 1):+.2f}%", f"{100 * r['damping_ratio'][k]:.2f}",
+                      f"{100 * r['report_damping_ratio'][k]:.2f}", f"{r['angle_deg'][k]:.1f}",
+                      f"{r['report_angle_deg'][k]:.1f}", f"{da:+.1f}"]
+        body.append(cells)
+    heads = ["setup", "bar", "screws", "first"] + [f"{q}{k}" for k in (1, 2) for q in (
+        "f", "report ", "dev ", "zeta% ", "report ", "angle ", "report ", "dev ")]
+    print(format_table(heads, body, f"Table 3.10 (30 N m, level 4): twin ({'fitted now' if args.fit else 'stored'}) "
+                                    "against the report"))
+    return 0
+
+
 def _rig_measure(args: argparse.Namespace) -> int:
     from .io.uff import time_functions, write_uff
     from .rig.acquisition import Acquisition, measure
@@ -331,7 +360,8 @@ def _rig_measure(args: argparse.Namespace) -> int:
     if args.setup not in SETUPS:
         raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
     acq = Acquisition(averages=args.averages)
-    data = measure(modal_model(SETUPS[args.setup].clamp, args.torque), acq, args.level, args.seed)
+    setup = SETUPS[args.setup]
+    data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, args.seed)
     path = write_uff(args.output, time_functions(data.time, f"boringbar twin setup {args.setup} {args.torque:g} Nm "
                                                  f"level {args.level}"), overwrite=args.force)
     print(f"wrote {path}: {data.time.data.shape[0]} channels x {data.time.n_samples} samples at "
@@ -497,9 +527,11 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(func=_cmd_simulate)
 
     rig = sub.add_parser("rig", help="the digital twin of the test rig")
-    rig.add_argument("action", choices=("calibrate", "show", "measure"),
+    rig.add_argument("action", choices=("calibrate", "show", "setups", "measure"),
                      help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration; "
+                          "setups: the six setups against Table 3.10; "
                           "measure: one measurement written as UFF 58b time records")
+    rig.add_argument("--fit", action="store_true", help="setups: refit setups 2-6 now")
     rig.add_argument("--setup", type=int, default=1)
     rig.add_argument("--torque", type=float, default=30.0, help="N m (measure)")
     rig.add_argument("--level", type=int, choices=(1, 2, 3, 4), default=1, help="excitation level (measure)")

@@ -28,7 +28,7 @@ def run_campaign(campaign: Campaign, progress=None) -> list[MeasurementResult]:
     total = len(campaign.points)
     for i, point in enumerate(campaign.points):
         if point.source == "twin":
-            results.append(run_twin(point, SETUPS[point.setup].clamp, campaign.acquisition,
+            results.append(run_twin(point, SETUPS[point.setup], campaign.acquisition,
                                     campaign.identification, seed=campaign.seed + i))
         else:
             results.append(run_file(point, campaign.acquisition.nfft, campaign.identification, []))

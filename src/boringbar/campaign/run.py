@@ -18,7 +18,7 @@ from ..errors import InputError
 from ..io.uff import read_time, time_functions, write_uff
 from ..modal.identify import Mode, ModalResult, identify
 from ..rig.acquisition import Acquisition, measure
-from ..rig.clamp import ClampModel
+from ..rig.setups import Setup
 from ..rig.twin import FUNDAMENTALS, ModeTruth, best_linear_truth, modal_model
 from ..spectral.pipeline import FrfResult, frf_from_time
 
@@ -85,15 +85,15 @@ def match(modes: list[Mode], targets: list[float]) -> list[Mode | None]:
     return out
 
 
-def run_twin(point: Point, clamp: ClampModel, acquisition: Acquisition, identification: Identification,
+def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification,
              seed: int = 0, time_file: str | Path | None = None) -> MeasurementResult:
-    """Measure ``point`` on the twin, estimate FRFs (H1, rectangular window) and identify."""
+    """Measure ``point`` on the twin in ``setup``, estimate FRFs (H1, rectangular window), identify."""
     t0 = time.perf_counter()
-    model = modal_model(clamp, point.torque_nm)
+    model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar)
     data = measure(model, acquisition, point.level, seed)
     if time_file is not None:
         write_uff(time_file, time_functions(data.time, f"boringbar twin setup {point.setup} "
-                                            f"{point.torque_nm:g} Nm level {point.level}"), overwrite=True)
+                                            f"{point.torque_nm:g} Nm level {point.level}"))
     truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, data.skip)
     linear = [model.truth(r) for r in range(FUNDAMENTALS)]
     frf = frf_from_time(data.time, acquisition.nfft)

@@ -141,3 +141,60 @@ def comparison(clamp: ClampModel, acquisition: Acquisition | None = None) -> lis
                          "report_damping_ratio": dt.tolist(), "angle_deg": am.tolist(),
                          "report_angle_deg": at.tolist()})
     return rows
+
+
+SETUP_PARAMETERS = ("kt_scale", "kt_ratio", "kr_scale", "kr_ratio", "angle", "ix_scale")
+
+
+def _apply(setup, names, p):
+    """The setup with the named parameters (log10 scales, degrees) applied to its start."""
+    clamp, bar = setup.clamp, setup.bar
+    for name, value in zip(names, p):
+        if name == "kt_scale":
+            clamp = replace(clamp, kt=clamp.kt * 10**value)
+        elif name == "kt_ratio":
+            clamp = replace(clamp, kt_ratio=clamp.kt_ratio * 10**value)
+        elif name == "kr_scale":
+            clamp = replace(clamp, kr_major=clamp.kr_major * 10**value, kr_minor=clamp.kr_minor * 10**value)
+        elif name == "kr_ratio":
+            clamp = replace(clamp, kr_minor=clamp.kr_minor * 10**value)
+        elif name == "angle":
+            clamp = replace(clamp, angle_deg=value)
+        elif name == "ix_scale":
+            bar = replace(bar, Ix=bar.Ix * 10**value)
+    return replace(setup, clamp=clamp, bar=bar)
+
+
+def fit_setup(setup, free: tuple[str, ...], acquisition: Acquisition | None = None, torque: float = 30.0,
+              level: int = 4):
+    """Fit the ``free`` parameters of a setup to its row of Table 3.10 (30 N m, level 4):
+    frequencies and angles by least squares, then the damping of both fundamentals directly."""
+    acq = acquisition or Acquisition()
+    (f1, d1, a1), (f2, d2, a2) = reference.TABLE_3_10[setup.number]
+    f_t, a_t = np.array([f1, f2]), np.array([a1, a2])
+
+    def residual(p):
+        trial = _apply(setup, free, p)
+        m = modal_model(trial.clamp, torque, bar=trial.bar)
+        f = equivalent_frequencies(m, acq, level)
+        return np.concatenate([(f - f_t) / f_t * 100.0, _angle_difference(m.angles_deg[:2], a_t) / 5.0])
+
+    p0 = np.array([setup.clamp.angle_deg if name == "angle" else 0.0 for name in free])
+    lower = np.array([-180.0 if name == "angle" else -3.0 for name in free])
+    upper = np.array([0.0 if name == "angle" else 3.0 for name in free])
+    sol = least_squares(residual, p0, bounds=(lower, upper), diff_step=1e-4)
+    fitted = _apply(setup, free, sol.x)
+    slack = 1 - fitted.clamp.locking(torque)
+    locked = tuple(float(max(d / 100 - z * slack, 1e-4)) for d, z in zip((d1, d2), fitted.clamp.zeta_slack))
+    return replace(fitted, clamp=replace(fitted.clamp, zeta_locked=locked))
+
+
+def setup_comparison(setup, acquisition: Acquisition | None = None, torque: float = 30.0, level: int = 4) -> dict:
+    """The twin's fundamentals (equivalent linearisation) beside the setup's row of Table 3.10."""
+    acq = acquisition or Acquisition()
+    m = modal_model(setup.clamp, torque, bar=setup.bar)
+    (f1, d1, a1), (f2, d2, a2) = reference.TABLE_3_10[setup.number]
+    return {"setup": setup.number, "frequency_hz": equivalent_frequencies(m, acq, level).tolist(),
+            "report_frequency_hz": [f1, f2], "damping_ratio": m.damping_ratios[:2].tolist(),
+            "report_damping_ratio": [d1 / 100, d2 / 100], "angle_deg": m.angles_deg[:2].tolist(),
+            "report_angle_deg": [a1, a2]}

@@ -41,6 +41,7 @@ class ClampModel:
     softening_slack: float = 0.0
     softening_exponent: float = 2.0
     softening_along: float = 1.0
+    kt_ratio: float = 1.0            # translational stiffness across / along the screws
 
     def locking(self, torque: float) -> float:
         """s = F / (F + F_half) in [0, 1): how far the joint is locked at ``torque`` (N m)."""
@@ -49,7 +50,8 @@ class ClampModel:
 
     def supports(self, torque: float) -> list[AnisotropicSupport]:
         s = self.locking(torque)
-        return [AnisotropicSupport(z, self.kt, self.kt, self.kr_major * s, self.kr_minor * s, self.angle_deg)
+        return [AnisotropicSupport(z, self.kt, self.kt * self.kt_ratio, self.kr_major * s, self.kr_minor * s,
+                                   self.angle_deg)
                 for z in self.planes]
 
     def damping(self, torque: float, n_modes: int) -> np.ndarray:

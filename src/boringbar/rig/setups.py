@@ -1,21 +1,73 @@
-"""The report's setups (Table 3.1) as calibrated clamp models of the twin."""
+"""The report's setups (Table 3.1) as calibrated states of the twin.
+
+Setup 1 is calibrated over five torques and four levels (:mod:`~boringbar.rig.calibration`).
+The others have one row of measurements each (Table 3.10: 30 N m, level 4), so each keeps
+setup 1's joint physics and fits only what its change of configuration alters
+(:func:`~boringbar.rig.calibration.fit_setup`):
+
+- 2, 3 (standard bar, six M10 screws): M10 preload, three screw planes; the joint's
+  rotational stiffness and screw angle refitted (tightening from the bottom first seats the
+  bar differently: lower, turned joint, the report's 5 % drop and 12 degree turn);
+- 4, 5 (active bar): the milled cavity below the centreline lowers Ix (bending in y) and
+  turns the modes towards y, as measured; Ix scale and joint stiffness fitted;
+- 6 (linearized, epoxy and wedges): a stiff joint without softening; stiffness along and
+  across and the angle fitted.
+
+Damping follows the row directly.  ``boringbar rig setups`` prints the comparison
+(``--fit`` refits from the starts).
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
+from ..beam.model import Bar
+from ..presets import HOUSE_6_SCREWS, STANDARD_BAR
 from .clamp import SETUP_1, ClampModel
 
 
 @dataclass(frozen=True)
 class Setup:
     number: int
-    bar: str
+    bar_name: str
     screws: str
     tightened_first_from: str
     clamp: ClampModel
+    bar: Bar = STANDARD_BAR
 
 
-SETUPS = {
+SIX_M10 = replace(SETUP_1, screw="M10", planes=HOUSE_6_SCREWS.screw_planes)
+# glued along the whole clamped length: springs up to the house mouth (z = 0.1 m)
+LINEARIZED = replace(SETUP_1, softening_slack=0.0, zeta_slack=(0.0, 0.0), planes=(0.035, 0.060, 0.085, 0.100))
+
+# start points for rig.calibration.fit_setup (setup 1 is its own calibration)
+STARTS = {
     1: Setup(1, "standard", "four M8", "top", SETUP_1),
+    2: Setup(2, "standard", "six M10", "top", SIX_M10),
+    3: Setup(3, "standard", "six M10", "bottom", SIX_M10),
+    4: Setup(4, "active", "four M8", "top", SETUP_1),
+    5: Setup(5, "active", "six M10", "top", SIX_M10),
+    6: Setup(6, "linearized", "epoxy", "-", LINEARIZED),
+}
+FREE = {2: ("kr_scale", "angle"), 3: ("kr_scale", "kr_ratio", "angle"), 4: ("ix_scale", "kr_scale", "angle"),
+        5: ("ix_scale", "kr_scale", "angle"), 6: ("kt_scale", "kr_scale", "kr_ratio", "angle")}
+
+
+
+def _fitted(n: int, ix_scale: float = 1.0, **clamp) -> Setup:
+    start = STARTS[n]
+    return replace(start, clamp=replace(start.clamp, **clamp), bar=replace(start.bar, Ix=start.bar.Ix * ix_scale))
+
+
+# fitted by rig.calibration.fit_setup from STARTS with FREE (``boringbar rig setups --fit``)
+SETUPS = {
+    1: STARTS[1],
+    2: _fitted(2, kr_major=3.3971e7, kr_minor=6.3743e6, angle_deg=-108.112, zeta_locked=(0.006239, 0.000697)),
+    3: _fitted(3, kr_major=8.7447e6, kr_minor=2.3324e6, angle_deg=-95.985, zeta_locked=(0.010239, 0.004897)),
+    4: _fitted(4, 0.81149, kr_major=1.1253e7, kr_minor=2.1115e6, angle_deg=-111.129,
+               zeta_locked=(0.011964, 0.002070)),
+    5: _fitted(5, 0.85391, kr_major=9.6475e6, kr_minor=1.8103e6, angle_deg=-105.795,
+               zeta_locked=(0.013539, 0.001697)),
+    6: _fitted(6, kt=1.2593e8, kr_major=7.6223e6, kr_minor=3.9069e6, angle_deg=-99.162,
+               zeta_locked=(0.021600, 0.007400)),
 }
