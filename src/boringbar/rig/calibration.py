@@ -2,7 +2,8 @@
 
 Three steps, each a small fit against the report's measurements:
 
-1. stiffness (kt, kr along / across the screws, F_half, screw angle) to the frequencies and
+1. stiffness (kt, kr along / across the screws, F_half, screw angle and its turn with the
+   joint's slack) to the frequencies and
    angles of both fundamentals at five torques, with the transducers' masses on the bar;
    the frequencies are those of level 1 corrected by the softening at level 1;
 2. softening (kc_slack, exponent, along/across ratio) to the drop of both fundamentals from level 1 to level 4
@@ -64,7 +65,7 @@ def predicted(clamp: ClampModel, acquisition: Acquisition, torque: float, level:
 def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray, torques) -> ClampModel:
     def unpack(p):
         return replace(clamp, kt=10 ** p[0], kr_major=10 ** p[1], kr_minor=10 ** p[2], preload_half=10 ** p[3],
-                       angle_deg=p[4])
+                       angle_deg=p[4], angle_slack_deg=p[5])
 
     def residual(p):
         trial = unpack(p)
@@ -75,9 +76,9 @@ def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray
             out.extend(_angle_difference(m.angles_deg[:2], at) / 5.0)  # 5 degrees weigh like 1 %
         return np.array(out)
 
-    lower, upper = np.array([8, 3, 3, 3, -180]), np.array([11, 9, 9, 4.5, 0])
+    lower, upper = np.array([8, 3, 3, 3, -180, -45]), np.array([11, 9, 9, 4.5, 0, 45])
     p0 = [np.log10(clamp.kt), np.log10(clamp.kr_major), np.log10(clamp.kr_minor), np.log10(clamp.preload_half),
-          clamp.angle_deg]
+          clamp.angle_deg, clamp.angle_slack_deg]
     sol = least_squares(residual, np.clip(p0, lower, upper), bounds=(lower, upper), diff_step=1e-4)
     return unpack(sol.x)
 

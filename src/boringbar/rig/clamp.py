@@ -42,16 +42,22 @@ class ClampModel:
     softening_exponent: float = 2.0
     softening_along: float = 1.0
     kt_ratio: float = 1.0            # translational stiffness across / along the screws
+    angle_slack_deg: float = 0.0     # the screw direction turns by this times (1 - s) as the joint loosens
 
     def locking(self, torque: float) -> float:
         """s = F / (F + F_half) in [0, 1): how far the joint is locked at ``torque`` (N m)."""
         force = float(preload(torque, self.screw))
         return force / (force + self.preload_half)
 
+    def screw_angle(self, torque: float) -> float:
+        """Direction (degrees from +x) along which the joint is stiffest at ``torque``: the
+        bar seats a little differently as the screws press harder."""
+        return self.angle_deg + self.angle_slack_deg * (1.0 - self.locking(torque))
+
     def supports(self, torque: float) -> list[AnisotropicSupport]:
         s = self.locking(torque)
         return [AnisotropicSupport(z, self.kt, self.kt * self.kt_ratio, self.kr_major * s, self.kr_minor * s,
-                                   self.angle_deg)
+                                   self.screw_angle(torque))
                 for z in self.planes]
 
     def damping(self, torque: float, n_modes: int) -> np.ndarray:
@@ -74,9 +80,10 @@ class ClampModel:
 # masses. F_half rests on its upper bound (3.2e4 N): the fit prefers a slower saturation. The
 # softening exponent fits to 0: the torque dependence of the level drop comes from the mode
 # slopes at the front plane alone (a looser joint bends more there).
-SETUP_1 = ClampModel(kt=6.2098e9, kr_major=2.7032e7, kr_minor=5.0723e6, preload_half=3.1623e4,
-                     angle_deg=-110.510, zeta_locked=(0.005341, 0.000889), zeta_slack=(0.006001, 0.016131),
-                     softening_slack=1.3964e16, softening_exponent=0.0, softening_along=43.847)
+SETUP_1 = ClampModel(kt=6.1378e9, kr_major=2.7057e7, kr_minor=5.0807e6, preload_half=3.1623e4,
+                     angle_deg=-120.095, angle_slack_deg=15.140, zeta_locked=(0.005341, 0.000889),
+                     zeta_slack=(0.006001, 0.016131), softening_slack=1.3977e16, softening_exponent=0.0,
+                     softening_along=43.884)
 
 
 def as_dict(model: ClampModel) -> dict:

@@ -62,12 +62,12 @@ def _fitted(n: int, ix_scale: float = 1.0, **clamp) -> Setup:
 # fitted by rig.calibration.fit_setup from STARTS with FREE (``boringbar rig setups --fit``)
 SETUPS = {
     1: STARTS[1],
-    2: _fitted(2, kr_major=3.3971e7, kr_minor=6.3743e6, angle_deg=-108.112, zeta_locked=(0.006239, 0.000697)),
-    3: _fitted(3, kr_major=8.7447e6, kr_minor=2.3324e6, angle_deg=-95.985, zeta_locked=(0.010239, 0.004897)),
-    4: _fitted(4, 0.81149, kr_major=1.1253e7, kr_minor=2.1115e6, angle_deg=-111.129,
+    2: _fitted(2, kr_major=3.3988e7, kr_minor=6.3821e6, angle_deg=-116.843, zeta_locked=(0.006239, 0.000697)),
+    3: _fitted(3, kr_major=8.7546e6, kr_minor=2.3382e6, angle_deg=-104.716, zeta_locked=(0.010239, 0.004897)),
+    4: _fitted(4, 0.81147, kr_major=1.1268e7, kr_minor=2.1159e6, angle_deg=-119.040,
                zeta_locked=(0.011964, 0.002070)),
-    5: _fitted(5, 0.85391, kr_major=9.6475e6, kr_minor=1.8103e6, angle_deg=-105.795,
+    5: _fitted(5, 0.85381, kr_major=9.669e6, kr_minor=1.8156e6, angle_deg=-114.514,
                zeta_locked=(0.013539, 0.001697)),
-    6: _fitted(6, kt=1.2593e8, kr_major=7.6223e6, kr_minor=3.9069e6, angle_deg=-99.162,
+    6: _fitted(6, kt=8.3136e7, kr_major=1.0334e7, kr_minor=4.6949e6, angle_deg=-107.074,
                zeta_locked=(0.021600, 0.007400)),
 }

@@ -93,7 +93,7 @@ def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = S
 
     front = int(np.argmin(np.abs(model.z - max(clamp.planes))))
     slope_x, slope_y = vec[4 * front + 1] / bar.length, vec[4 * front + 3] / bar.length
-    a = np.radians(clamp.angle_deg)
+    a = np.radians(clamp.screw_angle(torque))
     along = slope_x * np.cos(a) + slope_y * np.sin(a)
     across = -slope_x * np.sin(a) + slope_y * np.cos(a)
     kc_across, kc_along = clamp.joint_softening(torque)
