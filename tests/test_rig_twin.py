@@ -50,7 +50,7 @@ def test_transducer_masses_lower_the_fundamentals():
     loaded = modal_model(SETUP_1, 30.0).frequencies_hz[:2]
     bare = modal_model(SETUP_1, 30.0, layout=report_layout(mass_loading=False)).frequencies_hz[:2]
     drop = 1 - loaded / bare
-    assert np.all((drop > 0.02) & (drop < 0.08)), drop
+    assert np.all((drop > 0.045) & (drop < 0.06)), drop   # 5.2-5.3 %
 
 
 def test_softening_drop_agrees_with_equivalent_linearisation():
