@@ -125,3 +125,26 @@ def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
 def test_campaign_file_errors_name_the_field(data, message, tmp_path):
     with pytest.raises(InputError, match=message):
         campaign_from_dict(data, "c.toml", tmp_path)
+
+
+def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
+    """Seeds follow the matrix index: shards 1/2 and 2/2 (one of them in two worker processes)
+    merge into exactly what one run of the whole matrix gives."""
+    config = tmp_path / "c.toml"
+    config.write_text('name = "s"\nseed = 3\n[acquisition]\naverages = 6\n'
+                      '[[setup]]\nnumber = 1\ntorques = [10, 30]\nlevels = [1, 4]\n')
+    whole = load_campaign(config)
+    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "all"), "--json"]) == 0
+    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "a"), "--shard", "1/2"]) == 0
+    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "b"), "--shard", "2/2",
+                 "--workers", "2"]) == 0
+    assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(tmp_path / "m")]) == 0
+    merged = json.loads((tmp_path / "m" / "results.json").read_text())["measurements"]
+    single = json.loads((tmp_path / "all" / "results.json").read_text())["measurements"]
+    assert [m["index"] for m in merged] == list(range(len(whole.points)))
+    for a, b in zip(merged, single):
+        assert [x["identified"] for x in a["modes"]] == [x["identified"] for x in b["modes"]]
+    assert (tmp_path / "m" / "measurements.csv").read_text() .count("\n") == 1 + 2 * len(whole.points)
+    assert len(list((tmp_path / "m" / "frf").glob("*.uff"))) == len(whole.points)
+    assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "a"), "-o", str(tmp_path / "x")]) == 2
+    assert main(["campaign", "run", str(config), "--shard", "3/2"]) == 2

@@ -390,11 +390,18 @@ def _print_campaign(rows: list[dict]) -> None:
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from .campaign.config import load_campaign
-    from .campaign.execute import run_campaign, tidy_rows, write_results
+    from .campaign.execute import merge_results, parse_shard, run_campaign, tidy_rows, write_results
     from .progress import Progress
 
-    campaign = load_campaign(args.config)
-    results = run_campaign(campaign, Progress(f"campaign {campaign.name}"))
+    if args.action == "merge":
+        written = merge_results(args.inputs, args.output, overwrite=args.force)
+        print(f"merged {len(args.inputs)} result directories into {args.output} ({len(written)} files)")
+        return 0
+    if len(args.inputs) != 1:
+        raise InputError("campaign run takes one campaign file")
+    campaign = load_campaign(args.inputs[0])
+    shard = parse_shard(args.shard)
+    results = run_campaign(campaign, Progress(f"campaign {campaign.name}"), shard=shard, workers=args.workers)
     written = write_results(results, args.output, campaign.name, overwrite=args.force)
     if args.json:
         print(json.dumps({"measurements": [r.as_dict() for r in results]}, indent=1))
@@ -543,9 +550,13 @@ def build_parser() -> argparse.ArgumentParser:
     rig.set_defaults(func=_cmd_rig)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
-    camp.add_argument("action", choices=("run",))
-    camp.add_argument("config", help="campaign TOML file")
+    camp.add_argument("action", choices=("run", "merge"),
+                      help="run: a campaign file; merge: the result directories of its shards")
+    camp.add_argument("inputs", nargs="+", help="run: CAMPAIGN.toml; merge: DIR [DIR ...]")
     camp.add_argument("-o", "--output", default="campaign-output", help="directory for CSV, JSON and FRF files")
+    camp.add_argument("--shard", default="1/1", metavar="K/N",
+                      help="run every N-th measurement from the K-th (machine K of N); merge joins them")
+    camp.add_argument("--workers", type=_positive_int, default=1, help="measurements run in parallel processes")
     camp.add_argument("--force", action="store_true", help="replace results already in the output directory")
     camp.add_argument("--json", action="store_true")
     camp.set_defaults(func=_cmd_campaign)

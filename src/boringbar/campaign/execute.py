@@ -22,18 +22,56 @@ from .run import MeasurementResult, deviations, run_file, run_twin
 RESULT_FILES = ("measurements.csv", "results.json")
 
 
-def run_campaign(campaign: Campaign, progress=None) -> list[MeasurementResult]:
-    """Every point of the matrix, in order; ``progress(done, total)`` after each."""
+def parse_shard(text: str) -> tuple[int, int]:
+    """"K/N" -> (K, N): the K-th of N shards (1 <= K <= N)."""
+    try:
+        k, n = (int(v) for v in text.split("/"))
+    except ValueError:
+        raise InputError(f"shard must look like K/N (e.g. 2/4), got {text!r}") from None
+    if not 1 <= k <= n:
+        raise InputError(f"shard K/N needs 1 <= K <= N, got {text!r}")
+    return k, n
+
+
+def _measure(campaign: Campaign, index: int) -> MeasurementResult:
+    point = campaign.points[index]
+    if point.source == "twin":
+        result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
+                          seed=campaign.seed + index)
+    else:
+        result = run_file(point, campaign.acquisition.nfft, campaign.identification, [])
+    result.index = index
+    return result
+
+
+def run_campaign(campaign: Campaign, progress=None, shard: tuple[int, int] = (1, 1),
+                 workers: int = 1) -> list[MeasurementResult]:
+    """The points of the matrix in order, or of one shard (every N-th from the K-th), so that
+    N machines can share a campaign and :func:`merge_results` joins what they wrote.
+
+    ``workers`` > 1 measures in that many processes.  Seeds depend on the point's index in
+    the whole matrix only: any split gives the same results.  ``progress(done, total)``
+    after each measurement."""
+    k, n = shard
+    indices = list(range(k - 1, len(campaign.points), n))
+    if workers < 1:
+        raise InputError(f"workers must be at least 1, got {workers}")
     results = []
-    total = len(campaign.points)
-    for i, point in enumerate(campaign.points):
-        if point.source == "twin":
-            results.append(run_twin(point, SETUPS[point.setup], campaign.acquisition,
-                                    campaign.identification, seed=campaign.seed + i))
-        else:
-            results.append(run_file(point, campaign.acquisition.nfft, campaign.identification, []))
-        if progress:
-            progress(i + 1, total)
+    if workers == 1:
+        for done, i in enumerate(indices, start=1):
+            results.append(_measure(campaign, i))
+            if progress:
+                progress(done, len(indices))
+        return results
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn, not fork: the parent's OpenMP and numba threads must not be forked
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for done, result in enumerate(pool.map(_measure, [campaign] * len(indices), indices), start=1):
+            results.append(result)
+            if progress:
+                progress(done, len(indices))
     return results
 
 
@@ -43,7 +81,7 @@ def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
     for res in results:
         devs = deviations(res) if res.truth else [{}] * len(res.identified)
         for k, mode in enumerate(res.identified):
-            row = {"setup": res.point.setup, "torque_nm": res.point.torque_nm, "level": res.point.level,
+            row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm, "level": res.point.level,
                    "mode": k + 1, "source": res.point.source,
                    "frequency_hz": mode.frequency_hz if mode else "",
                    "damping_pct": 100 * mode.damping_ratio if mode else "",
@@ -80,9 +118,51 @@ def write_results(results: list[MeasurementResult], out_dir: str | Path, campaig
     written.append(write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite))
     if frf_files:
         (out / "frf").mkdir(exist_ok=True)
-        for i, r in enumerate(results):
+        for r in results:
             p = r.point
             origin = "twin" if p.source == "twin" else Path(p.source).stem
-            name = f"{i + 1:03d}_setup{p.setup}_{p.torque_nm:g}Nm_level{p.level}_{origin}.uff"
+            name = f"{r.index + 1:03d}_setup{p.setup}_{p.torque_nm:g}Nm_level{p.level}_{origin}.uff"
             written.append(write_frf_file(r.frf, out / "frf" / name, overwrite=overwrite))
+    return written
+
+
+def merge_results(directories: list[str | Path], out_dir: str | Path, overwrite: bool = False) -> list[Path]:
+    """Join the results of campaign shards (each directory from ``campaign run --shard``) into
+    one: rows and measurements in matrix order; FRF files are copied."""
+    rows, measurements, names = [], [], set()
+    for d in map(Path, directories):
+        try:
+            with open(d / "measurements.csv", newline="") as fh:
+                rows.extend(csv.DictReader(fh))
+            doc = json.loads((d / "results.json").read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise InputError(f"{d}: not a campaign result directory ({exc})") from None
+        names.add(doc.get("campaign", ""))
+        measurements.extend(doc["measurements"])
+    if len(names) > 1:
+        raise InputError(f"these results come from different campaigns: {', '.join(sorted(names))}")
+    indices = [m["index"] for m in measurements]
+    if len(set(indices)) != len(indices):
+        raise InputError("two shards hold the same measurement (overlapping --shard values)")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    if not overwrite:
+        for name in RESULT_FILES:
+            if (out / name).exists():
+                raise InputError(f"{out / name} exists; refusing to overwrite it (use --force to replace it)")
+    rows.sort(key=lambda r: (int(r["index"]), int(r["mode"])))
+    measurements.sort(key=lambda m: m["index"])
+    buf = io.StringIO()
+    if rows:
+        writer = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    written = [write_atomic(out / "measurements.csv", lambda fh: fh.write(buf.getvalue().encode()), overwrite)]
+    text = json.dumps({"campaign": names.pop() if names else "", "measurements": measurements}, indent=1)
+    written.append(write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite))
+    for d in map(Path, directories):
+        for frf in sorted((d / "frf").glob("*.uff")):
+            (out / "frf").mkdir(exist_ok=True)
+            written.append(write_atomic(out / "frf" / frf.name, lambda fh, src=frf: fh.write(src.read_bytes()),
+                                        overwrite))
     return written

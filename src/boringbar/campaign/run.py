@@ -53,6 +53,7 @@ class MeasurementResult:
     truth: list[ModeTruth] = field(default_factory=list)
     linear: list[ModeTruth] = field(default_factory=list)
     seconds: float = 0.0
+    index: int = 0                          # position in the campaign's matrix
 
     def as_dict(self) -> dict:
         modes = []
@@ -64,8 +65,8 @@ class MeasurementResult:
                 entry["truth"] = self.truth[k].as_dict()
                 entry["linear"] = self.linear[k].as_dict()
             modes.append(entry)
-        return {"setup": self.point.setup, "torque_nm": self.point.torque_nm, "level": self.point.level,
-                "source": self.point.source, "seconds": self.seconds, "modes": modes,
+        return {"index": self.index, "setup": self.point.setup, "torque_nm": self.point.torque_nm,
+                "level": self.point.level, "source": self.point.source, "seconds": self.seconds, "modes": modes,
                 "all_modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "angle_deg": m.angle_deg} for m in self.modal.modes]}
 
