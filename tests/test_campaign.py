@@ -54,7 +54,11 @@ def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
         rows = list(csv.DictReader(fh))
     assert len(rows) == 8 and {"frequency_error_pct", "truth_frequency_hz", "angle_deg"} <= set(rows[0])
     assert len(list((out / "frf").glob("*.uff"))) == 4
+    import time
+
+    t0 = time.perf_counter()
     assert main(["demo", "--quick", "-o", str(out)]) == 2          # results there: refused without --force
+    assert time.perf_counter() - t0 < 2.0                         # before any measurement is made
 
 
 def test_report_is_self_contained(quick_demo):
@@ -105,10 +109,12 @@ def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
     campaign = load_campaign(config)
     results = run_campaign(campaign)
     twin, measured = results
+    assert len(twin.identified) == len(measured.identified) == 2
+    assert None not in twin.identified and None not in measured.identified
     for a, b in zip(twin.identified, measured.identified):
         assert abs(a.frequency_hz - b.frequency_hz) < 1e-6 * a.frequency_hz      # float64 UFF: the same data
         assert abs(a.damping_ratio - b.damping_ratio) < 1e-6
-    written = write_results(results, tmp_path / "out", campaign.name)
+    written = write_results(results, tmp_path / "out", campaign)
     assert {p.name for p in written} >= {"measurements.csv", "results.json"}
     rows = tidy_rows(results)
     assert rows[0]["truth_frequency_hz"] and "truth_frequency_hz" not in rows[2]
@@ -147,4 +153,25 @@ def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
     assert (tmp_path / "m" / "measurements.csv").read_text() .count("\n") == 1 + 2 * len(whole.points)
     assert len(list((tmp_path / "m" / "frf").glob("*.uff"))) == len(whole.points)
     assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "a"), "-o", str(tmp_path / "x")]) == 2
-    assert main(["campaign", "run", str(config), "--shard", "3/2"]) == 2
+    assert main(["campaign", "run", str(config), "--shard", "3/2", "-o", str(tmp_path / "y")]) == 2
+    assert main(["campaign", "merge", str(tmp_path / "a"), "-o", str(tmp_path / "z")]) == 2    # incomplete
+
+
+@pytest.mark.parametrize("data, message", [
+    ({"seed": "abc", "setup": [{"number": 1}]}, "seed must be an integer"),
+    ({"setup": [{"number": 1, "torques": 30}]}, "torques must be a non-empty list"),
+    ({"setup": [{"number": 1, "levels": [True]}]}, "level must be 1, 2, 3 or 4"),
+    ({"setup": [{"number": 1, "torques": [True]}]}, "torque must be a number"),
+    ({"measurement": [{"file": 3}]}, "'file' \\(a path\\) is required"),
+    ({"measurement": [{"file": "c.toml", "levle": 2}]}, "unknown key\\(s\\) levle"),
+    ({"acquisition": {"nfft": 1000.5}, "setup": [{"number": 1}]}, "nfft must be a positive integer"),
+    ({"acquisition": {"band": [440]}, "setup": [{"number": 1}]}, "band must be"),
+    ({"acquisition": {"level_rms": -2}, "setup": [{"number": 1}]}, "level_rms must be a positive number"),
+    ({"identification": {"max_order": "x"}, "setup": [{"number": 1}]}, "max_order must be an integer"),
+    ({"identification": {"band": [640, 440]}, "setup": [{"number": 1}]}, "band must be"),
+    ({"identification": {"method": "nope"}, "setup": [{"number": 1}]}, "method must be one of"),
+])
+def test_campaign_values_are_checked_before_anything_runs(data, message, tmp_path):
+    (tmp_path / "c.toml").write_text("")
+    with pytest.raises(InputError, match=message):
+        campaign_from_dict(data, "c.toml", tmp_path)

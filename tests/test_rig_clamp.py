@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from boringbar import reference
+from boringbar.modal.shapes import angle_difference
 from boringbar.rig.calibration import comparison
 from boringbar.rig.clamp import SETUP_1
 
@@ -19,7 +20,7 @@ def test_setup_1_against_tables_3_2_3_3_3_7():
         d, dt = np.array(row["damping_ratio"]), np.array(row["report_damping_ratio"])
         misprint = row["torque_nm"] == 10 and row["level"] == 4
         assert np.all(np.abs(d / dt - 1)[: 1 if misprint else 2] < 0.25), row
-        da = (np.array(row["angle_deg"]) - np.array(row["report_angle_deg"]) + 90) % 180 - 90
+        da = angle_difference(row["angle_deg"], row["report_angle_deg"])
         assert np.all(np.abs(da) < 5.0), row
 
 
@@ -34,20 +35,36 @@ def test_stiffening_saturates_and_softening_grows_with_level():
     assert rows[(10.0, 1)][0] - rows[(10.0, 4)][0] > 2 * (rows[(30.0, 1)][0] - rows[(30.0, 4)][0])
 
 
-def test_rig_calibrate_command_reproduces_the_stored_fit(capsys):
+def test_rig_show_prints_the_stored_calibration(capsys):
     import json
 
     from boringbar.cli import main
 
-    assert main(["rig", "calibrate", "--json"]) == 0
+    assert main(["rig", "show", "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    p = data["parameters"]
-    np.testing.assert_allclose([p["kt"], p["kr_major"], p["kr_minor"], p["preload_half"], p["softening_slack"]],
-                               [SETUP_1.kt, SETUP_1.kr_major, SETUP_1.kr_minor, SETUP_1.preload_half,
-                                SETUP_1.softening_slack], rtol=0.02)
-    np.testing.assert_allclose(p["zeta_locked"] + p["zeta_slack"], SETUP_1.zeta_locked + SETUP_1.zeta_slack,
+    assert data["parameters"]["kt"] == SETUP_1.kt and len(data["comparison"]) == 20
+
+
+@pytest.mark.slow
+def test_calibration_from_a_rough_start_recovers_the_stored_fit():
+    """From a start 30-50 % off in every stiffness and softening parameter and 8 degrees off in
+    angle, the three-step calibration lands on SETUP_1 again."""
+    from dataclasses import replace
+
+    from boringbar.rig.calibration import calibrate
+
+    rough = replace(SETUP_1, kt=SETUP_1.kt * 1.5, kr_major=SETUP_1.kr_major * 0.7, kr_minor=SETUP_1.kr_minor * 1.4,
+                    preload_half=SETUP_1.preload_half * 0.6, angle_deg=SETUP_1.angle_deg + 8,
+                    angle_slack_deg=5.0, zeta_locked=(0.01, 0.01), zeta_slack=(0.0, 0.0),
+                    softening_slack=SETUP_1.softening_slack * 0.5, softening_exponent=1.0, softening_along=10.0)
+    fitted = calibrate(rough)
+    for name in ("kt", "kr_major", "kr_minor", "preload_half", "softening_slack", "softening_along"):
+        assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), rel=0.03), name
+    for name in ("angle_deg", "angle_slack_deg"):
+        assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), abs=0.2), name
+    assert fitted.softening_exponent < 0.05
+    np.testing.assert_allclose(fitted.zeta_locked + fitted.zeta_slack, SETUP_1.zeta_locked + SETUP_1.zeta_slack,
                                atol=2e-5)
-    assert len(data["comparison"]) == 20
 
 
 def test_six_setups_against_table_3_10():
@@ -63,7 +80,7 @@ def test_six_setups_against_table_3_10():
         assert np.all(np.abs(f / ft - 1) < 0.03), row
         d, dt = np.array(row["damping_ratio"]), np.array(row["report_damping_ratio"])
         assert np.all(np.abs(d / dt - 1) < 0.25), row
-        da = (np.array(row["angle_deg"]) - np.array(row["report_angle_deg"]) + 90) % 180 - 90
+        da = angle_difference(row["angle_deg"], row["report_angle_deg"])
         assert np.all(np.abs(da) < 5.0), row
     # the physics each setup changes: the active bar's cavity softens bending in y
     assert SETUPS[4].bar.Ix < 0.9 * SETUPS[1].bar.Ix and SETUPS[4].bar.Iy == SETUPS[1].bar.Iy

@@ -19,9 +19,10 @@ LINEAR = replace(SETUP_1, softening_slack=0.0)
 def test_linear_twin_frfs_match_modal_synthesis():
     """H1 of the simulated records against the sampled ramp-invariant system: modal synthesis
     sum_r phi_p phi_q / (w_r^2 - w^2 + 2j zeta_r w_r w) times the triangle hold's sinc^2, summed
-    over the images w + k ws (|k| <= 3; the modes above Nyquist alias in, up to 1 % of the FRF
-    above 2.5 kHz), times -w^2: within 1e-3 of each FRF's peak over 20-3800 Hz."""
-    model = modal_model(LINEAR, 20.0)
+    over the images w + k ws (|k| <= 3), times -w^2, for the modes under fs/2 that the
+    recorder keeps: within 1e-3 of each FRF's peak over 20-3800 Hz."""
+    model = modal_model(LINEAR, 20.0).below(QUIET.fs / 2)
+    assert model.frequencies_hz.size == 4 and model.frequencies_hz.max() < QUIET.fs / 2
     data = measure(model, QUIET, 1, seed=3)
     frf = frf_from_time(data.time, QUIET.nfft, band=(20.0, 3800.0)).frf
     w = 2 * np.pi * frf.frequencies
@@ -46,7 +47,7 @@ def test_truth_of_a_linear_twin_is_its_linear_modes():
 
 
 def test_transducer_masses_lower_the_fundamentals():
-    """14 accelerometers and two impedance heads (110 g on a 2.8 kg bar, mostly near the tip)."""
+    """12 accelerometers and two impedance heads (110 g on a 2.8 kg bar, mostly near the tip)."""
     loaded = modal_model(SETUP_1, 30.0).frequencies_hz[:2]
     bare = modal_model(SETUP_1, 30.0, layout=report_layout(mass_loading=False)).frequencies_hz[:2]
     drop = 1 - loaded / bare
@@ -79,4 +80,5 @@ def test_rig_measure_writes_uff_58b_time_records(tmp_path, capsys):
     assert [s["ordinate_spec_data_type"] for s in sets[:3]] == [13, 13, 12]   # force, force, acceleration
     assert all(s["func_type"] == 1 and s["abscissa_inc"] == pytest.approx(1 / 10240) for s in sets)
     assert sets[0]["num_pts"] == 2 * 20480
-    assert main(["rig", "measure", "-o", str(path)]) == 2                     # never overwrites
+    assert main(["rig", "measure", "-o", str(path)]) == 2                     # never overwrites,
+    assert "refusing to overwrite" in capsys.readouterr().err                  # and says so at once

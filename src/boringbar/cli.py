@@ -5,9 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
-from collections.abc import Sequence
 
 from .errors import BoringBarError, InputError
 from .report.text import format_table
@@ -285,6 +286,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- rig
 def _cmd_rig(args: argparse.Namespace) -> int:
+    from .modal.shapes import angle_difference
+
     if args.action == "measure":
         return _rig_measure(args)
     if args.action == "setups":
@@ -306,7 +309,7 @@ def _cmd_rig(args: argparse.Namespace) -> int:
         f, ft = np.array(r["frequency_hz"]), np.array(r["report_frequency_hz"])
         d, dt = 100 * np.array(r["damping_ratio"]), 100 * np.array(r["report_damping_ratio"])
         a, at = np.array(r["angle_deg"]), np.array(r["report_angle_deg"])
-        df, dd, da = 100 * (f / ft - 1), 100 * (d / dt - 1), (a - at + 90) % 180 - 90
+        df, dd, da = 100 * (f / ft - 1), 100 * (d / dt - 1), angle_difference(a, at)
         cells = [f"{r['torque_nm']:g}", r["level"]]
         for k in range(2):
             cells += [f"{f[k]:.2f}", f"{ft[k]:.2f}", f"{df[k]:+.2f}%", f"{d[k]:.2f}", f"{dt[k]:.2f}",
@@ -323,6 +326,7 @@ def _cmd_rig(args: argparse.Namespace) -> int:
 
 
 def _rig_setups(args: argparse.Namespace) -> int:
+    from .modal.shapes import angle_difference
     from .rig.calibration import fit_setup, setup_comparison
     from .rig.setups import FREE, SETUPS, STARTS
 
@@ -337,7 +341,7 @@ def _rig_setups(args: argparse.Namespace) -> int:
         cells = [n, s.bar_name, s.screws, s.tightened_first_from]
         for k in range(2):
             f, ft = r["frequency_hz"][k], r["report_frequency_hz"][k]
-            da = (r["angle_deg"][k] - r["report_angle_deg"][k] + 90) % 180 - 90
+            da = angle_difference(r["angle_deg"][k], r["report_angle_deg"][k])
             cells += [f"{f:.1f}", f"{ft:.2f}", f"{100 * (f / ft - 1):+.2f}%", f"{100 * r['damping_ratio'][k]:.2f}",
                       f"{100 * r['report_damping_ratio'][k]:.2f}", f"{r['angle_deg'][k]:.1f}",
                       f"{r['report_angle_deg'][k]:.1f}", f"{da:+.1f}"]
@@ -359,6 +363,10 @@ def _rig_measure(args: argparse.Namespace) -> int:
         raise InputError("rig measure needs -o FILE.uff for the time records")
     if args.setup not in SETUPS:
         raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
+    if Path(args.output).exists() and not args.force:
+        raise InputError(f"{args.output} exists; refusing to overwrite it (use --force to replace it)")
+    if not 0 < args.torque <= 60:
+        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
     acq = Acquisition(averages=args.averages)
     setup = SETUPS[args.setup]
     data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, args.seed)
@@ -390,7 +398,8 @@ def _print_campaign(rows: list[dict]) -> None:
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from .campaign.config import load_campaign
-    from .campaign.execute import merge_results, parse_shard, run_campaign, tidy_rows, write_results
+    from .campaign.execute import (merge_results, output_names, parse_shard, refuse_existing, run_campaign,
+                                   tidy_rows, write_results)
     from .progress import Progress
 
     if args.action == "merge":
@@ -401,8 +410,9 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         raise InputError("campaign run takes one campaign file")
     campaign = load_campaign(args.inputs[0])
     shard = parse_shard(args.shard)
+    refuse_existing(args.output, output_names(campaign, shard), args.force)
     results = run_campaign(campaign, Progress(f"campaign {campaign.name}"), shard=shard, workers=args.workers)
-    written = write_results(results, args.output, campaign.name, overwrite=args.force)
+    written = write_results(results, args.output, campaign, overwrite=args.force, shard=shard)
     if args.json:
         print(json.dumps({"measurements": [r.as_dict() for r in results]}, indent=1))
         return 0

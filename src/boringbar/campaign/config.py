@@ -53,8 +53,33 @@ def _overrides(cls, defaults, table: dict, where: str):
     values = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
     try:
         return replace(defaults, **values)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
     except (TypeError, ValueError) as exc:
         raise InputError(f"{where}: {exc}") from None
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool)
+
+
+def _list(table: dict, key: str, default: list, where: str) -> list:
+    value = table.get(key, default)
+    if not isinstance(value, list) or not value:
+        raise InputError(f"{where}: {key} must be a non-empty list, got {value!r}")
+    return value
+
+
+def _torque(value, where: str) -> float:
+    if not _is_number(value) or not 0 < value <= 60:
+        raise InputError(f"{where}: torque must be a number in (0, 60] N m, got {value!r}")
+    return float(value)
+
+
+def _level(value, where: str) -> int:
+    if isinstance(value, bool) or value not in (1, 2, 3, 4):
+        raise InputError(f"{where}: level must be 1, 2, 3 or 4, got {value!r}")
+    return int(value)
 
 
 def campaign_from_dict(data: dict, source: str, base: Path = Path(".")) -> Campaign:
@@ -63,37 +88,46 @@ def campaign_from_dict(data: dict, source: str, base: Path = Path(".")) -> Campa
     unknown = set(data) - allowed
     if unknown:
         raise InputError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
+    seed = data.get("seed", 1)
+    if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+        raise InputError(f"{source}: seed must be an integer >= 0, got {seed!r}")
+    for key in ("acquisition", "identification"):
+        if not isinstance(data.get(key, {}), dict):
+            raise InputError(f"{source}: [{key}] must be a table")
     acq = _overrides(Acquisition, Acquisition(), data.get("acquisition", {}), f"{source}: [acquisition]")
     ident = _overrides(Identification, Identification(), data.get("identification", {}),
                        f"{source}: [identification]")
     points = []
     for i, s in enumerate(data.get("setup", [])):
         where = f"{source}: [[setup]] #{i + 1}"
-        number = s.get("number")
-        if number not in SETUPS:
-            raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
         extra = set(s) - {"number", "torques", "levels"}
         if extra:
             raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
-        for torque in s.get("torques", [30.0]):
-            if not isinstance(torque, (int, float)) or not 0 < torque <= 60:
-                raise InputError(f"{where}: torque must be a number in (0, 60] N m, got {torque!r}")
-            for level in s.get("levels", [1, 2, 3, 4]):
-                if level not in (1, 2, 3, 4):
-                    raise InputError(f"{where}: level must be 1, 2, 3 or 4, got {level!r}")
-                points.append(Point(int(number), float(torque), int(level)))
+        number = s.get("number")
+        if isinstance(number, bool) or number not in SETUPS:
+            raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
+        for torque in _list(s, "torques", [30.0], where):
+            for level in _list(s, "levels", [1, 2, 3, 4], where):
+                points.append(Point(int(number), _torque(torque, where), _level(level, where)))
     for i, m in enumerate(data.get("measurement", [])):
         where = f"{source}: [[measurement]] #{i + 1}"
-        if "file" not in m:
-            raise InputError(f"{where}: 'file' is required")
+        extra = set(m) - {"file", "setup", "torque_nm", "level"}
+        if extra:
+            raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
+        if not isinstance(m.get("file"), str):
+            raise InputError(f"{where}: 'file' (a path) is required")
         path = (base / m["file"]).resolve()
         if not path.is_file():
             raise InputError(f"{where}: file {path} does not exist")
-        points.append(Point(int(m.get("setup", 0)), float(m.get("torque_nm", 0.0)), int(m.get("level", 0)),
-                            str(path)))
+        setup = m.get("setup", 0)
+        if not isinstance(setup, int) or isinstance(setup, bool):
+            raise InputError(f"{where}: setup must be an integer, got {setup!r}")
+        torque = _torque(m["torque_nm"], where) if "torque_nm" in m else 0.0
+        level = _level(m["level"], where) if "level" in m else 0
+        points.append(Point(setup, torque, level, str(path)))
     if not points:
         raise InputError(f"{source}: no [[setup]] or [[measurement]]: nothing to run")
-    return Campaign(str(data.get("name", Path(source).stem)), tuple(points), acq, ident, int(data.get("seed", 1)))
+    return Campaign(str(data.get("name", Path(source).stem)), tuple(points), acq, ident, seed)
 
 
 def load_campaign(path: str | Path) -> Campaign:

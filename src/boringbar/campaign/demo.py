@@ -22,12 +22,14 @@ from ..report.text import format_table
 from ..rig.acquisition import Acquisition
 from ..rig.layout import ACCELEROMETER_STATIONS, DRIVING_NODE, DRIVING_Z
 from .config import Campaign
-from .execute import run_campaign, tidy_rows, write_results
+from .execute import output_names, refuse_existing, run_campaign, tidy_rows, write_results
 from .run import Identification, MeasurementResult, Point
 
 BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipeline vs twin truth
 ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
 TONES_HZ = (591.0, 600.0)
+FIGURES = ("frf_per_torque", "frf_per_level", "stability", "coherence", "coherence_tones", "mac", "mode_shapes",
+           "trends")
 
 
 def demo_campaign(quick: bool = False, seed: int = 1) -> Campaign:
@@ -58,12 +60,12 @@ def report_tables(rows: list[dict]) -> dict[str, str]:
     torques = sorted({r["torque_nm"] for r in rows})
     specs = {
         "3.2": ("resonance frequency [Hz]", "frequency_hz", "frequency_error_pct", ".2f", "{:+.3f} %",
-                reference.TABLE_3_2, 1.0),
-        "3.3": ("damping [%]", "damping_pct", "damping_error_pct", ".3f", "{:+.1f} %", reference.TABLE_3_3, 1.0),
-        "3.7": ("mode angle [deg]", "angle_deg", "angle_error_deg", ".1f", "{:+.2f}°", reference.TABLE_3_7, 1.0),
+                reference.TABLE_3_2),
+        "3.3": ("damping [%]", "damping_pct", "damping_error_pct", ".3f", "{:+.1f} %", reference.TABLE_3_3),
+        "3.7": ("mode angle [deg]", "angle_deg", "angle_error_deg", ".1f", "{:+.2f}°", reference.TABLE_3_7),
     }
     out = {}
-    for name, (what, key, dev_key, fmt, dev_fmt, table, _) in specs.items():
+    for name, (what, key, dev_key, fmt, dev_fmt, table) in specs.items():
         body = []
         for t in torques:
             for mode in (1, 2):
@@ -214,13 +216,15 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
 def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, progress=None,
              seed: int = 1) -> DemoResult:
     campaign = demo_campaign(quick, seed)
-    results = run_campaign(campaign, progress)
     out = Path(out_dir)
-    write_results(results, out, campaign.name, overwrite)
+    refuse_existing(out, output_names(campaign) + ["report.html"] + [f"figures/{f}.png" for f in FIGURES], overwrite)
+    results = run_campaign(campaign, progress)
+    write_results(results, out, campaign, overwrite)
     rows = tidy_rows(results)
     tables = report_tables(rows)
     found = checks(results, rows)
-    tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical_rows(results),
+    analytical = analytical_rows(results)
+    tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical,
                                         title="Analytical Euler-Bernoulli models beside the twin (Table 3.10, §4)")
     (out / "figures").mkdir(exist_ok=True)
     figs = _figures(results, rows, out / "figures")
@@ -240,7 +244,7 @@ def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, 
         lines = tables[name].splitlines()[1:]
         report.parts.append("<pre>" + "\n".join(lines) + "</pre>")
     report.heading("Analytical models (Table 3.10, §4)")
-    report.table(ANALYTICAL_HEADERS, analytical_rows(results))
+    report.table(ANALYTICAL_HEADERS, analytical)
     report.heading("Figures")
     for png, caption in figs:
         report.figure(png, caption)

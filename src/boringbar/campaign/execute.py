@@ -1,7 +1,7 @@
 """Running a campaign and storing its results: tidy CSV, JSON and FRF files per measurement.
 
-Each measurement gets its own seed (the campaign's seed plus its index), so one
-measurement can be rerun alone and reproduces.  Output files are written atomically; an
+Each measurement's noise comes from the seed (campaign seed, index in the matrix), so one
+measurement can be rerun alone, or on another machine, and reproduces.  Output files are written atomically; an
 existing output directory that already holds results is refused unless ``overwrite``.
 """
 
@@ -11,6 +11,8 @@ import csv
 import io
 import json
 from pathlib import Path
+
+import numpy as np
 
 from ..errors import InputError
 from ..io.atomic import write_atomic
@@ -37,9 +39,9 @@ def _measure(campaign: Campaign, index: int) -> MeasurementResult:
     point = campaign.points[index]
     if point.source == "twin":
         result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
-                          seed=campaign.seed + index)
+                          seed=(campaign.seed, index))
     else:
-        result = run_file(point, campaign.acquisition.nfft, campaign.identification, [])
+        result = run_file(point, campaign.acquisition.nfft, campaign.identification)
     result.index = index
     return result
 
@@ -81,7 +83,8 @@ def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
     for res in results:
         devs = deviations(res) if res.truth else [{}] * len(res.identified)
         for k, mode in enumerate(res.identified):
-            row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm, "level": res.point.level,
+            row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm,
+                   "level": res.point.level,
                    "mode": k + 1, "source": res.point.source,
                    "frequency_hz": mode.frequency_hz if mode else "",
                    "damping_pct": 100 * mode.damping_ratio if mode else "",
@@ -96,73 +99,114 @@ def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
     return rows
 
 
-def write_results(results: list[MeasurementResult], out_dir: str | Path, campaign_name: str,
-                  overwrite: bool = False, frf_files: bool = True) -> list[Path]:
-    """measurements.csv, results.json and (optionally) frf/<point>.uff in ``out_dir``."""
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    if not overwrite:
-        for name in RESULT_FILES:
-            if (out / name).exists():
-                raise InputError(f"{out / name} exists; refusing to overwrite it (use --force to replace it)")
-    rows = tidy_rows(results)
-    buf = io.StringIO()
-    if rows:
-        names = list(dict.fromkeys(k for r in rows for k in r))
-        writer = csv.DictWriter(buf, fieldnames=names, lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    written = [write_atomic(out / "measurements.csv", lambda fh: fh.write(buf.getvalue().encode()), overwrite)]
-    doc = {"campaign": campaign_name, "measurements": [r.as_dict() for r in results]}
-    text = json.dumps(doc, indent=1, allow_nan=True)
-    written.append(write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite))
+def fingerprint(campaign: Campaign) -> str:
+    """A short hash of everything that decides a campaign's numbers (shards must share it)."""
+    import hashlib
+
+    text = repr((campaign.name, campaign.seed, campaign.points, campaign.acquisition, campaign.identification))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def frf_name(result_index: int, point) -> str:
+    origin = "twin" if point.source == "twin" else Path(point.source).stem
+    return f"frf/{result_index + 1:03d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}.uff"
+
+
+def output_names(campaign: Campaign, shard: tuple[int, int] = (1, 1), frf_files: bool = True) -> list[str]:
+    """The files a run of ``shard`` writes, relative to its output directory."""
+    k, n = shard
+    names = list(RESULT_FILES)
     if frf_files:
-        (out / "frf").mkdir(exist_ok=True)
-        for r in results:
-            p = r.point
-            origin = "twin" if p.source == "twin" else Path(p.source).stem
-            name = f"{r.index + 1:03d}_setup{p.setup}_{p.torque_nm:g}Nm_level{p.level}_{origin}.uff"
-            written.append(write_frf_file(r.frf, out / "frf" / name, overwrite=overwrite))
-    return written
+        names += [frf_name(i, campaign.points[i]) for i in range(k - 1, len(campaign.points), n)]
+    return names
 
 
-def merge_results(directories: list[str | Path], out_dir: str | Path, overwrite: bool = False) -> list[Path]:
-    """Join the results of campaign shards (each directory from ``campaign run --shard``) into
-    one: rows and measurements in matrix order; FRF files are copied."""
-    rows, measurements, names = [], [], set()
-    for d in map(Path, directories):
-        try:
-            with open(d / "measurements.csv", newline="") as fh:
-                rows.extend(csv.DictReader(fh))
-            doc = json.loads((d / "results.json").read_text())
-        except (OSError, json.JSONDecodeError) as exc:
-            raise InputError(f"{d}: not a campaign result directory ({exc})") from None
-        names.add(doc.get("campaign", ""))
-        measurements.extend(doc["measurements"])
-    if len(names) > 1:
-        raise InputError(f"these results come from different campaigns: {', '.join(sorted(names))}")
-    indices = [m["index"] for m in measurements]
-    if len(set(indices)) != len(indices):
-        raise InputError("two shards hold the same measurement (overlapping --shard values)")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    if not overwrite:
-        for name in RESULT_FILES:
-            if (out / name).exists():
-                raise InputError(f"{out / name} exists; refusing to overwrite it (use --force to replace it)")
-    rows.sort(key=lambda r: (int(r["index"]), int(r["mode"])))
-    measurements.sort(key=lambda m: m["index"])
+def refuse_existing(out_dir: str | Path, names: list[str], overwrite: bool) -> None:
+    """Stop before any work if one of the outputs exists and ``overwrite`` is not set."""
+    if overwrite:
+        return
+    for name in names:
+        path = Path(out_dir) / name
+        if path.exists():
+            raise InputError(f"{path} exists; refusing to overwrite it (use --force to replace it)")
+
+
+def _clean(value):
+    """NaN -> None, so that results.json is standard JSON."""
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    return value
+
+
+def _write_table(out: Path, rows: list[dict], doc: dict, overwrite: bool) -> list[Path]:
     buf = io.StringIO()
     if rows:
         writer = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
-    written = [write_atomic(out / "measurements.csv", lambda fh: fh.write(buf.getvalue().encode()), overwrite)]
-    text = json.dumps({"campaign": names.pop() if names else "", "measurements": measurements}, indent=1)
-    written.append(write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite))
+    text = json.dumps(_clean(doc), indent=1, allow_nan=False)
+    return [write_atomic(out / "measurements.csv", lambda fh: fh.write(buf.getvalue().encode()), overwrite),
+            write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite)]
+
+
+def write_results(results: list[MeasurementResult], out_dir: str | Path, campaign: Campaign,
+                  overwrite: bool = False, frf_files: bool = True, shard: tuple[int, int] = (1, 1)) -> list[Path]:
+    """measurements.csv, results.json and (optionally) frf/<point>.uff in ``out_dir``; every
+    name is checked before the first is written."""
+    out = Path(out_dir)
+    names = list(RESULT_FILES) + ([frf_name(r.index, r.point) for r in results] if frf_files else [])
+    refuse_existing(out, names, overwrite)
+    out.mkdir(parents=True, exist_ok=True)
+    if frf_files:
+        (out / "frf").mkdir(exist_ok=True)
+    doc = {"campaign": campaign.name, "fingerprint": fingerprint(campaign), "points": len(campaign.points),
+           "shard": list(shard), "measurements": [r.as_dict() for r in results]}
+    written = _write_table(out, tidy_rows(results), doc, overwrite)
+    for r in results if frf_files else []:
+        written.append(write_frf_file(r.frf, out / frf_name(r.index, r.point), overwrite=overwrite))
+    return written
+
+
+def merge_results(directories: list[str | Path], out_dir: str | Path, overwrite: bool = False) -> list[Path]:
+    """Join the results of campaign shards (each directory from ``campaign run --shard``) into
+    one: rows and measurements in matrix order; FRF files are copied.  The shards must come
+    from one campaign (same fingerprint) and together hold every measurement once."""
+    rows, measurements, prints, totals = [], [], set(), set()
     for d in map(Path, directories):
-        for frf in sorted((d / "frf").glob("*.uff")):
-            (out / "frf").mkdir(exist_ok=True)
-            written.append(write_atomic(out / "frf" / frf.name, lambda fh, src=frf: fh.write(src.read_bytes()),
-                                        overwrite))
+        try:
+            with open(d / "measurements.csv", newline="") as fh:
+                rows.extend(csv.DictReader(fh))
+            doc = json.loads((d / "results.json").read_text())
+            prints.add(doc["fingerprint"])
+            totals.add(int(doc["points"]))
+            measurements.extend(doc["measurements"])
+        except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"{d}: not a campaign result directory ({type(exc).__name__}: {exc})") from None
+    if len(prints) > 1:
+        raise InputError("these results come from different campaigns (fingerprints "
+                         f"{', '.join(sorted(prints))})")
+    indices = sorted(int(m["index"]) for m in measurements)
+    if len(set(indices)) != len(indices):
+        raise InputError("two shards hold the same measurement (overlapping --shard values)")
+    total = totals.pop()
+    missing = sorted(set(range(total)) - set(indices))
+    if missing:
+        raise InputError(f"the shards are incomplete: measurements {', '.join(str(i + 1) for i in missing)} "
+                         f"of {total} are missing")
+    out = Path(out_dir)
+    frfs = [f for d in map(Path, directories) for f in sorted((d / "frf").glob("*.uff"))]
+    refuse_existing(out, list(RESULT_FILES) + [f"frf/{f.name}" for f in frfs], overwrite)
+    (out / "frf").mkdir(parents=True, exist_ok=True)
+    rows.sort(key=lambda r: (int(r["index"]), int(r["mode"])))
+    measurements.sort(key=lambda m: m["index"])
+    doc = {"campaign": doc.get("campaign", ""), "fingerprint": prints.pop(), "points": total, "shard": [1, 1],
+           "measurements": measurements}
+    written = _write_table(out, rows, doc, overwrite)
+    for frf in frfs:
+        written.append(write_atomic(out / "frf" / frf.name, lambda fh, src=frf: fh.write(src.read_bytes()),
+                                    overwrite))
     return written

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError
-from ..io.uff import read_time, time_functions, write_uff
+from ..io.uff import read_time
 from ..modal.identify import Mode, ModalResult, identify
+from ..modal.shapes import angle_difference
 from ..rig.acquisition import Acquisition, measure
 from ..rig.setups import Setup
 from ..rig.twin import FUNDAMENTALS, ModeTruth, best_linear_truth, modal_model
@@ -32,6 +32,18 @@ class Identification:
     band: tuple[float, float] = (440.0, 640.0)
     max_order: int = 12
     method: str = "polylsce"
+
+    def __post_init__(self) -> None:
+        from ..modal.identify import METHODS
+
+        b = self.band
+        if len(b) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in b) \
+                or not 0 <= b[0] < b[1]:
+            raise InputError(f"identification band must be [low, high] Hz with 0 <= low < high, got {b!r}")
+        if not isinstance(self.max_order, int) or isinstance(self.max_order, bool) or self.max_order < 2:
+            raise InputError(f"identification max_order must be an integer >= 2, got {self.max_order!r}")
+        if self.method not in METHODS:
+            raise InputError(f"identification method must be one of {', '.join(METHODS)}, got {self.method!r}")
 
 
 @dataclass(frozen=True)
@@ -86,15 +98,20 @@ def match(modes: list[Mode], targets: list[float]) -> list[Mode | None]:
     return out
 
 
+def strongest(modes: list[Mode], count: int = FUNDAMENTALS) -> list[Mode | None]:
+    """The ``count`` modes with the largest residues (by frequency): the fundamentals of a
+    measured file, where no truth says where to look."""
+    ranked = sorted(modes, key=lambda m: -float(np.linalg.norm(m.residues)))[:count]
+    found: list[Mode | None] = sorted(ranked, key=lambda m: m.frequency_hz)
+    return found + [None] * (count - len(found))
+
+
 def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification,
-             seed: int = 0, time_file: str | Path | None = None) -> MeasurementResult:
+             seed: int | tuple[int, ...] = 0) -> MeasurementResult:
     """Measure ``point`` on the twin in ``setup``, estimate FRFs (H1, rectangular window), identify."""
     t0 = time.perf_counter()
     model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar)
     data = measure(model, acquisition, point.level, seed)
-    if time_file is not None:
-        write_uff(time_file, time_functions(data.time, f"boringbar twin setup {point.setup} "
-                                            f"{point.torque_nm:g} Nm level {point.level}"))
     truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, data.skip)
     linear = [model.truth(r) for r in range(FUNDAMENTALS)]
     frf = frf_from_time(data.time, acquisition.nfft)
@@ -103,15 +120,17 @@ def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identificatio
     return MeasurementResult(point, frf, modal, identified, truth, linear, time.perf_counter() - t0)
 
 
-def run_file(point: Point, nfft: int, identification: Identification, targets: list[float]) -> MeasurementResult:
-    """A measured UFF file of time records (forces as references) through the same chain."""
+def run_file(point: Point, nfft: int, identification: Identification,
+             targets: list[float] | None = None) -> MeasurementResult:
+    """A measured UFF file of time records (forces as references) through the same chain;
+    the fundamentals are the modes nearest ``targets`` (Hz), else the two strongest."""
     t0 = time.perf_counter()
     source = read_time(point.source)
     if source.n_samples < nfft:
         raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")
     frf = frf_from_time(source, nfft)
     modal = _identify(frf, identification)
-    identified = match(modal.modes, targets) if targets else list(modal.modes[:FUNDAMENTALS])
+    identified = match(modal.modes, targets) if targets else strongest(modal.modes)
     return MeasurementResult(point, frf, modal, identified, seconds=time.perf_counter() - t0)
 
 
@@ -127,7 +146,7 @@ def deviations(result: MeasurementResult) -> list[dict]:
         if mode is None:
             out.append({"frequency_pct": np.nan, "damping_pct": np.nan, "angle_deg": np.nan})
             continue
-        da = (mode.angle_deg - truth.angle_deg + 90.0) % 180.0 - 90.0
+        da = float(angle_difference(mode.angle_deg, truth.angle_deg))
         out.append({"frequency_pct": 100 * (mode.frequency_hz / truth.frequency_hz - 1),
                     "damping_pct": 100 * (mode.damping_ratio / truth.damping_ratio - 1), "angle_deg": da})
     return out

@@ -11,6 +11,15 @@ from typing import BinaryIO
 from ..errors import InputError
 
 
+def _read_umask() -> int:
+    mask = os.umask(0o022)   # the only portable way to read it; done once, at import
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _read_umask()
+
+
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite: bool = False) -> Path:
     """Call ``write(fh)`` on a temporary file beside ``path``, then rename it into place.
 
@@ -24,7 +33,7 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite:
         raise InputError(f"{path}: directory {directory} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     try:
-        os.chmod(tmp, 0o666 & ~_umask())   # mkstemp makes 0600; a saved file gets the usual mode
+        os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; a saved file gets the usual mode
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
@@ -34,9 +43,3 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
-
-
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask

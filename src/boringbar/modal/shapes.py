@@ -41,6 +41,12 @@ def _line_angle(deg: float) -> float:
     return 0.0 if np.isclose(a, -180.0) else float(a)
 
 
+def angle_difference(a, b):
+    """Difference of two line directions (degrees), in [-90, 90): a mode angle and the same
+    angle +- 180 degrees are one line."""
+    return (np.asarray(a, dtype=float) - np.asarray(b, dtype=float) + 90.0) % 180.0 - 90.0
+
+
 def node_angles(shape: np.ndarray, dofs: tuple[Dof, ...]) -> dict[int, tuple[float, float]]:
     """Per node with both an x and a y DOF: (angle in degrees, deflection amplitude)."""
     real = realify(shape)

@@ -35,8 +35,28 @@ class Acquisition:
     tones: tuple[tuple[float, float], ...] = ((591.0, 0.05), (600.0, 0.08))  # (Hz, m/s^2 at the tip)
 
     def __post_init__(self) -> None:
-        if self.averages < 1 or self.nfft < 16:
-            raise InputError(f"acquisition needs averages >= 1 and nfft >= 16, got {self.averages}, {self.nfft}")
+        def number(name, positive=True, integer=False):
+            value = getattr(self, name)
+            ok = isinstance(value, int) if integer else isinstance(value, (int, float))
+            if not ok or isinstance(value, bool) or not np.isfinite(value) or (value <= 0 if positive else value < 0):
+                kind = "a positive integer" if integer else ("a positive number" if positive else "a number >= 0")
+                raise InputError(f"acquisition {name} must be {kind}, got {value!r}")
+
+        number("averages", integer=True)
+        number("nfft", integer=True)
+        for name in ("fs", "level_rms"):
+            number(name)
+        for name in ("acceleration_noise", "force_noise"):
+            number(name, positive=False)
+        if not 0 < self.burst_fraction <= 1:
+            raise InputError(f"acquisition burst_fraction must lie in (0, 1], got {self.burst_fraction!r}")
+        band = self.band
+        if (len(band) != 2 or not all(isinstance(b, (int, float)) for b in band)
+                or not 0 <= band[0] < band[1] <= self.fs / 2):
+            raise InputError(f"acquisition band must be [low, high] with 0 <= low < high <= fs/2, got {band!r}")
+        for tone in self.tones:
+            if len(tone) != 2 or not all(isinstance(v, (int, float)) and v >= 0 for v in tone):
+                raise InputError(f"acquisition tones must be [[frequency Hz, amplitude m/s^2], ...], got {tone!r}")
 
     def force_psd(self, level: float) -> float:
         """One-sided PSD (N^2/Hz) of each shaker's force at ``level`` (1..4), block average."""
@@ -53,10 +73,12 @@ class Measurement:
     skip: int            # samples of the lead-in block dropped from ``time``
 
 
-def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int = 0) -> Measurement:
+def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int | tuple[int, ...] = 0) -> Measurement:
     """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
-    first recorded block starts with the previous burst's tail, as on the rig."""
+    first recorded block starts with the previous burst's tail, as on the rig.  ``seed``: an
+    int or a tuple of ints (a campaign passes (campaign seed, matrix index))."""
     acq = acquisition
+    model = model.below(0.5 * acq.fs)
     rng = np.random.default_rng(seed)
     n_refs = len(model.layout.references)
     blocks = acq.averages + 1

@@ -23,35 +23,32 @@ import numpy as np
 from scipy.optimize import least_squares, nnls
 
 from .. import reference
+from ..errors import InputError
+from ..modal.shapes import angle_difference
 from .acquisition import Acquisition
 from .clamp import ClampModel
-from .twin import ModalModel, modal_model
+from .twin import FUNDAMENTALS, ModalModel, modal_model
 
 LEVELS = (1, 2, 3, 4)
-
-
-def _angle_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Difference of two line directions, in (-90, 90] degrees."""
-    return (np.asarray(a) - np.asarray(b) + 90.0) % 180.0 - 90.0
 
 
 def report_values(level_index: int = 0):
     """Torques (N m) and the report's (torque, mode) frequencies, damping ratios and angles."""
     torques = np.array(reference.TORQUES)
-    f = np.array([[reference.TABLE_3_2[t][k][level_index] for k in range(2)] for t in torques])
-    d = np.array([[reference.TABLE_3_3[t][k][level_index] for k in range(2)] for t in torques]) / 100
-    a = np.array([[reference.TABLE_3_7[t][k][level_index] for k in range(2)] for t in torques])
+    f = np.array([[reference.TABLE_3_2[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques])
+    d = np.array([[reference.TABLE_3_3[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques]) / 100
+    a = np.array([[reference.TABLE_3_7[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques])
     return torques, f, d, a
 
 
 def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: float) -> np.ndarray:
     """Fundamentals' frequencies (Hz) at ``level`` by Gaussian equivalent linearisation."""
     out = []
-    for r in range(2):
+    for r in range(FUNDAMENTALS):
         w = 2 * np.pi * model.frequencies_hz[r]
         k, c = w * w, 2 * model.damping_ratios[r] * w
         g = acquisition.force_psd(level) * float(np.sum(model.reference_shapes[:, r] ** 2))
-        disc = max(k * k - 3 * model.softening[r] * g / c, 0.0)
+        disc = max(k * k - 3 * model.softening[r] * g / c, 0.0)   # past the fold: k/2, a wall for the fits
         out.append(np.sqrt(0.5 * (k + np.sqrt(disc))) / (2 * np.pi))
     return np.array(out)
 
@@ -59,7 +56,8 @@ def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: f
 def predicted(clamp: ClampModel, acquisition: Acquisition, torque: float, level: float):
     """(frequencies Hz, damping ratios, angles deg) of the fundamentals at ``level``."""
     model = modal_model(clamp, torque)
-    return equivalent_frequencies(model, acquisition, level), model.damping_ratios[:2], model.angles_deg[:2]
+    n = FUNDAMENTALS
+    return equivalent_frequencies(model, acquisition, level), model.damping_ratios[:n], model.angles_deg[:n]
 
 
 def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray, torques) -> ClampModel:
@@ -72,8 +70,8 @@ def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray
         out = []
         for t, ft, at in zip(torques, f_target, a_target):
             m = modal_model(trial, float(t))
-            out.extend((m.frequencies_hz[:2] - ft) / ft * 100.0)     # percent
-            out.extend(_angle_difference(m.angles_deg[:2], at) / 5.0)  # 5 degrees weigh like 1 %
+            out.extend((m.frequencies_hz[:FUNDAMENTALS] - ft) / ft * 100.0)     # percent
+            out.extend(angle_difference(m.angles_deg[:FUNDAMENTALS], at) / 5.0)  # 5 degrees weigh like 1 %
         return np.array(out)
 
     lower, upper = np.array([8, 3, 3, 3, -180, -45]), np.array([11, 9, 9, 4.5, 0, 45])
@@ -105,7 +103,7 @@ def _fit_damping(clamp: ClampModel, d_target: np.ndarray, torques) -> ClampModel
     slack = np.array([1 - clamp.locking(float(t)) for t in torques])
     a = np.stack([np.ones_like(slack), slack], axis=1)
     locked, loose = [], []
-    for r in range(2):
+    for r in range(FUNDAMENTALS):
         coef, _ = nnls(a, d_target[:, r])
         locked.append(float(coef[0]))
         loose.append(float(coef[1]))
@@ -117,7 +115,7 @@ def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds:
     acq = acquisition or Acquisition()
     torques, f1, d1, a1 = report_values(0)
     _, f4, _, _ = report_values(3)
-    clamp = _fit_damping(start, d1, torques)
+    clamp = start
     shift_1 = np.zeros_like(f1)
     for _ in range(rounds):
         clamp = _fit_stiffness(clamp, f1 + shift_1, a1, torques)
@@ -125,7 +123,7 @@ def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds:
         clamp = _fit_softening(clamp, acq, f1 - f4, torques)
         for i, t in enumerate(torques):
             m = modal_model(clamp, float(t))
-            shift_1[i] = m.frequencies_hz[:2] - equivalent_frequencies(m, acq, 1)
+            shift_1[i] = m.frequencies_hz[:FUNDAMENTALS] - equivalent_frequencies(m, acq, 1)
     return clamp
 
 
@@ -149,6 +147,10 @@ SETUP_PARAMETERS = ("kt_scale", "kt_ratio", "kr_scale", "kr_ratio", "angle", "ix
 
 def _apply(setup, names, p):
     """The setup with the named parameters (log10 scales, degrees) applied to its start."""
+    unknown = set(names) - set(SETUP_PARAMETERS)
+    if unknown:
+        raise InputError(f"unknown setup parameter(s) {', '.join(sorted(unknown))}; "
+                         f"known: {', '.join(SETUP_PARAMETERS)}")
     clamp, bar = setup.clamp, setup.bar
     for name, value in zip(names, p):
         if name == "kt_scale":
@@ -178,7 +180,7 @@ def fit_setup(setup, free: tuple[str, ...], acquisition: Acquisition | None = No
         trial = _apply(setup, free, p)
         m = modal_model(trial.clamp, torque, bar=trial.bar)
         f = equivalent_frequencies(m, acq, level)
-        return np.concatenate([(f - f_t) / f_t * 100.0, _angle_difference(m.angles_deg[:2], a_t) / 5.0])
+        return np.concatenate([(f - f_t) / f_t * 100.0, angle_difference(m.angles_deg[:FUNDAMENTALS], a_t) / 5.0])
 
     p0 = np.array([setup.clamp.angle_deg if name == "angle" else 0.0 for name in free])
     lower = np.array([-180.0 if name == "angle" else -3.0 for name in free])
@@ -196,6 +198,6 @@ def setup_comparison(setup, acquisition: Acquisition | None = None, torque: floa
     m = modal_model(setup.clamp, torque, bar=setup.bar)
     (f1, d1, a1), (f2, d2, a2) = reference.TABLE_3_10[setup.number]
     return {"setup": setup.number, "frequency_hz": equivalent_frequencies(m, acq, level).tolist(),
-            "report_frequency_hz": [f1, f2], "damping_ratio": m.damping_ratios[:2].tolist(),
-            "report_damping_ratio": [d1 / 100, d2 / 100], "angle_deg": m.angles_deg[:2].tolist(),
+            "report_frequency_hz": [f1, f2], "damping_ratio": m.damping_ratios[:FUNDAMENTALS].tolist(),
+            "report_damping_ratio": [d1 / 100, d2 / 100], "angle_deg": m.angles_deg[:FUNDAMENTALS].tolist(),
             "report_angle_deg": [a1, a2]}

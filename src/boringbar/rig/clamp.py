@@ -1,16 +1,18 @@
-"""The clamping state of the twin: screw torque -> preload -> joint stiffness -> modes.
+"""The clamping state of the twin: screw torque -> preload -> joint stiffness, damping, softening.
 
 Each screw plane is an :class:`~boringbar.rig.bar_xy.AnisotropicSupport`.  Its translational
-stiffness kt is isotropic.  Its rotational stiffness is anisotropic (the screws press along
-``angle_deg``, the bore holds the bar across it) and grows with the screw preload F, then
-saturates:
+stiffness is kt along the screws and ``kt_ratio`` kt across.  Its rotational stiffness is
+anisotropic (the screws press along the screw direction, the bore holds the bar across it)
+and grows with the screw preload F, then saturates:
 
-    kr(F) = kr_sat F / (F + F_half),     F = preload(torque)   (Eqs. 2.61-2.67)
+    kr(F) = kr_sat F / (F + F_half),     s = F / (F + F_half),   F = preload(torque)
 
-This is a contact stiffness that stiffens with pressure until the joint is locked.  The five
-parameters are fitted to the report's setup 1 (Table 3.2 frequencies and Table 3.7 angles at
-level 1) by :func:`calibrate`; :data:`SETUP_1` holds the result (``boringbar rig calibrate``
-recomputes it).  The softening joint and the damping are in the same model (:mod:`~boringbar.rig.calibration`).
+a contact stiffness that stiffens with pressure until the joint is locked (s -> 1).  The
+screw direction turns by ``angle_slack_deg`` (1 - s); joint damping and a cubic softening
+of the joint's rotation (across and along the screws) follow the same slack.  The
+parameters are fitted to setup 1 over Tables 3.2, 3.3 and 3.7 by
+:func:`boringbar.rig.calibration.calibrate`; :data:`SETUP_1` holds the result
+(``boringbar rig calibrate`` recomputes it).
 """
 
 from __future__ import annotations

@@ -10,8 +10,10 @@ setup 1's joint physics and fits only what its change of configuration alters
   bar differently: lower, turned joint, the report's 5 % drop and 12 degree turn);
 - 4, 5 (active bar): the milled cavity below the centreline lowers Ix (bending in y) and
   turns the modes towards y, as measured; Ix scale and joint stiffness fitted;
-- 6 (linearized, epoxy and wedges): a stiff joint without softening; stiffness along and
-  across and the angle fitted.
+- 6 (linearized, epoxy and wedges): glued along the whole clamped length, no softening;
+  translational and rotational stiffness and the angle fitted.  The fit makes the glue
+  layer compliant in translation (kt 8.3e7 N/m per plane, 74 x below setup 1's screws),
+  which puts the second bending pair near 2.2 kHz; no measurement of it exists to check.
 
 Damping follows the row directly.  ``boringbar rig setups`` prints the comparison
 (``--fit`` refits from the starts).

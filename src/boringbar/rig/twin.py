@@ -14,9 +14,9 @@ modal equation is solved by the filter method (ramp invariant, Newton per sample
 accelerations at the sensors are the modal accelerations (spectral second derivative of
 eta_r) combined with the mode shapes.
 
-The records are the sampled ramp-invariant system, with no anti-aliasing filter: the ramp
-hold's images (sinc^2, -40 dB at 2 fs) excite the modes above Nyquist (6.8 kHz), which alias
-into the band by up to 1 % of the FRF above 2.5 kHz and 1e-4 near the fundamentals.
+The records are the sampled ramp-invariant system.  The recorder's anti-aliasing filter is
+modelled by leaving out the modes above fs/2 (:meth:`ModalModel.below`): sampled, they
+would fold into the band.
 
 The twin's truth at a level is, per mode, the best linear approximation of its own modal
 coordinate: the H1 of eta_r over its modal force from the same noise-free records, fitted
@@ -25,7 +25,7 @@ by one SDOF.  A linear FRF measurement of a nonlinear system estimates exactly t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -71,6 +71,16 @@ class ModalModel:
     def truth(self, r: int) -> ModeTruth:
         return ModeTruth(float(self.frequencies_hz[r]), float(self.damping_ratios[r]), float(self.angles_deg[r]))
 
+    def below(self, frequency_hz: float) -> "ModalModel":
+        """The modes under ``frequency_hz``: what a recorder with an anti-aliasing filter at
+        that frequency sees (the fundamentals are always kept)."""
+        keep = self.frequencies_hz < frequency_hz
+        keep[:FUNDAMENTALS] = True
+        return replace(self, frequencies_hz=self.frequencies_hz[keep], damping_ratios=self.damping_ratios[keep],
+                       shapes=self.shapes[:, keep], reference_shapes=self.reference_shapes[:, keep],
+                       softening=self.softening[keep], angles_deg=self.angles_deg[keep],
+                       joint_slopes=self.joint_slopes[:, keep])
+
 
 def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = STANDARD_BAR,
                 layout: Layout | None = None, n_elements: int = 60) -> ModalModel:
@@ -81,13 +91,14 @@ def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = S
     vec = modes.full_shapes
     generalised_mass = np.einsum("ir,ij,jr->r", vec, model.mass, vec) * bar.density * bar.area * bar.length
     vec = vec / np.sqrt(generalised_mass)
-    node = {round(float(z), 12): i for i, z in enumerate(model.z)}
+    station = {s.node: s.z for s in layout.sensors}
 
     def rows(dofs):
         out = np.empty((len(dofs), n_modes))
         for k, dof in enumerate(dofs):
-            z = next(s.z for s in layout.sensors if s.node == dof.node)
-            i = node[round(float(z), 12)] if round(float(z), 12) in node else int(np.argmin(np.abs(model.z - z)))
+            if dof.node not in station:
+                raise InputError(f"channel {dof.label}: node {dof.node} has no transducer in the layout")
+            i = int(np.argmin(np.abs(model.z - station[dof.node])))
             out[k] = dof.sign * vec[4 * i + (0 if dof.axis == "X" else 2)]
         return out
 
@@ -137,7 +148,8 @@ def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.n
     return model.shapes @ modal_acc
 
 
-def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float, skip: int = 0) -> list[ModeTruth]:
+def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
+                      skip: int = 0) -> list[ModeTruth]:
     """Per fundamental mode: the SDOF fit of H1 = G(p, eta) / G(p, p) over blocks of ``nfft``
     (rectangular window, the bursts make it leakage free) of the noise-free modal records."""
     out = []
@@ -146,9 +158,10 @@ def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs:
     for r in range(FUNDAMENTALS):
         p = np.fft.rfft(response.forces[r, skip:skip + n_blocks * nfft].reshape(n_blocks, nfft), axis=1)
         q = np.fft.rfft(response.coordinates[r, skip:skip + n_blocks * nfft].reshape(n_blocks, nfft), axis=1)
-        h = np.sum(np.conj(p) * q, axis=0) / np.sum(np.abs(p) ** 2, axis=0)
         f0, zeta = model.frequencies_hz[r], model.damping_ratios[r]
         half = max(8 * zeta * f0, 10 * fs / nfft)
-        fit = sdof_fit(freqs, h, (f0 - half, f0 + half))
+        band = (freqs >= f0 - half) & (freqs <= f0 + half)
+        h = np.sum(np.conj(p[:, band]) * q[:, band], axis=0) / np.sum(np.abs(p[:, band]) ** 2, axis=0)
+        fit = sdof_fit(freqs[band], h, (f0 - half, f0 + half))
         out.append(ModeTruth(fit.frequency_hz, fit.damping_ratio, float(model.angles_deg[r])))
     return out
