@@ -73,31 +73,47 @@ class Measurement:
     skip: int            # samples of the lead-in block dropped from ``time``
 
 
-def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int | tuple[int, ...] = 0) -> Measurement:
-    """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
-    first recorded block starts with the previous burst's tail, as on the rig.  ``seed``: an
-    int or a tuple of ints (a campaign passes (campaign seed, matrix index))."""
+def shaker_forces(model: ModalModel, acquisition: Acquisition, level: float,
+                  rng: np.random.Generator) -> np.ndarray:
+    """Burst-random forces (n_shakers, (averages + 1) nfft), N, at ``level``."""
     acq = acquisition
-    model = model.below(0.5 * acq.fs)
-    rng = np.random.default_rng(seed)
-    n_refs = len(model.layout.references)
-    blocks = acq.averages + 1
-    force = burst_random(blocks, acq.nfft, acq.fs, acq.burst_fraction, n_sources=n_refs,
-                         rms=level * acq.level_rms, band=acq.band, seed=rng)
-    dt = 1.0 / acq.fs
-    modal = simulate_modes(model, force, dt)
-    acc = accelerations(model, modal, dt)
+    return burst_random(acq.averages + 1, acq.nfft, acq.fs, acq.burst_fraction, n_sources=len(model.layout.references),
+                        rms=level * acq.level_rms, band=acq.band, seed=rng)
+
+
+def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: np.ndarray,
+           rng: np.random.Generator) -> TimeData:
+    """What the recorder writes: the hydraulic tones and sensor noise added, the lead-in
+    block dropped, forces first.  ``acc`` is changed in place."""
+    acq = acquisition
     n = force.shape[1]
-    t = np.arange(n) * dt
+    t = np.arange(n) / acq.fs
     reach = np.abs(model.shapes[:, 0]) / np.max(np.abs(model.shapes[:, 0]))   # tones follow the bar's bending
-    for frequency, amplitude in acq.tones:
-        phase = rng.uniform(0, 2 * np.pi, size=acc.shape[0])
-        acc += amplitude * reach[:, None] * np.sin(2 * np.pi * frequency * t[None, :] + phase[:, None])
+    if acq.tones:
+        # a sin(w t + phi) = a cos(phi) sin(w t) + a sin(phi) cos(w t): one matrix product for all channels
+        waves = np.vstack([f(2 * np.pi * freq * t) for freq, _ in acq.tones for f in (np.sin, np.cos)])
+        weights = np.empty((acc.shape[0], waves.shape[0]))
+        for k, (_, amplitude) in enumerate(acq.tones):
+            phase = rng.uniform(0, 2 * np.pi, size=acc.shape[0])
+            weights[:, 2 * k] = amplitude * reach * np.cos(phase)
+            weights[:, 2 * k + 1] = amplitude * reach * np.sin(phase)
+        acc += weights @ waves
     acc += acq.acceleration_noise * rng.standard_normal(acc.shape)
     force = force + acq.force_noise * rng.standard_normal(force.shape)
     skip = acq.nfft
     lay = model.layout
-    data = np.vstack([force[:, skip:], acc[:, skip:]])
-    time = TimeData(data, dt, lay.references + lay.responses,
-                    ("force",) * n_refs + ("acceleration",) * len(lay.responses))
-    return Measurement(time, modal, skip)
+    return TimeData(np.vstack([force[:, skip:], acc[:, skip:]]), 1.0 / acq.fs, lay.references + lay.responses,
+                    ("force",) * force.shape[0] + ("acceleration",) * len(lay.responses))
+
+
+def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int | tuple[int, ...] = 0) -> Measurement:
+    """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
+    first recorded block starts with the previous burst's tail, as on the rig.  ``seed``: an
+    int or a tuple of ints (a campaign passes (campaign seed, matrix index))."""
+    model = model.below(0.5 * acquisition.fs)
+    rng = np.random.default_rng(seed)
+    force = shaker_forces(model, acquisition, level, rng)
+    dt = 1.0 / acquisition.fs
+    modal = simulate_modes(model, force, dt)
+    acc = accelerations(model, modal, dt)
+    return Measurement(record(model, acquisition, force, acc, rng), modal, acquisition.nfft)

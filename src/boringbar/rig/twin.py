@@ -28,6 +28,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.fft as sp_fft
 
 from ..beam.model import Bar
 from ..errors import InputError
@@ -140,12 +141,14 @@ def simulate_modes(model: ModalModel, force: np.ndarray, dt: float) -> ModalResp
 def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.ndarray:
     """Sensor accelerations (n_responses, n), m/s^2: spectral second derivative per mode.
 
-    The records start and end at rest (the bursts' silent tails), so the periodic
-    extension the FFT assumes holds."""
+    The records start at rest and end after a burst's silent tail, so zero-padding to a
+    fast FFT length (the periodic extension the FFT assumes) holds."""
     n = response.coordinates.shape[1]
-    w = 2 * np.pi * np.fft.rfftfreq(n, dt)
-    modal_acc = np.fft.irfft(-(w**2) * np.fft.rfft(response.coordinates, axis=1), n=n, axis=1)
-    return model.shapes @ modal_acc
+    m = sp_fft.next_fast_len(n, real=True)
+    w = 2 * np.pi * np.fft.rfftfreq(m, dt)
+    spectrum = sp_fft.rfft(response.coordinates, n=m, axis=1, workers=2)
+    spectrum *= -(w**2)
+    return model.shapes @ sp_fft.irfft(spectrum, n=m, axis=1, workers=2)[:, :n]
 
 
 def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
