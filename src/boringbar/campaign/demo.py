@@ -53,34 +53,50 @@ class DemoResult:
                 "checks": [{"check": c, "passed": ok, "evidence": e} for c, ok, e in self.checks]}
 
 
-def report_tables(rows: list[dict]) -> dict[str, str]:
+@dataclass(frozen=True)
+class Table:
+    title: str
+    headers: list[str]
+    body: list[list]
+    flagged: list[list[bool]]     # cells whose deviation from the truth misses its bar
+
+    def text(self) -> str:
+        return format_table(self.headers, self.body, title=self.title)
+
+
+def report_tables(rows: list[dict]) -> dict[str, Table]:
     """Tables in the shape of 3.2, 3.3 and 3.7: per torque and mode, a column per level with the
     identified value, its deviation from the twin's truth, and the report's value."""
     levels = sorted({r["level"] for r in rows})
     torques = sorted({r["torque_nm"] for r in rows})
     specs = {
         "3.2": ("resonance frequency [Hz]", "frequency_hz", "frequency_error_pct", ".2f", "{:+.3f} %",
-                reference.TABLE_3_2),
-        "3.3": ("damping [%]", "damping_pct", "damping_error_pct", ".3f", "{:+.1f} %", reference.TABLE_3_3),
-        "3.7": ("mode angle [deg]", "angle_deg", "angle_error_deg", ".1f", "{:+.2f}°", reference.TABLE_3_7),
+                reference.TABLE_3_2, BARS["frequency_pct"]),
+        "3.3": ("damping [%]", "damping_pct", "damping_error_pct", ".3f", "{:+.1f} %", reference.TABLE_3_3,
+                BARS["damping_pct"]),
+        "3.7": ("mode angle [deg]", "angle_deg", "angle_error_deg", ".1f", "{:+.2f}°", reference.TABLE_3_7,
+                BARS["angle_deg"]),
     }
     out = {}
-    for name, (what, key, dev_key, fmt, dev_fmt, table) in specs.items():
-        body = []
+    for name, (what, key, dev_key, fmt, dev_fmt, table, bar) in specs.items():
+        body, flagged = [], []
         for t in torques:
             for mode in (1, 2):
-                cells = [f"{t:g}", mode]
+                cells, flags = [f"{t:g}", mode], [False, False]
                 for lv in levels:
                     r = next((x for x in rows if x["torque_nm"] == t and x["level"] == lv and x["mode"] == mode), None)
                     if r is None or r[key] == "":
                         cells.append("-")
+                        flags.append(r is not None)
                         continue
                     rep = table[t][mode - 1][lv - 1]
                     cells.append(f"{r[key]:{fmt}} ({dev_fmt.format(r[dev_key])}) [{rep:g}]")
+                    flags.append(bool(abs(r[dev_key]) > bar))
                 body.append(cells)
+                flagged.append(flags)
         headers = ["torque [N m]", "mode"] + [f"level {lv}" for lv in levels]
-        out[name] = format_table(headers, body, title=f"Table {name} on the twin: {what}, identified "
-                                 "(deviation from the twin's truth) [report]")
+        out[name] = Table(f"Table {name} on the twin: {what}, identified (deviation from the twin's truth) "
+                          "[report]", headers, body, flagged)
     return out
 
 
@@ -221,9 +237,10 @@ def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, 
     results = run_campaign(campaign, progress)
     write_results(results, out, campaign, overwrite)
     rows = tidy_rows(results)
-    tables = report_tables(rows)
+    measured = report_tables(rows)
     found = checks(results, rows)
     analytical = analytical_rows(results)
+    tables = {name: t.text() for name, t in measured.items()}
     tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical,
                                         title="Analytical Euler-Bernoulli models beside the twin (Table 3.10, §4)")
     (out / "figures").mkdir(exist_ok=True)
@@ -239,10 +256,12 @@ def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, 
     report.heading("Checks")
     report.table(["check", "passed", "evidence"], [[c, "yes" if ok else "NO", e] for c, ok, e in found],
                  flagged=[[False, not ok, False] for _, ok, _ in found])
-    for name in ("3.2", "3.3", "3.7"):
-        report.heading(tables[name].splitlines()[0])
-        lines = tables[name].splitlines()[1:]
-        report.parts.append("<pre>" + "\n".join(lines) + "</pre>")
+    for name, table in measured.items():
+        report.heading(table.title)
+        report.table(table.headers, table.body, flagged=table.flagged)
+        if name == "3.3":
+            report.paragraph("The report's 0.26 % (10 N m, level 4, mode 2) is a misprint: its neighbours are "
+                             "1.31-1.46 %.", note=True)
     report.heading("Analytical models (Table 3.10, §4)")
     report.table(ANALYTICAL_HEADERS, analytical)
     report.heading("Figures")
