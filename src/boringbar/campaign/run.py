@@ -128,8 +128,11 @@ def run_file(point: Point, nfft: int, identification: Identification,
     source = read_time(point.source)
     if source.n_samples < nfft:
         raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")
-    frf = frf_from_time(source, nfft)
-    modal = _identify(frf, identification)
+    try:
+        frf = frf_from_time(source, nfft)
+        modal = _identify(frf, identification)
+    except InputError as exc:
+        raise InputError(f"{point.source}: {exc}") from None
     identified = match(modal.modes, targets) if targets else strongest(modal.modes)
     return MeasurementResult(point, frf, modal, identified, seconds=time.perf_counter() - t0)
 
