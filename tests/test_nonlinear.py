@@ -270,3 +270,24 @@ def test_ode_and_filter_agree_with_force_and_nonlinearity_at_different_dofs():
     assert np.sqrt(np.mean((xq - xo) ** 2)) / np.std(xo) < 5e-4
     xl = simulate_ode(system, Nonlinearity(()), f, DT, rtol=1e-10)
     np.testing.assert_allclose(xl, simulate_filter(system, Nonlinearity(()), f, DT), atol=1e-8 * np.std(xl))
+
+
+def test_saturating_softening_kernel_matches_its_callable_and_never_folds():
+    """k_loss (x - x_s tanh(x / x_s)): the compiled fast kind against the general callable path
+    (1e-10 of the peak); cubic for small x; at 30x the report's top level the cubic folds, the
+    saturating law runs."""
+    from boringbar.nonlinear.models import SaturatingSoftening
+    from boringbar.nonlinear.simulate import simulate_filter_callable
+
+    law = SaturatingSoftening.from_cubic(4e19, 0.3 * SYSTEM.mck().stiffness)
+    k_loss, x_sat = law.k_loss, law.x_sat
+    assert law(np.array([1e-3 * x_sat]))[0] == pytest.approx(4e19 * (1e-3 * x_sat) ** 3, rel=1e-5)
+    f = np.random.default_rng(5).standard_normal(200_000) * 0.4
+    fast = simulate_filter(SYSTEM, law, f, DT)
+    slow = simulate_filter_callable(SYSTEM, lambda x: k_loss * (x - x_sat * np.tanh(x / x_sat)), f, DT)
+    np.testing.assert_allclose(fast, slow, rtol=0, atol=1e-10 * np.max(np.abs(slow)))
+    with pytest.raises(ConvergenceError):
+        simulate_filter(SYSTEM, Nonlinearity.named("cubic", 4e19), 30 * f, DT)
+    assert np.all(np.isfinite(simulate_filter(SYSTEM, law, 30 * f, DT)))
+    with pytest.raises(InputError, match="filter method"):
+        simulate_ode(SYSTEM, law, f[:1000], DT)

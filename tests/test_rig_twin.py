@@ -82,3 +82,17 @@ def test_rig_measure_writes_uff_58b_time_records(tmp_path, capsys):
     assert sets[0]["num_pts"] == 2 * 20480
     assert main(["rig", "measure", "-o", str(path)]) == 2                     # never overwrites,
     assert "refusing to overwrite" in capsys.readouterr().err                  # and says so at once
+
+
+@pytest.mark.parametrize("setup_number", [3, 4, 5])
+def test_loose_joints_at_the_top_level_simulate(setup_number):
+    """The softening saturates where the front plane's stiffness is gone, so even the loosest
+    setups at 2 N m and level 4 run (a pure cubic folds there) and soften, not stiffen."""
+    from boringbar.rig.setups import SETUPS
+
+    setup = SETUPS[setup_number]
+    model = modal_model(setup.clamp, 2.0, bar=setup.bar)
+    data = measure(model, replace(QUIET, averages=4), 4, seed=1)
+    truth = best_linear_truth(model, data.modal, QUIET.nfft, QUIET.fs, data.skip)
+    assert all(t.frequency_hz < f for t, f in zip(truth, model.frequencies_hz))
+    assert np.all(model.softening_limit[:2] < (2 * np.pi * model.frequencies_hz[:2]) ** 2)

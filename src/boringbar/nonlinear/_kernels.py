@@ -108,7 +108,7 @@ def _advance(b, a, s1, s2, u):
 
 
 @njit(cache=True)
-def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail):  # pragma: no cover - compiled
+def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts, warm, x, tail):  # pragma: no cover
     """The driving-point filter method for one mode (scalar states), on several stretches at once.
 
     Chain c computes samples [starts[c], starts[c + 1]) after starting from rest ``warm``
@@ -117,6 +117,7 @@ def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail)
     in parallel in the processor instead of waiting on one long dependency chain.
     ``tail[c]`` receives chain c's last warm-up samples, to be compared with chain c - 1's
     output there (the proof that the initial state was forgotten).
+    Kinds: 0 linear, 1 k y|y|, 2 k y^3, 4 k (y - aux tanh(y / aux)) (saturating softening).
     Returns -1 or the first index where no solution exists."""
     n_chains = starts.size - 1
     s1 = np.zeros(n_chains)
@@ -148,6 +149,11 @@ def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail)
                     gy = k_nl * y * y * y
                     dg = 3.0 * k_nl * y * y
                     ddg = 6.0 * k_nl * abs(y)
+                elif kind == 4:
+                    th = np.tanh(y / aux)
+                    gy = k_nl * (y - aux * th)
+                    dg = k_nl * th * th
+                    ddg = 2.0 * k_nl * abs(th) * (1.0 - th * th) / aux
                 else:
                     gy = 0.0
                     dg = 0.0
@@ -178,7 +184,7 @@ def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, x, tail)
 
 
 @njit(cache=True, parallel=True)
-def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups, x, tail):  # pragma: no cover
+def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts, warm, groups, x, tail):  # pragma: no cover
     """:func:`filter_sdof_chains` with the chains split into ``groups`` run on separate cores."""
     n_chains = starts.size - 1
     per = (n_chains + groups - 1) // groups
@@ -187,7 +193,7 @@ def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, starts, warm, groups
         lo = g * per
         hi = min(n_chains, lo + per)
         if lo < hi:
-            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, starts[lo : hi + 1], warm, x,
+            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts[lo : hi + 1], warm, x,
                                            tail[lo:hi])
     first = -1
     for g in range(groups):

@@ -42,6 +42,8 @@ class Nonlinearity:
             return cls((0.0, 0.0, 0.0, float(k_nl)))
         raise InputError(f"unknown nonlinear model {model!r}; choose linear, squared or cubic")
 
+    aux = 0.0  # second parameter of the compiled kernels' fast forms (used by SaturatingSoftening)
+
     def fast_form(self) -> tuple[int, float]:
         """(kind, k) for the compiled kernels: 0 linear, 1 k x|x|, 2 k x^3, 3 general polynomial."""
         nonzero = [(i, c) for i, c in enumerate(self.coefficients) if c != 0.0]
@@ -60,6 +62,56 @@ class Nonlinearity:
         for i, c in enumerate(self.coefficients):
             out += c * (x * np.abs(x) if i == 2 else x**i)
         return out
+
+
+SATURATING = 4   # the compiled kernels' kind for SaturatingSoftening
+
+
+@dataclass(frozen=True)
+class SaturatingSoftening:
+    """g(x) = k_loss (x - x_sat tanh(x / x_sat)): a softening that is the cubic kc x^3 with
+    kc = k_loss / (3 x_sat^2) for |x| << x_sat, and whose loss of stiffness g'(x) = k_loss
+    tanh^2(x / x_sat) never exceeds k_loss.  A joint that can lose at most its own stiffness:
+    unlike the cubic, no fold, so any level can be simulated.  Filter method only.
+
+    Attributes
+    ----------
+    k_loss : float
+        Largest loss of stiffness, N/m (in the units of x).
+    x_sat : float
+        Deflection at which the loss saturates, m.
+    """
+
+    k_loss: float
+    x_sat: float
+
+    def __post_init__(self) -> None:
+        if not (self.k_loss >= 0 and self.x_sat > 0 and np.isfinite(self.k_loss) and np.isfinite(self.x_sat)):
+            raise InputError(f"saturating softening needs k_loss >= 0 and x_sat > 0, got {self.k_loss}, {self.x_sat}")
+
+    @classmethod
+    def from_cubic(cls, kc: float, k_loss: float) -> "SaturatingSoftening":
+        """The saturating law with small-deflection cubic coefficient ``kc`` (N/m^3)."""
+        if kc <= 0:
+            return cls(0.0, 1.0)
+        return cls(float(k_loss), float(np.sqrt(k_loss / (3.0 * kc))))
+
+    @property
+    def aux(self) -> float:
+        return self.x_sat
+
+    def fast_form(self) -> tuple[int, float]:
+        return (SATURATING, self.k_loss) if self.k_loss > 0 else (0, 0.0)
+
+    def array(self) -> np.ndarray:
+        raise InputError("a saturating softening is not a polynomial: only the filter method (linear hold) runs it")
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return self.k_loss * (x - self.x_sat * np.tanh(x / self.x_sat))
+
+    def derivative(self, x: np.ndarray) -> np.ndarray:
+        return self.k_loss * np.tanh(np.asarray(x, dtype=float) / self.x_sat) ** 2
 
 
 @dataclass(frozen=True)

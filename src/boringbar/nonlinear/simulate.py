@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import ConvergenceError, InputError
 from . import _kernels
 from .discretize import modal_sections, quadratic_hold_weights
-from .models import ModalSystem, Nonlinearity
+from .models import SATURATING, ModalSystem, Nonlinearity
 
 
 CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
@@ -34,14 +34,14 @@ def _forgetting_samples(system: ModalSystem, dt: float) -> int:
     return int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt)))
 
 
-def _chained(force, b, a, kind, k_nl, warm, x) -> int:
+def _chained(force, b, a, kind, k_nl, aux, warm, x) -> int:
     """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
     on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles."""
     while True:
         chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
         starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
         tail = np.zeros((chains, CHECK_SAMPLES))
-        status = _kernels.filter_sdof_parallel(force, b[0], b[1], b[2], a[1], a[2], kind, k_nl, starts, warm,
+        status = _kernels.filter_sdof_parallel(force, b[0], b[1], b[2], a[1], a[2], kind, k_nl, aux, starts, warm,
                                                min(CORES, chains), x, tail)
         if status >= 0 or chains == 1:
             return status
@@ -66,18 +66,22 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     force = np.ascontiguousarray(force, dtype=float)
     if force.ndim != 1 or not np.all(np.isfinite(force)):
         raise InputError("force must be a finite 1-D array")
+    kind, k_nl = nonlinearity.fast_form()
+    same_dof = np.array_equal(system.residues_force, system.residues_nonlinear)
+    if kind == SATURATING and not (hold == "linear" and same_dof and system.poles.size == 1):
+        raise InputError("a saturating softening runs in the filter method with the linear hold, one mode, "
+                         "force and nonlinearity at one DOF")
     if hold == "quadratic":
         return _quadratic_hold(system, nonlinearity, force, dt)
     if hold != "linear":
         raise InputError(f"hold must be 'linear' or 'quadratic', got {hold!r}")
     bf, a = modal_sections(system.poles, system.residues_force, dt, method)
     x = np.empty_like(force)
-    kind, k_nl = nonlinearity.fast_form()
-    same_dof = np.array_equal(system.residues_force, system.residues_nonlinear)
     status = -1
-    if same_dof and system.poles.size == 1 and kind < 3:
-        status = _chained(force, bf[0], a[0], kind, k_nl, _forgetting_samples(system, dt), x)
-    if status >= 0 or not (same_dof and system.poles.size == 1 and kind < 3):
+    fast = same_dof and system.poles.size == 1 and kind != 3
+    if fast:
+        status = _chained(force, bf[0], a[0], kind, k_nl, nonlinearity.aux, _forgetting_samples(system, dt), x)
+    if kind != SATURATING and (status >= 0 or not fast):
         # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
         bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
         status = _kernels.filter_nonlinear(force, bf, bg, a, nonlinearity.array(), x)

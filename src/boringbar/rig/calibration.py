@@ -6,10 +6,9 @@ Three steps, each a small fit against the report's measurements:
    joint's slack) to the frequencies and
    angles of both fundamentals at five torques, with the transducers' masses on the bar;
    the frequencies are those of level 1 corrected by the softening at level 1;
-2. softening (kc_slack, exponent, along/across ratio) to the drop of both fundamentals from level 1 to level 4
-   at every torque, predicted by Gaussian equivalent linearisation of each mode:
-   k_eq = k - 3 kc_r sigma^2 with sigma^2 = G_p / (4 c k_eq) for a white modal force of
-   one-sided PSD G_p (N^2/Hz), so k_eq = (k + sqrt(k^2 - 3 kc_r G_p / c)) / 2;
+2. softening (kc_slack, exponent, along/across ratio) to the drop of both fundamentals from
+   level 1 to level 4 at every torque, predicted by Gaussian statistical linearisation of
+   each mode (:func:`equivalent_frequencies`);
 3. damping (zeta_locked, zeta_slack per mode, both >= 0) by linear least squares to Table 3.3 at level 1.
 
 ``boringbar rig calibrate`` runs all three and prints the comparison.
@@ -20,7 +19,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import least_squares, nnls
+from scipy.optimize import brentq, least_squares, nnls
 
 from .. import reference
 from ..errors import InputError
@@ -41,15 +40,32 @@ def report_values(level_index: int = 0):
     return torques, f, d, a
 
 
+_NODES, _WEIGHTS = np.polynomial.hermite.hermgauss(40)
+
+
 def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: float) -> np.ndarray:
-    """Fundamentals' frequencies (Hz) at ``level`` by Gaussian equivalent linearisation."""
+    """Fundamentals' frequencies (Hz) at ``level`` by Gaussian statistical linearisation:
+    k_eq = k - E[g'(eta)] for eta ~ N(0, sigma^2), sigma^2 = G_p / (4 c k_eq) (a unit-mass mode
+    under a white modal force of one-sided PSD G_p, N^2/Hz), solved for k_eq by bracketing.
+    For the pure cubic E[g'] = 3 kc sigma^2."""
     out = []
     for r in range(FUNDAMENTALS):
         w = 2 * np.pi * model.frequencies_hz[r]
         k, c = w * w, 2 * model.damping_ratios[r] * w
         g = acquisition.force_psd(level) * float(np.sum(model.reference_shapes[:, r] ** 2))
-        disc = max(k * k - 3 * model.softening[r] * g / c, 0.0)   # past the fold: k/2, a wall for the fits
-        out.append(np.sqrt(0.5 * (k + np.sqrt(disc))) / (2 * np.pi))
+        law = model.restoring(r)
+        if law.k_loss == 0.0:
+            out.append(model.frequencies_hz[r])
+            continue
+
+        def mismatch(k_eq):
+            sigma = np.sqrt(g / (4 * c * k_eq))
+            loss = np.sum(_WEIGHTS * law.derivative(np.sqrt(2.0) * sigma * _NODES)) / np.sqrt(np.pi)
+            return k_eq - k + loss
+
+        low = k - law.k_loss
+        k_eq = brentq(mismatch, low, k, xtol=1e-12 * k) if mismatch(low) < 0 < mismatch(k) else k
+        out.append(np.sqrt(k_eq) / (2 * np.pi))
     return np.array(out)
 
 

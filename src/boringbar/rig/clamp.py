@@ -82,10 +82,10 @@ class ClampModel:
 # masses. F_half rests on its upper bound (3.2e4 N): the fit prefers a slower saturation. The
 # softening exponent fits to 0: the torque dependence of the level drop comes from the mode
 # slopes at the front plane alone (a looser joint bends more there).
-SETUP_1 = ClampModel(kt=6.1378e9, kr_major=2.7057e7, kr_minor=5.0807e6, preload_half=3.1623e4,
+SETUP_1 = ClampModel(kt=6.4955e9, kr_major=2.6964e7, kr_minor=5.0594e6, preload_half=3.1623e4,
                      angle_deg=-120.095, angle_slack_deg=15.140, zeta_locked=(0.005341, 0.000889),
-                     zeta_slack=(0.006001, 0.016131), softening_slack=1.3977e16, softening_exponent=0.0,
-                     softening_along=43.884)
+                     zeta_slack=(0.006001, 0.016131), softening_slack=2.1334e16, softening_exponent=0.0,
+                     softening_along=41.108)
 
 
 def as_dict(model: ClampModel) -> dict:

@@ -12,7 +12,7 @@ setup 1's joint physics and fits only what its change of configuration alters
   turns the modes towards y, as measured; Ix scale and joint stiffness fitted;
 - 6 (linearized, epoxy and wedges): glued along the whole clamped length, no softening;
   translational and rotational stiffness and the angle fitted.  The fit makes the glue
-  layer compliant in translation (kt 8.3e7 N/m per plane, 74 x below setup 1's screws),
+  layer compliant in translation (kt 7.8e7 N/m per plane, 84 x below setup 1's screws),
   which puts the second bending pair near 2.2 kHz; no measurement of it exists to check.
 
 Damping follows the row directly.  ``boringbar rig setups`` prints the comparison
@@ -40,7 +40,9 @@ class Setup:
 
 SIX_M10 = replace(SETUP_1, screw="M10", planes=HOUSE_6_SCREWS.screw_planes)
 # glued along the whole clamped length: springs up to the house mouth (z = 0.1 m)
-LINEARIZED = replace(SETUP_1, softening_slack=0.0, zeta_slack=(0.0, 0.0), planes=(0.035, 0.060, 0.085, 0.100))
+# (locked at any torque: F_half -> 0 makes s = 1, and the glue does not turn the joint)
+LINEARIZED = replace(SETUP_1, softening_slack=0.0, zeta_slack=(0.0, 0.0), planes=(0.035, 0.060, 0.085, 0.100),
+                     preload_half=1e-6, angle_slack_deg=0.0)
 
 # start points for rig.calibration.fit_setup (setup 1 is its own calibration)
 STARTS = {
@@ -64,12 +66,12 @@ def _fitted(n: int, ix_scale: float = 1.0, **clamp) -> Setup:
 # fitted by rig.calibration.fit_setup from STARTS with FREE (``boringbar rig setups --fit``)
 SETUPS = {
     1: STARTS[1],
-    2: _fitted(2, kr_major=3.3988e7, kr_minor=6.3821e6, angle_deg=-116.843, zeta_locked=(0.006239, 0.000697)),
-    3: _fitted(3, kr_major=8.7546e6, kr_minor=2.3382e6, angle_deg=-104.716, zeta_locked=(0.010239, 0.004897)),
-    4: _fitted(4, 0.81147, kr_major=1.1268e7, kr_minor=2.1159e6, angle_deg=-119.040,
+    2: _fitted(2, kr_major=3.4177e7, kr_minor=6.4129e6, angle_deg=-116.844, zeta_locked=(0.006239, 0.000697)),
+    3: _fitted(3, kr_major=7.5331e6, kr_minor=2.2278e6, angle_deg=-104.718, zeta_locked=(0.010239, 0.004897)),
+    4: _fitted(4, 0.81205, kr_major=1.1230e7, kr_minor=2.1071e6, angle_deg=-119.141,
                zeta_locked=(0.011964, 0.002070)),
-    5: _fitted(5, 0.85381, kr_major=9.669e6, kr_minor=1.8156e6, angle_deg=-114.514,
+    5: _fitted(5, 0.85426, kr_major=9.3986e6, kr_minor=1.7635e6, angle_deg=-114.865,
                zeta_locked=(0.013539, 0.001697)),
-    6: _fitted(6, kt=8.3136e7, kr_major=1.0334e7, kr_minor=4.6949e6, angle_deg=-107.074,
+    6: _fitted(6, kt=7.7638e7, kr_major=5.3163e6, kr_minor=2.3361e6, angle_deg=-99.161,
                zeta_locked=(0.021600, 0.007400)),
 }

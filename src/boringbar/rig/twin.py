@@ -9,7 +9,9 @@ masses (:mod:`~boringbar.rig.layout`).  Each mode r, scaled to unit modal mass, 
 where the cubic softening is the joint's: rotational springs at the front screw plane, across
 and along the screws, whose moments lose kc theta^3, projected on the mode
 (kc_r = kc_across theta_across,r^4 + kc_along theta_along,r^4 with the mode's slope at that
-plane; coupling between modes through the joint is neglected).  Each
+plane; coupling between modes through the joint is neglected).  The loss saturates where the
+front plane's rotational stiffness is gone (:class:`~boringbar.nonlinear.models.SaturatingSoftening`,
+cubic for small deflections): a joint cannot lose more than it has, and no level folds.  Each
 modal equation is solved by the filter method (ramp invariant, Newton per sample).  The
 accelerations at the sensors are the modal accelerations (spectral second derivative of
 eta_r) combined with the mode shapes.
@@ -34,7 +36,7 @@ from ..beam.model import Bar
 from ..errors import InputError
 from ..modal.sdof import sdof_fit
 from ..modal.shapes import mode_angle
-from ..nonlinear.models import ModalSystem, Nonlinearity
+from ..nonlinear.models import ModalSystem, SaturatingSoftening
 from ..nonlinear.simulate import simulate_filter
 from ..presets import STANDARD_BAR
 from .bar_xy import BarXY
@@ -68,6 +70,12 @@ class ModalModel:
     angles_deg: np.ndarray         # (R,)
     layout: Layout
     joint_slopes: np.ndarray       # (2, R): slope at the front plane across and along the screws, rad
+    softening_limit: np.ndarray    # (R,) the most stiffness a mode can lose: the front plane's kr share, N/m
+
+    def restoring(self, r: int) -> SaturatingSoftening:
+        """Mode r's softening: the cubic kc_r, saturating once the front plane's rotational
+        stiffness is lost (no fold: every level can be simulated)."""
+        return SaturatingSoftening.from_cubic(float(self.softening[r]), float(self.softening_limit[r]))
 
     def truth(self, r: int) -> ModeTruth:
         return ModeTruth(float(self.frequencies_hz[r]), float(self.damping_ratios[r]), float(self.angles_deg[r]))
@@ -80,7 +88,7 @@ class ModalModel:
         return replace(self, frequencies_hz=self.frequencies_hz[keep], damping_ratios=self.damping_ratios[keep],
                        shapes=self.shapes[:, keep], reference_shapes=self.reference_shapes[:, keep],
                        softening=self.softening[keep], angles_deg=self.angles_deg[keep],
-                       joint_slopes=self.joint_slopes[:, keep])
+                       joint_slopes=self.joint_slopes[:, keep], softening_limit=self.softening_limit[keep])
 
 
 def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = STANDARD_BAR,
@@ -109,11 +117,13 @@ def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = S
     along = slope_x * np.cos(a) + slope_y * np.sin(a)
     across = -slope_x * np.sin(a) + slope_y * np.cos(a)
     kc_across, kc_along = clamp.joint_softening(torque)
+    front_plane = next(sup for sup in clamp.supports(torque) if sup.z == max(clamp.planes))
+    limit = front_plane.kr_major * along**2 + front_plane.kr_minor * across**2
     shapes = rows(layout.responses)
     angles = np.array([mode_angle(shapes[:, r], layout.responses) for r in range(n_modes)])
     zeta = clamp.damping(torque, n_modes)
     return ModalModel(modes.frequencies_hz, zeta, shapes, rows(layout.references),
-                      kc_across * across**4 + kc_along * along**4, angles, layout, np.array([across, along]))
+                      kc_across * across**4 + kc_along * along**4, angles, layout, np.array([across, along]), limit)
 
 
 @dataclass(frozen=True)
@@ -131,10 +141,10 @@ def simulate_modes(model: ModalModel, force: np.ndarray, dt: float) -> ModalResp
         raise InputError(f"force must be ({model.reference_shapes.shape[0]} shakers, samples), got {force.shape}")
     modal_force = model.reference_shapes.T @ force
     eta = np.empty_like(modal_force)
-    for r, (f0, zeta, kc) in enumerate(zip(model.frequencies_hz, model.damping_ratios, model.softening)):
+    for r, (f0, zeta) in enumerate(zip(model.frequencies_hz, model.damping_ratios)):
         w = 2 * np.pi * f0
         system = ModalSystem.sdof(1.0, 2 * zeta * w, w * w)
-        eta[r] = simulate_filter(system, Nonlinearity.named("cubic", float(kc)), modal_force[r], dt)
+        eta[r] = simulate_filter(system, model.restoring(r), modal_force[r], dt)
     return ModalResponse(eta, modal_force)
 
 
