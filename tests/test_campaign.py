@@ -45,7 +45,7 @@ def test_quick_demo_json_contract_and_acceptance_bars(quick_demo):
     f = {(m["torque_nm"], m["level"]): m["modes"][0]["identified"]["frequency_hz"] for m in data["measurements"]}
     assert f[(30.0, 1)] > f[(10.0, 1)] and f[(10.0, 4)] < f[(10.0, 1)] and f[(30.0, 4)] < f[(30.0, 1)]
     names = {c["check"] for c in data["checks"] if c["passed"]}
-    assert "hydraulic tones show in the coherence" in names
+    assert {"hydraulic tones show in the coherence", "hydraulic tones show in the FRFs"} <= names
 
 
 def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
@@ -64,7 +64,7 @@ def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
 def test_report_is_self_contained(quick_demo):
     out, _, _ = quick_demo
     text = (out / "report.html").read_text()
-    assert text.count("data:image/png;base64,") == 8
+    assert text.count("data:image/png;base64,") == 9
     assert "src=\"http" not in text and "href=" not in text
 
 
@@ -81,10 +81,12 @@ def test_report_renders_in_headless_chromium(quick_demo, tmp_path):
     browser = _chromium()
     out, _, _ = quick_demo
     url = (out / "report.html").as_uri()
-    base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={tmp_path}"]
+    base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={tmp_path}",
+            "--enable-logging=stderr", "--v=0"]
     dom = subprocess.run(base + ["--dump-dom", url], capture_output=True, text=True, timeout=120)
     assert dom.returncode == 0, dom.stderr[-2000:]
-    assert 'data-figures="8"' in dom.stdout          # every embedded figure decoded
+    assert 'data-figures="9"' in dom.stdout          # every embedded figure decoded
+    assert "Uncaught" not in dom.stderr and "CONSOLE" not in dom.stderr, dom.stderr[-2000:]   # no script errors
     shot = tmp_path / "report.png"
     run = subprocess.run(base + ["--window-size=1200,2400", f"--screenshot={shot}", url], capture_output=True,
                          text=True, timeout=120)

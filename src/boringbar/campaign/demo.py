@@ -29,7 +29,7 @@ BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipelin
 ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
 TONES_HZ = (591.0, 600.0)
 FIGURES = ("frf_per_torque", "frf_per_level", "stability", "coherence", "coherence_tones", "mac", "mode_shapes",
-           "trends")
+           "trends", "trends_level")
 
 
 def demo_campaign(quick: bool = False, seed: int = 1) -> Campaign:
@@ -79,6 +79,7 @@ def report_tables(rows: list[dict]) -> dict[str, Table]:
     }
     out = {}
     for name, (what, key, dev_key, fmt, dev_fmt, table, bar) in specs.items():
+        truth_key = "truth_" + key
         body, flagged = [], []
         for t in torques:
             for mode in (1, 2):
@@ -90,12 +91,12 @@ def report_tables(rows: list[dict]) -> dict[str, Table]:
                         flags.append(r is not None)
                         continue
                     rep = table[t][mode - 1][lv - 1]
-                    cells.append(f"{r[key]:{fmt}} ({dev_fmt.format(r[dev_key])}) [{rep:g}]")
+                    cells.append(f"{r[key]:{fmt}} / {r[truth_key]:{fmt}} ({dev_fmt.format(r[dev_key])}) [{rep:g}]")
                     flags.append(bool(abs(r[dev_key]) > bar))
                 body.append(cells)
                 flagged.append(flags)
         headers = ["torque [N m]", "mode"] + [f"level {lv}" for lv in levels]
-        out[name] = Table(f"Table {name} on the twin: {what}, identified (deviation from the twin's truth) "
+        out[name] = Table(f"Table {name} on the twin: {what}, identified / the twin's truth (deviation) "
                           "[report]", headers, body, flagged)
     return out
 
@@ -157,26 +158,37 @@ def checks(results: list[MeasurementResult], rows: list[dict]) -> list[tuple[str
                 f"mode 1 angles {min(angles):.1f} to {max(angles):.1f} deg, at least {off_axis:.1f} deg off an axis"))
     fixed_free = float(natural_modes(beam_preset("fixed-free"), "y", 1).frequencies_hz[0])
     f1_max = np.nanmax([f_of(t, lv, 1) for t in torques for lv in levels])
+    others = {name: float(natural_modes(beam_preset(name), "y", 1).frequencies_hz[0]) for name in ANALYTICAL[1:]}
     out.append(("fixed-free model overestimates", bool(fixed_free > f1_max),
-                f"fixed-free {fixed_free:.1f} Hz vs the twin's highest mode 1 {f1_max:.1f} Hz"))
-    out.append(_tone_check(results))
+                f"fixed-free {fixed_free:.1f} Hz vs the twin's highest mode 1 {f1_max:.1f} Hz (§4); "
+                + ", ".join(f"{n} {v:.1f} Hz" for n, v in others.items())
+                + "; no Euler-Bernoulli model splits the pair"))
+    out.extend(_tone_checks(results))
     return out
 
 
-def _tone_check(results: list[MeasurementResult]) -> tuple[str, bool, str]:
-    """The hydraulic tones pull the multiple coherence down at 591 and 600 Hz (level 1)."""
+def _tone_checks(results: list[MeasurementResult]) -> list[tuple[str, bool, str]]:
+    """The hydraulic tones pull the multiple coherence down at 591 and 600 Hz and stand out of
+    the FRFs there (level 1, highest torque: where they are largest against the response)."""
     res = min(results, key=lambda r: (r.point.level, -r.point.torque_nm))
     f = res.frf.spectra.frequencies
     coh = res.frf.multiple_coherence
-    dips = []
+    h_db = 20 * np.log10(np.maximum(np.abs(res.frf.frf.values), 1e-300))
+    dips, spikes = [], []
     for tone in TONES_HZ:
         at = int(np.argmin(np.abs(f - tone)))
-        near = (np.abs(f - tone) > 3) & (np.abs(f - tone) < 8)
+        near = (np.abs(f - tone) > 2) & (np.abs(f - tone) < 8)
         dips.append((float(np.min(coh[at])), float(np.median(coh[near]))))
-    ok = bool(all(d[0] < d[1] - 0.01 for d in dips))
+        # the FRFs' departure at the tone line from a smooth (quadratic) fit of their neighbours
+        x = f[near] - tone
+        coef = np.polynomial.polynomial.polyfit(x, h_db[near].reshape(x.size, -1), 2)
+        spikes.append(float(np.max(np.abs(h_db[at].ravel() - coef[0]))))
+    where = f"({res.point.torque_nm:g} N m, level {res.point.level})"
     text = ", ".join(f"{t:g} Hz: min {d[0]:.3f} vs {d[1]:.3f} beside" for t, d in zip(TONES_HZ, dips))
-    return ("hydraulic tones show in the coherence", ok,
-            f"{text} ({res.point.torque_nm:g} N m, level {res.point.level})")
+    peaks = ", ".join(f"{t:g} Hz: {s:.1f} dB" for t, s in zip(TONES_HZ, spikes))
+    return [("hydraulic tones show in the coherence", bool(all(d[0] < d[1] - 0.01 for d in dips)), f"{text} {where}"),
+            ("hydraulic tones show in the FRFs", bool(max(spikes) > 1.0),
+             f"largest departure from the smooth FRF: {peaks} {where}")]
 
 
 def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> list[tuple[Path, str]]:
@@ -224,8 +236,11 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
     figs.append((plots.plot_mode_shapes([md for md in ref.identified if md is not None], out / "mode_shapes.png",
                                         positions, f"Fundamental mode shapes, {name} (Fig. 3.14)"),
                  "Mode shapes of the fundamentals in the zy plane and seen along the bar (xy)."))
-    figs.append((plots.plot_trends(rows, out / "trends.png", "Identified fundamentals against torque and level"),
+    figs.append((plots.plot_trends(rows, out / "trends.png", "Identified fundamentals against torque"),
                  "Frequency and mode angle of both fundamentals against torque, one line per level."))
+    figs.append((plots.plot_trends(rows, out / "trends_level.png", "Identified fundamentals against level",
+                                   along="level"),
+                 "Frequency and mode angle of both fundamentals against excitation level, one line per torque."))
     return figs
 
 

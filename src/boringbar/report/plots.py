@@ -291,28 +291,32 @@ def plot_frf_overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path:
     return save_figure(fig, path)
 
 
-def plot_trends(rows: Sequence[dict], path: str | Path, title: str = "") -> Path:
-    """Identified frequency and angle of both fundamentals against torque, one line per level.
+def plot_trends(rows: Sequence[dict], path: str | Path, title: str = "", along: str = "torque_nm") -> Path:
+    """Identified frequency and angle of both fundamentals against torque (``along="torque_nm"``,
+    one line per level) or against level (``along="level"``, one line per torque).
 
     ``rows``: dicts with torque_nm, level, mode, frequency_hz, angle_deg (the tidy table)."""
+    other = "level" if along == "torque_nm" else "torque_nm"
+    label = {"level": "level {:g}", "torque_nm": "{:g} N m"}[other]
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
-    levels = sorted({r["level"] for r in rows})
     for mode in (1, 2):
-        for level in levels:
-            sel = sorted((r for r in rows if r["mode"] == mode and r["level"] == level and r["frequency_hz"] != ""),
-                         key=lambda r: r["torque_nm"])
+        for value in sorted({r[other] for r in rows}):
+            sel = sorted((r for r in rows if r["mode"] == mode and r[other] == value and r["frequency_hz"] != ""),
+                         key=lambda r: r[along])
             if not sel:
                 continue
-            t = [r["torque_nm"] for r in sel]
-            axes[0, mode - 1].plot(t, [r["frequency_hz"] for r in sel], "o-", ms=4, label=f"level {level}")
-            axes[1, mode - 1].plot(t, [r["angle_deg"] for r in sel], "o-", ms=4, label=f"level {level}")
+            x = [r[along] for r in sel]
+            axes[0, mode - 1].plot(x, [r["frequency_hz"] for r in sel], "o-", ms=4, label=label.format(value))
+            axes[1, mode - 1].plot(x, [r["angle_deg"] for r in sel], "o-", ms=4, label=label.format(value))
         axes[0, mode - 1].set_title(f"mode {mode}")
         axes[0, mode - 1].set_ylabel("frequency [Hz]")
         axes[1, mode - 1].set_ylabel("mode angle [°]")
-        axes[1, mode - 1].set_xlabel("tightening torque [N m]")
+        axes[1, mode - 1].set_xlabel("tightening torque [N m]" if along == "torque_nm" else "excitation level")
         for ax in axes[:, mode - 1]:
             ax.grid(True, alpha=0.4)
             ax.legend(fontsize=7)
+    if along == "level":
+        axes[1, 0].set_xticks(sorted({r["level"] for r in rows}))
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)

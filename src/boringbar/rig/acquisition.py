@@ -5,7 +5,10 @@ shakers (90 % burst, 0-4000 Hz), fs = 10240 Hz, blocks of 20480 samples, 200 ave
 four levels in the proportion 1:2:3:4.  The recorder adds what a real one sees: white
 sensor noise on every channel and the lathe's hydraulic tones near 591 Hz and 600 Hz
 (section 3.1.3), which reach the bar through the house and so appear on every acceleration
-channel, growing towards the free end, but not on the shakers' force.
+channel, growing towards the free end.  The shakers' moving parts ride along with the
+driving point, so the impedance heads also measure the tones, as the force that shakes the
+armature mass: the tones are correlated between force and response and show in the FRFs as
+well as in the coherence, as in the report's figures.
 """
 
 from __future__ import annotations
@@ -33,6 +36,7 @@ class Acquisition:
     acceleration_noise: float = 0.02        # m/s^2 rms, every acceleration channel
     force_noise: float = 0.002              # N rms, every force channel
     tones: tuple[tuple[float, float], ...] = ((591.0, 0.05), (600.0, 0.08))  # (Hz, m/s^2 at the tip)
+    armature_mass: float = 0.2              # kg: the shaker's moving mass, which the tones shake too
 
     def __post_init__(self) -> None:
         def number(name, positive=True, integer=False):
@@ -46,7 +50,7 @@ class Acquisition:
         number("nfft", integer=True)
         for name in ("fs", "level_rms"):
             number(name)
-        for name in ("acceleration_noise", "force_noise"):
+        for name in ("acceleration_noise", "force_noise", "armature_mass"):
             number(name, positive=False)
         if not 0 < self.burst_fraction <= 1:
             raise InputError(f"acquisition burst_fraction must lie in (0, 1], got {self.burst_fraction!r}")
@@ -89,6 +93,7 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
     n = force.shape[1]
     t = np.arange(n) / acq.fs
     reach = np.abs(model.shapes[:, 0]) / np.max(np.abs(model.shapes[:, 0]))   # tones follow the bar's bending
+    force = force.copy()
     if acq.tones:
         # a sin(w t + phi) = a cos(phi) sin(w t) + a sin(phi) cos(w t): one matrix product for all channels
         waves = np.vstack([f(2 * np.pi * freq * t) for freq, _ in acq.tones for f in (np.sin, np.cos)])
@@ -98,8 +103,11 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
             weights[:, 2 * k] = amplitude * reach * np.cos(phase)
             weights[:, 2 * k + 1] = amplitude * reach * np.sin(phase)
         acc += weights @ waves
+        lay = model.layout
+        for q, ref in enumerate(lay.references):        # the armature follows its driving point
+            force[q] -= acq.armature_mass * (weights[lay.responses.index(ref)] @ waves)
     acc += acq.acceleration_noise * rng.standard_normal(acc.shape)
-    force = force + acq.force_noise * rng.standard_normal(force.shape)
+    force += acq.force_noise * rng.standard_normal(force.shape)
     skip = acq.nfft
     lay = model.layout
     return TimeData(np.vstack([force[:, skip:], acc[:, skip:]]), 1.0 / acq.fs, lay.references + lay.responses,
