@@ -58,8 +58,13 @@ def test_calibration_from_a_rough_start_recovers_the_stored_fit():
                     angle_slack_deg=5.0, zeta_locked=(0.01, 0.01), zeta_slack=(0.0, 0.0),
                     softening_slack=SETUP_1.softening_slack * 0.5, softening_exponent=1.0, softening_along=10.0)
     fitted = calibrate(rough)
-    for name in ("kt", "kr_major", "kr_minor", "preload_half", "softening_slack", "softening_along"):
+    for name in ("kt", "kr_major", "kr_minor", "preload_half", "softening_slack"):
         assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), rel=0.03), name
+    # the along-screw softening is set by mode 2's small drops (0.3-1.9 Hz): held by its effect
+    assert fitted.softening_along == pytest.approx(SETUP_1.softening_along, rel=0.1)
+    again, stored = comparison(fitted), comparison(SETUP_1)
+    for a, b in zip(again, stored):
+        np.testing.assert_allclose(a["frequency_hz"], b["frequency_hz"], atol=0.1)   # Hz: 2e-4
     for name in ("angle_deg", "angle_slack_deg"):
         assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), abs=0.2), name
     assert fitted.softening_exponent < 0.05
