@@ -48,7 +48,8 @@ def test_rig_show_prints_the_stored_calibration(capsys):
 @pytest.mark.slow
 def test_calibration_from_a_rough_start_recovers_the_stored_fit():
     """From a start 30-50 % off in every stiffness and softening parameter and 8 degrees off in
-    angle, the three-step calibration lands on SETUP_1 again."""
+    angle, the three-step calibration lands on SETUP_1 again: stiffness within 3 %, every
+    predicted frequency within 0.1 Hz."""
     from dataclasses import replace
 
     from boringbar.rig.calibration import calibrate
