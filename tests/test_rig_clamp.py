@@ -69,6 +69,7 @@ def test_calibration_from_a_rough_start_recovers_the_stored_fit():
     for name in ("angle_deg", "angle_slack_deg"):
         assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), abs=0.2), name
     assert fitted.softening_exponent < 0.05
+    # the four damping parameters side by side (tuples joined, not added)
     np.testing.assert_allclose(fitted.zeta_locked + fitted.zeta_slack, SETUP_1.zeta_locked + SETUP_1.zeta_slack,
                                atol=2e-5)
 

@@ -56,7 +56,7 @@ def test_transducer_masses_lower_the_fundamentals():
 
 def test_softening_drop_agrees_with_equivalent_linearisation():
     """Second method: the simulated best linear approximation at 10 N m, level 4 against the
-    Gaussian closure k_eq = k - 3 kc sigma^2 used by the calibration (within 15 % of the drop)."""
+    Gaussian statistical linearisation k_eq = k - E[g'] used by the calibration (within 15 % of the drop)."""
     model = modal_model(SETUP_1, 10.0)
     acq = replace(QUIET, averages=60)
     data = measure(model, acq, 4, seed=5)

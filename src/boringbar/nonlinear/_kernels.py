@@ -153,7 +153,8 @@ def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts, warm, x, 
                     th = np.tanh(y / aux)
                     gy = k_nl * (y - aux * th)
                     dg = k_nl * th * th
-                    ddg = 2.0 * k_nl * abs(th) * (1.0 - th * th) / aux
+                    ddg = 0.7698003589195010 * k_nl / aux   # sup |g''| = 4 k / (3 sqrt(3) aux): the
+                    # stopping test must hold over the whole step, and g'' vanishes at 0 and far out
                 else:
                     gy = 0.0
                     dg = 0.0

@@ -45,7 +45,8 @@ class Nonlinearity:
     aux = 0.0  # second parameter of the compiled kernels' fast forms (used by SaturatingSoftening)
 
     def fast_form(self) -> tuple[int, float]:
-        """(kind, k) for the compiled kernels: 0 linear, 1 k x|x|, 2 k x^3, 3 general polynomial."""
+        """(kind, k) for the compiled kernels: 0 linear, 1 k x|x|, 2 k x^3, 3 general polynomial
+        (4, SATURATING, is :class:`SaturatingSoftening`'s)."""
         nonzero = [(i, c) for i, c in enumerate(self.coefficients) if c != 0.0]
         if not nonzero:
             return 0, 0.0
@@ -91,8 +92,11 @@ class SaturatingSoftening:
 
     @classmethod
     def from_cubic(cls, kc: float, k_loss: float) -> "SaturatingSoftening":
-        """The saturating law with small-deflection cubic coefficient ``kc`` (N/m^3)."""
-        if kc <= 0:
+        """The saturating law with small-deflection cubic coefficient ``kc`` (N/m^3); kc = 0
+        or k_loss = 0 is the linear spring."""
+        if kc < 0 or k_loss < 0:
+            raise InputError(f"a saturating softening needs kc >= 0 and k_loss >= 0, got {kc}, {k_loss}")
+        if kc == 0 or k_loss == 0:
             return cls(0.0, 1.0)
         return cls(float(k_loss), float(np.sqrt(k_loss / (3.0 * kc))))
 
@@ -104,6 +108,8 @@ class SaturatingSoftening:
         return (SATURATING, self.k_loss) if self.k_loss > 0 else (0, 0.0)
 
     def array(self) -> np.ndarray:
+        if self.k_loss == 0:
+            return np.zeros(1)          # the linear spring, for every method
         raise InputError("a saturating softening is not a polynomial: only the filter method (linear hold) runs it")
 
     def __call__(self, x: np.ndarray) -> np.ndarray:

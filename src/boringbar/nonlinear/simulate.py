@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import ConvergenceError, InputError
 from . import _kernels
 from .discretize import modal_sections, quadratic_hold_weights
-from .models import SATURATING, ModalSystem, Nonlinearity
+from .models import SATURATING, ModalSystem, Nonlinearity, SaturatingSoftening
 
 
 CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
@@ -53,7 +53,7 @@ def _chained(force, b, a, kind, k_nl, aux, warm, x) -> int:
         warm *= 2
 
 
-def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
+def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | SaturatingSoftening, force: np.ndarray, dt: float,
                     method: str = "ramp", hold: str = "linear") -> np.ndarray:
     """Response (m) at the nonlinear DOF to ``force`` (N) sampled every ``dt`` s.
 
@@ -85,6 +85,9 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
         # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
         bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
         status = _kernels.filter_nonlinear(force, bf, bg, a, nonlinearity.array(), x)
+    if status >= 0 and kind == SATURATING:
+        raise ConvergenceError(f"filter method: Newton did not converge at sample {status} (t = {status * dt:.6g} s) "
+                               "for the saturating softening; raise the sampling rate")
     if status >= 0:
         raise ConvergenceError(
             f"filter method: no response at sample {status} (t = {status * dt:.6g} s): the softening spring "

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..errors import InputError  # noqa: E402
 from ..types import FRF, Dof  # noqa: E402
 
 
@@ -296,6 +297,8 @@ def plot_trends(rows: Sequence[dict], path: str | Path, title: str = "", along: 
     one line per level) or against level (``along="level"``, one line per torque).
 
     ``rows``: dicts with torque_nm, level, mode, frequency_hz, angle_deg (the tidy table)."""
+    if along not in ("torque_nm", "level"):
+        raise InputError(f"trends run along 'torque_nm' or 'level', got {along!r}")
     other = "level" if along == "torque_nm" else "torque_nm"
     label = {"level": "level {:g}", "torque_nm": "{:g} N m"}[other]
     fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)

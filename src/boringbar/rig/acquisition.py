@@ -90,6 +90,7 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
     """What the recorder writes: the hydraulic tones and sensor noise added, the lead-in
     block dropped, forces first.  ``acc`` is changed in place."""
     acq = acquisition
+    lay = model.layout
     n = force.shape[1]
     t = np.arange(n) / acq.fs
     reach = np.abs(model.shapes[:, 0]) / np.max(np.abs(model.shapes[:, 0]))   # tones follow the bar's bending
@@ -103,13 +104,11 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
             weights[:, 2 * k] = amplitude * reach * np.cos(phase)
             weights[:, 2 * k + 1] = amplitude * reach * np.sin(phase)
         acc += weights @ waves
-        lay = model.layout
         for q, ref in enumerate(lay.references):        # the armature follows its driving point
             force[q] -= acq.armature_mass * (weights[lay.responses.index(ref)] @ waves)
     acc += acq.acceleration_noise * rng.standard_normal(acc.shape)
     force += acq.force_noise * rng.standard_normal(force.shape)
     skip = acq.nfft
-    lay = model.layout
     return TimeData(np.vstack([force[:, skip:], acc[:, skip:]]), 1.0 / acq.fs, lay.references + lay.responses,
                     ("force",) * force.shape[0] + ("acceleration",) * len(lay.responses))
 

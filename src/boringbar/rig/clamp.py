@@ -8,8 +8,10 @@ and grows with the screw preload F, then saturates:
     kr(F) = kr_sat F / (F + F_half),     s = F / (F + F_half),   F = preload(torque)
 
 a contact stiffness that stiffens with pressure until the joint is locked (s -> 1).  The
-screw direction turns by ``angle_slack_deg`` (1 - s); joint damping and a cubic softening
-of the joint's rotation (across and along the screws) follow the same slack.  The
+screw direction turns by ``angle_slack_deg`` (1 - s); joint damping and the softening of
+the joint's rotation (across and along the screws; cubic for small rotations, saturating
+once the front plane's rotational stiffness is lost, see :mod:`~boringbar.rig.twin`)
+follow the same slack.  The
 parameters are fitted to setup 1 over Tables 3.2, 3.3 and 3.7 by
 :func:`boringbar.rig.calibration.calibrate`; :data:`SETUP_1` holds the result
 (``boringbar rig calibrate`` recomputes it).
@@ -72,8 +74,9 @@ class ClampModel:
         return zeta
 
     def joint_softening(self, torque: float) -> tuple[float, float]:
-        """Cubic softening of the front plane's rotation across and along the screws, N m / rad^3:
-        kc_across = kc_slack (1 - s)^p and kc_along = ``softening_along`` kc_across."""
+        """Small-rotation (cubic) coefficients of the front plane's softening across and along
+        the screws, N m / rad^3: kc_across = kc_slack (1 - s)^p, kc_along = ``softening_along``
+        kc_across.  The twin saturates the loss at the plane's own stiffness."""
         across = self.softening_slack * (1.0 - self.locking(torque)) ** self.softening_exponent
         return across, self.softening_along * across
 
@@ -82,10 +85,10 @@ class ClampModel:
 # masses. F_half rests on its upper bound (3.2e4 N): the fit prefers a slower saturation. The
 # softening exponent fits to 0: the torque dependence of the level drop comes from the mode
 # slopes at the front plane alone (a looser joint bends more there).
-SETUP_1 = ClampModel(kt=6.4955e9, kr_major=2.6964e7, kr_minor=5.0594e6, preload_half=3.1623e4,
+SETUP_1 = ClampModel(kt=6.5232e9, kr_major=2.6949e7, kr_minor=5.0578e6, preload_half=3.1623e4,
                      angle_deg=-120.095, angle_slack_deg=15.140, zeta_locked=(0.005341, 0.000889),
-                     zeta_slack=(0.006001, 0.016131), softening_slack=2.1334e16, softening_exponent=0.0,
-                     softening_along=41.108)
+                     zeta_slack=(0.006001, 0.016131), softening_slack=2.1341e16, softening_exponent=0.0,
+                     softening_along=41.035)
 
 
 def as_dict(model: ClampModel) -> dict:

@@ -66,12 +66,12 @@ def _fitted(n: int, ix_scale: float = 1.0, **clamp) -> Setup:
 # fitted by rig.calibration.fit_setup from STARTS with FREE (``boringbar rig setups --fit``)
 SETUPS = {
     1: STARTS[1],
-    2: _fitted(2, kr_major=3.4177e7, kr_minor=6.4129e6, angle_deg=-116.844, zeta_locked=(0.006239, 0.000697)),
-    3: _fitted(3, kr_major=7.5331e6, kr_minor=2.2278e6, angle_deg=-104.718, zeta_locked=(0.010239, 0.004897)),
-    4: _fitted(4, 0.81205, kr_major=1.1230e7, kr_minor=2.1071e6, angle_deg=-119.141,
+    2: _fitted(2, kr_major=3.4157e7, kr_minor=6.4107e6, angle_deg=-116.844, zeta_locked=(0.006239, 0.000697)),
+    3: _fitted(3, kr_major=7.5290e6, kr_minor=2.2257e6, angle_deg=-104.718, zeta_locked=(0.010239, 0.004897)),
+    4: _fitted(4, 0.81209, kr_major=1.1219e7, kr_minor=2.1056e6, angle_deg=-119.146,
                zeta_locked=(0.011964, 0.002070)),
-    5: _fitted(5, 0.85426, kr_major=9.3986e6, kr_minor=1.7635e6, angle_deg=-114.865,
+    5: _fitted(5, 0.85433, kr_major=9.3860e6, kr_minor=1.7616e6, angle_deg=-114.873,
                zeta_locked=(0.013539, 0.001697)),
-    6: _fitted(6, kt=7.7638e7, kr_major=5.3163e6, kr_minor=2.3361e6, angle_deg=-99.161,
+    6: _fitted(6, kt=7.7085e7, kr_major=5.3613e6, kr_minor=2.3468e6, angle_deg=-99.161,
                zeta_locked=(0.021600, 0.007400)),
 }

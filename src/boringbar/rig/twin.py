@@ -4,9 +4,9 @@ Modes come from the coupled x-y finite-element bar (:mod:`~boringbar.rig.bar_xy`
 clamp joint of :mod:`~boringbar.rig.clamp` at the given torque, with the transducers'
 masses (:mod:`~boringbar.rig.layout`).  Each mode r, scaled to unit modal mass, obeys
 
-    eta_r'' + 2 zeta_r w_r eta_r' + w_r^2 eta_r - kc_r eta_r^3 = phi_r(refs) . f(t)
+    eta_r'' + 2 zeta_r w_r eta_r' + w_r^2 eta_r - g_r(eta_r) = phi_r(refs) . f(t)
 
-where the cubic softening is the joint's: rotational springs at the front screw plane, across
+where the softening g_r is the joint's, cubic for small deflections: rotational springs at the front screw plane, across
 and along the screws, whose moments lose kc theta^3, projected on the mode
 (kc_r = kc_across theta_across,r^4 + kc_along theta_along,r^4 with the mode's slope at that
 plane; coupling between modes through the joint is neglected).  The loss saturates where the
@@ -117,8 +117,7 @@ def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = S
     along = slope_x * np.cos(a) + slope_y * np.sin(a)
     across = -slope_x * np.sin(a) + slope_y * np.cos(a)
     kc_across, kc_along = clamp.joint_softening(torque)
-    front_plane = next(sup for sup in clamp.supports(torque) if sup.z == max(clamp.planes))
-    limit = front_plane.kr_major * along**2 + front_plane.kr_minor * across**2
+    limit = clamp.locking(torque) * (clamp.kr_major * along**2 + clamp.kr_minor * across**2)
     shapes = rows(layout.responses)
     angles = np.array([mode_angle(shapes[:, r], layout.responses) for r in range(n_modes)])
     zeta = clamp.damping(torque, n_modes)
