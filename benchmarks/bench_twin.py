@@ -21,7 +21,7 @@ from scipy.signal import lfilter
 from _timing import best_time
 
 from boringbar.campaign.demo import run_demo
-from boringbar.campaign.run import Identification, _identify
+from boringbar.campaign.run import Identification
 from boringbar.nonlinear.discretize import mode_section
 from boringbar.nonlinear.models import ModalSystem
 from boringbar.rig.acquisition import Acquisition, measure, record, shaker_forces
@@ -59,7 +59,7 @@ def main() -> None:
     data = measure(model, acq, 4, seed=1)
     t_frf = best_time(lambda: frf_from_time(data.time, acq.nfft))
     frf = frf_from_time(data.time, acq.nfft)
-    t_id = best_time(lambda: _identify(frf, Identification()))
+    t_id = best_time(lambda: Identification().run(frf))
     per = t_twin + t_frf + t_id
     print(f"one demo measurement: twin {t_twin:.2f} s + FRFs {t_frf:.2f} s + identification {t_id:.2f} s "
           f"= {per:.2f} s; 20 measurements ~ {20 * per:.0f} s (bar < 600 s)")

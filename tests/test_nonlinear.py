@@ -79,7 +79,6 @@ def test_ramp_invariant_is_exact_for_piecewise_linear_input():
 def test_discretisation_errors_near_nyquist():
     """At DC the ramp invariant is exact; near a mode at 0.056 fs (the report's case) impulse
     and ramp invariance stay within 2.5 %, step and bilinear do not; all grow towards Nyquist."""
-    lam, res = SYSTEM.poles[0], SYSTEM.residues_force[0]
     f = np.linspace(300, 800, 501)
     exact = SYSTEM.receptance(f)
     err = {}

@@ -101,17 +101,24 @@ def report_tables(rows: list[dict]) -> dict[str, Table]:
     return out
 
 
-def analytical_rows(results: list[MeasurementResult]) -> list[list]:
+def analytical_frequencies() -> dict[str, tuple[float, float]]:
+    """First Euler-Bernoulli frequency (Hz) in y and in x of each model of setup 1's clamping."""
+    out = {}
+    for name in ANALYTICAL:
+        model = beam_preset(name)
+        out[name] = (float(natural_modes(model, "y", 1).frequencies_hz[0]),
+                     float(natural_modes(model, "x", 1).frequencies_hz[0]))
+    return out
+
+
+def analytical_rows(results: list[MeasurementResult], models: dict[str, tuple[float, float]]) -> list[list]:
     """Euler-Bernoulli f1 in y and x beside the twin's identified fundamentals at 30 N m, max level."""
     top = max((r for r in results if r.identified[0] is not None),
               key=lambda r: (r.point.torque_nm, r.point.level), default=None)
     twin = [m.frequency_hz if m is not None else np.nan for m in top.identified] if top else [np.nan, np.nan]
     measured = [reference.TABLE_3_10[1][0][0], reference.TABLE_3_10[1][1][0]]
     rows = []
-    for name in ANALYTICAL:
-        model = beam_preset(name)
-        fy = float(natural_modes(model, "y", 1).frequencies_hz[0])
-        fx = float(natural_modes(model, "x", 1).frequencies_hz[0])
+    for name, (fy, fx) in models.items():
         rows.append([name, f"{fy:.1f}", f"{fx:.1f}", f"{fy - fx:+.2f}", f"{min(fx, fy) - twin[0]:+.1f}",
                      f"{max(fx, fy) - twin[1]:+.1f}", f"{min(fx, fy) - measured[0]:+.1f}"])
     label = f"twin, {top.point.torque_nm:g} N m, level {top.point.level}" if top else "twin"
@@ -125,7 +132,8 @@ ANALYTICAL_HEADERS = ["model", "f1 y / mode 1 [Hz]", "f1 x / mode 2 [Hz]", "spli
                       "upper - twin mode 2", "lower - report mode 1"]
 
 
-def checks(results: list[MeasurementResult], rows: list[dict]) -> list[tuple[str, bool, str]]:
+def checks(results: list[MeasurementResult], rows: list[dict],
+           models: dict[str, tuple[float, float]]) -> list[tuple[str, bool, str]]:
     """The issue's acceptance bars and the report's qualitative findings, each with evidence."""
     out = []
     for key, bar in BARS.items():
@@ -156,12 +164,11 @@ def checks(results: list[MeasurementResult], rows: list[dict]) -> list[tuple[str
     off_axis = min(min(abs(a) % 90, 90 - abs(a) % 90) for a in angles)
     out.append(("fundamentals rotate away from the axes", bool(off_axis > 5),
                 f"mode 1 angles {min(angles):.1f} to {max(angles):.1f} deg, at least {off_axis:.1f} deg off an axis"))
-    fixed_free = float(natural_modes(beam_preset("fixed-free"), "y", 1).frequencies_hz[0])
+    fixed_free = models["fixed-free"][0]
     f1_max = np.nanmax([f_of(t, lv, 1) for t in torques for lv in levels])
-    others = {name: float(natural_modes(beam_preset(name), "y", 1).frequencies_hz[0]) for name in ANALYTICAL[1:]}
     out.append(("fixed-free model overestimates", bool(fixed_free > f1_max),
                 f"fixed-free {fixed_free:.1f} Hz vs the twin's highest mode 1 {f1_max:.1f} Hz (§4); "
-                + ", ".join(f"{n} {v:.1f} Hz" for n, v in others.items())
+                + ", ".join(f"{n} {f[0]:.1f} Hz" for n, f in models.items() if n != "fixed-free")
                 + "; no Euler-Bernoulli model splits the pair"))
     out.extend(_tone_checks(results))
     return out
@@ -253,8 +260,9 @@ def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, 
     write_results(results, out, campaign, overwrite)
     rows = tidy_rows(results)
     measured = report_tables(rows)
-    found = checks(results, rows)
-    analytical = analytical_rows(results)
+    models = analytical_frequencies()
+    found = checks(results, rows, models)
+    analytical = analytical_rows(results, models)
     tables = {name: t.text() for name, t in measured.items()}
     tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical,
                                         title="Analytical Euler-Bernoulli models beside the twin (Table 3.10, §4)")

@@ -35,6 +35,12 @@ def parse_shard(text: str) -> tuple[int, int]:
     return k, n
 
 
+def shard_indices(campaign: Campaign, shard: tuple[int, int]) -> list[int]:
+    """Matrix indices of shard (K, N): every N-th point from the K-th."""
+    k, n = shard
+    return list(range(k - 1, len(campaign.points), n))
+
+
 def _measure(campaign: Campaign, index: int) -> MeasurementResult:
     point = campaign.points[index]
     if point.source == "twin":
@@ -54,23 +60,20 @@ def run_campaign(campaign: Campaign, progress=None, shard: tuple[int, int] = (1,
     ``workers`` > 1 measures in that many processes.  Seeds depend on the point's index in
     the whole matrix only: any split gives the same results.  ``progress(done, total)``
     after each measurement."""
-    k, n = shard
-    indices = list(range(k - 1, len(campaign.points), n))
-    if workers < 1:
-        raise InputError(f"workers must be at least 1, got {workers}")
-    results = []
-    if workers == 1:
-        for done, i in enumerate(indices, start=1):
-            results.append(_measure(campaign, i))
-            if progress:
-                progress(done, len(indices))
-        return results
+    import contextlib
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    if workers < 1:
+        raise InputError(f"workers must be at least 1, got {workers}")
+    indices = shard_indices(campaign, shard)
     # spawn, not fork: the parent's OpenMP and numba threads must not be forked
-    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        for done, result in enumerate(pool.map(_measure, [campaign] * len(indices), indices), start=1):
+    pool = (ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+            if workers > 1 else contextlib.nullcontext())
+    results = []
+    with pool:
+        mapper = pool.map if workers > 1 else map
+        for done, result in enumerate(mapper(_measure, [campaign] * len(indices), indices), start=1):
             results.append(result)
             if progress:
                 progress(done, len(indices))
@@ -112,13 +115,9 @@ def frf_name(result_index: int, point) -> str:
     return f"frf/{result_index + 1:03d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}.uff"
 
 
-def output_names(campaign: Campaign, shard: tuple[int, int] = (1, 1), frf_files: bool = True) -> list[str]:
+def output_names(campaign: Campaign, shard: tuple[int, int] = (1, 1)) -> list[str]:
     """The files a run of ``shard`` writes, relative to its output directory."""
-    k, n = shard
-    names = list(RESULT_FILES)
-    if frf_files:
-        names += [frf_name(i, campaign.points[i]) for i in range(k - 1, len(campaign.points), n)]
-    return names
+    return list(RESULT_FILES) + [frf_name(i, campaign.points[i]) for i in shard_indices(campaign, shard)]
 
 
 def refuse_existing(out_dir: str | Path, names: list[str], overwrite: bool) -> None:
@@ -154,19 +153,16 @@ def _write_table(out: Path, rows: list[dict], doc: dict, overwrite: bool) -> lis
 
 
 def write_results(results: list[MeasurementResult], out_dir: str | Path, campaign: Campaign,
-                  overwrite: bool = False, frf_files: bool = True, shard: tuple[int, int] = (1, 1)) -> list[Path]:
-    """measurements.csv, results.json and (optionally) frf/<point>.uff in ``out_dir``; every
-    name is checked before the first is written."""
+                  overwrite: bool = False, shard: tuple[int, int] = (1, 1)) -> list[Path]:
+    """measurements.csv, results.json and frf/<point>.uff in ``out_dir``; every name is
+    checked before the first is written."""
     out = Path(out_dir)
-    names = list(RESULT_FILES) + ([frf_name(r.index, r.point) for r in results] if frf_files else [])
-    refuse_existing(out, names, overwrite)
-    out.mkdir(parents=True, exist_ok=True)
-    if frf_files:
-        (out / "frf").mkdir(exist_ok=True)
+    refuse_existing(out, list(RESULT_FILES) + [frf_name(r.index, r.point) for r in results], overwrite)
+    (out / "frf").mkdir(parents=True, exist_ok=True)
     doc = {"campaign": campaign.name, "fingerprint": fingerprint(campaign), "points": len(campaign.points),
            "shard": list(shard), "measurements": [r.as_dict() for r in results]}
     written = _write_table(out, tidy_rows(results), doc, overwrite)
-    for r in results if frf_files else []:
+    for r in results:
         written.append(write_frf_file(r.frf, out / frf_name(r.index, r.point), overwrite=overwrite))
     return written
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..io.uff import read_time
-from ..modal.identify import Mode, ModalResult, identify
+from ..modal.identify import METHODS, Mode, ModalResult, identify
 from ..modal.shapes import angle_difference
 from ..rig.acquisition import Acquisition, measure
 from ..rig.setups import Setup
@@ -34,8 +34,6 @@ class Identification:
     method: str = "polylsce"
 
     def __post_init__(self) -> None:
-        from ..modal.identify import METHODS
-
         b = self.band
         if len(b) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in b) \
                 or not 0 <= b[0] < b[1]:
@@ -44,6 +42,10 @@ class Identification:
             raise InputError(f"identification max_order must be an integer >= 2, got {self.max_order!r}")
         if self.method not in METHODS:
             raise InputError(f"identification method must be one of {', '.join(METHODS)}, got {self.method!r}")
+
+    def run(self, frf: FrfResult) -> ModalResult:
+        """Identify the modes of one measurement's FRFs."""
+        return identify(frf.frf, band=self.band, max_order=self.max_order, method=self.method)
 
 
 @dataclass(frozen=True)
@@ -115,31 +117,25 @@ def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identificatio
     truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, data.skip)
     linear = [model.truth(r) for r in range(FUNDAMENTALS)]
     frf = frf_from_time(data.time, acquisition.nfft)
-    modal = _identify(frf, identification)
+    modal = identification.run(frf)
     identified = match(modal.modes, [t.frequency_hz for t in truth])
     return MeasurementResult(point, frf, modal, identified, truth, linear, time.perf_counter() - t0)
 
 
-def run_file(point: Point, nfft: int, identification: Identification,
-             targets: list[float] | None = None) -> MeasurementResult:
+def run_file(point: Point, nfft: int, identification: Identification) -> MeasurementResult:
     """A measured UFF file of time records (forces as references) through the same chain;
-    the fundamentals are the modes nearest ``targets`` (Hz), else the two strongest."""
+    its fundamentals are the two strongest modes."""
     t0 = time.perf_counter()
     source = read_time(point.source)
     if source.n_samples < nfft:
         raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")
     try:
         frf = frf_from_time(source, nfft)
-        modal = _identify(frf, identification)
+        modal = identification.run(frf)
     except InputError as exc:
         raise InputError(f"{point.source}: {exc}") from None
-    identified = match(modal.modes, targets) if targets else strongest(modal.modes)
+    identified = strongest(modal.modes)
     return MeasurementResult(point, frf, modal, identified, seconds=time.perf_counter() - t0)
-
-
-def _identify(frf: FrfResult, identification: Identification) -> ModalResult:
-    return identify(frf.frf, band=identification.band, max_order=identification.max_order,
-                    method=identification.method)
 
 
 def deviations(result: MeasurementResult) -> list[dict]:

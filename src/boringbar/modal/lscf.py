@@ -13,7 +13,7 @@ sum_k Omega_k^m (...) for m = -n..n: one matrix product for all outputs and orde
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import cholesky, solve, solve_triangular
+from scipy.linalg import cholesky, solve_triangular
 from threadpoolctl import threadpool_limits
 
 from ..errors import InputError

@@ -78,13 +78,6 @@ def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: f
     return np.array(out)
 
 
-def predicted(clamp: ClampModel, acquisition: Acquisition, torque: float, level: float):
-    """(frequencies Hz, damping ratios, angles deg) of the fundamentals at ``level``."""
-    model = modal_model(clamp, torque)
-    n = FUNDAMENTALS
-    return equivalent_frequencies(model, acquisition, level), model.damping_ratios[:n], model.angles_deg[:n]
-
-
 def _fit_stiffness(clamp: ClampModel, f_target: np.ndarray, a_target: np.ndarray, torques) -> ClampModel:
     def unpack(p):
         return replace(clamp, kt=10 ** p[0], kr_major=10 ** p[1], kr_minor=10 ** p[2], preload_half=10 ** p[3],
@@ -155,14 +148,17 @@ def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds:
 def comparison(clamp: ClampModel, acquisition: Acquisition | None = None) -> list[dict]:
     """Per torque and level: the twin's predicted fundamentals beside the report's."""
     acq = acquisition or Acquisition()
+    n = FUNDAMENTALS
+    models = {float(t): modal_model(clamp, float(t)) for t in reference.TORQUES}
     rows = []
     for li, level in enumerate(LEVELS):
         torques, f, d, a = report_values(li)
         for t, ft, dt, at in zip(torques, f, d, a):
-            fm, dm, am = predicted(clamp, acq, float(t), level)
-            rows.append({"torque_nm": float(t), "level": level, "frequency_hz": fm.tolist(),
-                         "report_frequency_hz": ft.tolist(), "damping_ratio": dm.tolist(),
-                         "report_damping_ratio": dt.tolist(), "angle_deg": am.tolist(),
+            m = models[float(t)]
+            rows.append({"torque_nm": float(t), "level": level,
+                         "frequency_hz": equivalent_frequencies(m, acq, level).tolist(),
+                         "report_frequency_hz": ft.tolist(), "damping_ratio": m.damping_ratios[:n].tolist(),
+                         "report_damping_ratio": dt.tolist(), "angle_deg": m.angles_deg[:n].tolist(),
                          "report_angle_deg": at.tolist()})
     return rows
 
