@@ -37,7 +37,7 @@ def fe_frequencies(model, n_elements: int) -> dict[str, np.ndarray]:
 
 def main_bench() -> None:
     model = beam_preset(PRESET)
-    exact = {d: natural_modes(model, d, 3).frequencies_hz for d in "yx"}
+    exact = {d: natural_modes(model, d, n_modes=3).frequencies_hz for d in "yx"}
     t_exact = best_time(run_cli)
     print(f"boringbar beam --preset {PRESET} (3 modes, y and x): {t_exact * 1e3:.1f} ms")
     print(f"{'target':>8} {'FE elements':>11} {'FE error':>10} {'FE time':>9} {'ratio FE/exact':>15}")

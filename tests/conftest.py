@@ -34,3 +34,9 @@ def peer_data() -> Path:
             pytest.fail("peer data not found beside the repository (../shared/peer-data) in CI")
         pytest.skip("peer data not present (../shared/peer-data)")
     return path
+
+
+@pytest.fixture(scope="session")
+def data_dir() -> Path:
+    """tests/data: the small files the tests read, vendored with their source (README.md there)."""
+    return Path(__file__).resolve().parent / "data"

@@ -80,7 +80,7 @@ def test_frequency_formula_in_hz():
 
 def test_mode_shape_of_cantilever_matches_closed_form(unit_bar):
     model = BeamModel(unit_bar, (Support(0.0, "clamped"),))
-    modes = natural_modes(model, "y", 3, shape_points=201)
+    modes = natural_modes(model, "y", n_modes=3, shape_points=201)
     z = modes.z
     for r, bl in enumerate(FIXED_FREE_BETA_L):
         sigma = (math.cosh(bl) + math.cos(bl)) / (math.sinh(bl) + math.sin(bl))
@@ -91,7 +91,7 @@ def test_mode_shape_of_cantilever_matches_closed_form(unit_bar):
 
 
 def test_pinned_supports_have_no_deflection():
-    modes = natural_modes(beam_preset("pinned-6"), "y", 3, shape_points=301)
+    modes = natural_modes(beam_preset("pinned-6"), "y", n_modes=3, shape_points=301)
     for z_support in (0.035, 0.060, 0.085):
         i = int(np.argmin(np.abs(modes.z - z_support)))
         assert modes.z[i] == pytest.approx(z_support)
@@ -106,6 +106,6 @@ def test_repeated_root_is_reported_twice():
     span_beta_l = w2**0.25 * 0.5  # scaled by Lref = 2 m; each span is half of it
     expected = [FIXED_FREE_BETA_L[0]] * 2 + [FIXED_FREE_BETA_L[1]] * 2
     np.testing.assert_allclose(span_beta_l, expected, rtol=1e-9)
-    shapes = natural_modes(model, "y", 2, shape_points=101).shapes
+    shapes = natural_modes(model, "y", n_modes=2, shape_points=101).shapes
     cosine = abs(shapes[0] @ shapes[1]) / (np.linalg.norm(shapes[0]) * np.linalg.norm(shapes[1]))
     assert cosine < 0.99  # two independent shapes span the double root's eigenspace

@@ -47,8 +47,8 @@ def test_exact_count_and_fe_agree(chunk):
 def test_x_below_y_when_iy_below_ix(chunk):
     for model in BARS[chunk::10]:
         assert model.bar.Iy < model.bar.Ix
-        fy = natural_modes(model, "y", N_MODES).frequencies_hz
-        fx = natural_modes(model, "x", N_MODES).frequencies_hz
+        fy = natural_modes(model, "y", n_modes=N_MODES).frequencies_hz
+        fx = natural_modes(model, "x", n_modes=N_MODES).frequencies_hz
         elastic = fy > 0
         assert np.all(fx[elastic] < fy[elastic])
 
@@ -78,7 +78,7 @@ def test_fine_fe_mesh_keeps_its_digits():
     from boringbar.presets import beam_preset
 
     model = beam_preset("elastic-6-M8")
-    exact = natural_modes(model, "y", 3).frequencies_hz
+    exact = natural_modes(model, "y", n_modes=3).frequencies_hz
     fe = FiniteElementModel(model, "y", n_elements=800).modes(3).frequencies_hz
     np.testing.assert_allclose(fe, exact, rtol=1e-9)
 

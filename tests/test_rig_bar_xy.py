@@ -19,8 +19,8 @@ def test_isotropic_springs_give_the_two_planes_of_the_1d_model():
     model = beam_preset("elastic-4-M8")
     kt, kr = model.supports[0].kT, model.supports[0].kR
     xy = BarXY(STANDARD_BAR, isotropic(kt, kr), SENSORS, n_elements=200).modes(4)
-    fy = natural_modes(model, "y", 2).frequencies_hz
-    fx = natural_modes(model, "x", 2).frequencies_hz
+    fy = natural_modes(model, "y", n_modes=2).frequencies_hz
+    fx = natural_modes(model, "x", n_modes=2).frequencies_hz
     np.testing.assert_allclose(np.sort(xy.frequencies_hz), np.sort(np.r_[fx, fy]), rtol=1e-7)
 
 

@@ -47,7 +47,8 @@ def _cmd_beam(args: argparse.Namespace) -> int:
 
     model = beam_preset(args.preset) if args.preset else load_model(args.config)
     points = args.shapes or (201 if args.plot else None)   # a plot needs shapes even if not printed
-    results = {d: natural_modes(model, d, args.modes, args.theory, args.kappa, points) for d in DIRECTIONS}
+    results = {d: natural_modes(model, d, n_modes=args.modes, theory=args.theory, kappa=args.kappa,
+                                   shape_points=points) for d in DIRECTIONS}
     plot = None
     if args.plot:
         from .report.plots import plot_beam_shapes

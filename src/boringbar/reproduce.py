@@ -74,7 +74,7 @@ def frequency_tables() -> list[Comparison]:
         for preset, directions in presets.items():
             model = beam_preset(preset)
             for direction, published in directions.items():
-                ours = natural_modes(model, direction, len(published)).frequencies_hz
+                ours = natural_modes(model, direction, n_modes=len(published)).frequencies_hz
                 for r, (f, g) in enumerate(zip(ours, published), start=1):
                     rows.append(
                         Comparison(table, f"{preset} {direction} f{r} [Hz]", float(f), g, FREQUENCY_TOLERANCE_HZ, False)
@@ -108,8 +108,8 @@ def theory_differences(direction: str = "y", n_modes: int = 3) -> list[TheoryDif
     rows = []
     for preset in BEAM_PRESETS:
         model = beam_preset(preset)
-        eb = natural_modes(model, direction, n_modes).frequencies_hz
-        tb = natural_modes(model, direction, n_modes, "timoshenko").frequencies_hz
+        eb = natural_modes(model, direction, n_modes=n_modes).frequencies_hz
+        tb = natural_modes(model, direction, n_modes=n_modes, theory="timoshenko").frequencies_hz
         rows.extend(
             TheoryDifference(preset, direction, r + 1, float(a), float(b)) for r, (a, b) in enumerate(zip(eb, tb))
         )

@@ -84,6 +84,7 @@ class FiniteElementModel:
         self,
         model: BeamModel,
         direction: Direction = "y",
+        *,
         theory: Theory = "euler-bernoulli",
         kappa: float | str = "cowper-circle",
         n_elements: int = 100,

@@ -141,7 +141,11 @@ class PointMass:
 
 @dataclass(frozen=True)
 class BeamModel:
-    """A bar with supports and point masses; unsupported ends are free."""
+    """A bar with supports and point masses; unsupported ends are free.
+
+    Supports and masses at one station act together: springs and masses add, and a clamp
+    or pin there holds whatever springs it carries as well.
+    """
 
     bar: Bar
     supports: tuple[Support, ...] = ()
@@ -158,9 +162,6 @@ class BeamModel:
         for m in masses:
             if m.z > length:
                 raise InputError(f"mass at z={m.z} m lies outside the bar (length {length} m)")
-        for a, b in zip(supports, supports[1:]):
-            if a.z == b.z:
-                raise InputError(f"two supports at the same station z={a.z} m")
         object.__setattr__(self, "supports", supports)
         object.__setattr__(self, "masses", masses)
 

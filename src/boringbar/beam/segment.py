@@ -60,8 +60,49 @@ def spectral_radius(w2: float, sec: ScaledSection) -> float:
 
 
 def transfer_matrix(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
-    """T = expm(A length): y(length) = T y(0)."""
-    return expm(state_matrix(w2, sec) * length)
+    """T = expm(A length): y(length) = T y(0).
+
+    Euler-Bernoulli: A^4 = w2 I, so T = c0 I + c1 A + c2 A^2 + c3 A^3 with the Krylov-Duncan
+    functions c_k = sum_n w2^n length^(4n+k) / (4n+k)!, exact and cheap; other theories use
+    the matrix exponential.
+    """
+    a = state_matrix(w2, sec)
+    if sec.shear != 0.0 or sec.rotary != 0.0:
+        return expm(a * length)
+    c = _krylov_duncan(w2, length)
+    a2 = a @ a
+    return c[0] * np.eye(4) + c[1] * a + c[2] * a2 + c[3] * (a2 @ a)
+
+
+def _krylov_duncan(w2: float, length: float) -> tuple[float, float, float, float]:
+    """c_k = sum_n w2^n length^(4n+k) / (4n+k)!, k = 0..3 (series below beta L = 1)."""
+    x = w2**0.25 * length
+    if x < 1.0:
+        x4 = x**4
+        out = []
+        for k in range(4):
+            term = total = 1.0 / math.factorial(k)
+            n = 0
+            while term > 1e-17 * total:
+                n += 1
+                term *= x4 / ((4 * n + k) * (4 * n + k - 1) * (4 * n + k - 2) * (4 * n + k - 3))
+                total += term
+            out.append(length**k * total)
+        return tuple(out)
+    beta = x / length
+    ch, c, sh, s = math.cosh(x), math.cos(x), math.sinh(x), math.sin(x)
+    return (0.5 * (ch + c), 0.5 * (sh + s) / beta, 0.5 * (ch - c) / beta**2, 0.5 * (sh - s) / beta**3)
+
+
+def point_matrix(w2: float, spring: np.ndarray, inertia: np.ndarray) -> np.ndarray:
+    """Transfer across a station with springs [kT, kR] and inertia [m, J] (scaled).
+
+    Nodal equilibrium gives the jumps Q+ = Q- + (kT - w2 m) v and M+ = M- + (kR - w2 J) psi.
+    """
+    p = np.eye(4)
+    p[3, 0] = spring[0] - w2 * inertia[0]
+    p[2, 1] = spring[1] - w2 * inertia[1]
+    return p
 
 
 def segment_dsm(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
@@ -125,7 +166,11 @@ def euler_bernoulli_dsm(beta: float, length: float) -> np.ndarray:
 
 def transfer_matrix_dsm(w2: float, length: float, sec: ScaledSection) -> np.ndarray:
     """Dynamic stiffness from the transfer matrix (any theory), DOFs [v0, psi0, vL, psiL]."""
-    t = transfer_matrix(w2, length, sec)
+    return dsm_from_transfer(transfer_matrix(w2, length, sec))
+
+
+def dsm_from_transfer(t: np.ndarray) -> np.ndarray:
+    """Dynamic stiffness [v0, psi0, vL, psiL] of a piece from its transfer matrix y(L) = T y(0)."""
     t11, t12, t21, t22 = t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:]
     inv12 = np.linalg.inv(t12)
     f0_d0 = -inv12 @ t11          # f0 = f0_d0 d0 + f0_dL dL

@@ -19,23 +19,17 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm
 from scipy.optimize import brentq
 
-from ..errors import InputError
+from ..errors import ConvergenceError, InputError
 from .model import BeamModel, Direction
-from .segment import (
-    MAX_SEGMENT_EXPONENT,
-    ScaledSection,
-    clamped_count,
-    segment_dsm,
-    spectral_radius,
-    state_matrix,
-    transfer_matrix,
-)
+from .pieces import FreeEnd, Piece, cut_run
+from .segment import MAX_SEGMENT_EXPONENT, ScaledSection, spectral_radius
 from .theory import Theory, scaled_section
 
 _EPS = np.finfo(float).eps
+MAX_MODES = 100      # per bending plane; beyond, the wavelength is far below the section
+CERTIFY = 1e-6       # relative distance in w2 (5e-7 in frequency) within which the count must step
 
 
 @dataclass(frozen=True)
@@ -83,6 +77,7 @@ class DynamicStiffnessSolver:
         self,
         model: BeamModel,
         direction: Direction = "y",
+        *,
         theory: Theory = "euler-bernoulli",
         kappa: float | str = "cowper-circle",
     ) -> None:
@@ -116,76 +111,132 @@ class DynamicStiffnessSolver:
         self._build_mesh(1.0)
         self._rigid = self._count_rigid_modes()
 
+    @property
+    def label(self) -> str:
+        """The model's name and the bending plane, for messages."""
+        return f"beam model {self.model.name or '(unnamed)'}, bending in {self.direction}"
+
     # ------------------------------------------------------------------ assembly
     def _build_mesh(self, w2_max: float) -> None:
-        """Cut each span into equal segments valid (no lost digits) up to w2_max."""
+        """Cut each run between anchors into equal pieces valid (no lost digits) up to w2_max.
+
+        Elements are ``(element, nodes)``: a :class:`Piece` between two nodes, or a
+        :class:`FreeEnd` on one.
+        """
         radius = spectral_radius(w2_max, self.section)
-        spans = np.diff(self._stations)
-        self._pieces = np.maximum(1, np.ceil(spans * radius / MAX_SEGMENT_EXPONENT)).astype(int)
-        self._piece_length = spans / self._pieces
-        # global node list: station nodes plus interior nodes of each span
-        node_station = []
-        for i, p in enumerate(self._pieces):
-            node_station.append(i)
-            node_station.extend([-1] * (p - 1))
-        node_station.append(len(self._stations) - 1)
-        fixed = np.zeros((len(node_station), 2), dtype=bool)
-        for node, st in enumerate(node_station):
-            if st >= 0:
-                fixed[node] = self._fixed[st]
-        self._node_station = np.array(node_station)
-        self._dof_of = -np.ones((len(node_station), 2), dtype=int)
+        anchors = self._anchor_stations(min(1.0, MAX_SEGMENT_EXPONENT / radius))
+        pieces: list[Piece] = []
+        node_z, fixed, spring, inertia = [], [], [], []
+        for a, b in zip(anchors[:-1], anchors[1:]):
+            za, run = self._stations[a], self._stations[b] - self._stations[a]
+            n_pieces = max(1, math.ceil(run * radius / MAX_SEGMENT_EXPONENT))
+            inside = slice(a + 1, b)
+            run_pieces, run_spring, run_inertia = cut_run(
+                run, n_pieces, self.section, self._stations[inside] - za, self._spring[inside], self._inertia[inside]
+            )
+            pieces.extend(run_pieces)
+            node_z.extend(za + run * np.arange(n_pieces) / n_pieces)
+            fixed.extend([self._fixed[a]] + [np.zeros(2, dtype=bool)] * (n_pieces - 1))
+            spring.extend([self._spring[a], *run_spring])
+            inertia.extend([self._inertia[a], *run_inertia])
+        last = anchors[-1]
+        node_z.append(self._stations[last])
+        fixed.append(self._fixed[last])
+        spring.append(self._spring[last])
+        inertia.append(self._inertia[last])
+        nodes = [[p, p + 1] for p in range(len(pieces))]
+        elements: list[Piece | FreeEnd] = list(pieces)
+        keep = np.ones(len(node_z), dtype=bool)
+        # a free end a short way beyond another node hangs on a stiff link: condense it
+        # while the overhang's own modes lie above the range
+        if len(anchors) > 2 and not self._fixed[0].any():
+            end = FreeEnd(pieces[0], spring[0], inertia[0], at_start=True)
+            if end.lower_bound > w2_max:
+                elements[0], nodes[0], keep[0] = end, [1], False
+        if len(anchors) > 2 and not self._fixed[-1].any():
+            end = FreeEnd(pieces[-1], spring[-1], inertia[-1], at_start=False)
+            if end.lower_bound > w2_max:
+                elements[-1], nodes[-1], keep[-1] = end, [nodes[-1][0]], False
+        renumber = np.cumsum(keep) - 1
+        self._elements = [(e, renumber[nd]) for e, nd in zip(elements, nodes)]
+        self._node_z = np.array(node_z)[keep]
+        fixed = np.array(fixed)[keep]
+        self._dof_of = -np.ones(fixed.shape, dtype=int)
         free = ~fixed
         self._dof_of[free] = np.arange(int(free.sum()))
         self._n_dof = n = int(free.sum())
-        # scatter plan: entry (a, b) of piece p's 4x4 matrix (taken from its span's DSM)
-        # adds into K[dof_a, dof_b]; constrained DOFs are dropped
-        flat, src = [], []
-        node = 0
-        for span, pieces in enumerate(self._pieces):
-            for _ in range(pieces):
-                dofs = np.concatenate([self._dof_of[node], self._dof_of[node + 1]])
-                a, b = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
-                keep = (dofs[a] >= 0) & (dofs[b] >= 0)
-                flat.append(dofs[a[keep]] * n + dofs[b[keep]])
-                src.append(span * 16 + a[keep] * 4 + b[keep])
-                node += 1
+        # scatter plan: entry (a, b) of each element's matrix, flattened and stacked, adds
+        # into K[dof_a, dof_b]; constrained DOFs are dropped
+        flat, src, offset = [], [], 0
+        for _, nd in self._elements:
+            dofs = self._dof_of[nd].ravel()
+            a, b = np.meshgrid(np.arange(dofs.size), np.arange(dofs.size), indexing="ij")
+            keep_ab = (dofs[a] >= 0) & (dofs[b] >= 0)
+            flat.append(dofs[a[keep_ab]] * n + dofs[b[keep_ab]])
+            src.append(offset + a[keep_ab] * dofs.size + b[keep_ab])
+            offset += dofs.size**2
         self._scatter_flat = np.concatenate(flat) if flat else np.zeros(0, dtype=int)
         self._scatter_src = np.concatenate(src) if src else np.zeros(0, dtype=int)
-        # springs and point masses on the diagonal
-        nodes = np.flatnonzero(self._node_station >= 0)
-        stations = self._node_station[nodes]
-        dofs = self._dof_of[nodes]
-        keep = dofs >= 0
-        self._diag_dof = dofs[keep]
-        self._diag_spring = self._spring[stations][keep]
-        self._diag_inertia = self._inertia[stations][keep]
+        # springs and point masses on node DOFs: the diagonal
+        self._diag_dof = self._dof_of[free]
+        self._diag_spring = np.array(spring)[keep][free]
+        self._diag_inertia = np.array(inertia)[keep][free]
         self._mesh_w2 = w2_max
+
+    def _anchor_stations(self, piece_length: float) -> np.ndarray:
+        """Indices of the stations that get a node: the ends, every clamp and pin, and the
+        stiff springs (stiffer than a piece of ``piece_length``: inside a piece they would
+        swamp its transfer matrix), keeping of the stiff springs closer than a hundredth of
+        a piece to a node only the stiffest.  Soft springs and masses ride inside pieces.
+        """
+        n = len(self._stations)
+        held = self._fixed.any(axis=1)
+        stiffness = np.maximum(self._spring[:, 0] * piece_length**3, self._spring[:, 1] * piece_length)
+        nodes = list(np.flatnonzero(held))
+        for i in np.argsort(-stiffness, kind="stable"):
+            if stiffness[i] >= 1.0 and not held[i] and (
+                not nodes or np.min(np.abs(self._stations[nodes] - self._stations[i])) >= 1e-2 * piece_length
+            ):
+                nodes.append(i)
+        return np.array(sorted({0, n - 1, *nodes}))
+
+    def _per_element(self, w2: float, what: str) -> list:
+        """``dsm`` or ``clamped_count`` of every element; equal plain pieces share one."""
+        plain: dict[float, object] = {}
+        out = []
+        for element, _ in self._elements:
+            if isinstance(element, Piece) and element.plain:
+                if element.length not in plain:
+                    plain[element.length] = getattr(element, what)(w2)
+                out.append(plain[element.length])
+            else:
+                out.append(getattr(element, what)(w2))
+        return out
 
     def stiffness(self, w2: float) -> np.ndarray:
         """Scaled global dynamic stiffness K(w2) over the free DOFs."""
         n = self._n_dof
-        dsm = np.stack([segment_dsm(w2, length, self.section) for length in self._piece_length])
-        k = np.bincount(self._scatter_flat, dsm.reshape(-1)[self._scatter_src], minlength=n * n).reshape(n, n)
+        values = np.concatenate([m.ravel() for m in self._per_element(w2, "dsm")])
+        k = np.bincount(self._scatter_flat, values[self._scatter_src], minlength=n * n).reshape(n, n)
         k[self._diag_dof, self._diag_dof] += self._diag_spring - w2 * self._diag_inertia
         return k
 
     def _clamped_total(self, w2: float) -> int:
-        return int(
-            sum(p * clamped_count(w2, length, self.section) for p, length in zip(self._pieces, self._piece_length))
-        )
+        return int(sum(self._per_element(w2, "clamped_count")))
 
     def _count_rigid_modes(self) -> int:
-        if self._n_dof == 0:
-            return 0
-        # zero eigenvalues of the static stiffness, judged against the bar's own
-        # stiffness scale (springs may be many orders stiffer than the bar)
-        eig = np.linalg.eigvalsh(self.stiffness(0.0))
-        scale = max(
-            float(np.max(np.abs(np.linalg.eigvalsh(segment_dsm(0.0, length, self.section)))))
-            for length in self._piece_length
-        )
-        return int(np.sum(np.abs(eig) < 1e-10 * scale))
+        """Rigid-body modes, from the supports alone (exact, no threshold).
+
+        A rigid motion v = a + b z, psi = b (no strain in either theory) has zero energy
+        when it meets every constraint: v(z) = 0 at each clamped, pinned or kT > 0 station,
+        psi = 0 at each clamped or kR > 0 one.  Rows [1, z] and [0, 1]: their rank is 2 as
+        soon as two distinct stations hold v, or one holds v and any holds psi.
+        """
+        holds_v = self._fixed[:, 0] | (self._spring[:, 0] > 0.0)
+        holds_psi = self._fixed[:, 1] | (self._spring[:, 1] > 0.0)
+        n_v = int(np.count_nonzero(holds_v))
+        rank = (1 + min(n_v, 1)) if holds_psi.any() else min(n_v, 2)
+        return 2 - rank
 
     def count(self, w2: float) -> int:
         """Wittrick-Williams count: natural frequencies strictly below scaled w2."""
@@ -208,10 +259,6 @@ class DynamicStiffnessSolver:
         """Scaled parameter w2 of a frequency in Hz."""
         return (2.0 * math.pi * frequency_hz) ** 2 / self._omega2_per_w2
 
-    def count_below(self, frequency_hz: float) -> int:
-        """Number of natural frequencies strictly below ``frequency_hz`` (Hz)."""
-        return self.count(self.to_w2(frequency_hz))
-
     # ------------------------------------------------------------------ roots
     def _isolate(self, n_modes: int) -> list[tuple[float, float, int, int]]:
         """Brackets (lo, hi, J(lo), J(hi)) each holding at least one of the first roots."""
@@ -219,7 +266,8 @@ class DynamicStiffnessSolver:
         while self.count(hi) < n_modes:
             hi *= 4.0
             if hi > 1e30:
-                raise InputError("could not bracket the requested modes: check the model's stiffness values")
+                raise ConvergenceError(f"{self.label}: could not bracket the first {n_modes} natural frequencies "
+                                       "(check the stiffness and mass values)")
         stack = [(0.0, hi, self._rigid, self.count(hi))]
         brackets = []
         while stack:
@@ -264,19 +312,46 @@ class DynamicStiffnessSolver:
         return 0.5 * (lo + hi)
 
     def roots(self, n_modes: int) -> np.ndarray:
-        """The first ``n_modes`` scaled roots w2, ascending (rigid-body modes are 0)."""
-        if n_modes < 1:
-            raise InputError(f"number of modes must be at least 1, got {n_modes}")
+        """The first ``n_modes`` scaled roots w2, ascending (rigid-body modes are 0).
+
+        Every root is certified by the count before it is returned: the count just below
+        it must not exceed its index and the count just above must pass it, and the count
+        below the first elastic root must equal the rigid-body modes the supports leave.
+        Where they disagree (rounding has swamped K(w2)), ConvergenceError names the model.
+        """
+        if not 1 <= n_modes <= MAX_MODES:
+            raise InputError(f"number of modes must lie in 1..{MAX_MODES}, got {n_modes}")
         out = [0.0] * min(self._rigid, n_modes)
         for lo, hi, clo, chi in self._isolate(n_modes):
             root = self._polish(lo, hi, clo) if chi - clo == 1 else 0.5 * (lo + hi)
             out.extend([root] * min(chi - clo, n_modes - len(out)))
-        return np.array(out[:n_modes])
+        roots = np.array(out[:n_modes])
+        self._certify(roots)
+        return roots
+
+    def _certify(self, roots: np.ndarray) -> None:
+        elastic = roots[roots > 0.0]
+        if elastic.size and self.count(0.5 * elastic[0]) != self._rigid:
+            raise ConvergenceError(
+                f"{self.label}: the root count near 0 Hz ({self.count(0.5 * elastic[0])}) disagrees with the "
+                f"{self._rigid} rigid-body modes of its supports; the model is too ill-conditioned to trust"
+            )
+        first = self._rigid
+        for value in np.unique(elastic):
+            index = first + int(np.count_nonzero(elastic < value))
+            multiplicity = int(np.count_nonzero(elastic == value))
+            below, above = self.count(value * (1.0 - CERTIFY)), self.count(value * (1.0 + CERTIFY))
+            if below > index or above < index + multiplicity:
+                raise ConvergenceError(
+                    f"{self.label}: natural frequency {index + 1} ({self.to_hz(value):.6g} Hz) cannot be certified: "
+                    f"{below} roots counted just below it and {above} just above; the model is too "
+                    "ill-conditioned to trust"
+                )
 
     # ------------------------------------------------------------------ shapes
     def _nodal_vectors(self, w2: float, multiplicity: int) -> np.ndarray:
         """Null vectors of K(w2) as full nodal [v, psi] arrays, shape (m, n_nodes, 2)."""
-        n_nodes = len(self._node_station)
+        n_nodes = len(self._node_z)
         if self._n_dof == 0:
             return np.zeros((multiplicity, n_nodes, 2))
         k = self.stiffness(w2)
@@ -292,27 +367,28 @@ class DynamicStiffnessSolver:
 
     def sample_shape(self, w2: float, nodal: np.ndarray, z: np.ndarray) -> np.ndarray:
         """Deflection at scaled stations z from nodal [v, psi] of a mode at w2."""
-        a = state_matrix(w2, self.section)
-        starts = np.concatenate(
-            [[0.0], np.cumsum(np.repeat(self._piece_length, self._pieces))]
-        )
-        lengths = np.repeat(self._piece_length, self._pieces)
-        piece = np.clip(np.searchsorted(starts, z, side="right") - 1, 0, len(lengths) - 1)
+        starts = np.array([self._element_start(e, nd) for e, nd in self._elements])
+        element_of = np.clip(np.searchsorted(starts, z, side="right") - 1, 0, len(self._elements) - 1)
         u = np.empty_like(z)
-        cache: dict[float, np.ndarray] = {}
-        for p in np.unique(piece):
-            length = lengths[p]
-            if length not in cache:
-                cache[length] = transfer_matrix(w2, length, self.section)
-            t = cache[length]
-            d0, dl = nodal[p], nodal[p + 1]
-            f0 = np.linalg.solve(t[:2, 2:], dl - t[:2, :2] @ d0)
-            y0 = np.concatenate([d0, f0])
-            for i in np.flatnonzero(piece == p):
-                u[i] = (expm(a * (z[i] - starts[p])) @ y0)[0]
+        for e in np.unique(element_of):
+            element, nd = self._elements[e]
+            if isinstance(element, FreeEnd):
+                piece, y0 = element.piece, element.start_state(w2, nodal[nd[0]])
+            else:
+                piece, t = element, element.transfer(w2)
+                d0, dl = nodal[nd[0]], nodal[nd[1]]
+                y0 = np.concatenate([d0, np.linalg.solve(t[:2, 2:], dl - t[:2, :2] @ d0)])
+            for i in np.flatnonzero(element_of == e):
+                u[i] = piece.state(w2, y0, float(z[i] - starts[e]))[0]
         return u
 
-    def modes(self, n_modes: int, shape_points: int | None = None) -> BeamModes:
+    def _element_start(self, element: Piece | FreeEnd, nodes: np.ndarray) -> float:
+        """Scaled z where an element starts."""
+        if isinstance(element, FreeEnd):
+            return 0.0 if element.at_start else float(self._node_z[nodes[0]])
+        return float(self._node_z[nodes[0]])
+
+    def modes(self, n_modes: int, *, shape_points: int | None = None) -> BeamModes:
         """The first ``n_modes`` modes, with shapes on ``shape_points`` stations if given."""
         w2 = self.roots(n_modes)
         freqs = np.array([self.to_hz(x) for x in w2])
@@ -355,6 +431,7 @@ def _normalise(u: np.ndarray) -> np.ndarray:
 def natural_modes(
     model: BeamModel,
     direction: Direction = "y",
+    *,
     n_modes: int = 3,
     theory: Theory = "euler-bernoulli",
     kappa: float | str = "cowper-circle",
@@ -365,8 +442,9 @@ def natural_modes(
     Examples
     --------
     >>> from boringbar.presets import beam_preset
-    >>> m = natural_modes(beam_preset("fixed-free"), "y", 3)
+    >>> m = natural_modes(beam_preset("fixed-free"), "y", n_modes=3)
     >>> [round(f, 2) for f in m.frequencies_hz]
-    [698.35, 4376.42, 12254.02]
+    [698.33, 4376.36, 12253.94]
     """
-    return DynamicStiffnessSolver(model, direction, theory, kappa).modes(n_modes, shape_points)
+    solver = DynamicStiffnessSolver(model, direction, theory=theory, kappa=kappa)
+    return solver.modes(n_modes, shape_points=shape_points)

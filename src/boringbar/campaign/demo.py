@@ -106,8 +106,8 @@ def analytical_frequencies() -> dict[str, tuple[float, float]]:
     out = {}
     for name in ANALYTICAL:
         model = beam_preset(name)
-        out[name] = (float(natural_modes(model, "y", 1).frequencies_hz[0]),
-                     float(natural_modes(model, "x", 1).frequencies_hz[0]))
+        out[name] = (float(natural_modes(model, "y", n_modes=1).frequencies_hz[0]),
+                     float(natural_modes(model, "x", n_modes=1).frequencies_hz[0]))
     return out
 
 
