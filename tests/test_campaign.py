@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from boringbar.campaign.config import campaign_from_dict, load_campaign
-from boringbar.campaign.execute import run_campaign, tidy_rows, write_results
+from boringbar.campaign.execute import run_campaign
+from boringbar.campaign.run import tidy_rows
 from boringbar.cli import main
 from boringbar.errors import InputError
 
@@ -109,17 +110,18 @@ def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
                       '[[setup]]\nnumber = 1\ntorques = [30]\nlevels = [1]\n'
                       '[[measurement]]\nfile = "s1_30Nm_l1.uff"\nsetup = 1\ntorque_nm = 30\nlevel = 1\n')
     campaign = load_campaign(config)
-    results = run_campaign(campaign)
+    results = []
+    records = run_campaign(campaign, tmp_path / "out", workers=1, on_result=results.append)
     twin, measured = results
     assert len(twin.identified) == len(measured.identified) == 2
     assert None not in twin.identified and None not in measured.identified
     for a, b in zip(twin.identified, measured.identified):
         assert abs(a.frequency_hz - b.frequency_hz) < 1e-6 * a.frequency_hz      # float64 UFF: the same data
         assert abs(a.damping_ratio - b.damping_ratio) < 1e-6
-    written = write_results(results, tmp_path / "out", campaign)
-    assert {p.name for p in written} >= {"measurements.csv", "results.json"}
     rows = tidy_rows(results)
     assert rows[0]["truth_frequency_hz"] and "truth_frequency_hz" not in rows[2]
+    assert [row for r in records for row in r["rows"]] == json.loads(json.dumps(rows))   # as stored
+    assert len(list((tmp_path / "out" / "frf").glob("*_s1_30Nm_l1.uff"))) == 1
 
 
 @pytest.mark.parametrize("data, message", [
@@ -152,7 +154,8 @@ def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
     assert [m["index"] for m in merged] == list(range(len(whole.points)))
     for a, b in zip(merged, single):
         assert [x["identified"] for x in a["modes"]] == [x["identified"] for x in b["modes"]]
-    assert (tmp_path / "m" / "measurements.csv").read_text() .count("\n") == 1 + 2 * len(whole.points)
+    assert (tmp_path / "m" / "measurements.csv").read_bytes() == (tmp_path / "all" / "measurements.csv").read_bytes()
+    assert (tmp_path / "m" / "measurements.csv").read_text().count("\n") == 1 + 2 * len(whole.points)
     assert len(list((tmp_path / "m" / "frf").glob("*.uff"))) == len(whole.points)
     assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "a"), "-o", str(tmp_path / "x")]) == 2
     assert main(["campaign", "run", str(config), "--shard", "3/2", "-o", str(tmp_path / "y")]) == 2
@@ -186,4 +189,4 @@ def test_a_measured_file_without_force_channels_is_refused_by_name(peer_data, tm
     config = tmp_path / "c.toml"
     config.write_text(f'[[measurement]]\nfile = "{name}"\n[acquisition]\nnfft = 4096\n')
     with pytest.raises(InputError, match=r"MPSTD#Set001.*no force channel"):
-        run_campaign(load_campaign(config))
+        run_campaign(load_campaign(config), tmp_path / "out", workers=1)

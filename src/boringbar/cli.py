@@ -379,53 +379,77 @@ def _rig_measure(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- campaign, demo
 def _print_campaign(rows: list[dict]) -> None:
-    body = []
-    for r in rows:
-        cells = [r["setup"], f"{r['torque_nm']:g}", r["level"], r["mode"]]
-        cells += [f"{r['frequency_hz']:.2f}" if r["frequency_hz"] != "" else "-",
-                  f"{r['damping_pct']:.3f}" if r["damping_pct"] != "" else "-",
-                  f"{r['angle_deg']:.1f}" if r["angle_deg"] != "" else "-"]
-        if "truth_frequency_hz" in r:
-            cells += [f"{r['truth_frequency_hz']:.2f}", f"{r['frequency_error_pct']:+.3f}",
-                      f"{r['truth_damping_pct']:.3f}", f"{r['damping_error_pct']:+.2f}", f"{r['truth_angle_deg']:.1f}",
-                      f"{r['angle_error_deg']:+.2f}"]
-        body.append(cells)
-    heads = ["setup", "torque", "level", "mode", "f [Hz]", "zeta [%]", "angle"]
-    if rows and "truth_frequency_hz" in rows[0]:
-        heads += ["truth f", "dev %", "truth zeta", "dev %", "truth angle", "dev deg"]
-    print(format_table(heads, body))
+    columns = [("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
+               ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz", "{:.2f}"), ("zeta [%]", "damping_pct", "{:.3f}"),
+               ("angle", "angle_deg", "{:.1f}")]
+    if any("truth_frequency_hz" in r for r in rows):
+        columns += [("truth f", "truth_frequency_hz", "{:.2f}"), ("dev %", "frequency_error_pct", "{:+.3f}"),
+                    ("truth zeta", "truth_damping_pct", "{:.3f}"), ("dev %", "damping_error_pct", "{:+.2f}"),
+                    ("truth angle", "truth_angle_deg", "{:.1f}"), ("dev deg", "angle_error_deg", "{:+.2f}")]
+    body = [["-" if r.get(key) in ("", None) else fmt.format(r[key]) for _, key, fmt in columns] for r in rows]
+    print(format_table([head for head, _, _ in columns], body))
+
+
+_RUN_HINTS = {"unfinished": "add --resume to finish it, or --force to start over",
+              "finished": "add --force to replace it", "other": "add --force to replace it, or choose another directory"}
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from .campaign.config import load_campaign
-    from .campaign.execute import (merge_results, output_names, parse_shard, refuse_existing, run_campaign,
-                                   tidy_rows, write_results)
+    from .campaign.execute import available_cpus, merge_results, parse_shard, run_campaign
+    from .campaign.store import ExistingRun, read_manifest, stored
     from .progress import Progress
 
     if args.action == "merge":
-        written = merge_results(args.inputs, args.output, overwrite=args.force)
+        if args.resume:
+            raise InputError("campaign merge cannot --resume; it checks the shards and copies them anew")
+        try:
+            written = merge_results(args.inputs, args.output, overwrite=args.force)
+        except ExistingRun as exc:
+            raise InputError(f"{exc}; add --force to replace it") from None
         print(f"merged {len(args.inputs)} result directories into {args.output} ({len(written)} files)")
         return 0
     if len(args.inputs) != 1:
         raise InputError("campaign run takes one campaign file")
     campaign = load_campaign(args.inputs[0])
     shard = parse_shard(args.shard)
-    refuse_existing(args.output, output_names(campaign, shard), args.force)
-    results = run_campaign(campaign, Progress(f"campaign {campaign.name}"), shard=shard, workers=args.workers)
-    written = write_results(results, args.output, campaign, overwrite=args.force, shard=shard)
+    progress = Progress(f"campaign {campaign.name}")
+    workers = args.workers or available_cpus()
+    try:
+        records = run_campaign(campaign, args.output, shard=shard, workers=workers, resume=args.resume,
+                               overwrite=args.force, progress=progress)
+    except ExistingRun as exc:
+        raise InputError(f"{exc}; {_RUN_HINTS[exc.state]}") from None
+    except KeyboardInterrupt:
+        progress.close()
+        found = read_manifest(args.output)
+        kept = f"{len(stored(args.output, found))} of {len(found.indices)}" if found else "no"
+        print(f"boringbar: interrupted: {kept} measurements kept in {args.output}; run the same command with "
+              "--resume to finish", file=sys.stderr)
+        return 130
     if args.json:
-        print(json.dumps({"measurements": [r.as_dict() for r in results]}, indent=1))
+        print(json.dumps({"measurements": [r["measurement"] for r in records]}, indent=1))
         return 0
-    _print_campaign(tidy_rows(results))
-    print(f"wrote {len(written)} files to {args.output}")
+    _print_campaign([row for r in records for row in r["rows"]])
+    print(f"{len(records)} measurements in {args.output}")
     return 0
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from .campaign.demo import run_demo
+    from .campaign.store import ExistingRun
     from .progress import Progress
 
-    demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=Progress("demo"))
+    progress = Progress("demo")
+    try:
+        demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=progress)
+    except ExistingRun as exc:
+        raise InputError(f"{exc}; add --force to start over") from None
+    except KeyboardInterrupt:
+        progress.close()
+        print(f"boringbar: interrupted: the demo in {args.output} is unfinished; run it again with --force",
+              file=sys.stderr)
+        return 130
     if args.json:
         print(json.dumps(demo.as_dict(), indent=1))
         return 0 if all(ok for _, ok, _ in demo.checks) else 1
@@ -566,15 +590,21 @@ def build_parser() -> argparse.ArgumentParser:
     camp.add_argument("-o", "--output", default="campaign-output", help="directory for CSV, JSON and FRF files")
     camp.add_argument("--shard", default="1/1", metavar="K/N",
                       help="run every N-th measurement from the K-th (machine K of N); merge joins them")
-    camp.add_argument("--workers", type=_positive_int, default=1, help="measurements run in parallel processes")
-    camp.add_argument("--force", action="store_true", help="replace results already in the output directory")
+    camp.add_argument("--workers", type=_positive_int,
+                      help="processes measuring in parallel (default: the CPUs available; 1: in this process)")
+    again = camp.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true",
+                       help="finish an interrupted run in the output directory (same campaign and shard)")
+    again.add_argument("--force", action="store_true",
+                       help="start over: remove the files an earlier run wrote there (only those), then run")
     camp.add_argument("--json", action="store_true")
     camp.set_defaults(func=_cmd_campaign)
 
     demo = sub.add_parser("demo", help="the report's setup-1 campaign on the twin, with report.html")
     demo.add_argument("--quick", action="store_true", help="10 and 30 N m x levels 1 and 4, 40 averages")
     demo.add_argument("-o", "--output", default="boringbar-demo", help="output directory (default boringbar-demo)")
-    demo.add_argument("--force", action="store_true", help="replace an earlier demo's results there")
+    demo.add_argument("--force", action="store_true",
+                      help="start over: remove the files an earlier demo wrote there (only those), then run")
     demo.add_argument("--json", action="store_true")
     demo.set_defaults(func=_cmd_demo)
 

@@ -30,3 +30,10 @@ class Progress:
         if done >= total:
             self.stream.write("\n")
         self.stream.flush()
+
+    def close(self) -> None:
+        """End the line of a bar left unfinished (by an interruption), so that a message can follow."""
+        if self.enabled and 0 <= self._last < 100:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._last = 100

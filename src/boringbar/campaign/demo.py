@@ -22,8 +22,8 @@ from ..report.text import format_table
 from ..rig.acquisition import Acquisition
 from ..rig.layout import ACCELEROMETER_STATIONS, DRIVING_NODE, DRIVING_Z
 from .config import Campaign
-from .execute import output_names, refuse_existing, run_campaign, tidy_rows, write_results
-from .run import Identification, MeasurementResult, Point
+from .execute import run_campaign
+from .run import Identification, MeasurementResult, Point, tidy_rows
 
 BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipeline vs twin truth
 ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
@@ -32,7 +32,7 @@ FIGURES = ("frf_per_torque", "frf_per_level", "stability", "coherence", "coheren
            "trends", "trends_level")
 
 
-def demo_campaign(quick: bool = False, seed: int = 1) -> Campaign:
+def demo_campaign(*, quick: bool = False, seed: int = 1) -> Campaign:
     torques = (10.0, 30.0) if quick else reference.TORQUES
     levels = (1, 4) if quick else (1, 2, 3, 4)
     acq = Acquisition(averages=40) if quick else Acquisition()
@@ -251,13 +251,18 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
     return figs
 
 
-def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, progress=None,
+def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = False, progress=None,
              seed: int = 1) -> DemoResult:
-    campaign = demo_campaign(quick, seed)
+    """The demo campaign into ``out_dir`` (laid out as any campaign's, see
+    :mod:`~boringbar.campaign.store`, with report.html and figures/), measured in this process:
+    the report needs every full result.  An earlier run there is refused unless ``overwrite``
+    (its files are removed first)."""
+    campaign = demo_campaign(quick=quick, seed=seed)
     out = Path(out_dir)
-    refuse_existing(out, output_names(campaign) + ["report.html"] + [f"figures/{f}.png" for f in FIGURES], overwrite)
-    results = run_campaign(campaign, progress)
-    write_results(results, out, campaign, overwrite)
+    results: list[MeasurementResult] = []
+    extra = ("report.html",) + tuple(f"figures/{f}.png" for f in FIGURES)
+    run_campaign(campaign, out, workers=1, overwrite=overwrite, progress=progress, extra=extra,
+                 on_result=results.append)
     rows = tidy_rows(results)
     measured = report_tables(rows)
     models = analytical_frequencies()
@@ -290,5 +295,5 @@ def run_demo(out_dir: str | Path, quick: bool = False, overwrite: bool = False, 
     report.heading("Figures")
     for png, caption in figs:
         report.figure(png, caption)
-    path = report.write(out / "report.html", overwrite)
+    path = report.write(out / "report.html", overwrite=True)    # listed in the run's manifest
     return DemoResult(results, rows, found, tables, path)

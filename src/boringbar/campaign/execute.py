@@ -1,27 +1,31 @@
-"""Running a campaign and storing its results: tidy CSV, JSON and FRF files per measurement.
+"""Running a campaign into its output directory, one stored measurement at a time.
 
 Each measurement's noise comes from the seed (campaign seed, index in the matrix), so one
-measurement can be rerun alone, or on another machine, and reproduces.  Output files are written atomically; an
-existing output directory that already holds results is refused unless ``overwrite``.
+measurement can be rerun alone, in another process or on another machine, and reproduces.
+:func:`measure_and_store` is the unit of work: it measures one point of the matrix and stores
+it (see :mod:`~boringbar.campaign.store`), and needs nothing but the campaign, the index and
+the directory.  :func:`run_campaign` runs the measurements a directory still lacks, in this
+process or in a pool of processes, then writes the summary from the stored results.
 """
 
 from __future__ import annotations
 
-import csv
-import io
-import json
+import hashlib
+import multiprocessing
+import os
+import signal
+import threading
+import time
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
-import numpy as np
-
-from ..errors import InputError
-from ..io.atomic import write_atomic
+from .. import __version__
+from ..errors import ConvergenceError, InputError
 from ..rig.setups import SETUPS
-from ..spectral.pipeline import write_frf_file
+from . import store
 from .config import Campaign
-from .run import MeasurementResult, deviations, run_file, run_twin
-
-RESULT_FILES = ("measurements.csv", "results.json")
+from .run import MeasurementResult, run_file, run_twin
 
 
 def parse_shard(text: str) -> tuple[int, int]:
@@ -41,168 +45,181 @@ def shard_indices(campaign: Campaign, shard: tuple[int, int]) -> list[int]:
     return list(range(k - 1, len(campaign.points), n))
 
 
-def _measure(campaign: Campaign, index: int) -> MeasurementResult:
+def available_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask where the system has one)."""
+    count = getattr(os, "process_cpu_count", None)      # Python >= 3.13
+    if count is not None:
+        return count() or 1
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:                              # no affinity masks (macOS, Windows)
+        return os.cpu_count() or 1
+
+
+def _file_digest(path: str) -> str:
+    h = hashlib.sha256()
+    try:
+        with open(path, "rb") as fh:
+            while block := fh.read(1 << 20):
+                h.update(block)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    return h.hexdigest()
+
+
+def fingerprint(campaign: Campaign) -> str:
+    """A short hash of everything that decides a campaign's numbers: the boringbar version, the
+    campaign's name, seed, acquisition and identification settings and points, a measured file
+    by its content (so that shards on machines with other paths share it)."""
+    points = [(p.setup, p.torque_nm, p.level, p.source if p.source == "twin" else _file_digest(p.source))
+              for p in campaign.points]
+    text = repr((__version__, campaign.name, campaign.seed, points, campaign.acquisition, campaign.identification))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def manifest(campaign: Campaign, *, shard: tuple[int, int] = (1, 1), extra: tuple[str, ...] = ()) -> store.Manifest:
+    """What a run of ``shard`` of ``campaign`` writes (``extra``: further files of the job)."""
+    frf = {i: store.frf_file(i, campaign.points[i]) for i in shard_indices(campaign, shard)}
+    return store.Manifest(fingerprint(campaign), campaign.name, len(campaign.points), shard, frf, tuple(extra))
+
+
+def measure(campaign: Campaign, index: int) -> MeasurementResult:
+    """The measurement at ``index`` (0-based) of the campaign's matrix."""
     point = campaign.points[index]
-    if point.source == "twin":
-        result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
-                          seed=(campaign.seed, index))
-    else:
-        result = run_file(point, campaign.acquisition.nfft, campaign.identification)
+    try:
+        if point.source == "twin":
+            result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
+                              seed=(campaign.seed, index))
+        else:
+            result = run_file(point, campaign.acquisition.nfft, campaign.identification)
+    except (InputError, ConvergenceError) as exc:
+        where = "twin" if point.source == "twin" else "file"
+        raise type(exc)(f"measurement {index + 1} (setup {point.setup}, {point.torque_nm:g} N m, level "
+                        f"{point.level}, {where}): {exc}") from None
     result.index = index
     return result
 
 
-def run_campaign(campaign: Campaign, progress=None, shard: tuple[int, int] = (1, 1),
-                 workers: int = 1) -> list[MeasurementResult]:
-    """The points of the matrix in order, or of one shard (every N-th from the K-th), so that
-    N machines can share a campaign and :func:`merge_results` joins what they wrote.
-
-    ``workers`` > 1 measures in that many processes.  Seeds depend on the point's index in
-    the whole matrix only: any split gives the same results.  ``progress(done, total)``
-    after each measurement."""
-    import contextlib
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    if workers < 1:
-        raise InputError(f"workers must be at least 1, got {workers}")
-    indices = shard_indices(campaign, shard)
-    # spawn, not fork: the parent's OpenMP and numba threads must not be forked
-    pool = (ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
-            if workers > 1 else contextlib.nullcontext())
-    results = []
-    with pool:
-        mapper = pool.map if workers > 1 else map
-        for done, result in enumerate(mapper(_measure, [campaign] * len(indices), indices), start=1):
-            results.append(result)
-            if progress:
-                progress(done, len(indices))
-    return results
+def measure_and_store(campaign: Campaign, index: int, *, out_dir: str | Path, fingerprint: str) -> dict:
+    """One task: measure the point at ``index`` and store it in ``out_dir`` (prepared by
+    :func:`~boringbar.campaign.store.prepare`); returns its stored result."""
+    return store.store(out_dir, measure(campaign, index), fingerprint=fingerprint,
+                       frf=store.frf_file(index, campaign.points[index]))
 
 
-def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
-    """One row per measurement and fundamental: identified, truth and deviation columns."""
-    rows = []
-    for res in results:
-        devs = deviations(res) if res.truth else [{}] * len(res.identified)
-        for k, mode in enumerate(res.identified):
-            row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm,
-                   "level": res.point.level,
-                   "mode": k + 1, "source": res.point.source,
-                   "frequency_hz": mode.frequency_hz if mode else "",
-                   "damping_pct": 100 * mode.damping_ratio if mode else "",
-                   "angle_deg": mode.angle_deg if mode else "", "mpc": mode.mpc if mode else ""}
-            if res.truth:
-                t = res.truth[k]
-                row.update({"truth_frequency_hz": t.frequency_hz, "truth_damping_pct": 100 * t.damping_ratio,
-                            "truth_angle_deg": t.angle_deg, "linear_frequency_hz": res.linear[k].frequency_hz,
-                            "frequency_error_pct": devs[k]["frequency_pct"],
-                            "damping_error_pct": devs[k]["damping_pct"], "angle_error_deg": devs[k]["angle_deg"]})
-            rows.append(row)
-    return rows
+def _worker_start(parent: int) -> None:
+    """In each worker: leave Ctrl-C to the parent (which stops the pool), and end with the
+    parent should it be killed outright."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.2)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
-def fingerprint(campaign: Campaign) -> str:
-    """A short hash of everything that decides a campaign's numbers (shards must share it)."""
-    import hashlib
-
-    text = repr((campaign.name, campaign.seed, campaign.points, campaign.acquisition, campaign.identification))
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-
-def frf_name(result_index: int, point) -> str:
-    origin = "twin" if point.source == "twin" else Path(point.source).stem
-    return f"frf/{result_index + 1:03d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}.uff"
+def _pool(workers: int):
+    """``workers`` processes, started by spawn (the parent's OpenMP and numba threads must not
+    be forked) with Ctrl-C ignored: they inherit that from the start, so that no worker still
+    importing dies of it."""
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        return multiprocessing.get_context("spawn").Pool(workers, initializer=_worker_start, initargs=(os.getpid(),))
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
-def output_names(campaign: Campaign, shard: tuple[int, int] = (1, 1)) -> list[str]:
-    """The files a run of ``shard`` writes, relative to its output directory."""
-    return list(RESULT_FILES) + [frf_name(i, campaign.points[i]) for i in shard_indices(campaign, shard)]
+def run_campaign(campaign: Campaign, out_dir: str | Path, *, shard: tuple[int, int] = (1, 1),
+                 workers: int | None = None, resume: bool = False, overwrite: bool = False, progress=None,
+                 extra: tuple[str, ...] = (),
+                 on_result: Callable[[MeasurementResult], None] | None = None) -> list[dict]:
+    """Measure ``shard`` (K, N) of the matrix (every N-th point from the K-th) into ``out_dir``,
+    each measurement stored as it finishes, then write the summary; returns the stored results
+    in matrix order.  N machines can share a campaign, and :func:`merge_results` joins what
+    they wrote.
 
+    The directory is checked before any work (:func:`~boringbar.campaign.store.prepare`):
+    with ``resume``, the measurements it holds whole are kept and only the others run; with
+    ``overwrite``, its earlier run's files are removed first.
 
-def refuse_existing(out_dir: str | Path, names: list[str], overwrite: bool) -> None:
-    """Stop before any work if one of the outputs exists and ``overwrite`` is not set."""
-    if overwrite:
-        return
-    for name in names:
-        path = Path(out_dir) / name
-        if path.exists():
-            raise InputError(f"{path} exists; refusing to overwrite it (use --force to replace it)")
+    ``workers`` (default: the CPUs this process may use) measure in that many processes, at
+    most one per measurement to run; 1 measures in this process.  Seeds depend on the point's
+    index in the whole matrix only: any split gives the same results.  ``progress(done,
+    total)`` after each measurement; ``on_result(result)`` receives each new full result, which
+    only a run in this process has (``workers=1``).  Interrupted (Ctrl-C), the pool is stopped
+    and the measurements finished so far stay stored.
+    """
+    workers = available_cpus() if workers is None else workers
+    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
+        raise InputError(f"workers must be an integer >= 1, got {workers!r}")
+    if on_result is not None and workers != 1:
+        raise InputError("on_result needs the measurements in this process (workers=1)")
+    plan = manifest(campaign, shard=shard, extra=extra)
+    records = store.prepare(out_dir, plan, resume=resume, overwrite=overwrite)
+    pending = [i for i in plan.indices if i not in records]
+    total = len(plan.indices)
 
+    def finished(record: dict) -> None:
+        records[record["index"]] = record
+        if progress:
+            progress(len(records), total)
 
-def _clean(value):
-    """NaN -> None, so that results.json is standard JSON."""
-    if isinstance(value, float) and not np.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, list):
-        return [_clean(v) for v in value]
-    return value
-
-
-def _write_table(out: Path, rows: list[dict], doc: dict, overwrite: bool) -> list[Path]:
-    buf = io.StringIO()
-    if rows:
-        writer = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
-        writer.writeheader()
-        writer.writerows(rows)
-    text = json.dumps(_clean(doc), indent=1, allow_nan=False)
-    return [write_atomic(out / "measurements.csv", lambda fh: fh.write(buf.getvalue().encode()), overwrite),
-            write_atomic(out / "results.json", lambda fh: fh.write(text.encode()), overwrite)]
-
-
-def write_results(results: list[MeasurementResult], out_dir: str | Path, campaign: Campaign,
-                  overwrite: bool = False, shard: tuple[int, int] = (1, 1)) -> list[Path]:
-    """measurements.csv, results.json and frf/<point>.uff in ``out_dir``; every name is
-    checked before the first is written."""
-    out = Path(out_dir)
-    refuse_existing(out, list(RESULT_FILES) + [frf_name(r.index, r.point) for r in results], overwrite)
-    (out / "frf").mkdir(parents=True, exist_ok=True)
-    doc = {"campaign": campaign.name, "fingerprint": fingerprint(campaign), "points": len(campaign.points),
-           "shard": list(shard), "measurements": [r.as_dict() for r in results]}
-    written = _write_table(out, tidy_rows(results), doc, overwrite)
-    for r in results:
-        written.append(write_frf_file(r.frf, out / frf_name(r.index, r.point), overwrite=overwrite))
-    return written
-
-
-def merge_results(directories: list[str | Path], out_dir: str | Path, overwrite: bool = False) -> list[Path]:
-    """Join the results of campaign shards (each directory from ``campaign run --shard``) into
-    one: rows and measurements in matrix order; FRF files are copied.  The shards must come
-    from one campaign (same fingerprint) and together hold every measurement once."""
-    rows, measurements, prints, totals = [], [], set(), set()
-    for d in map(Path, directories):
+    workers = min(workers, len(pending))
+    if workers <= 1:
+        for index in pending:
+            result = measure(campaign, index)
+            finished(store.store(out_dir, result, fingerprint=plan.fingerprint, frf=plan.frf[index]))
+            if on_result:
+                on_result(result)
+    else:
+        task = partial(measure_and_store, campaign, out_dir=out_dir, fingerprint=plan.fingerprint)
+        pool = _pool(workers)
         try:
-            with open(d / "measurements.csv", newline="") as fh:
-                rows.extend(csv.DictReader(fh))
-            doc = json.loads((d / "results.json").read_text())
-            prints.add(doc["fingerprint"])
-            totals.add(int(doc["points"]))
-            measurements.extend(doc["measurements"])
-        except (OSError, json.JSONDecodeError, KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"{d}: not a campaign result directory ({type(exc).__name__}: {exc})") from None
+            for record in pool.imap_unordered(task, pending):
+                finished(record)
+            pool.close()
+            pool.join()
+        except BaseException:
+            pool.terminate()               # workers killed mid-write leave temporary files
+            pool.join()
+            store.remove_leftovers(out_dir, plan)
+            raise
+    store.write_summary(out_dir, plan, list(records.values()))
+    return [records[i] for i in plan.indices]
+
+
+def merge_results(directories: list[str | Path], out_dir: str | Path, *, overwrite: bool = False) -> list[Path]:
+    """Join the results of campaign shards (each directory from a run of one shard) into one
+    directory laid out as a run of the whole matrix: measurements and rows in matrix order, FRF
+    files copied.  Every shard must be complete, its FRF files whole (size and SHA-256 as its
+    results name them), and the shards must come from one campaign (same fingerprint) and
+    together hold every measurement once."""
+    shards = []
+    for d in map(Path, directories):
+        found = store.read_manifest(d) if d.is_dir() else None
+        if found is None:
+            raise InputError(f"{d}: not a campaign result directory (no {store.MANIFEST})")
+        shards.append((d, found, store.complete(d, found)))
+    prints = {m.fingerprint for _, m, _ in shards}
     if len(prints) > 1:
-        raise InputError("these results come from different campaigns (fingerprints "
-                         f"{', '.join(sorted(prints))})")
-    indices = sorted(int(m["index"]) for m in measurements)
+        raise InputError(f"these results come from different campaigns (fingerprints {', '.join(sorted(prints))})")
+    indices = sorted(i for _, m, _ in shards for i in m.indices)
     if len(set(indices)) != len(indices):
-        raise InputError("two shards hold the same measurement (overlapping --shard values)")
-    total = totals.pop()
-    missing = sorted(set(range(total)) - set(indices))
+        raise InputError("two shards hold the same measurement (overlapping shards)")
+    first = shards[0][1]
+    missing = sorted(set(range(first.points)) - set(indices))
     if missing:
         raise InputError(f"the shards are incomplete: measurements {', '.join(str(i + 1) for i in missing)} "
-                         f"of {total} are missing")
-    out = Path(out_dir)
-    frfs = [f for d in map(Path, directories) for f in sorted((d / "frf").glob("*.uff"))]
-    refuse_existing(out, list(RESULT_FILES) + [f"frf/{f.name}" for f in frfs], overwrite)
-    (out / "frf").mkdir(parents=True, exist_ok=True)
-    rows.sort(key=lambda r: (int(r["index"]), int(r["mode"])))
-    measurements.sort(key=lambda m: m["index"])
-    doc = {"campaign": doc.get("campaign", ""), "fingerprint": prints.pop(), "points": total, "shard": [1, 1],
-           "measurements": measurements}
-    written = _write_table(out, rows, doc, overwrite)
-    for frf in frfs:
-        written.append(write_atomic(out / "frf" / frf.name, lambda fh, src=frf: fh.write(src.read_bytes()),
-                                    overwrite))
-    return written
+                         f"of {first.points} are missing")
+    frf = {i: name for _, m, _ in shards for i, name in m.frf.items()}
+    whole = store.Manifest(first.fingerprint, first.campaign, first.points, (1, 1), frf)
+    store.prepare(out_dir, whole, overwrite=overwrite)
+    records = []
+    for d, _, stored in shards:
+        for record in stored:
+            store.copy_measurement(d, Path(out_dir), record)
+            records.append(record)
+    store.write_summary(out_dir, whole, records)
+    return [Path(out_dir) / name for name in whole.files()]

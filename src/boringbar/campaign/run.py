@@ -108,7 +108,7 @@ def strongest(modes: list[Mode], count: int = FUNDAMENTALS) -> list[Mode | None]
     return found + [None] * (count - len(found))
 
 
-def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification,
+def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification, *,
              seed: int | tuple[int, ...] = 0) -> MeasurementResult:
     """Measure ``point`` on the twin in ``setup``, estimate FRFs (H1, rectangular window), identify."""
     t0 = time.perf_counter()
@@ -149,3 +149,27 @@ def deviations(result: MeasurementResult) -> list[dict]:
         out.append({"frequency_pct": 100 * (mode.frequency_hz / truth.frequency_hz - 1),
                     "damping_pct": 100 * (mode.damping_ratio / truth.damping_ratio - 1), "angle_deg": da})
     return out
+
+
+def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
+    """One row per measurement and fundamental: identified, truth and deviation columns ("" where
+    a fundamental was not identified)."""
+    rows = []
+    for res in results:
+        devs = deviations(res) if res.truth else [{}] * len(res.identified)
+        for k, mode in enumerate(res.identified):
+            row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm,
+                   "level": res.point.level,
+                   "mode": k + 1, "source": res.point.source,
+                   "frequency_hz": mode.frequency_hz if mode else "",
+                   "damping_pct": 100 * mode.damping_ratio if mode else "",
+                   "angle_deg": mode.angle_deg if mode else "", "mpc": mode.mpc if mode else ""}
+            if res.truth:
+                t = res.truth[k]
+                row.update({"truth_frequency_hz": t.frequency_hz, "truth_damping_pct": 100 * t.damping_ratio,
+                            "truth_angle_deg": t.angle_deg, "linear_frequency_hz": res.linear[k].frequency_hz,
+                            "frequency_error_pct": devs[k]["frequency_pct"] if mode else "",
+                            "damping_error_pct": devs[k]["damping_pct"] if mode else "",
+                            "angle_error_deg": devs[k]["angle_deg"] if mode else ""})
+            rows.append(row)
+    return rows

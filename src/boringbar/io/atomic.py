@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import glob
 import os
 import tempfile
 from collections.abc import Callable
@@ -18,6 +19,7 @@ def _read_umask() -> int:
 
 
 _UMASK = _read_umask()
+_SUFFIX = ".tmp"
 
 
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite: bool = False) -> Path:
@@ -31,7 +33,7 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite:
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
         raise InputError(f"{path}: directory {directory} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; a saved file gets the usual mode
         with os.fdopen(fd, "wb") as fh:
@@ -43,3 +45,10 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def leftovers(path: str | Path) -> list[Path]:
+    """The temporary files that :func:`write_atomic` calls for ``path`` left behind: only a
+    process killed outright (SIGKILL, power loss) leaves one."""
+    path = Path(path)
+    return sorted(path.parent.glob(f".{glob.escape(path.name)}.*{_SUFFIX}"))

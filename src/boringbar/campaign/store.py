@@ -1,0 +1,315 @@
+"""A campaign's output directory: one small result file per measurement, beside its FRF file.
+
+::
+
+    DIR/campaign.json           the manifest: campaign fingerprint, shard, every file this run writes
+    DIR/points/00017.json       measurement 17 of the matrix: its results and rows, and the name,
+                                size and SHA-256 of its FRF file
+    DIR/frf/00017_setup1_10Nm_level1_twin.uff
+    DIR/measurements.csv        the summary, written at the end from points/
+    DIR/results.json
+
+The manifest is written once, before the first measurement.  Each measurement is then stored
+on its own as it finishes, FRF file first and the result file that names it second, each by
+temporary file and rename: a result file never exists without its FRF, and a run stopped at
+any moment keeps every measurement it finished.  Storing a measurement touches nothing but its
+own two files, so any process that reaches ``DIR`` can store one (a task per measurement).
+Only the files the manifest names are ever replaced or removed.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+
+import numpy as np
+
+from ..errors import InputError
+from ..io.atomic import leftovers, write_atomic
+from ..spectral.pipeline import write_frf_file
+from .run import MeasurementResult, Point, tidy_rows
+
+MANIFEST = "campaign.json"
+SUMMARY = ("measurements.csv", "results.json")
+FORMAT = 1        # of the manifest and the result files
+SUBDIRS = ("points", "frf")
+
+
+def point_file(index: int) -> str:
+    """The result file of the measurement at ``index`` (0-based) of the matrix."""
+    return f"points/{index + 1:05d}.json"
+
+
+def frf_file(index: int, point: Point) -> str:
+    """The FRF file of the measurement at ``index`` (0-based) of the matrix."""
+    origin = "twin" if point.source == "twin" else Path(point.source).stem
+    return f"frf/{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}.uff"
+
+
+class ExistingRun(InputError):
+    """The output directory already holds a run: ``state`` is "unfinished" (this run, part
+    done), "finished" (this run, all done) or "other" (another campaign or shard)."""
+
+    def __init__(self, message: str, state: str) -> None:
+        super().__init__(message, state)
+        self.state = state
+
+    def __str__(self) -> str:
+        return self.args[0]
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """What one run writes into its directory."""
+
+    fingerprint: str                 # of the campaign's parameters (see ``execute.fingerprint``)
+    campaign: str                    # its name
+    points: int                      # measurements in the whole matrix
+    shard: tuple[int, int]           # (K, N): this run measures shard K of N
+    frf: dict[int, str]              # matrix index -> FRF file, for this run's measurements
+    extra: tuple[str, ...] = ()      # other files the job writes (the demo's report and figures)
+
+    @property
+    def indices(self) -> list[int]:
+        return sorted(self.frf)
+
+    def files(self) -> list[str]:
+        """Every file of the run, relative to its directory (the manifest itself aside)."""
+        own = [name for i in self.indices for name in (self.frf[i], point_file(i))]
+        return own + list(SUMMARY) + list(self.extra)
+
+    def as_dict(self) -> dict:
+        return {"format": FORMAT, "fingerprint": self.fingerprint, "campaign": self.campaign, "points": self.points,
+                "shard": list(self.shard), "measurements": [{"index": i, "frf": self.frf[i]} for i in self.indices],
+                "extra": list(self.extra), "files": self.files()}
+
+    @classmethod
+    def from_dict(cls, doc: dict, where: str) -> Manifest:
+        try:
+            if doc["format"] != FORMAT:
+                raise ValueError(f"format {doc['format']!r}, this boringbar writes {FORMAT}")
+            frf = {int(m["index"]): str(m["frf"]) for m in doc["measurements"]}
+            k, n = (int(v) for v in doc["shard"])
+            out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), (k, n), frf,
+                      tuple(str(e) for e in doc["extra"]))
+            for name in out.files():
+                _check_name(name)
+            if doc["files"] != out.files():
+                raise ValueError("its file list does not match its measurements")
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise InputError(f"{where}: not a boringbar campaign manifest ({exc})") from None
+        return out
+
+
+def _check_name(name: str) -> None:
+    """A manifest names files inside its directory only."""
+    parts = PurePosixPath(name).parts
+    if not parts or name.startswith("/") or "\\" in name or any(p in ("..", ".") for p in parts):
+        raise ValueError(f"file name {name!r} leaves the directory")
+
+
+def read_manifest(out: str | Path) -> Manifest | None:
+    """The manifest of ``out`` (None when there is none)."""
+    path = Path(out) / MANIFEST
+    try:
+        text = path.read_text("utf-8")
+    except FileNotFoundError:
+        return None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: cannot read ({exc})") from None
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}: not a boringbar campaign manifest ({exc})") from None
+    if not isinstance(doc, dict):
+        raise InputError(f"{path}: not a boringbar campaign manifest (not a JSON object)")
+    return Manifest.from_dict(doc, str(path))
+
+
+def _clean(value):
+    """NaN -> None, so that the files are standard JSON."""
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    return value
+
+
+def _write_json(path: Path, doc: dict) -> str:
+    """Write ``doc`` as standard JSON (atomically); returns the text written."""
+    text = json.dumps(_clean(doc), indent=1, allow_nan=False)
+    write_atomic(path, lambda fh: fh.write(text.encode()), overwrite=True)
+    return text
+
+
+def _digest(path: Path) -> tuple[int, str]:
+    """Size (bytes) and SHA-256 of a file."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        while block := fh.read(1 << 20):
+            h.update(block)
+    return path.stat().st_size, h.hexdigest()
+
+
+def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str) -> dict:
+    """Write one finished measurement: its FRF file ``frf`` (relative to ``out``), then its
+    result file naming that FRF file's size and SHA-256.  Returns the result file's content."""
+    out = Path(out)
+    write_frf_file(result.frf, out / frf, overwrite=True)
+    size, sha = _digest(out / frf)
+    record = {"format": FORMAT, "fingerprint": fingerprint, "index": result.index,
+              "frf": {"file": frf, "bytes": size, "sha256": sha},
+              "measurement": result.as_dict(), "rows": tidy_rows([result])}
+    return json.loads(_write_json(out / point_file(result.index), record))
+
+
+def copy_measurement(source: Path, out: Path, record: dict) -> None:
+    """Copy a stored measurement (checked by :func:`stored`) from ``source`` to ``out``: FRF first."""
+    name = record["frf"]["file"]
+    write_atomic(out / name, lambda fh: fh.write((source / name).read_bytes()), overwrite=True)
+    _write_json(out / point_file(record["index"]), record)
+
+
+def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str]:
+    """The result file of measurement ``index`` if it and its FRF file are whole and belong to
+    ``manifest``'s run; otherwise None and why not."""
+    name = point_file(index)
+    try:
+        record = json.loads((out / name).read_text("utf-8"))
+    except FileNotFoundError:
+        return None, f"no result file {name}"
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return None, f"{name} unreadable ({exc})"
+    try:
+        ok = (record["format"] == FORMAT and record["fingerprint"] == manifest.fingerprint
+              and record["index"] == index and record["frf"]["file"] == manifest.frf[index])
+        frf = record["frf"]
+        expected = (int(frf["bytes"]), str(frf["sha256"]))
+    except (KeyError, TypeError, ValueError):
+        ok = False
+    if not ok:
+        return None, f"{name} belongs to another run or is damaged"
+    path = out / manifest.frf[index]
+    if not path.is_file():
+        return None, f"its FRF file {manifest.frf[index]} is missing"
+    if _digest(path) != expected:
+        return None, f"its FRF file {manifest.frf[index]} does not match its result (size or SHA-256)"
+    return record, ""
+
+
+def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
+    """Matrix index -> result of every measurement of ``manifest``'s run stored whole in ``out``."""
+    found = {i: _stored(Path(out), manifest, i)[0] for i in manifest.indices}
+    return {i: r for i, r in found.items() if r is not None}
+
+
+def complete(out: str | Path, manifest: Manifest) -> list[dict]:
+    """Every result of ``manifest``'s run in matrix order; raises naming the directory and the
+    first missing or damaged measurement unless all are stored whole."""
+    out = Path(out)
+    checked = {i: _stored(out, manifest, i) for i in manifest.indices}
+    bad = [(i, why) for i, (record, why) in checked.items() if record is None]
+    if bad:
+        i, why = bad[0]
+        k, n = manifest.shard
+        raise InputError(f"{out}: shard {k}/{n} of campaign {manifest.campaign!r} is incomplete: {len(bad)} of "
+                         f"{len(checked)} measurements missing or damaged (measurement {i + 1}: {why})")
+    return [checked[i][0] for i in manifest.indices]
+
+
+def _describe(out: Path, old: Manifest, new: Manifest) -> ExistingRun:
+    same = (old.fingerprint, old.points, old.shard, old.frf, old.extra) == \
+        (new.fingerprint, new.points, new.shard, new.frf, new.extra)
+    if not same:
+        if old.fingerprint == new.fingerprint and old.shard != new.shard:
+            what = f"shard {old.shard[0]}/{old.shard[1]} of this campaign, not {new.shard[0]}/{new.shard[1]}"
+        elif old.fingerprint == new.fingerprint:
+            what = f"another job on campaign {old.campaign!r}"
+        else:
+            what = (f"a run of another campaign ({old.campaign!r}, fingerprint {old.fingerprint}; this one is "
+                    f"{new.fingerprint})")
+        return ExistingRun(f"{out} holds {what}", "other")
+    done = len(stored(out, old))
+    if done == len(old.indices) and (out / SUMMARY[-1]).is_file():
+        return ExistingRun(f"{out} holds the finished results of campaign {old.campaign!r}", "finished")
+    return ExistingRun(f"{out} holds an unfinished run of campaign {old.campaign!r}: {done} of {len(old.indices)} "
+                       "measurements done", "unfinished")
+
+
+def remove_leftovers(out: str | Path, manifest: Manifest) -> None:
+    """Delete the temporary files an interrupted write of one of the run's files left."""
+    for name in manifest.files() + [MANIFEST]:
+        for tmp in leftovers(Path(out) / name):
+            tmp.unlink(missing_ok=True)
+
+
+def remove(out: str | Path, manifest: Manifest) -> None:
+    """Delete the files of ``manifest``'s run (and nothing else), the manifest last."""
+    out = Path(out)
+    remove_leftovers(out, manifest)
+    for name in manifest.files():
+        (out / name).unlink(missing_ok=True)
+    for sub in sorted({PurePosixPath(n).parent for n in manifest.files()} - {PurePosixPath(".")}, reverse=True):
+        try:
+            (out / sub).rmdir()          # only when empty: a user's own files there stay
+        except OSError:
+            pass
+    (out / MANIFEST).unlink()
+
+
+def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwrite: bool = False) -> dict[int, dict]:
+    """Make ``out`` ready for ``manifest``'s run, before any measurement: returns the results
+    already stored there (only with ``resume``).
+
+    A directory holding a run is refused (:class:`ExistingRun`) unless ``resume`` (the same
+    run: campaign fingerprint, shard and files) or ``overwrite`` (its files, as its manifest
+    lists them, are removed first).  A file there that no manifest names is never touched: one
+    that the run would write is refused.
+    """
+    if resume and overwrite:
+        raise InputError("resume and overwrite exclude each other")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} exists and is not a directory")
+    old = read_manifest(out) if out.is_dir() else None
+    if old is not None:
+        refusal = _describe(out, old, manifest)
+        if resume and refusal.state != "other":
+            remove_leftovers(out, old)
+            return stored(out, old)
+        if not overwrite:
+            raise refusal
+        remove(out, old)
+    for name in [MANIFEST] + manifest.files():
+        if (out / name).exists():
+            raise InputError(f"{out / name} exists and was not written by this campaign run (no {MANIFEST} lists "
+                             "it); move it away or choose another directory")
+    for sub in SUBDIRS:
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    _write_json(out / MANIFEST, manifest.as_dict())
+    return {}
+
+
+def write_summary(out: str | Path, manifest: Manifest, records: list[dict]) -> list[Path]:
+    """measurements.csv (one row per measurement and fundamental) and results.json, in
+    matrix order, from the stored results."""
+    out = Path(out)
+    records = sorted(records, key=lambda r: r["index"])
+    rows = [row for r in records for row in r["rows"]]
+    buf = io.StringIO()
+    if rows:
+        writer = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+    doc = {"campaign": manifest.campaign, "fingerprint": manifest.fingerprint, "points": manifest.points,
+           "shard": list(manifest.shard), "measurements": [r["measurement"] for r in records]}
+    write_atomic(out / SUMMARY[0], lambda fh: fh.write(buf.getvalue().encode()), overwrite=True)
+    _write_json(out / SUMMARY[1], doc)
+    return [out / name for name in SUMMARY]
+
