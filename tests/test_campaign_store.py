@@ -266,6 +266,8 @@ def test_repro_17_results_json_means_every_frf_is_there_and_merge_checks_them(tm
     assert len(json.loads((out / "results.json").read_text())["measurements"]) == 6
     assert len(list((out / "frf").glob("*.uff"))) == 6
     assert run("campaign", "merge", out, "-o", tmp_path / "KM")[0] == 0
+    code, _, err = run("campaign", "merge", out, "-o", out, "--force")
+    assert code == 2 and "is one of the shards to merge" in err
     (tmp_path / "F").write_text("keep")
     assert run("campaign", "merge", out, "-o", tmp_path / "F")[2].endswith(" exists and is not a directory\n")
     assert_same_results(tmp_path / "KM", reference)
@@ -378,3 +380,13 @@ def test_an_interrupted_demo_says_so_in_one_line(tmp_path, monkeypatch):
     assert len(points(out)) == 1 and not (out / "report.html").exists()
     code, _, err = run("demo", "--quick", "-o", out)
     assert code == 2 and "unfinished run of campaign 'setup 1 on the twin (quick)': 1 of 4" in err and "--force" in err
+
+
+def test_force_checks_the_new_runs_files_before_removing_the_old_ones(tmp_path, reference):
+    copy = tmp_path / "copy"
+    shutil.copytree(reference, copy)
+    (copy / "points" / "00007.json").write_text("mine")          # campaign_20 would write it; no manifest lists it
+    before = {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}
+    code, _, err = run("campaign", "run", small(tmp_path, "campaign_20.toml"), "-o", copy, "--force")
+    assert code == 2 and f"{copy / 'points' / '00007.json'} exists and was not written by this campaign run" in err
+    assert before == {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}

@@ -9,7 +9,7 @@ import time
 class Progress:
     """Callable ``progress(done, total)`` drawing ``label [#####.....]  45 %  12.3 s``."""
 
-    def __init__(self, label: str, stream=None, width: int = 30, enabled: bool | None = None) -> None:
+    def __init__(self, label: str, *, stream=None, width: int = 30, enabled: bool | None = None) -> None:
         self.label = label
         self.stream = stream or sys.stderr
         self.width = width

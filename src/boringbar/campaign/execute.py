@@ -197,6 +197,8 @@ def merge_results(directories: list[str | Path], out_dir: str | Path, *, overwri
     results name them), and the shards must come from one campaign (same fingerprint) and
     together hold every measurement once."""
     shards = []
+    if any(Path(d).resolve() == Path(out_dir).resolve() for d in directories):
+        raise InputError(f"{out_dir} is one of the shards to merge; merge into another directory")
     for d in map(Path, directories):
         found = store.read_manifest(d) if d.is_dir() else None
         if found is None:

@@ -198,7 +198,11 @@ def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str
     path = out / manifest.frf[index]
     if not path.is_file():
         return None, f"its FRF file {manifest.frf[index]} is missing"
-    if _digest(path) != expected:
+    try:
+        found = _digest(path)
+    except OSError as exc:
+        return None, f"its FRF file {manifest.frf[index]} is unreadable ({exc.strerror})"
+    if found != expected:
         return None, f"its FRF file {manifest.frf[index]} does not match its result (size or SHA-256)"
     return record, ""
 
@@ -285,11 +289,13 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
             return stored(out, old)
         if not overwrite:
             raise refusal
-        remove(out, old)
+    ours = set(old.files()) | {MANIFEST} if old is not None else set()
     for name in [MANIFEST] + manifest.files():
-        if (out / name).exists():
+        if name not in ours and (out / name).exists():
             raise InputError(f"{out / name} exists and was not written by this campaign run (no {MANIFEST} lists "
                              "it); move it away or choose another directory")
+    if old is not None:
+        remove(out, old)
     for sub in SUBDIRS:
         (out / sub).mkdir(parents=True, exist_ok=True)
     _write_json(out / MANIFEST, manifest.as_dict())
