@@ -150,9 +150,11 @@ def test_killed_campaign_resumes_to_identical_results_recomputing_nothing(tmp_pa
     assert code == 2 and str(out) in err and "incomplete" in err and not (tmp_path / "merged").exists()
 
     ran = counting(monkeypatch)
-    code, _, err = run("campaign", "run", config, "-o", out, "--resume", "--workers", 1)
+    code, printed, err = run("campaign", "run", config, "-o", out, "--resume", "--workers", 1)
     assert code == 0, err
     assert sorted(ran) == sorted(set(range(6)) - set(done))     # nothing finished measured again
+    assert printed.endswith(f"6 measurements in {out} ({6 - len(done)} measured now, {len(done)} from an earlier "
+                            "run)\n")
     assert_same_results(out, reference)
 
     ran.clear()

@@ -413,7 +413,13 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         raise InputError("campaign run takes one campaign file")
     campaign = load_campaign(args.inputs[0])
     shard = parse_shard(args.shard)
-    progress = Progress(f"campaign {campaign.name}")
+    bar = Progress(f"campaign {campaign.name}")
+    measured = []
+
+    def progress(done: int, total: int) -> None:
+        measured.append(done)
+        bar(done, total)
+
     workers = args.workers or available_cpus()
     try:
         records = run_campaign(campaign, args.output, shard=shard, workers=workers, resume=args.resume,
@@ -421,7 +427,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     except ExistingRun as exc:
         raise InputError(f"{exc}; {_RUN_HINTS[exc.state]}") from None
     except KeyboardInterrupt:
-        progress.close()
+        bar.close()
         found = read_manifest(args.output)
         kept = f"{len(stored(args.output, found))} of {len(found.indices)}" if found else "no"
         print(f"boringbar: interrupted: {kept} measurements kept in {args.output}; run the same command with "
@@ -431,7 +437,8 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         print(json.dumps({"measurements": [r["measurement"] for r in records]}, indent=1))
         return 0
     _print_campaign([row for r in records for row in r["rows"]])
-    print(f"{len(records)} measurements in {args.output}")
+    print(f"{len(records)} measurements in {args.output} ({len(measured)} measured now, "
+          f"{len(records) - len(measured)} from an earlier run)")
     return 0
 
 
