@@ -9,7 +9,7 @@ import time
 class Progress:
     """Callable ``progress(done, total)`` drawing ``label [#####.....]  45 %  12.3 s``."""
 
-    def __init__(self, label: str, stream=None, width: int = 30, enabled: bool | None = None) -> None:
+    def __init__(self, label: str, *, stream=None, width: int = 30, enabled: bool | None = None) -> None:
         self.label = label
         self.stream = stream or sys.stderr
         self.width = width
@@ -30,3 +30,10 @@ class Progress:
         if done >= total:
             self.stream.write("\n")
         self.stream.flush()
+
+    def close(self) -> None:
+        """End the line of a bar left unfinished (by an interruption), so that a message can follow."""
+        if self.enabled and 0 <= self._last < 100:
+            self.stream.write("\n")
+            self.stream.flush()
+            self._last = 100
