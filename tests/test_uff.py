@@ -178,7 +178,7 @@ def test_nan_is_refused_not_written_as_zero(tmp_path, time_data):
 def test_malformed_files_are_named(tmp_path):
     path = tmp_path / "bad.uff"
     path.write_text("    -1\n    58\nid\nid\nid\nid\nid\n    1   garbage\n")
-    with pytest.raises(InputError, match=r"bad.uff: dataset at byte 7: .*(record 6|header lines)"):
+    with pytest.raises(InputError, match=r"bad.uff: record 1 \(dataset 58 at byte 7\): .*(record 6|header lines)"):
         read_uff(path)
     with pytest.raises(InputError, match="cannot read"):
         read_uff(tmp_path / "missing.uff")

@@ -17,7 +17,7 @@ ordinate (numerator), denominator and z-axis data characteristics (specific data
 
 from __future__ import annotations
 
-import re
+import os
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
@@ -30,13 +30,14 @@ import numpy as np
 from ..errors import InputError
 from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData
 from .atomic import write_atomic
+from .uff_blocks import BadToken, end_after, find_end, parse_ascii, read_ascii_block
 
 FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: "cross spectrum", 4: "frf",
                   5: "transmissibility", 6: "coherence", 9: "psd", 21: "partial coherence",
                   26: "multiple coherence"}
 _ORDINATE = {2: (False, False), 4: (False, True), 5: (True, False), 6: (True, True)}  # (complex, double)
-_TOUCHING = re.compile(rb"\d[+-]")
-_FLOAT = re.compile(rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][-+]?\d+)?")
+_ORDINATE_CODE = {v: k for k, v in _ORDINATE.items()}
+_ORDINATE_NAMES = {2: "real single", 4: "real double", 5: "complex single", 6: "complex double"}
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,13 @@ class Function58:
     _values: np.ndarray | None = field(default=None, compare=False, repr=False)
     _lazy: _BinaryData | None = field(default=None, compare=False, repr=False)
     source: str = field(default="", compare=False)
+    record: int = field(default=0, compare=False)    # 1-based number among the file's 58 records
+    offset: int = field(default=0, compare=False)    # byte offset of the record's dataset-number line
+
+    @property
+    def dofs(self) -> str:
+        """"RESPONSE/REFERENCE" (just the response if there is no reference), for messages."""
+        return self.response.label + ("" if self.reference == Dof(0, 0) else f"/{self.reference.label}")
 
     @property
     def even(self) -> bool:
@@ -187,11 +195,16 @@ def _parse_header(lines: list[str], where: str, binary: bool) -> dict:
         x0, dx, z_value = (float(r7[i].replace("D", "E")) for i in (3, 4, 5))
     except ValueError:
         tokens = lines[6].split()
-        if len(tokens) < 5:
+        try:
+            if len(tokens) < 5:
+                raise ValueError
+            ord_type, n_points, spacing = (int(t) for t in tokens[:3])
+            x0, dx = (float(t.replace("D", "E")) for t in tokens[3:5])
+            z_value = float(tokens[5].replace("D", "E")) if len(tokens) > 5 else 0.0
+        except ValueError:
             raise InputError(f"{where}: malformed record 7 (data form) {lines[6].strip()!r}") from None
-        ord_type, n_points, spacing = (int(t) for t in tokens[:3])
-        x0, dx = (float(t.replace("D", "E")) for t in tokens[3:5])
-        z_value = float(tokens[5].replace("D", "E")) if len(tokens) > 5 else 0.0
+    if not (np.isfinite(x0) and np.isfinite(dx)):
+        raise InputError(f"{where}: record 7 (data form) gives abscissa start {x0} and increment {dx}")
     dx = _restore_increment(dx, r7[4] if len(r7) > 4 else "")
     if ord_type not in _ORDINATE:
         raise InputError(f"{where}: ordinate data type {ord_type} unknown (2, 4, 5 or 6 expected)")
@@ -201,7 +214,7 @@ def _parse_header(lines: list[str], where: str, binary: bool) -> dict:
     return dict(
         func_type=func_type, func_id=func_id, version=version, load_case=load_case,
         response_entity=r6[4].strip() or "NONE", reference_entity=r6[7].strip() or "NONE",
-        response=_dof(rsp_node, rsp_dir, where), reference=_dof(ref_node, ref_dir, where),
+        response=_dof(rsp_node, rsp_dir, where, "response"), reference=_dof(ref_node, ref_dir, where, "reference"),
         n_points=n_points, x0=x0, dx=dx, z_value=z_value, is_complex=is_complex, double=double,
         abscissa=_axis(lines[7], where), ordinate=_axis(lines[8], where), denominator=_axis(lines[9], where),
         z_axis=_axis(lines[10], where), ids=ids, binary=binary, _even=spacing == 1,
@@ -216,67 +229,187 @@ def _restore_increment(dx: float, text: str) -> float:
     if not dx > 0 or len(mantissa.lstrip("0")) > 6:
         return dx
     inverse = 1.0 / dx
+    if not np.isfinite(inverse):
+        return dx
     whole = round(inverse)
     return 1.0 / whole if whole >= 1 and abs(inverse - whole) <= 1e-5 * inverse else dx
 
 
-def _dof(node: int, direction: int, where: str) -> Dof:
+def _dof(node: int, direction: int, where: str, role: str) -> Dof:
+    if not -6 <= direction <= 6:
+        raise InputError(f"{where}: {role} direction code {direction} is not a UFF direction (-6..6)")
+    if node < 0:
+        if direction != 0:
+            raise InputError(f"{where}: {role} node {node} is negative")
+        node = 0   # some writers put -1 for "no reference"
+    return Dof(node, direction)
+
+
+class _Notes:
+    """Misstatements a file's records share, warned once per file."""
+
+    def __init__(self) -> None:
+        self.kinds: dict[str, list[str]] = {}
+
+    def add(self, kind: str, detail: str) -> None:
+        self.kinds.setdefault(kind, []).append(detail)
+
+    def warn(self, path: Path) -> None:
+        if not self.kinds:
+            return
+        parts = []
+        for kind, details in self.kinds.items():
+            more = f" (and {len(details) - 1} more records)" if len(details) > 1 else ""
+            parts.append(f"{details[0]}{more}: {kind}")
+        warnings.warn(f"{path}: " + "; ".join(parts), stacklevel=3)
+
+
+def _line_number(path: Path, offset: int) -> int:
+    """1-based number of the file line that starts at byte ``offset``."""
+    count = 0
+    with open(path, "rb") as fh:
+        while offset > 0:
+            chunk = fh.read(min(offset, 1 << 20))
+            if not chunk:
+                break
+            count += chunk.count(b"\n")
+            offset -= len(chunk)
+    return count + 1
+
+
+def _points(header: dict) -> tuple[int, int]:
+    """(numbers per point, numbers in the record): 1 or 2 per ordinate, plus the abscissa if uneven."""
+    per = (2 if header["is_complex"] else 1) + (0 if header["_even"] else 1)
+    return per, per * header["n_points"]
+
+
+def _ascii_record(fh: BinaryIO, path: Path, where: str, notes: _Notes, **ids) -> Function58:
+    lines = [_text(fh.readline()) for _ in range(11)]
+    header = _parse_header(lines, where, False)
+    body_start = fh.tell()
+    body, ended = read_ascii_block(fh)
     try:
-        return Dof(max(node, 0), direction if -6 <= direction <= 6 else 0)
-    except InputError as exc:
-        raise InputError(f"{where}: {exc}") from None
-
-
-def _parse_ascii_values(text: bytes, where: str) -> np.ndarray:
-    if not _TOUCHING.search(text.replace(b"E-", b"").replace(b"E+", b"").replace(b"e-", b"").replace(b"e+", b"")
-                            .replace(b"D-", b"").replace(b"D+", b"")):
-        try:
-            return np.array(text.replace(b"D", b"E").replace(b"d", b"e").split(), dtype=float)
-        except ValueError:
-            pass
-    tokens = _FLOAT.findall(text)
-    try:
-        return np.array([t.replace(b"D", b"E").replace(b"d", b"e") for t in tokens], dtype=float)
-    except ValueError:
-        raise InputError(f"{where}: data values are not numbers") from None
-
-
-def _finish(header: dict, path: Path, where: str, values: np.ndarray | None, lazy: _BinaryData | None) -> Function58:
-    even = header.pop("_even")
-    n, cplx = header["n_points"], header["is_complex"]
-    per = (2 if cplx else 1) + (0 if even else 1)
-    if values is not None:
-        if values.size < per * n:
-            if values.size < per:
-                raise InputError(f"{where}: no data values for {n} points")
-            warnings.warn(f"{where}: record declares {n} points but holds {values.size // per}; "
-                          f"the file is truncated, reading {values.size // per}", stacklevel=3)
-            n = header["n_points"] = values.size // per
+        parsed = parse_ascii(body)
+    except BadToken as bad:
+        line = _line_number(path, body_start) + bad.line
+        raise InputError(f"{where}: line {line}: {bad.token.decode('latin-1')[:40]!r} is not a number") from None
+    values = parsed.values
+    if not ended and not parsed.complete:
+        last = body.split()[-1].decode("latin-1")[:40]
+        line = _line_number(path, body_start) + body.count(b"\n")
+        raise InputError(f"{where}: the file ends inside the data, line {line} ({last!r} may be cut): it is truncated")
+    per, need = _points(header)
+    n = header["n_points"]
+    if values.size > need:
+        padding = values.size - need < parsed.last_line_count and not values[need:].any()
+        if not padding:   # zeros that fill the last line are padding; anything else is not ours to drop
+            raise InputError(f"{where}: record declares {n} points ({need} numbers) but holds {values.size}")
+        values = values[:need]
+    elif values.size < need:
+        if values.size < per:
+            raise InputError(f"{where}: no data values for {n} points")
+        held = values.size // per
+        notes.add("fewer points than declared; reading those there are",
+                  f"record {ids['record']} declares {n} points but holds {held}")
+        header["n_points"] = n = held
         values = values[: per * n]
-        if even:
-            vals = values[0::2] + 1j * values[1::2] if cplx else values
-            return Function58(**header, _values=vals, source=str(path))
-        pts = values.reshape(n, per)
-        vals = pts[:, 1] + 1j * pts[:, 2] if cplx else pts[:, 1]
-        return Function58(**header, abscissa_values=pts[:, 0].copy(), _values=vals, source=str(path))
-    if lazy.count < per * n:
-        raise InputError(f"{where}: binary block holds {lazy.count} values for {n} points (need {per * n})")
-    func = Function58(**header, _lazy=lazy, source=str(path))
+    if not ended:
+        notes.add("no end marker at the end of the file", f"record {ids['record']}")
+    even = header.pop("_even")
+    if even:
+        vals = values[0::2] + 1j * values[1::2] if header["is_complex"] else values
+        return Function58(**header, _values=vals, source=str(path), **ids)
+    pts = values.reshape(n, per)
+    vals = pts[:, 1] + 1j * pts[:, 2] if header["is_complex"] else pts[:, 1]
+    return Function58(**header, abscissa_values=pts[:, 0].copy(), _values=vals, source=str(path), **ids)
+
+
+def _binary_record(fh: BinaryIO, ident: bytes, path: Path, where: str, size: int, notes: _Notes,
+                   **ids) -> Function58:
+    """A 58b record: the data type and point count fix the block, the end marker confirms it."""
+    head = _fields(ident.decode("latin-1").rstrip("\r\n"), [6, 1, 6, 6, 12, 12, 6, 6, 12, 12])
+    try:
+        order, fmt, n_ascii, n_bytes = int(head[2]), int(head[3]), int(head[4]), int(head[5])
+    except ValueError:
+        raise InputError(f"{where}: malformed 58b identifier line {ident.strip()!r}") from None
+    if fmt not in (0, 2):
+        raise InputError(f"{where}: floating-point format {fmt} not supported (2 = IEEE 754)")
+    if not 11 <= n_ascii <= 64:
+        raise InputError(f"{where}: the 58b identifier line announces {n_ascii} header lines (11 expected)")
+    lines = [_text(fh.readline()) for _ in range(n_ascii)]
+    header = _parse_header(lines, where, True)
+    offset = fh.tell()
+    per, count = _points(header)
+    n, ord_type = header["n_points"], _ORDINATE_CODE[(header["is_complex"], header["double"])]
+    item = 8 if header["double"] else 4
+    kind = f"{n} {_ORDINATE_NAMES[ord_type]} points"
+    need = count * item
+    candidates = [(need, item), (n_bytes, item)] + ([(count * 8, 8)] if item == 4 else [])
+    for block, width in candidates:
+        if block < 0 or offset + block > size:
+            continue
+        end = end_after(fh, offset + block, size)
+        if end is not None:
+            break
+    else:
+        if offset + need > size:
+            raise InputError(f"{where}: the file ends inside the binary data ({size - offset} of the {need} bytes "
+                             f"of {kind}): it is truncated")
+        found = find_end(fh, offset, min(size, offset + max(need, n_bytes, 8 * count) + 65536))
+        if found is None:
+            raise InputError(f"{where}: no end marker after the {need} bytes of {kind} (header says {n_bytes} bytes)")
+        raise InputError(f"{where}: {found} bytes of binary data before the end marker, but {kind} need {need} "
+                         f"(header says {n_bytes})")
+    if block != need and width == item:
+        held = block // item
+        raise InputError(f"{where}: binary block holds {held} values for {n} points (need {count})"
+                         if block < need else f"{where}: binary block of {block} bytes holds more than the {need} "
+                                              f"bytes of {kind}")
+    if width != item:
+        notes.add("a single-precision data type over double-precision values (as pyuff writes); read as doubles",
+                  f"record {ids['record']}: {kind} in {block} bytes")
+    elif n_bytes != need:
+        notes.add("58b byte count misstated; read by data type and point count, which the end marker confirms",
+                  f"record {ids['record']}: header says {n_bytes} bytes, its {kind} take {need}")
+    if end == size and not _ends_with_marker(fh, end):
+        notes.add("no end marker at the end of the file", f"record {ids['record']}")
+    fh.seek(end)
+    dtype = np.dtype((">" if order == 2 else "<") + ("f8" if width == 8 else "f4"))
+    header["double"] = header["double"] or width == 8
+    lazy = _BinaryData(path, offset, count, dtype)
+    even = header.pop("_even")
+    func = Function58(**header, _lazy=lazy, source=str(path), **ids)
     if not even:
-        raw = lazy.read(0, per * n).astype(float).reshape(n, per)
+        raw = lazy.read(0, count).astype(float).reshape(n, per)
         func = replace(func, abscissa_values=raw[:, 0].copy())
     return func
 
 
+def _ends_with_marker(fh: BinaryIO, end: int) -> bool:
+    fh.seek(max(0, end - 96))
+    return fh.read(96).rstrip().endswith(b"-1")
+
+
 def read_uff(path: str | Path) -> list[Function58]:
-    """All dataset-58 records of a UFF file (ASCII and binary), in file order."""
+    """All dataset-58 records of a UFF file (ASCII and binary), in file order.
+
+    Misstatements that leave no doubt about the data (a 58b byte count that disagrees with
+    the data type and point count while the end marker is where these put it; doubles under
+    a single-precision type; fewer points than declared; no final end marker) are read
+    with one warning per file.  Anything that would shift, scale, drop or merge data is
+    an :class:`InputError` naming the file and the record: a token that is not a number,
+    more numbers than declared (zeros padding the last line excepted), a file cut inside a
+    number or inside a binary block, a direction code outside -6..6.
+    """
     path = Path(path)
     try:
         fh = open(path, "rb")
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     functions: list[Function58] = []
+    notes = _Notes()
     with fh:
+        size = os.fstat(fh.fileno()).st_size
         while True:
             line = fh.readline()
             if not line:
@@ -287,37 +420,16 @@ def read_uff(path: str | Path) -> list[Function58]:
             ident = fh.readline()
             if not ident:
                 break
-            where = f"{path}: dataset at byte {start}"
-            number = ident[:6].strip()
-            if number != b"58":
+            if ident[:6].strip() != b"58":
                 _skip_to_end(fh)
                 continue
-            binary = ident[6:7].lower() == b"b"
-            if binary:
-                head = _fields(ident.decode("latin-1").rstrip("\r\n"), [6, 1, 6, 6, 12, 12, 6, 6, 12, 12])
-                try:
-                    order, fmt, n_ascii, n_bytes = int(head[2]), int(head[3]), int(head[4]), int(head[5])
-                except ValueError:
-                    raise InputError(f"{where}: malformed 58b identifier line {ident.strip()!r}") from None
-                if fmt not in (0, 2):
-                    raise InputError(f"{where}: floating-point format {fmt} not supported (2 = IEEE 754)")
-                lines = [_text(fh.readline()) for _ in range(n_ascii)]
-                header = _parse_header(lines, where, True)
-                single = not header["double"]
-                dtype = np.dtype(("<" if order != 2 else ">") + ("f4" if single else "f8"))
-                offset = fh.tell()
-                size = path.stat().st_size
-                if offset + n_bytes > size:
-                    raise InputError(f"{where}: binary block of {n_bytes} bytes runs past the end of the file")
-                lazy = _BinaryData(path, offset, n_bytes // dtype.itemsize, dtype)
-                fh.seek(n_bytes, 1)
-                functions.append(_finish(header, path, where, None, lazy))
-                _skip_to_end(fh)
+            ids = {"record": len(functions) + 1, "offset": start}
+            where = f"{path}: record {ids['record']} (dataset 58 at byte {start})"
+            if ident[6:7].lower() == b"b":
+                functions.append(_binary_record(fh, ident, path, where, size, notes, **ids))
             else:
-                lines = [_text(fh.readline()) for _ in range(11)]
-                header = _parse_header(lines, where, False)
-                body = _read_to_end(fh)
-                functions.append(_finish(header, path, where, _parse_ascii_values(body, where), None))
+                functions.append(_ascii_record(fh, path, where, notes, **ids))
+    notes.warn(path)
     return functions
 
 
@@ -334,15 +446,6 @@ def _skip_to_end(fh: BinaryIO) -> None:
         line = fh.readline()
         if not line or line.strip() == b"-1":
             return
-
-
-def _read_to_end(fh: BinaryIO) -> bytes:
-    chunks = []
-    while True:
-        line = fh.readline()
-        if not line or line.strip() == b"-1":
-            return b"".join(chunks)
-        chunks.append(line)
 
 
 # ----------------------------------------------------------------------------- time data
@@ -397,7 +500,16 @@ class UffTimeSource:
         return tuple(f.ordinate.units for f in self.functions)
 
     def read(self, start: int, stop: int) -> np.ndarray:
-        return np.vstack([f.read(start, stop) for f in self.functions])
+        """Samples [start, stop) of every channel, (channels, n); non-finite samples are refused."""
+        block = np.vstack([f.read(start, stop) for f in self.functions])
+        bad = ~np.isfinite(block)
+        if bad.any():
+            c, i = np.argwhere(bad)[0]
+            f = self.functions[c]
+            k = max(0, start) + int(i)
+            raise InputError(f"{self.path}: record {f.record} (time, {f.dofs}): sample {k} (t = {f.x0 + k * f.dx:g} s) "
+                             f"is {block[c, i]}")
+        return block
 
     def load(self) -> TimeData:
         """Everything in memory as :class:`TimeData`."""
@@ -491,17 +603,23 @@ def _axis_line(a: AxisInfo) -> str:
                                            a.label[:20], a.units[:20])
 
 
-def _encode_values(func: Function58, binary: bool, double: bool) -> bytes:
+def _encode_values(func: Function58, binary: bool, double: bool, where: str) -> bytes:
     vals = func.values
     if func.is_complex:
         flat = np.ascontiguousarray(vals, dtype=np.complex128).view(np.float64)
     else:
         if np.iscomplexobj(vals):
-            raise InputError(f"record {func.response.label}: complex values in a real function")
+            raise InputError(f"{where}: complex values in a real function")
         flat = np.asarray(vals, dtype=np.float64)
-    if not np.all(np.isfinite(flat)):
-        raise InputError(f"record {func.response.label}/{func.reference.label}: NaN or infinite values cannot be "
-                         f"written to UFF (they would read back as numbers)")
+    finite = np.isfinite(vals)
+    if not finite.all():
+        k = int(np.argmin(finite))
+        raise InputError(f"{where}: {vals.size - int(finite.sum())} NaN or infinite value(s), the first at "
+                         f"{func.x[k]:g} {func.abscissa.units}; UFF cannot hold them (a reader would take them as "
+                         f"numbers)")
+    big = np.abs(flat).max(initial=0.0)
+    if not double and big > np.finfo(np.float32).max:
+        raise InputError(f"{where}: value {big:.4g} exceeds single precision; write it in double precision")
     if binary:
         return flat.astype("<f8" if double else "<f4").tobytes()
     per_line, fmt = (4, "%20.12E") if double else (6, "%13.5E")
@@ -513,11 +631,11 @@ def _encode_values(func: Function58, binary: bool, double: bool) -> bytes:
     return body.encode("ascii")
 
 
-def _encode(func: Function58, binary: bool, double: bool) -> bytes:
+def _encode(func: Function58, binary: bool, double: bool, where: str) -> bytes:
     if not func.even:
-        raise InputError(f"record {func.response.label}: writing uneven abscissa is not supported")
-    ord_type = {(False, False): 2, (False, True): 4, (True, False): 5, (True, True): 6}[(func.is_complex, double)]
-    data = _encode_values(func, binary, double)
+        raise InputError(f"{where}: writing uneven abscissa is not supported")
+    ord_type = _ORDINATE_CODE[(func.is_complex, double)]
+    data = _encode_values(func, binary, double, where)
     head = []
     if binary:
         head.append("%6i\n%6ib%6i%6i%12i%12i%6i%6i%12i%12i\n" % (-1, 58, 1, 2, 11, len(data), 0, 0, 0, 0))
@@ -532,19 +650,21 @@ def _encode(func: Function58, binary: bool, double: bool) -> bytes:
     return "".join(head).encode("utf-8") + data + b"%6i\n" % -1
 
 
-def write_uff(path: str | Path, functions: Iterable[Function58], binary: bool = True, double: bool = True,
+def write_uff(path: str | Path, functions: Iterable[Function58], *, binary: bool = True, double: bool = True,
               overwrite: bool = False) -> Path:
     """Write dataset-58 records (58b binary by default, double precision).
 
     ``functions`` may be a generator: records are encoded one at a time, so a file far
-    larger than memory can be written.
+    larger than memory can be written.  A record that cannot be written (NaN, a value
+    beyond single precision) is an :class:`InputError` naming the file and the record's
+    DOFs, and leaves no file behind.
     """
 
     def write(fh: BinaryIO) -> None:
         count = 0
         for func in functions:
-            fh.write(_encode(func, binary, double))
             count += 1
+            fh.write(_encode(func, binary, double, f"{path}: record {count} ({func.kind}, {func.dofs})"))
         if count == 0:
             raise InputError(f"{path}: nothing to write")
 
@@ -554,7 +674,9 @@ def write_uff(path: str | Path, functions: Iterable[Function58], binary: bool = 
 def read_frf(path: str | Path) -> FRF:
     """The FRF records (function type 4) of a UFF file as one (F, P, Q) set.
 
-    Every (response, reference) pair must be present once, on one frequency axis.
+    Every (response, reference) pair must be present once, on one frequency axis, with
+    the same response and reference quantities and finite values; anything else is an
+    :class:`InputError` naming the file and the records.
     """
     funcs = [f for f in read_uff(path) if f.func_type == 4]
     if not funcs:
@@ -563,16 +685,31 @@ def read_frf(path: str | Path) -> FRF:
     references = list(dict.fromkeys(f.reference for f in funcs))
     first = funcs[0]
     x = first.x
-    h = np.full((x.size, len(responses), len(references)), np.nan, dtype=complex)
+    quantities = (first.ordinate.quantity, first.denominator.quantity)
+    h = np.empty((x.size, len(responses), len(references)), dtype=complex)
+    seen: dict[tuple[Dof, Dof], Function58] = {}
     for f in funcs:
+        name = f"record {f.record} (FRF {f.response.label}/{f.reference.label})"
+        earlier = seen.setdefault((f.response, f.reference), f)
+        if earlier is not f:
+            raise InputError(f"{path}: records {earlier.record} (byte {earlier.offset}) and {f.record} (byte "
+                             f"{f.offset}) are both the FRF {f.response.label}/{f.reference.label}")
+        if (f.ordinate.quantity, f.denominator.quantity) != quantities:
+            raise InputError(f"{path}: {name} is {f.ordinate.quantity}/{f.denominator.quantity}, record "
+                             f"{first.record} {quantities[0]}/{quantities[1]}")
         if f.n_points != first.n_points or not np.allclose(f.x, x, rtol=1e-9, atol=1e-9):
-            raise InputError(f"{path}: FRF {f.response.label}/{f.reference.label} has another frequency axis")
-        h[:, responses.index(f.response), references.index(f.reference)] = f.values
-    missing = np.argwhere(np.isnan(h[0]))
-    if missing.size:
-        p, q = missing[0]
-        raise InputError(f"{path}: no FRF for response {responses[p].label} and reference {references[q].label}")
-    numerator, denominator = first.ordinate.quantity, first.denominator.quantity
+            raise InputError(f"{path}: {name} has another frequency axis than record {first.record}")
+        values = f.values
+        finite = np.isfinite(values)
+        if not finite.all():
+            k = int(np.argmin(finite))
+            raise InputError(f"{path}: {name} is {values[k]} at {x[k]:g} Hz")
+        h[:, responses.index(f.response), references.index(f.reference)] = values
+    for rsp in responses:
+        for ref in references:
+            if (rsp, ref) not in seen:
+                raise InputError(f"{path}: no FRF for response {rsp.label} and reference {ref.label}")
+    numerator, denominator = quantities
     kind = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}.get(numerator, "general")
     if denominator != "force":
         kind = "general"
