@@ -1,5 +1,9 @@
 """UFF 58 / 58b: round trips with pyuff, files other programs wrote, and bad input."""
 
+import re
+import warnings
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,6 +13,7 @@ from boringbar.errors import InputError
 from boringbar.io.uff import (
     coherence_functions,
     frf_functions,
+    read_frf,
     read_time,
     read_time_records,
     read_uff,
@@ -17,13 +22,11 @@ from boringbar.io.uff import (
 )
 from boringbar.types import FRF, Dof, TimeData
 
-@pytest.fixture
-def peer(peer_data):
-    def path(name):
-        full = peer_data / "pyuff" / name
-        assert full.exists(), f"peer file {full} missing"
-        return full
-    return path
+PEER = Path(__file__).parent / "data" / "pyuff"   # files pyuff's repository holds (tests/data/README.md)
+
+
+def peer(name: str) -> Path:
+    return PEER / name
 
 
 @pytest.fixture
@@ -96,25 +99,26 @@ def test_reads_what_pyuff_writes(tmp_path, time_data, binary):
     np.testing.assert_allclose(back.data, time_data.data, rtol=tol, atol=tol)
 
 
-def test_peer_ascii_and_binary_58_are_the_same_signal(peer):
-    ascii_ = read_time(peer("Sample_UFF58_ascii.uff")).load()
-    binary = read_time(peer("Sample_UFF58b_bin.uff")).load()
-    assert ascii_.n_samples == binary.n_samples == 79292
+def test_peer_ascii_and_binary_58_are_the_same_signal():
+    ascii_ = read_time(peer("Sample_UFF58_ascii_short.uff")).load()
+    binary = read_time(peer("Sample_UFF58b_bin_short.uff")).load()
+    assert ascii_.n_samples == binary.n_samples == 1200
     assert ascii_.quantities == ("sound pressure",)
     assert 1 / ascii_.dt == pytest.approx(65536)
     np.testing.assert_allclose(ascii_.data, binary.data, rtol=5e-6, atol=1e-8)  # ASCII keeps 6 digits
     # pyuff agrees on the binary file
-    s = pyuff.UFF(str(peer("Sample_UFF58b_bin.uff"))).read_sets(0)
+    s = pyuff.UFF(str(peer("Sample_UFF58b_bin_short.uff"))).read_sets(0)
     np.testing.assert_array_equal(binary.data[0], s["data"])
 
 
-def test_peer_binary_file_pyuff_once_could_not_read(peer):
-    src = read_time(peer("MPSTD#Set001_2024_10_08_10_27_07.uff"))
-    assert len(src.dofs) == 4 and src.n_samples == 222400 and 1 / src.dt == pytest.approx(3200)
+def test_peer_binary_file_pyuff_once_could_not_read():
+    """CR/LF between the data and the end marker (Simcenter TestLab; pyuff issues 61 and 88)."""
+    src = read_time(peer("MPSTD_short.uff"))
+    assert len(src.dofs) == 4 and src.n_samples == 1200 and 1 / src.dt == pytest.approx(3200)
     assert src.dofs[0] == Dof(1, 3) and src.quantities == ("acceleration",) * 4
     part = src.read(1000, 1010)
     np.testing.assert_array_equal(part, src.load().data[:, 1000:1010])
-    sets = pyuff.UFF(str(peer("MPSTD#Set001_2024_10_08_10_27_07.uff"))).read_sets()
+    sets = pyuff.UFF(str(peer("MPSTD_short.uff"))).read_sets()
     np.testing.assert_array_equal(src.load().data[2], sets[2]["data"])
 
 
@@ -123,24 +127,24 @@ def test_peer_binary_file_pyuff_once_could_not_read(peer):
     ("time-history-not-all-columns-filled.uff", 13, -3.81956),
     ("non_ascii_header.uff", 6, 0.407994),
 ])
-def test_unusual_but_legal_peer_files(peer, name, n, first):
+def test_unusual_but_legal_peer_files(name, n, first):
     funcs = read_uff(peer(name))
     assert len(funcs) == 1 and funcs[0].n_points == n
     assert funcs[0].values[0] == pytest.approx(first)
 
 
-def test_units_label_in_latin1_is_kept(peer):
+def test_units_label_in_latin1_is_kept():
     funcs = read_uff(peer("non_ascii_header.uff"))
     assert "²" in funcs[0].ordinate.units
 
 
-def test_truncated_record_warns_and_reads_what_is_there(peer):
+def test_truncated_record_warns_and_reads_what_is_there():
     with pytest.warns(UserWarning, match="declares 2508876 points but holds 42"):
         funcs = read_uff(peer("dataset_milestone_in_header.uff"))
     assert funcs[0].n_points == 42 and funcs[0].reference == Dof(0, 0)
 
 
-def test_geometry_only_files_have_no_time_records(peer):
+def test_geometry_only_files_have_no_time_records():
     assert read_uff(peer("TestLab 161 164 18 15 82.uff")) == []
     with pytest.raises(InputError, match="no time records"):
         read_time(peer("mesh_Oros-modal_uff15_uff2412.uff"))
@@ -182,3 +186,229 @@ def test_malformed_files_are_named(tmp_path):
         read_uff(path)
     with pytest.raises(InputError, match="cannot read"):
         read_uff(tmp_path / "missing.uff")
+
+
+# ----------------------------------------------------------------------------- misstatements of real writers
+def _record_parts(tmp_path, func, binary=True, double=True):
+    """(13 header lines, data block, end marker) of one record written by us."""
+    path = tmp_path / f"one{binary}{double}.uff"
+    write_uff(path, [func], binary=binary, double=double, overwrite=True)
+    raw = path.read_bytes()
+    *head, rest = raw.split(b"\n", 13)
+    assert rest.endswith(b"    -1\n")
+    return [h + b"\n" for h in head], rest[:-7], b"    -1\n"
+
+
+def _set_field(line: bytes, start: int, width: int, value: int) -> bytes:
+    return line[:start] + b"%*d" % (width, value) + line[start + width:]
+
+
+@pytest.fixture
+def three_records(tmp_path, time_data):
+    """Our three binary time records, as parts to mutate, and the values they hold."""
+    return [_record_parts(tmp_path, f) for f in time_functions(time_data)], time_data
+
+
+def _assemble(tmp_path, parts, name="m.uff"):
+    path = tmp_path / name
+    path.write_bytes(b"".join(b"".join(h) + d + e for h, d, e in parts))
+    return path
+
+
+@pytest.mark.parametrize("stray", [b"\n", b"\r\n", b"\r"])
+def test_58b_line_break_before_end_marker_is_read_without_warning(tmp_path, three_records, stray):
+    """Simcenter TestLab and others put CR/LF between the data and the end marker (pyuff issues 38, 61, 88)."""
+    parts, td = three_records
+    path = _assemble(tmp_path, [(h, d, stray + e) for h, d, e in parts])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        back = read_time(path).load()
+    np.testing.assert_array_equal(back.data, td.data)
+
+
+@pytest.mark.parametrize("delta", [-8, -3, 2, 7, 8, 66000])
+def test_58b_byte_count_off_is_read_by_data_type_with_one_warning(tmp_path, three_records, delta):
+    parts, td = three_records
+    mutated = [([h[0], _set_field(h[1], 31, 12, len(d) + delta), *h[2:]], d, e) for h, d, e in parts]
+    path = _assemble(tmp_path, mutated)
+    with pytest.warns(UserWarning) as caught:
+        back = read_time(path).load()
+    assert len(caught) == 1
+    message = str(caught[0].message)
+    assert message.startswith(f"{path}: record 1: header says {8008 + delta} bytes, its 1001 real double points take "
+                              f"8008 (and 2 more records): 58b byte count misstated")
+    np.testing.assert_array_equal(back.data, td.data)
+
+
+def test_58b_single_type_over_doubles_is_read_as_doubles(tmp_path, three_records):
+    """pyuff 2.5.8 writes doubles whatever the data type, and 4 bytes per point for type 2."""
+    parts, td = three_records
+    mutated = [([h[0], _set_field(h[1], 31, 12, len(d) // 2), *h[2:8], _set_field(h[8], 0, 10, 2), *h[9:]], d, e)
+               for h, d, e in parts]
+    path = _assemble(tmp_path, mutated)
+    with pytest.warns(UserWarning, match="single-precision data type over double-precision values"):
+        back = read_time(path).load()
+    np.testing.assert_array_equal(back.data, td.data)
+
+
+def test_58b_block_that_is_not_the_declared_data_is_refused(tmp_path, three_records):
+    parts, _ = three_records
+    h, d, e = parts[1]
+    cases = [
+        (d[:-8], len(d) - 8, r"record 2 \(dataset 58 at byte \d+\): binary block holds 1000 values for 1001 points"),
+        (d[:-7], len(d) - 7, "binary block holds 1000 values for 1001 points"),   # 8008 bytes on: the next "-1"
+        (d + d[:8], len(d) + 8, "binary block of 8016 bytes holds more than the 8008 bytes of 1001 real double points"),
+        (d + b"junk", len(d), "8012 bytes of binary data before the end marker, but 1001 real double points need 8008"),
+    ]
+    for data, n_bytes, message in cases:
+        path = _assemble(tmp_path, [parts[0], ([h[0], _set_field(h[1], 31, 12, n_bytes), *h[2:]], data, e), parts[2]])
+        with pytest.raises(InputError, match=rf"{path}: .*{message}"):
+            read_uff(path)
+
+
+def test_58b_cut_inside_the_data_is_refused_and_missing_final_marker_warned(tmp_path, three_records):
+    parts, td = three_records
+    whole = _assemble(tmp_path, parts).read_bytes()
+    cut = tmp_path / "cut.uff"
+    cut.write_bytes(whole[:-100])
+    with pytest.raises(InputError, match=r"record 3 .*the file ends inside the binary data \(7915 of the 8008 bytes"):
+        read_uff(cut)
+    cut.write_bytes(whole[:-7])          # all data there, the end marker missing
+    with pytest.warns(UserWarning, match="record 3: no end marker at the end of the file"):
+        back = read_time(cut).load()
+    np.testing.assert_array_equal(back.data, td.data)
+
+
+def test_empty_dataset_before_a_record_does_not_hide_it(tmp_path, three_records):
+    """pyuff 2.5.8's write_sets(mode="overwrite") leaves "-1" twice where its first 58b record was."""
+    parts, td = three_records
+    path = tmp_path / "e.uff"
+    path.write_bytes(b"    -1\n    -1\n" + b"".join(b"".join(h) + d + e for h, d, e in parts[1:]))
+    np.testing.assert_array_equal(read_time(path).load().data, td.data[1:])
+
+
+# ----------------------------------------------------------------------------- ASCII numbers
+def _ascii_file(tmp_path, body: bytes, n: int, ord_type: int = 4, end: bytes = b"    -1\n", name="a.uff"):
+    head = ["    -1", "    58", "hand-made", "NONE", "NONE", "NONE", "NONE",
+            "%5i%10i%5i%10i %-10s%10i%4i %-10s%10i%4i" % (1, 0, 0, 0, "NONE", 1, 3, "NONE", 0, 0),
+            "%10i%10i%10i%13.5e%13.5e%13.5e" % (ord_type, n, 1, 0.0, 1e-3, 0.0)]
+    head += ["%10i%5i%5i%5i %-20s %-20s" % (k, 0, 0, 0, "NONE", "NONE") for k in (17, 12, 0, 0)]
+    path = tmp_path / name
+    path.write_bytes("\n".join(head).encode() + b"\n" + body + end)
+    return path
+
+
+def test_touching_fields_and_d_exponents_are_numbers(tmp_path):
+    body = b"-1.23456E+00-2.00000E-01 3.00000D+00\n 4.5d-1-5.E+1 .25\n"
+    assert read_uff(_ascii_file(tmp_path, body, 6))[0].values.tolist() == [-1.23456, -0.2, 3.0, 0.45, -50.0, 0.25]
+
+
+@pytest.mark.parametrize("token", [b"1.2.3", b"1.0E", b"2.5E-", b"1,5", b"0x1F", b"1_0", b"--1.0", b"1.0E+00+"])
+def test_a_token_that_is_not_a_number_is_refused_with_its_line(tmp_path, token):
+    body = b" 1.00000E+00 2.00000E+00\n 3.00000E+00 " + token + b"\n 5.00000E+00\n"
+    path = _ascii_file(tmp_path, body, 5)
+    with pytest.raises(InputError, match=rf"{path}: record 1 \(dataset 58 at byte 7\): line 15: "
+                                         rf"'{re.escape(token.decode())}' is not a number"):
+        read_uff(path)
+
+
+def test_more_numbers_than_declared_are_refused_unless_zeros_fill_the_last_line(tmp_path):
+    """Writers fill the last line of a record with zeros (pyuff issue 22); any other surplus is refused."""
+    padded = _ascii_file(tmp_path, b" 1.0 2.0 3.0\n 4.0 5.0 0.0\n", 5)
+    assert read_uff(padded)[0].values.tolist() == [1.0, 2.0, 3.0, 4.0, 5.0]
+    for body in (b" 1.0 2.0 3.0\n 4.0 5.0 6.0\n", b" 1.0 2.0 3.0\n 4.0 5.0\n 0.0\n"):
+        path = _ascii_file(tmp_path, body, 5, name="x.uff")
+        with pytest.raises(InputError, match=rf"{path}: record 1 .*declares 5 points \(5 numbers\) but holds 6"):
+            read_uff(path)
+
+
+def test_ascii_file_cut_inside_a_number_is_refused(tmp_path):
+    path = _ascii_file(tmp_path, b" 1.0 2.0 3.0\n 4.0 5.0 6.0E-0", 6, end=b"")
+    with pytest.raises(InputError, match=rf"{path}: record 1 .*ends inside the data, line 15 \('6.0E-0' may be cut\)"):
+        read_uff(path)
+    whole_lines = _ascii_file(tmp_path, b" 1.0 2.0 3.0\n 4.0 5.0 6.0E-02\n", 6, end=b"", name="w.uff")
+    with pytest.warns(UserWarning, match="record 1: no end marker at the end of the file"):
+        assert read_uff(whole_lines)[0].values[-1] == 0.06
+
+
+# ----------------------------------------------------------------------------- FRF sets and what a writer refuses
+@pytest.fixture
+def frf_set(rng):
+    f = np.arange(0, 10.5, 0.5)
+    h = rng.standard_normal((f.size, 2, 2)) + 1j * rng.standard_normal((f.size, 2, 2))
+    return FRF(f, h, (Dof(1, 3), Dof(2, -2)), (Dof(6, -2), Dof(6, -1)), "accelerance")
+
+
+def test_duplicate_frf_pair_is_refused_naming_both_records(tmp_path, frf_set):
+    funcs = frf_functions(frf_set)
+    path = write_uff(tmp_path / "d.uff", funcs + [funcs[1]])
+    with pytest.raises(InputError, match=rf"^{path}: records 2 \(byte \d+\) and 5 \(byte \d+\) are both the FRF "
+                                         r"1\+Z/6-X$"):
+        read_frf(path)
+
+
+@pytest.mark.parametrize("first", [0, 7])
+def test_non_finite_frf_value_is_refused_with_record_and_frequency(tmp_path, frf_set, first):
+    """Also a NaN at the first line: it is not a missing FRF."""
+    funcs = frf_functions(frf_set)
+    values = funcs[2].values.copy()
+    values[first] = complex(np.nan, 0.0)
+    path = tmp_path / "n.uff"
+    write_uff(path, funcs)
+    raw = bytearray(path.read_bytes())
+    at = raw.index(funcs[2].values[first].real.tobytes())     # NaN cannot be written by us: patch it in
+    raw[at:at + 8] = np.float64(np.nan).tobytes()
+    path.write_bytes(bytes(raw))
+    with pytest.raises(InputError, match=rf"^{path}: record 3 \(FRF 2-Y/6-Y\) is \(?nan.*\)? at "
+                                         rf"{frf_set.frequencies[first]:g} Hz$"):
+        read_frf(path)
+
+
+def test_missing_pair_and_mixed_quantities_are_refused(tmp_path, frf_set):
+    funcs = frf_functions(frf_set)
+    path = write_uff(tmp_path / "m.uff", funcs[:3])
+    with pytest.raises(InputError, match=rf"^{path}: no FRF for response 2-Y and reference 6-X$"):
+        read_frf(path)
+    mixed = funcs[:3] + [frf_functions(frf_set, "velocity")[3]]
+    path = write_uff(tmp_path / "q.uff", mixed)
+    with pytest.raises(InputError, match=r"record 4 \(FRF 2-Y/6-X\) is velocity/force, record 1 acceleration/force"):
+        read_frf(path)
+
+
+@pytest.mark.parametrize("code", [7, 9, -7])
+def test_direction_code_outside_uff_range_is_refused(tmp_path, time_data, code):
+    path = write_uff(tmp_path / "d.uff", time_functions(time_data))
+    raw = path.read_bytes().split(b"\n")
+    raw[7] = raw[7][:51] + b"%4i" % code + raw[7][55:]        # record 1's response direction
+    path.write_bytes(b"\n".join(raw))
+    with pytest.raises(InputError, match=rf"^{path}: record 1 \(dataset 58 at byte 7\): response direction code "
+                                         rf"{code} is not a UFF direction \(-6..6\)$"):
+        read_uff(path)
+
+
+def test_writer_refusals_name_file_and_record(tmp_path, frf_set):
+    funcs = frf_functions(frf_set)
+    bad = funcs[3].values.copy()
+    bad[4] = np.inf
+    funcs[3] = replace(funcs[3], _values=bad)
+    path = tmp_path / "w.uff"
+    with pytest.raises(InputError, match=rf"^{path}: record 4 \(frf, 2-Y/6-X\): 1 NaN or infinite value\(s\), the "
+                                         r"first at 2 Hz; UFF cannot hold them"):
+        write_uff(path, funcs)
+    big = funcs[0].values * 1e40
+    funcs = [replace(funcs[0], _values=big)]
+    with pytest.raises(InputError, match=rf"^{path}: record 1 \(frf, 1\+Z/6-Y\): value .* exceeds single precision"):
+        write_uff(path, funcs, double=False)
+    write_uff(path, funcs)                     # double precision holds it
+    assert np.array_equal(read_uff(path)[0].values, big)
+    assert [p.name for p in tmp_path.iterdir()] == ["w.uff"]
+
+
+def test_non_finite_time_sample_is_refused(tmp_path, time_data):
+    path = write_uff(tmp_path / "t.uff", time_functions(time_data))
+    raw = bytearray(path.read_bytes())
+    at = raw.index(time_data.data[1, 500].tobytes())
+    raw[at:at + 8] = np.float64(-np.inf).tobytes()
+    path.write_bytes(bytes(raw))
+    with pytest.raises(InputError, match=rf"^{path}: record 2 \(time, 6-X\): sample 500 \(t = 0.0488281 s\) is -inf$"):
+        read_time(path).load()

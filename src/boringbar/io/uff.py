@@ -418,6 +418,9 @@ def read_uff(path: str | Path) -> list[Function58]:
                 continue
             start = fh.tell()
             ident = fh.readline()
+            while ident.strip() == b"-1":   # an empty dataset ("-1" twice): the next one starts here
+                start = fh.tell()
+                ident = fh.readline()
             if not ident:
                 break
             if ident[:6].strip() != b"58":

@@ -27,9 +27,10 @@ _TOKEN = rb"(?:[-+]?" + _UNSIGNED + rb"(?:[-+]" + _UNSIGNED + rb")*|[-+]?(?:[Nn]
 _BODY = re.compile(rb"(?:\s*" + _TOKEN + rb"(?!\S))*\s*")
 _ONE = re.compile(_TOKEN)
 _TOUCHING = re.compile(rb"(?<=[0-9.])(?=[-+])")
-# the end marker: "-1" alone on a line (right-justified in I6, maybe padded to 80 columns)
-_END = re.compile(rb"(\r\n|\n|\r)?[ \t]*-1[ \t]*(?:\r\n|\n|\r|\Z)")
-_END_SEARCH = re.compile(rb"(\r\n|\n|\r)?    -1[ \t]*(?:\r\n|\n|\r|\Z)")
+# the end marker after binary data: "-1" in I6, maybe padded to 80 columns, maybe after a line break
+_END = re.compile(rb"(\r\n|\n|\r)?    -1[ \t]*(?:\r\n|\n|\r|\Z)")
+# a dataset-number line ("    58b     1 ..."): found right after a marker, that marker started a dataset
+_DATASET_NUMBER = re.compile(rb" {0,5}\d{1,6}b?(?:[ \t\r\n]|\Z)")
 
 
 class BadToken(ValueError):
@@ -85,13 +86,16 @@ def read_ascii_block(fh: BinaryIO) -> tuple[bytes, bool]:
 
 def end_after(fh: BinaryIO, position: int, file_size: int) -> int | None:
     """The offset just past an end marker that starts at ``position`` (maybe after one
-    stray line break), ``file_size`` if only blanks are left, else None."""
+    stray line break), ``file_size`` if only blanks are left, else None.  A marker followed
+    by a dataset-number line is the next dataset's start, not this one's end."""
     fh.seek(position)
-    window = fh.read(96)
+    window = fh.read(192)
     if not window.strip():
         return file_size if position + len(window) >= file_size else None
     m = _END.match(window)
-    return position + m.end() if m else None
+    if not m or _DATASET_NUMBER.match(window, m.end()):
+        return None
+    return position + m.end()
 
 
 def find_end(fh: BinaryIO, start: int, limit: int) -> int | None:
@@ -99,5 +103,5 @@ def find_end(fh: BinaryIO, start: int, limit: int) -> int | None:
     before ``limit``, a stray line break before it excluded; None if there is none."""
     fh.seek(start)
     data = fh.read(max(0, limit - start))
-    m = _END_SEARCH.search(data)
+    m = _END.search(data)
     return m.start() if m else None
