@@ -359,7 +359,7 @@ def test_non_finite_frf_value_is_refused_with_record_and_frequency(tmp_path, frf
     at = raw.index(funcs[2].values[first].real.tobytes())     # NaN cannot be written by us: patch it in
     raw[at:at + 8] = np.float64(np.nan).tobytes()
     path.write_bytes(bytes(raw))
-    with pytest.raises(InputError, match=rf"^{path}: record 3 \(FRF 2-Y/6-Y\) is \(?nan.*\)? at "
+    with pytest.raises(InputError, match=rf"^{path}: record 3 \(FRF 2-Y/6-Y\): non-finite value \(?nan.*\)? at "
                                          rf"{frf_set.frequencies[first]:g} Hz$"):
         read_frf(path)
 

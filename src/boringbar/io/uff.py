@@ -706,7 +706,7 @@ def read_frf(path: str | Path) -> FRF:
         finite = np.isfinite(values)
         if not finite.all():
             k = int(np.argmin(finite))
-            raise InputError(f"{path}: {name} is {values[k]} at {x[k]:g} Hz")
+            raise InputError(f"{path}: {name}: non-finite value {values[k]} at {x[k]:g} Hz")
         h[:, responses.index(f.response), references.index(f.reference)] = values
     for rsp in responses:
         for ref in references:
