@@ -1,11 +1,14 @@
-# boringbar: `make demo` runs the main job, `make test` the tests, `make bench` the benchmarks.
+# boringbar: `make demo` runs the main job, `make test` the tests, `make bench` the benchmarks,
+# `make fuzz` the property tests of the file readers with many more random cases than CI's.
 # Each target creates .venv from the pinned requirements when it is missing.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-slow bench clean
+FUZZ_EXAMPLES ?= 5000
+
+.PHONY: demo test test-slow bench fuzz clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -21,6 +24,9 @@ test: $(STAMP)
 
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
+
+fuzz: $(STAMP)
+	BORINGBAR_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -q tests/test_fuzz_inputs.py
 
 bench: $(STAMP)
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

@@ -410,5 +410,27 @@ def test_non_finite_time_sample_is_refused(tmp_path, time_data):
     at = raw.index(time_data.data[1, 500].tobytes())
     raw[at:at + 8] = np.float64(-np.inf).tobytes()
     path.write_bytes(bytes(raw))
-    with pytest.raises(InputError, match=rf"^{path}: record 2 \(time, 6-X\): sample 500 \(t = 0.0488281 s\) is -inf$"):
+    with pytest.raises(InputError, match=rf"^{path}: record 2 \(time, 6-X\): sample 500 \(t = 0.0488281 s\) is -inf, "
+                                         r"not finite$"):
         read_time(path).load()
+    raw[at:at + 8] = np.float64(1e200).tobytes()
+    path.write_bytes(bytes(raw))
+    with pytest.raises(InputError, match=r"sample 500 \(t = 0.0488281 s\) is 1e\+200, too large for spectra"):
+        read_time(path).read(0, 1001)
+    raw[at:at + 8] = np.float64(1e150).tobytes()
+    path.write_bytes(bytes(raw))
+    assert read_time(path).read(500, 501)[1, 0] == 1e150
+
+
+def test_frf_command_names_the_input_sample_that_would_overflow(tmp_path, capsys, time_data):
+    """Was: "NaN or infinite values cannot be written" about the output, after numpy overflow warnings."""
+    from boringbar.cli import main
+
+    data = time_data.data.copy()
+    data[2, 100] = 1e200
+    path = write_uff(tmp_path / "t.uff", time_functions(replace(time_data, data=data)))
+    assert main(["frf", str(path), "-o", str(tmp_path / "f.uff"), "--nfft", "256"]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"boringbar: error: {path}: record 3 (time, 3+Y): sample 100 (t = 0.00976562 s) is 1e+200, too "
+                   f"large for spectra in double precision\n")
+    assert [p.name for p in tmp_path.iterdir()] == ["t.uff"]

@@ -78,6 +78,9 @@ def model_from_dict(data: dict[str, Any], source: str = "config") -> BeamModel:
         raise InputError(f"{source}: missing section [bar]")
     bar_data = _table(data["bar"], "bar", f"{source}: [bar]", _BAR_KEYS, _BAR_KEYS - {"poissons_ratio"})
     bar = _build(f"{source}: [bar]", Bar, **bar_data)
+    for key in ("supports", "masses"):
+        if not isinstance(data.get(key, []), list):
+            raise InputError(f"{source}: {key} must be an array of tables ([[{key}]])")
     supports = []
     for i, s in enumerate(data.get("supports", [])):
         where = f"{source}: [[supports]] #{i + 1}"

@@ -82,6 +82,13 @@ def _level(value, where: str) -> int:
     return int(value)
 
 
+def _tables(data: dict, key: str, source: str) -> list[dict]:
+    value = data.get(key, [])
+    if not isinstance(value, list) or not all(isinstance(t, dict) for t in value):
+        raise InputError(f"{source}: {key} must be an array of tables ([[{key}]]), got {value!r}")
+    return value
+
+
 def campaign_from_dict(data: dict, source: str, base: Path = Path(".")) -> Campaign:
     """Validate a parsed campaign file (``source`` names it in errors)."""
     allowed = {"name", "seed", "acquisition", "identification", "setup", "measurement"}
@@ -98,18 +105,18 @@ def campaign_from_dict(data: dict, source: str, base: Path = Path(".")) -> Campa
     ident = _overrides(Identification, Identification(), data.get("identification", {}),
                        f"{source}: [identification]")
     points = []
-    for i, s in enumerate(data.get("setup", [])):
+    for i, s in enumerate(_tables(data, "setup", source)):
         where = f"{source}: [[setup]] #{i + 1}"
         extra = set(s) - {"number", "torques", "levels"}
         if extra:
             raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
         number = s.get("number")
-        if isinstance(number, bool) or number not in SETUPS:
+        if not isinstance(number, int) or isinstance(number, bool) or number not in SETUPS:
             raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
         for torque in _list(s, "torques", [30.0], where):
             for level in _list(s, "levels", [1, 2, 3, 4], where):
                 points.append(Point(int(number), _torque(torque, where), _level(level, where)))
-    for i, m in enumerate(data.get("measurement", [])):
+    for i, m in enumerate(_tables(data, "measurement", source)):
         where = f"{source}: [[measurement]] #{i + 1}"
         extra = set(m) - {"file", "setup", "torque_nm", "level"}
         if extra:

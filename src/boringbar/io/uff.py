@@ -140,7 +140,8 @@ class Function58:
         if not self.even:  # interleaved with abscissa: load whole
             return self.values[start:stop]
         per = 2 if self.is_complex else 1
-        raw = self._lazy.read(start * per, (stop - start) * per).astype(np.float64)
+        with np.errstate(invalid="ignore"):   # a signalling NaN in single precision: NaN, refused by the readers
+            raw = self._lazy.read(start * per, (stop - start) * per).astype(np.float64)
         return np.ascontiguousarray(raw).view(np.complex128) if self.is_complex else raw
 
     @property
@@ -150,7 +151,8 @@ class Function58:
             return self._values
         if self.even:
             return self.read(0, self.n_points)
-        raw = self._lazy.read(0, self._lazy.count).astype(np.float64)
+        with np.errstate(invalid="ignore"):
+            raw = self._lazy.read(0, self._lazy.count).astype(np.float64)
         per = 3 if self.is_complex else 2
         raw = raw[: per * self.n_points].reshape(-1, per)
         return raw[:, 1] + 1j * raw[:, 2] if self.is_complex else raw[:, 1]
@@ -208,8 +210,8 @@ def _parse_header(lines: list[str], where: str, binary: bool) -> dict:
     dx = _restore_increment(dx, r7[4] if len(r7) > 4 else "")
     if ord_type not in _ORDINATE:
         raise InputError(f"{where}: ordinate data type {ord_type} unknown (2, 4, 5 or 6 expected)")
-    if n_points < 0:
-        raise InputError(f"{where}: negative number of points {n_points}")
+    if n_points < 1:
+        raise InputError(f"{where}: record 7 declares {n_points} points")
     is_complex, double = _ORDINATE[ord_type]
     return dict(
         func_type=func_type, func_id=func_id, version=version, load_case=load_case,
@@ -380,7 +382,8 @@ def _binary_record(fh: BinaryIO, ident: bytes, path: Path, where: str, size: int
     even = header.pop("_even")
     func = Function58(**header, _lazy=lazy, source=str(path), **ids)
     if not even:
-        raw = lazy.read(0, count).astype(float).reshape(n, per)
+        with np.errstate(invalid="ignore"):
+            raw = lazy.read(0, count).astype(float).reshape(n, per)
         func = replace(func, abscissa_values=raw[:, 0].copy())
     return func
 
@@ -452,6 +455,7 @@ def _skip_to_end(fh: BinaryIO) -> None:
 
 
 # ----------------------------------------------------------------------------- time data
+_LARGEST_SAMPLE = 1e150   # |x|^2 summed over blocks and averages must stay below 1.8e308
 @dataclass(frozen=True)
 class UffTimeSource:
     """Time records (function type 1) of a UFF file as one multi-channel source.
@@ -503,15 +507,19 @@ class UffTimeSource:
         return tuple(f.ordinate.units for f in self.functions)
 
     def read(self, start: int, stop: int) -> np.ndarray:
-        """Samples [start, stop) of every channel, (channels, n); non-finite samples are refused."""
+        """Samples [start, stop) of every channel, (channels, n).
+
+        Non-finite samples are refused, and so are samples beyond 1e150 in magnitude: spectra
+        square them, which overflows double precision."""
         block = np.vstack([f.read(start, stop) for f in self.functions])
-        bad = ~np.isfinite(block)
+        bad = ~(np.abs(block) <= _LARGEST_SAMPLE)
         if bad.any():
             c, i = np.argwhere(bad)[0]
             f = self.functions[c]
             k = max(0, start) + int(i)
+            what = "too large for spectra in double precision" if np.isfinite(block[c, i]) else "not finite"
             raise InputError(f"{self.path}: record {f.record} (time, {f.dofs}): sample {k} (t = {f.x0 + k * f.dx:g} s) "
-                             f"is {block[c, i]}")
+                             f"is {block[c, i]:g}, {what}")
         return block
 
     def load(self) -> TimeData:
