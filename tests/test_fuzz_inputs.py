@@ -25,8 +25,13 @@ from boringbar.io.uff import read_frf, read_time, read_time_records, read_uff
 CORPUS = Path(__file__).parent / "data" / "fuzz"
 UFF_SEEDS = sorted(CORPUS.glob("*.uff")) + [Path(__file__).parent / "data" / "pyuff" / "MPSTD_short.uff"]
 LONG = int(os.environ.get("BORINGBAR_FUZZ_EXAMPLES", "0"))
-FUZZ = settings(max_examples=LONG or 60, deadline=None, derandomize=not LONG, database=None,
-                suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+
+
+def fuzz(ci_examples: int) -> settings:
+    """CI: ``ci_examples`` derandomized cases (the whole file under 30 s); ``make fuzz``: LONG random ones."""
+    return settings(max_examples=LONG or ci_examples, deadline=None, derandomize=not LONG, database=None,
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+
 
 # what a field may become: digits and signs that move counts, codes and offsets; markers; blanks
 FIELDS = [b"0", b"-1", b"1", b"2", b"5", b"7", b"99999999", b"-99999", b"18446744073709551617", b"1e308", b"nan",
@@ -65,7 +70,7 @@ def _only_input_errors(call, *args):
             return None
 
 
-@FUZZ
+@fuzz(400)
 @given(data=mutated(UFF_SEEDS))
 def test_uff_reader_raises_only_input_errors(tmp_path, data):
     path = tmp_path / "fuzz.uff"
@@ -83,7 +88,7 @@ def test_uff_reader_raises_only_input_errors(tmp_path, data):
 TOML_SEEDS = sorted(CORPUS.glob("*.toml"))
 
 
-@FUZZ
+@fuzz(150)
 @given(data=mutated(TOML_SEEDS))
 def test_toml_loaders_raise_only_input_errors(tmp_path, data):
     path = tmp_path / "fuzz.toml"
@@ -131,7 +136,7 @@ def mutated_tree(draw, seed: Path):
     return copy.deepcopy(tree)
 
 
-@FUZZ
+@fuzz(100)
 @given(tree=st.one_of(mutated_tree(CORPUS / "beam.toml"), mutated_tree(CORPUS / "beam_clamping.toml")))
 def test_beam_model_from_dict_raises_only_input_errors(tree):
     model = _only_input_errors(model_from_dict, tree, "fuzz")
@@ -141,7 +146,7 @@ def test_beam_model_from_dict_raises_only_input_errors(tree):
         assert all(0 <= m.z <= model.bar.length and m.mass >= 0 for m in model.masses)
 
 
-@FUZZ
+@fuzz(100)
 @given(tree=mutated_tree(CORPUS / "campaign.toml"))
 def test_campaign_from_dict_raises_only_input_errors(tmp_path, tree):
     from boringbar.campaign.config import campaign_from_dict
@@ -162,3 +167,24 @@ def test_seed_corpus_is_valid(seed):
             assert load_model(seed).bar.length == 0.3
         else:
             assert len(load_campaign(seed).points) == 5
+
+
+# the defects the fuzzing found, kept as plain cases
+@pytest.mark.parametrize("key, value", [("supports", 0), ("masses", {"z": 0.1})])
+def test_beam_sections_that_are_not_arrays_of_tables_are_refused(key, value):
+    tree = tomllib.loads((CORPUS / "beam.toml").read_text())
+    tree[key] = value
+    with pytest.raises(InputError, match=rf"^fuzz: {key} must be an array of tables \(\[\[{key}\]\]\)$"):
+        model_from_dict(tree, "fuzz")
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("setup", 0, r"setup must be an array of tables"), ("measurement", ["a.uff"], r"measurement must be an array"),
+    ("setup", [{"number": [1]}], r"\[\[setup\]\] #1: number must be one of")])
+def test_campaign_tables_of_the_wrong_type_are_refused(tmp_path, key, value, message):
+    from boringbar.campaign.config import campaign_from_dict
+
+    tree = tomllib.loads((CORPUS / "campaign.toml").read_text())
+    tree[key] = value
+    with pytest.raises(InputError, match=rf"^fuzz: {message}"):
+        campaign_from_dict(tree, "fuzz", tmp_path)

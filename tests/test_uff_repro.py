@@ -63,7 +63,7 @@ def test_repro_7_byte_count_covering_next_record_reads_every_channel(tmp_path, c
     assert err == (f"boringbar: warning: {path}: record 1: header says 131994 bytes, its 8192 real double points "
                    f"take 65536: 58b byte count misstated; read by data type and point count, which the end marker "
                    f"confirms\n")
-    code, out_fixed, _ = run(capsys, "frf", fixed, "-o", tmp_path / "b.uff", "--nfft", "1024")
+    code, _, _ = run(capsys, "frf", fixed, "-o", tmp_path / "b.uff", "--nfft", "1024")
     assert code == 0
     frf_a = [f.values for f in read_uff(tmp_path / "a.uff")]
     frf_b = [f.values for f in read_uff(tmp_path / "b.uff")]

@@ -1,11 +1,13 @@
 """Universal File Format dataset 58 (function at nodal DOF), ASCII and binary 58b.
 
 Read: every 58/58b record of a file; other datasets (geometry 15/2411, units 164, ...)
-are skipped and counted.  Binary records are not loaded: their data are read from the
-file on demand (``Function58.read(start, stop)``), so files larger than memory stream.
-ASCII data are parsed with numpy, including Fortran fields that touch ("1.0E+00-2.0E+00")
-and D exponents.  Write: ASCII or binary, double precision by default, through a
-temporary file and a rename; an existing file is never replaced unless asked.
+are skipped.  Binary records are not loaded: their data are read from the file on demand
+(``Function58.read(start, stop)``), so files larger than memory stream.  ASCII data are
+checked token by token (Fortran reals, fields that touch, D exponents) and counted; a 58b
+block is located by its data type and point count and confirmed by the end marker
+(:mod:`.uff_blocks`); :func:`read_uff` says what is read with a warning and what is
+refused.  Write: ASCII or binary, double precision by default, through a temporary file
+and a rename; an existing file is never replaced unless asked.
 
 Record layout (per the UFF 58 definition): ID lines 1-5; record 6 function type, IDs,
 response and reference entity/node/direction (directions signed: -2 is -y); record 7
