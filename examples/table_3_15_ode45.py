@@ -32,7 +32,7 @@ REPORT = {"squared": ([552.06, 548.47, 544.87, 541.30], [553.73, 551.97, 550.18,
 
 
 def fit(force, x, fs=10000.0, nfft=20480):
-    est = SpectralEstimator(fs, nfft, 1, 1, "hann", overlap=0.5)
+    est = SpectralEstimator(fs, nfft, 1, 1, window="hann", overlap=0.5)
     est.feed(np.vstack([force, x]))
     spec = est.result(reference_quantities=("force",), response_quantities=("displacement",))
     return sdof_fit(spec.frequencies, h1(spec).values[:, 0, 0], (450.0, 650.0), "receptance")

@@ -59,21 +59,21 @@ def test_preload_is_linear_in_torque_and_falls_with_friction():
     assert preload(20.0, "M8") == pytest.approx(2 * preload(10.0, "M8"))
     assert preload(10.0, "M8", mu_thread=0.1, mu_contact=0.1) > preload(10.0, "M8")
     # frictionless limit: M = Fp rm tan(phi) = Fp P / (2 pi)
-    assert preload(1.0, "M8", 0.0, 0.0) == pytest.approx(2 * np.pi / 1.25e-3)
+    assert preload(1.0, "M8", mu_thread=0.0, mu_contact=0.0) == pytest.approx(2 * np.pi / 1.25e-3)
 
 
 def test_plane_stiffness_is_two_screws_in_parallel():
     spring = ScrewSpring("M8")
     assert plane_stiffness(spring) == (2 * spring.kT, 2 * spring.kR)
-    sup = house_supports(HOUSE_6_SCREWS, "elastic", "M8")
+    sup = house_supports(HOUSE_6_SCREWS, kind="elastic", size="M8")
     assert [s.z for s in sup] == [0.035, 0.060, 0.085]
     assert all(s.kT == pytest.approx(9.762e9, rel=1e-3) and s.kR == pytest.approx(2.844e4, rel=1e-3) for s in sup)
 
 
 def test_house_model_in_one_call_matches_the_preset():
-    model = clamped_bar(STANDARD_BAR, HOUSE_4_SCREWS, "elastic", "M10", overhang=1.5e-3)
+    model = clamped_bar(STANDARD_BAR, HOUSE_4_SCREWS, kind="elastic", size="M10", overhang=1.5e-3)
     assert model == beam_preset("elastic-4-M10")
-    longer = clamped_bar(STANDARD_BAR, HOUSE_4_SCREWS, "elastic", "M10", overhang=3e-3)
+    longer = clamped_bar(STANDARD_BAR, HOUSE_4_SCREWS, kind="elastic", size="M10", overhang=3e-3)
     assert longer.supports[0].kT == pytest.approx(model.supports[0].kT / 2)
 
 

@@ -65,7 +65,7 @@ def test_kernel_matches_reference(rng):
 def test_chunking_does_not_change_the_result(rng):
     td = siso_data(rng, 9000)
     one = estimate(td, 256, window="hann", overlap=0.5, chunk_blocks=1000)
-    est = SpectralEstimator(FS, 256, 1, 1, "hann", overlap=0.5)
+    est = SpectralEstimator(FS, 256, 1, 1, window="hann", overlap=0.5)
     cuts = np.sort(rng.choice(np.arange(1, 9000), 40, replace=False))
     for piece in np.split(td.data, cuts, axis=1):
         est.feed(piece)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import BoringBarError, InputError
+from .errors import BoringBarError, InputError, OutputExistsError
 from .report.text import format_table
 
 
@@ -32,11 +32,42 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return value
+
+
 def _kappa(text: str) -> float | str:
     try:
         return float(text)
     except ValueError:
         return text
+
+
+def _check_outputs(paths: Sequence[str | Path], *, force: bool) -> None:
+    """Refuse, before any work, outputs that are directories, sit in no directory, or exist
+    (unless ``force``)."""
+    for path in map(Path, paths):
+        if path.is_dir():
+            raise InputError(f"{path} is a directory; give a file name")
+        if not (path.parent if str(path.parent) else Path(".")).is_dir():
+            raise InputError(f"{path}: directory {path.parent} does not exist")
+        if path.exists() and not force:
+            raise OutputExistsError(f"{path} exists; refusing to overwrite it")
+
+
+def _check_plot_band(band: tuple[float, float], frequencies: np.ndarray) -> None:
+    lo, hi = band
+    if not lo < hi:
+        raise InputError(f"--plot-band needs LO < HI, got {lo:g} {hi:g}")
+    if not np.any((frequencies >= lo) & (frequencies <= hi)):
+        raise InputError(f"--plot-band {lo:g}-{hi:g} Hz holds no line of the FRFs "
+                         f"({frequencies[0]:g}-{frequencies[-1]:g} Hz)")
 
 
 # ---------------------------------------------------------------------------- beam
@@ -93,7 +124,8 @@ def _cmd_clamp(args: argparse.Namespace) -> int:
 
     spring = ScrewSpring(args.screw, args.overhang)
     forces = [
-        preload(t, spring.size, args.mu_thread, args.mu_contact, args.lead_diameter) for t in args.torque
+        preload(t, spring.size, mu_thread=args.mu_thread, mu_contact=args.mu_contact,
+                lead_diameter=args.lead_diameter) for t in args.torque
     ]
     th = spring.thread
     if args.json:
@@ -169,25 +201,29 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     from .spectral.pipeline import frf_from_time, write_frf_file
     from .types import Dof
 
+    plots = [f"{args.plot}_driving_points.png", f"{args.plot}_multiple_coherence.png"] if args.plot else []
+    _check_outputs([args.output, *plots], force=args.force)
     records = read_time_records(args.time_file)
     source = records[0] if len(records) == 1 else records
     nfft = args.nfft or min(8192, records[0].n_samples)
     references = [Dof.parse(r) for r in args.references] if args.references else None
     result = frf_from_time(
-        source, nfft, references, args.window, args.response_window, args.overlap, args.estimator,
-        tuple(args.band) if args.band else None, progress=Progress("spectral estimation"),
+        source, nfft, references=references, window=args.window, response_window=args.response_window,
+        overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None,
+        progress=Progress("spectral estimation"),
     )
+    zoom = tuple(args.plot_band) if args.plot_band else None
+    if zoom is not None:
+        _check_plot_band(zoom, result.spectra.frequencies)
     write_frf_file(result, args.output, binary=not args.ascii, overwrite=args.force)
     summary = {"input": args.time_file, "output": args.output, "records": len(records), **result.summary()}
     if args.plot:
         from .report.plots import plot_driving_points, plot_multiple_coherence
 
         s = result.spectra
-        zoom = tuple(args.plot_band) if args.plot_band else None
         summary["plots"] = [
-            str(plot_driving_points(result.frf, f"{args.plot}_driving_points.png", zoom)),
-            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses,
-                                        f"{args.plot}_multiple_coherence.png", zoom)),
+            str(plot_driving_points(result.frf, plots[0], zoom)),
+            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses, plots[1], zoom)),
         ]
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -365,8 +401,7 @@ def _rig_measure(args: argparse.Namespace) -> int:
         raise InputError("rig measure needs -o FILE.uff for the time records")
     if args.setup not in SETUPS:
         raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
-    if Path(args.output).exists() and not args.force:
-        raise InputError(f"{args.output} exists; refusing to overwrite it (use --force to replace it)")
+    _check_outputs([args.output], force=args.force)
     if not 0 < args.torque <= 60:
         raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
     acq = Acquisition(averages=args.averages)
@@ -571,7 +606,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--nfft", type=_positive_int, default=20480)
     sim.add_argument("--averages", type=_positive_int, default=800)
     sim.add_argument("--band", type=float, nargs=2, default=[450.0, 650.0], metavar=("LO", "HI"))
-    sim.add_argument("--seed", type=int, default=1)
+    sim.add_argument("--seed", type=_seed, default=1)
     sim.add_argument("--plot", metavar="PREFIX", help="write PREFIX_frf.png and PREFIX_coherence.png")
     sim.add_argument("--json", action="store_true")
     sim.set_defaults(func=_cmd_simulate)
@@ -586,7 +621,7 @@ def build_parser() -> argparse.ArgumentParser:
     rig.add_argument("--torque", type=float, default=30.0, help="N m (measure)")
     rig.add_argument("--level", type=int, choices=(1, 2, 3, 4), default=1, help="excitation level (measure)")
     rig.add_argument("--averages", type=_positive_int, default=200, help="blocks of 20480 samples (measure)")
-    rig.add_argument("--seed", type=int, default=1)
+    rig.add_argument("--seed", type=_seed, default=1)
     rig.add_argument("-o", "--output", help="UFF file to write (measure)")
     rig.add_argument("--force", action="store_true", help="replace an existing output file")
     rig.add_argument("--json", action="store_true")
@@ -635,6 +670,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.showwarning = _warning_line   # a warning is one line, like an error
         try:
             return args.func(args)
+        except OutputExistsError as exc:
+            print(f"boringbar: error: {exc} (use --force to replace it)", file=sys.stderr)
+            return 2
         except BoringBarError as exc:
             print(f"boringbar: error: {exc}", file=sys.stderr)
             return 2

@@ -15,3 +15,7 @@ class InputError(BoringBarError, ValueError):
 
 class ConvergenceError(BoringBarError, RuntimeError):
     """A numerical method did not converge; the message says where."""
+
+
+class OutputExistsError(InputError):
+    """An output file or directory exists and replacing it was not asked for."""

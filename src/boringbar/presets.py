@@ -59,9 +59,9 @@ def fixed_free(overhang: float = STANDARD_BAR.length - HOUSE_LENGTH) -> BeamMode
 def _build_presets() -> dict[str, callable]:
     presets = {"fixed-free": fixed_free}
     for screws, house in HOUSES.items():
-        presets[f"pinned-{screws}"] = lambda h=house: clamped_bar(STANDARD_BAR, h, "pinned")
+        presets[f"pinned-{screws}"] = lambda h=house: clamped_bar(STANDARD_BAR, h, kind="pinned")
         for size in ("M8", "M10"):
-            presets[f"elastic-{screws}-{size}"] = lambda h=house, s=size: clamped_bar(STANDARD_BAR, h, "elastic", s)
+            presets[f"elastic-{screws}-{size}"] = lambda h=house, s=size: clamped_bar(STANDARD_BAR, h, kind="elastic", size=s)
     return presets
 
 

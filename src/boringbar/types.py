@@ -71,7 +71,13 @@ class Dof:
 
     @classmethod
     def parse(cls, text: str) -> "Dof":
-        """Parse "6-Y", "6+x", "6-2" or "6-RZ"."""
+        """Parse "6-Y", "6+x", "6-2" or "6-RZ".
+
+        Examples
+        --------
+        >>> Dof.parse("6-Y"), Dof.parse("6-y") == Dof(6, -2)
+        (Dof(node=6, direction=-2), True)
+        """
         m = _DOF_PATTERN.match(str(text))
         if not m:
             raise InputError(f"cannot read DOF {text!r}: expected NODE then +/- then X, Y, Z (e.g. 6-Y)")

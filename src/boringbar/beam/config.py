@@ -94,7 +94,7 @@ def model_from_dict(data: dict[str, Any], source: str = "config") -> BeamModel:
             raise InputError(f"{where}.planes must be a list of numbers (m)")
         house = _build(
             where, ClampingHouse, name="config", length=bar.length, screw_planes=tuple(float(p) for p in planes),
-            screws_per_plane=int(c.get("screws_per_plane", 2)),
+            screws_per_plane=c.get("screws_per_plane", 2),
         )
         kwargs = {k: c[k] for k in ("size", "overhang", "youngs_modulus", "kind") if k in c}
         supports.extend(_build(where, house_supports, house=house, **kwargs))

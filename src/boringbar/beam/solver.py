@@ -443,7 +443,7 @@ def natural_modes(
     --------
     >>> from boringbar.presets import beam_preset
     >>> m = natural_modes(beam_preset("fixed-free"), "y", n_modes=3)
-    >>> [round(f, 2) for f in m.frequencies_hz]
+    >>> [round(float(f), 2) for f in m.frequencies_hz]
     [698.33, 4376.36, 12253.94]
     """
     solver = DynamicStiffnessSolver(model, direction, theory=theory, kappa=kappa)

@@ -24,6 +24,11 @@ class ClampingHouse:
     screws_per_plane: int = 2
 
     def __post_init__(self) -> None:
+        count = self.screws_per_plane
+        if isinstance(count, bool) or not float(count).is_integer() or count < 1:
+            raise InputError(f"clamping house {self.name!r}: screws per plane must be a whole number >= 1, "
+                             f"got {count!r}")
+        object.__setattr__(self, "screws_per_plane", int(count))
         if not self.screw_planes:
             raise InputError(f"clamping house {self.name!r} has no screw planes")
         for z in self.screw_planes:
@@ -37,6 +42,7 @@ class ClampingHouse:
 
 def house_supports(
     house: ClampingHouse,
+    *,
     kind: Literal["elastic", "pinned"] = "elastic",
     size: str = "M8",
     overhang: float = DEFAULT_OVERHANG,
@@ -54,6 +60,7 @@ def house_supports(
 def clamped_bar(
     bar: Bar,
     house: ClampingHouse,
+    *,
     kind: Literal["elastic", "pinned"] = "elastic",
     size: str = "M8",
     overhang: float = DEFAULT_OVERHANG,
@@ -61,6 +68,6 @@ def clamped_bar(
     youngs_modulus: float = SCREW_YOUNGS_MODULUS,
 ) -> BeamModel:
     """The beam model of ``bar`` held by ``house`` (one call from screws to supports)."""
-    supports = house_supports(house, kind, size, overhang, youngs_modulus)
+    supports = house_supports(house, kind=kind, size=size, overhang=overhang, youngs_modulus=youngs_modulus)
     label = f"{kind}-{house.screw_count}" + (f"-{size.upper()}" if kind == "elastic" else "")
     return BeamModel(bar, supports, masses, name=label)

@@ -22,6 +22,7 @@ PROFILE_ANGLE = math.radians(60.0)
 def preload(
     torque: float | np.ndarray,
     size: str,
+    *,
     mu_thread: float = 0.14,
     mu_contact: float = 0.14,
     lead_diameter: Literal["pitch", "nominal"] = "pitch",
@@ -39,6 +40,11 @@ def preload(
     lead_diameter : {"pitch", "nominal"}
         Diameter in the lead angle tan(phi) = P/(pi dm): d2 as Eq. 2.66 says, or d as the
         report's Table 2.6 was computed.
+
+    Examples
+    --------
+    >>> [round(preload(t, "M8") / 1e3, 2) for t in (10, 20, 30)]   # kN
+    [9.63, 19.26, 28.89]
     """
     t = thread(size)
     torque_arr = np.asarray(torque, dtype=float)

@@ -17,6 +17,12 @@ class ScrewSpring:
 
     kT = E As / l (N/m) acts along the screw axis, i.e. transverse to the bar;
     kR = E I / l (N m/rad) resists rotation of the bar about the screw's contact.
+
+    Examples
+    --------
+    >>> spring = ScrewSpring("M8")     # 1.5 mm overhang, as Table 2.5
+    >>> f"{spring.kT:.4e} N/m, {spring.kR:.4e} N m/rad"
+    '4.8811e+09 N/m, 1.4220e+04 N m/rad'
     """
 
     size: str

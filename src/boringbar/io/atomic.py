@@ -9,7 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import BinaryIO
 
-from ..errors import InputError
+from ..errors import InputError, OutputExistsError
 
 
 def _read_umask() -> int:
@@ -28,8 +28,10 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite:
     An existing ``path`` is refused unless ``overwrite``; a failed write leaves no trace.
     """
     path = Path(path)
+    if path.is_dir():
+        raise InputError(f"{path} is a directory; give a file name")
     if path.exists() and not overwrite:
-        raise InputError(f"{path} exists; refusing to overwrite it (use --force to replace it)")
+        raise OutputExistsError(f"{path} exists; refusing to overwrite it")
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
         raise InputError(f"{path}: directory {directory} does not exist")

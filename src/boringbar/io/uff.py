@@ -478,6 +478,9 @@ class UffTimeSource:
             if f.n_points != first.n_points:
                 raise InputError(f"{self.path}: time record {f.response.label} has {f.n_points} samples, "
                                  f"{first.response.label} has {first.n_points}")
+            if not (f.dx > 0 and np.isfinite(f.dx)):
+                raise InputError(f"{self.path}: time record {f.response.label} has time step {f.dx!r} s "
+                                 "(it must be positive)")
             if abs(f.dx - first.dx) > 1e-6 * first.dx:
                 raise InputError(f"{self.path}: time record {f.response.label} has time step {f.dx}, "
                                  f"{first.response.label} has {first.dx}")
@@ -542,13 +545,16 @@ def read_time_records(path: str | Path) -> list[UffTimeSource]:
     funcs = [f for f in read_uff(path) if f.func_type == 1]
     if not funcs:
         raise InputError(f"{path}: no time records (dataset 58, function type 1)")
+    # a channel is its DOF and its quantity: an impedance head gives force and acceleration
+    # on one DOF, which is one measurement, not two hits
+    channel = lambda f: (f.response, f.ordinate.quantity)  # noqa: E731
     groups: list[list[Function58]] = [[]]
     for f in funcs:
-        if any(g.response == f.response for g in groups[-1]):
+        if any(channel(g) == channel(f) for g in groups[-1]):
             groups.append([])
         groups[-1].append(f)
-    dofs = [g.response for g in groups[0]]
-    if len(groups) > 1 and all([f.response for f in g] == dofs for g in groups):
+    channels = [channel(g) for g in groups[0]]
+    if len(groups) > 1 and all([channel(f) for f in g] == channels for g in groups):
         return [UffTimeSource(tuple(g), str(path)) for g in groups]
     return [UffTimeSource(tuple(funcs), str(path))]
 

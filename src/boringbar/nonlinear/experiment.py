@@ -71,6 +71,7 @@ def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_L
                 reading: str = "std", seed: int = 1, model_name: str = "", progress=None,
                 hold: str = "linear") -> SweepResult:
     """Simulate every level, estimate H1 (receptance) and coherence, fit one mode in ``band``."""
+    _check_sweep(system, levels, fs, nfft, averages, band, seed)
     hop = nfft // 2
     n = nfft + (averages - 1) * hop
     dt = 1.0 / fs
@@ -83,7 +84,7 @@ def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_L
         x = simulate_filter(system, nonlinearity, force, dt, hold=hold) if method == "filter" else simulate_ode(
             system, nonlinearity, force, dt)
         sim_seconds += time.perf_counter() - t0
-        est = SpectralEstimator(fs, nfft, 1, 1, "hann", overlap=0.5)
+        est = SpectralEstimator(fs, nfft, 1, 1, window="hann", overlap=0.5)
         est.feed(np.vstack([force, x]))
         spec = est.result(reference_quantities=("force",), response_quantities=("displacement",))
         freqs = spec.frequencies
@@ -98,3 +99,24 @@ def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_L
         if progress:
             progress(k + 1, len(levels))
     return SweepResult(model_name, method, out, n, sim_seconds, freqs, frfs, cohs)
+
+
+def _check_sweep(system: ModalSystem, levels, fs: float, nfft: int, averages: int, band: tuple[float, float],
+                 seed: int) -> None:
+    """Refuse a sweep whose answer would be wrong or meaningless, naming the parameter."""
+    if not (np.isfinite(fs) and fs > 0):
+        raise InputError(f"sampling frequency must be positive, got {fs!r} Hz")
+    nyquist = fs / 2
+    natural = np.abs(system.poles) / (2 * np.pi)
+    above = natural[natural >= nyquist]
+    if above.size:
+        raise InputError(f"the system's mode at {above[0]:.6g} Hz lies at or above the Nyquist frequency "
+                         f"{nyquist:g} Hz: it would be identified at its alias; sample faster")
+    if not 0 <= band[0] < band[1] <= nyquist:
+        raise InputError(f"fit band {band[0]:g}-{band[1]:g} Hz must satisfy 0 <= low < high <= fs/2 = {nyquist:g} Hz")
+    if len(levels) == 0 or not all(np.isfinite(x) and x > 0 for x in levels):
+        raise InputError(f"levels must be positive forces in N, got {list(levels)}")
+    if int(nfft) < 8 or int(averages) < 1:
+        raise InputError(f"need nfft >= 8 and averages >= 1, got {nfft} and {averages}")
+    if int(seed) != seed or seed < 0:
+        raise InputError(f"seed must be a non-negative integer, got {seed!r}")

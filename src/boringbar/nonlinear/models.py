@@ -144,6 +144,11 @@ class ModalSystem:
 
     @classmethod
     def sdof(cls, mass: float, damping: float, stiffness: float) -> "ModalSystem":
+        """The single mode of m x'' + c x' + k x = f (kg, N s/m, N/m; m, k > 0, c >= 0)."""
+        if not (np.isfinite(mass) and mass > 0 and np.isfinite(stiffness) and stiffness > 0
+                and np.isfinite(damping) and damping >= 0):
+            raise InputError(f"an SDOF system needs mass > 0, damping >= 0 and stiffness > 0, got m = {mass!r} kg, "
+                             f"c = {damping!r} N s/m, k = {stiffness!r} N/m")
         params = SdofParameters(mass, damping, stiffness)
         lam, a = params.pole_residue()
         return cls(np.array([lam]), np.array([a]))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,6 +66,7 @@ def excited(spec: SpectralMatrices) -> SpectralMatrices:
 def frf_from_time(
     source: TimeSource | Sequence[TimeSource],
     nfft: int,
+    *,
     references: Sequence[Dof] | None = None,
     window: str = "rectangular",
     response_window: str | None = None,
@@ -75,12 +77,17 @@ def frf_from_time(
 ) -> FrfResult:
     """Spectral estimation, FRF estimator and multiple coherence in ``band`` (default: the
     excited band, see :func:`excited`)."""
-    spec = estimate(source, nfft, references, window, response_window, overlap, progress=progress)
+    spec = estimate(source, nfft, references=references, window=window, response_window=response_window,
+                    overlap=overlap, progress=progress)
+    if spec.n_averages <= spec.n_references:
+        warnings.warn(f"{spec.n_averages} average(s) for {spec.n_references} reference(s): coherence is 1 and "
+                      "the random errors are zero by construction, not by measurement; use shorter blocks "
+                      "or more data", stacklevel=2)
     spec = spec.band(*band) if band is not None else excited(spec)
     return FrfResult(spec, estimate_frf(spec, estimator), multiple_coherence(spec), estimator.upper())
 
 
-def write_frf_file(result: FrfResult, path: str | Path, binary: bool = True, overwrite: bool = False) -> Path:
+def write_frf_file(result: FrfResult, path: str | Path, *, binary: bool = True, overwrite: bool = False) -> Path:
     """One FRF record per (response, reference) pair and one multiple-coherence record per response."""
     s = result.spectra
     response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"

@@ -139,6 +139,7 @@ class SpectralEstimator:
         nfft: int,
         n_references: int,
         n_responses: int,
+        *,
         window: str = "rectangular",
         response_window: str | None = None,
         overlap: float = 0.0,
@@ -326,12 +327,17 @@ def _channel_order(source: TimeSource, references: Sequence[Dof] | None) -> tupl
         if not ref_idx:
             raise InputError("no force channel to use as reference: name the references (e.g. --references 6-Y)")
     resp_idx = [i for i in range(len(dofs)) if i not in ref_idx]
+    if not resp_idx:
+        where = getattr(source, "path", "") or "time data"
+        raise InputError(f"{where}: no response channel: every channel ({', '.join(d.label for d in dofs)}) "
+                         "is a reference")
     return ref_idx, resp_idx
 
 
 def estimate(
     source: TimeSource | Iterable[TimeSource],
     nfft: int,
+    *,
     references: Sequence[Dof] | None = None,
     window: str = "rectangular",
     response_window: str | None = None,
@@ -355,8 +361,12 @@ def estimate(
 
     def take(block: np.ndarray) -> np.ndarray:
         return block if identity else block[order]
+    if not (first.dt > 0 and np.isfinite(first.dt)):
+        raise InputError(f"{getattr(first, 'path', '') or 'time data'}: sampling interval must be positive, "
+                         f"got {first.dt!r} s")
     fs = 1.0 / first.dt
-    est = SpectralEstimator(fs, nfft, len(ref_idx), len(resp_idx), window, response_window, overlap, workers)
+    est = SpectralEstimator(fs, nfft, len(ref_idx), len(resp_idx), window=window, response_window=response_window,
+                            overlap=overlap, workers=workers)
     continuous = len(records) == 1
     total = sum(r.n_samples for r in records)
     done = 0
