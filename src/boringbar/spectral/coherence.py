@@ -14,21 +14,20 @@ def ordinary_coherence(spec: SpectralMatrices) -> np.ndarray:
         return np.abs(spec.gyx) ** 2 / (spec.gyy[:, :, None] * gxx_diag[:, None, :])
 
 
-def _augmented(spec: SpectralMatrices, output_first: bool) -> np.ndarray:
-    """Per response, the (Q+1) x (Q+1) spectral matrix of [y, x] or [x, y] (Eq. 2.9)."""
+def _augmented(spec: SpectralMatrices) -> np.ndarray:
+    """Per response, the (Q+1) x (Q+1) spectral matrix of [x, y] (Eq. 2.9, output last)."""
     f, p, q = spec.gyx.shape
     s = np.empty((f, p, q + 1, q + 1), dtype=complex)
-    y, x = (0, slice(1, None)) if output_first else (q, slice(0, q))
-    s[:, :, x, x] = spec.gxx[:, None]
-    s[:, :, y, x] = spec.gyx
-    s[:, :, x, y] = np.conj(spec.gyx)
-    s[:, :, y, y] = spec.gyy
+    s[:, :, :q, :q] = spec.gxx[:, None]
+    s[:, :, q, :q] = spec.gyx
+    s[:, :, :q, q] = np.conj(spec.gyx)
+    s[:, :, q, q] = spec.gyy
     return s
 
 
 def multiple_coherence(spec: SpectralMatrices) -> np.ndarray:
     """gamma^2_{y_p:x} = 1 - det[G_{yp x x}] / (Gyy_pp det[Gxx]) (Eq. 2.10), shape (F, P)."""
-    det_aug = np.real(np.linalg.det(_augmented(spec, output_first=True)))
+    det_aug = np.real(np.linalg.det(_augmented(spec)))   # the order of [x, y] leaves det unchanged
     det_xx = np.real(np.linalg.det(spec.gxx))
     with np.errstate(divide="ignore", invalid="ignore"):
         return 1.0 - det_aug / (spec.gyy * det_xx[:, None])
@@ -40,6 +39,6 @@ def partial_coherence(spec: SpectralMatrices) -> np.ndarray:
     From the inverse C of the augmented matrix: |C_qy|^2 / (C_qq C_yy).
     """
     q = spec.n_references
-    c = np.linalg.inv(_augmented(spec, output_first=False))
+    c = np.linalg.inv(_augmented(spec))
     c_diag = np.real(np.einsum("fpii->fpi", c))
     return np.abs(c[:, :, :q, q]) ** 2 / (c_diag[:, :, :q] * c_diag[:, :, q : q + 1])

@@ -3,8 +3,8 @@
 Names: "rectangular" (alias "boxcar", "none"), "hann", "flattop", "force:WIDTH" (1 over the
 first WIDTH fraction of the block, a half-cosine taper of 1 % of the block, then 0: for
 impact force signals) and "exponential:END" (decays to END at the block's last sample: for
-impact responses).  Hann and flat top are the periodic (DFT-even) forms, as
-``scipy.signal.get_window`` gives them.
+impact responses).  Hann and flat top are ``scipy.signal.get_window``'s periodic
+(DFT-even) forms; only the two impact windows are ours.
 """
 
 from __future__ import annotations
@@ -12,18 +12,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.signal
 
 from ..errors import InputError
 
 WINDOW_NAMES = ("rectangular", "hann", "flattop", "force:WIDTH", "exponential:END")
-# flat top (HFT, D'Antona & Ferrero): w = sum_k (-1)^k a_k cos(2 pi k n / N), as scipy's "flattop"
-_FLATTOP = (0.21557895, 0.41663158, 0.277263158, 0.083578947, 0.006947368)
-
-
-def _cosine_sum(n: int, coefficients) -> np.ndarray:
-    """Periodic (DFT-even) cosine-sum window of n samples."""
-    phase = 2.0 * np.pi * np.arange(n) / n
-    return sum((-1) ** k * a * np.cos(k * phase) for k, a in enumerate(coefficients))
 
 
 @dataclass(frozen=True)
@@ -88,10 +81,8 @@ def get_window(name: str, n: int) -> Window:
     base, _, arg = str(name).strip().lower().partition(":")
     if base in ("rectangular", "boxcar", "none", "rect"):
         w = np.ones(n)
-    elif base in ("hann", "hanning"):
-        w = _cosine_sum(n, (0.5, 0.5))
-    elif base == "flattop":
-        w = _cosine_sum(n, _FLATTOP)
+    elif base in ("hann", "hanning", "flattop"):
+        w = scipy.signal.get_window("hann" if base != "flattop" else "flattop", n, fftbins=True)
     elif base == "force":
         width = _parameter(name, arg, None, 0.0, 1.0)
         w = np.zeros(n)
