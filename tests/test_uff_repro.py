@@ -6,17 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from boringbar.cli import main
+from cli_run import run
 from boringbar.io.uff import read_uff
 
 REPRO = Path(__file__).parent / "data" / "repro"
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    assert "Traceback" not in err
-    return code, out, err
 
 
 REFUSED = [
