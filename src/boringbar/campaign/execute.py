@@ -22,6 +22,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import ConvergenceError, InputError
+from ..machine import available_cpus
 from ..rig.setups import SETUPS
 from . import store
 from .config import Campaign
@@ -43,17 +44,6 @@ def shard_indices(campaign: Campaign, shard: tuple[int, int]) -> list[int]:
     """Matrix indices of shard (K, N): every N-th point from the K-th."""
     k, n = shard
     return list(range(k - 1, len(campaign.points), n))
-
-
-def available_cpus() -> int:
-    """The CPUs this process may run on (its affinity mask where the system has one)."""
-    count = getattr(os, "process_cpu_count", None)      # Python >= 3.13
-    if count is not None:
-        return count() or 1
-    try:
-        return len(os.sched_getaffinity(0)) or 1
-    except AttributeError:                              # no affinity masks (macOS, Windows)
-        return os.cpu_count() or 1
 
 
 def _file_digest(path: str) -> str:

@@ -34,6 +34,7 @@ import scipy.fft as sp_fft
 
 from ..beam.model import Bar
 from ..errors import InputError
+from ..machine import available_cpus
 from ..modal.sdof import sdof_fit
 from ..modal.shapes import mode_angle
 from ..nonlinear.models import ModalSystem, SaturatingSoftening
@@ -155,9 +156,9 @@ def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.n
     n = response.coordinates.shape[1]
     m = sp_fft.next_fast_len(n, real=True)
     w = 2 * np.pi * np.fft.rfftfreq(m, dt)
-    spectrum = sp_fft.rfft(response.coordinates, n=m, axis=1, workers=2)
+    spectrum = sp_fft.rfft(response.coordinates, n=m, axis=1, workers=available_cpus())
     spectrum *= -(w**2)
-    return model.shapes @ sp_fft.irfft(spectrum, n=m, axis=1, workers=2)[:, :n]
+    return model.shapes @ sp_fft.irfft(spectrum, n=m, axis=1, workers=available_cpus())[:, :n]
 
 
 def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
