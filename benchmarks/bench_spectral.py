@@ -39,7 +39,7 @@ N = NFFT * BLOCKS
 def channels(seed: int = 1):
     """(dof, quantity, signal) of every channel, one at a time (memory: one channel)."""
     rng = np.random.default_rng(seed)
-    forces = burst_random(BLOCKS, NFFT, FS, 0.9, n_sources=2, band=(0, 4000), seed=rng)
+    forces = burst_random(BLOCKS, NFFT, FS, burst_fraction=0.9, n_sources=2, band=(0, 4000), seed=rng)
     yield Dof(6, -2), "force", forces[0]
     yield Dof(6, -1), "force", forces[1]
     poles = [(526.7, 0.0086), (555.7, 0.0097), (3300.0, 0.01)]
@@ -59,7 +59,7 @@ def write_measurement(path: Path) -> None:
     def functions():
         for dof, quantity, signal in channels():
             yield Function58(func_type=1, response=dof, reference=Dof(0, 0), n_points=N, dx=1 / FS,
-                             ordinate=axis_for(quantity), abscissa=axis_for("time", "Time", "s"),
+                             ordinate=axis_for(quantity), abscissa=axis_for("time", label="Time", units="s"),
                              _values=signal)
     write_uff(path, functions(), binary=True, double=False)
 

@@ -26,7 +26,7 @@ RESPONSES = [Dof(6, -2), Dof(6, -1), Dof(3, -2), Dof(3, -1)]
 
 def measurement(seed: int = 1) -> TimeData:
     rng = np.random.default_rng(seed)
-    force = burst_random(BLOCKS, NFFT, FS, 0.9, n_sources=2, rms=1.0, band=(0, 4000), seed=rng)
+    force = burst_random(BLOCKS, NFFT, FS, burst_fraction=0.9, n_sources=2, rms=1.0, band=(0, 4000), seed=rng)
     shaker_dirs = [np.array([0.0, -1.0]), np.array([-1.0, 0.0])]          # -y, -x
     out = np.zeros((len(RESPONSES), force.shape[1]))
     for f0, zeta, angle in MODES:
@@ -47,4 +47,4 @@ def measurement(seed: int = 1) -> TimeData:
 
 if __name__ == "__main__":
     path = sys.argv[1] if len(sys.argv) > 1 else "time.uff"
-    print(f"wrote {write_uff(path, time_functions(measurement(), 'synthetic two-shaker test'))}")
+    print(f"wrote {write_uff(path, time_functions(measurement(), description='synthetic two-shaker test'))}")

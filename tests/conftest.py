@@ -6,6 +6,10 @@ import pytest
 
 from boringbar.beam.model import Bar
 
+# --doctest-modules imports every module it collects: the scripts that made the vendored
+# data (tests/data/*/*.py) must not run and rewrite it
+collect_ignore_glob = ["data/*"]
+
 
 @pytest.fixture
 def rng():

@@ -134,7 +134,7 @@ def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
 ])
 def test_campaign_file_errors_name_the_field(data, message, tmp_path):
     with pytest.raises(InputError, match=message):
-        campaign_from_dict(data, "c.toml", tmp_path)
+        campaign_from_dict(data, "c.toml", base=tmp_path)
 
 
 def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
@@ -179,7 +179,7 @@ def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
 def test_campaign_values_are_checked_before_anything_runs(data, message, tmp_path):
     (tmp_path / "c.toml").write_text("")
     with pytest.raises(InputError, match=message):
-        campaign_from_dict(data, "c.toml", tmp_path)
+        campaign_from_dict(data, "c.toml", base=tmp_path)
 
 
 def test_a_measured_file_without_force_channels_is_refused_by_name(peer_data, tmp_path):

@@ -15,7 +15,7 @@ from systems import two_input_system
 @pytest.fixture
 def measurement(tmp_path):
     system = two_input_system(4, fs=1024.0)
-    x = burst_random(20, 4096, 1024.0, 0.9, n_sources=2, band=(0, 400), seed=5)  # 0.4 s to decay
+    x = burst_random(20, 4096, 1024.0, burst_fraction=0.9, n_sources=2, band=(0, 400), seed=5)  # 0.4 s to decay
     y = system.respond(x) + 1e-4 * np.random.default_rng(1).standard_normal((4, x.shape[1]))
     dofs = (Dof(6, -2), Dof(6, -1), Dof(6, -2), Dof(6, -1), Dof(3, 2), Dof(4, 1))
     # channels in a shuffled order: responses first, then the forces

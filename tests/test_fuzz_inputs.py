@@ -175,7 +175,7 @@ def test_beam_sections_that_are_not_arrays_of_tables_are_refused(key, value):
     tree = tomllib.loads((CORPUS / "beam.toml").read_text())
     tree[key] = value
     with pytest.raises(InputError, match=rf"^fuzz: {key} must be an array of tables \(\[\[{key}\]\]\)$"):
-        model_from_dict(tree, "fuzz")
+        model_from_dict(tree, source="fuzz")
 
 
 @pytest.mark.parametrize("key, value, message", [
@@ -187,4 +187,4 @@ def test_campaign_tables_of_the_wrong_type_are_refused(tmp_path, key, value, mes
     tree = tomllib.loads((CORPUS / "campaign.toml").read_text())
     tree[key] = value
     with pytest.raises(InputError, match=rf"^fuzz: {message}"):
-        campaign_from_dict(tree, "fuzz", tmp_path)
+        campaign_from_dict(tree, "fuzz", base=tmp_path)

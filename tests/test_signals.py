@@ -10,7 +10,7 @@ FS = 10240.0
 
 
 def test_burst_random_is_silent_after_the_burst_and_band_limited():
-    x = burst_random(3, 2048, FS, 0.9, n_sources=2, rms=0.5, band=(0, 4000), seed=1)
+    x = burst_random(3, 2048, FS, burst_fraction=0.9, n_sources=2, rms=0.5, band=(0, 4000), seed=1)
     assert x.shape == (2, 3 * 2048)
     blocks = x.reshape(2, 3, 2048)
     on = int(round(0.9 * 2048))
@@ -49,12 +49,12 @@ def test_chirp_sweeps_the_band_and_levels_scale():
     f = np.fft.rfftfreq(4096, 1 / FS)
     assert f[np.argmax(spec)] > 90 and f[np.argmax(spec)] < 1010
     assert spec[f > 1500].max() < 0.05 * spec.max()
-    scaled = levels(x, (1, 2, 3, 4), base=0.1)
+    scaled = levels(x, proportions=(1, 2, 3, 4), base=0.1)
     np.testing.assert_allclose([np.std(s) for s in scaled], [0.1 * k * np.std(x) for k in (1, 2, 3, 4)])
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: burst_random(1, 100, FS, 1.5), "burst fraction"),
+    (lambda: burst_random(1, 100, FS, burst_fraction=1.5), "burst fraction"),
     (lambda: true_random(100, FS, band=(0, 6000)), "band must satisfy"),
     (lambda: pseudo_random(1, 1, FS), "at least 2 samples"),
 ])

@@ -111,7 +111,7 @@ def test_window_corrections():
 def mimo_measurement(system, n_blocks, nfft, noise=0.0, seed=0, window="hann", overlap=0.5):
     rng = np.random.default_rng(seed)
     n = n_blocks * nfft
-    x = true_random(n, system.fs, 2, seed=rng)
+    x = true_random(n, system.fs, n_sources=2, seed=rng)
     y = system.respond(x)
     if noise:
         y = y + noise * rng.standard_normal(y.shape)
@@ -201,7 +201,7 @@ def test_leakage_burst_random_beats_true_random():
     peak = np.argmin(np.abs(np.fft.rfftfreq(nfft, 1 / fs) - 555.675 * np.sqrt(1 - 2e-4)))
     errors = {}
     for name, x in {
-        "burst": burst_random(blocks, nfft, fs, 0.9, band=(0, 4000), seed=7),
+        "burst": burst_random(blocks, nfft, fs, burst_fraction=0.9, band=(0, 4000), seed=7),
         "true": true_random(blocks * nfft, fs, band=(0, 4000), seed=7),
     }.items():
         y = system.respond(x)
@@ -216,7 +216,7 @@ def test_leakage_burst_random_beats_true_random():
 
 def test_singular_gxx_names_the_band(rng):
     n = 8192
-    x = true_random(n, FS, 1, band=(0, 200), seed=rng)[0]
+    x = true_random(n, FS, n_sources=1, band=(0, 200), seed=rng)[0]
     y = ss.lfilter([0.3], [1, -0.5], x)
     # two references that are the same signal: correlated everywhere
     td = TimeData(np.vstack([x, 2 * x, y]), 1 / FS, (Dof(1, 1), Dof(2, 1), Dof(3, 1)), ("force", "force", "acceleration"))

@@ -369,7 +369,7 @@ def test_missing_pair_and_mixed_quantities_are_refused(tmp_path, frf_set):
     path = write_uff(tmp_path / "m.uff", funcs[:3])
     with pytest.raises(InputError, match=rf"^{path}: no FRF for response 2-Y and reference 6-X$"):
         read_frf(path)
-    mixed = funcs[:3] + [frf_functions(frf_set, "velocity")[3]]
+    mixed = funcs[:3] + [frf_functions(frf_set, response_quantity="velocity")[3]]
     path = write_uff(tmp_path / "q.uff", mixed)
     with pytest.raises(InputError, match=r"record 4 \(FRF 2-Y/6-X\) is velocity/force, record 1 acceleration/force"):
         read_frf(path)

@@ -144,7 +144,7 @@ def test_pyuff_frfs_read_as_written(tmp_path, binary, ord_type, even):
 def measurement():
     """Two shakers on a three-mode system, four accelerometers: six time records."""
     system = two_input_system(4, fs=1024.0)
-    x = burst_random(20, 4096, 1024.0, 0.9, n_sources=2, band=(0, 400), seed=5)
+    x = burst_random(20, 4096, 1024.0, burst_fraction=0.9, n_sources=2, band=(0, 400), seed=5)
     y = system.respond(x) + 1e-4 * np.random.default_rng(1).standard_normal((4, x.shape[1]))
     dofs = (Dof(6, -2), Dof(3, 2), Dof(6, -2), Dof(6, -1), Dof(4, 1), Dof(6, -1))   # forces interleaved
     td = TimeData(np.vstack([x[:1], y[:2], x[1:], y[2:]]), 1 / 1024.0, dofs,

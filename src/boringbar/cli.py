@@ -84,7 +84,7 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     if args.plot:
         from .report.plots import plot_beam_shapes
 
-        plot = plot_beam_shapes(results, args.plot, f"{model.name or args.config}: {args.theory}")
+        plot = plot_beam_shapes(results, args.plot, title=f"{model.name or args.config}: {args.theory}")
     if args.json:
         out = {"theory": args.theory, "model": model.name or (args.config or ""), "directions": {}}
         if plot:
@@ -101,7 +101,7 @@ def _cmd_beam(args: argparse.Namespace) -> int:
         for r in range(args.modes)
     ]
     title = f"{model.name or args.config}: {args.theory} natural frequencies"
-    print(format_table(("mode", "y (cutting speed) [Hz]", "x (cutting depth) [Hz]"), rows, title))
+    print(format_table(("mode", "y (cutting speed) [Hz]", "x (cutting depth) [Hz]"), rows, title=title))
     if plot:
         print(f"wrote {plot}")
     if args.shapes:
@@ -142,13 +142,13 @@ def _cmd_clamp(args: argparse.Namespace) -> int:
         ("screw", "P [mm]", "d2 [mm]", "d3 [mm]", "A [m2]", "I [m4]", "l [m]", "kT [N/m]", "kR [Nm/rad]"),
         [(spring.size, f"{th.P * 1e3:.3g}", f"{th.d2 * 1e3:.3f}", f"{th.d3 * 1e3:.3f}", f"{th.stress_area:.4e}",
           f"{th.stress_inertia:.4e}", f"{spring.overhang:.3g}", f"{spring.kT:.4e}", f"{spring.kR:.4e}")],
-        "one screw (a plane of two screws in parallel has twice kT and kR)",
+        title="one screw (a plane of two screws in parallel has twice kT and kR)",
     ))
     print()
     print(format_table(
         ("torque [Nm]", "preload [kN]"),
         [(f"{t:g}", f"{f / 1e3:.2f}") for t, f in zip(args.torque, forces)],
-        f"torque to preload, mu_thread = {args.mu_thread}, mu_contact = {args.mu_contact}",
+        title=f"torque to preload, mu_thread = {args.mu_thread}, mu_contact = {args.mu_contact}",
     ))
     return 0
 
@@ -179,13 +179,13 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
             ours, theirs = (f"{r.ours:.6g}", f"{r.report:.6g}") if r.relative else (f"{r.ours:.3f}", f"{r.report:.2f}")
             body.append((r.item, ours, theirs, dev, tol, "ok" if r.ok else "FAIL", r.note))
         print(format_table(("item", "boringbar", "report", "deviation", "tolerance", "", "note"), body,
-                           f"Table {table}"))
+                           title=f"Table {table}"))
         print()
     print(format_table(
         ("model", "mode", "Euler-Bernoulli [Hz]", "Timoshenko [Hz]", "EB overestimates"),
         [(t.preset, t.mode, f"{t.euler_bernoulli_hz:.2f}", f"{t.timoshenko_hz:.2f}", f"{t.overestimate:+.1%}")
          for t in theory],
-        "Beyond the report: shear and rotary inertia (Timoshenko, Cowper kappa, nu = 0.3), y direction",
+        title="Beyond the report: shear and rotary inertia (Timoshenko, Cowper kappa, nu = 0.3), y direction",
     ))
     print()
     failed = sum(not r.ok for r in rows)
@@ -221,8 +221,8 @@ def _cmd_frf(args: argparse.Namespace) -> int:
 
         s = result.spectra
         summary["plots"] = [
-            str(plot_driving_points(result.frf, plots[0], zoom)),
-            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses, plots[1], zoom)),
+            str(plot_driving_points(result.frf, plots[0], band=zoom)),
+            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses, plots[1], band=zoom)),
         ]
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -261,7 +261,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
         summary["plots"] = [
             str(plot_stability(result.diagram, result.mif, result.frf.frequencies, f"{args.plot}_stability.png",
-                               [m.pole for m in result.modes])),
+                               selected=[m.pole for m in result.modes])),
             str(plot_synthesis(result.frf, result.fit.fitted, f"{args.plot}_synthesis.png")),
             str(plot_mac(mac(shapes), labels, f"{args.plot}_mac.png")),
             str(plot_mode_shapes(result.modes, f"{args.plot}_shapes.png")),
@@ -314,7 +314,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         head += f"; m = {mck.mass:.4g} kg, c = {mck.damping:.5g} N s/m, k = {mck.stiffness:.5g} N/m"
     rows = [(f"{r.level:g}", f"{r.frequency_hz:.2f}", f"{100 * r.damping_ratio:.3f}", f"{r.coherence_min:.4f}")
             for r in result.levels]
-    print(format_table(("level [N]", "frequency [Hz]", "damping [%]", "min coherence"), rows, head))
+    print(format_table(("level [N]", "frequency [Hz]", "damping [%]", "min coherence"), rows, title=head))
     print(f"simulation {result.simulation_seconds:.2f} s")
     for plot in out.get("plots", []):
         print(f"wrote {plot}")
@@ -356,7 +356,7 @@ def _cmd_rig(args: argparse.Namespace) -> int:
         worst = np.maximum(worst, [np.max(np.abs(df)), np.max(np.abs(dd[:1] if typo else dd)), np.max(np.abs(da))])
     heads = ["torque", "level"] + [f"{q}{k}" for k in (1, 2) for q in ("f", "report ", "dev ", "zeta% ", "report ",
                                                                       "angle ", "report ")]
-    print(format_table(heads, body, "setup 1: twin (equivalent linearisation) against Tables 3.2, 3.3 and 3.7"))
+    print(format_table(heads, body, title="setup 1: twin (equivalent linearisation) against Tables 3.2, 3.3 and 3.7"))
     print(f"worst: frequency {worst[0]:.2f} % (bar 1.5), damping {worst[1]:.1f} % (bar 25; the misprinted "
           f"0.26 % left out), angle {worst[2]:.1f} deg (bar 5)")
     return 0
@@ -385,8 +385,8 @@ def _rig_setups(args: argparse.Namespace) -> int:
         body.append(cells)
     heads = ["setup", "bar", "screws", "first"] + [f"{q}{k}" for k in (1, 2) for q in (
         "f", "report ", "dev ", "zeta% ", "report ", "angle ", "report ", "dev ")]
-    print(format_table(heads, body, f"Table 3.10 (30 N m, level 4): twin ({'fitted now' if args.fit else 'stored'}) "
-                                    "against the report"))
+    fitted = "fitted now" if args.fit else "stored"
+    print(format_table(heads, body, title=f"Table 3.10 (30 N m, level 4): twin ({fitted}) against the report"))
     return 0
 
 
@@ -405,9 +405,9 @@ def _rig_measure(args: argparse.Namespace) -> int:
         raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
     acq = Acquisition(averages=args.averages)
     setup = SETUPS[args.setup]
-    data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, args.seed)
-    path = write_uff(args.output, time_functions(data.time, f"boringbar twin setup {args.setup} {args.torque:g} Nm "
-                                                 f"level {args.level}"), overwrite=args.force)
+    data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, seed=args.seed)
+    description = f"boringbar twin setup {args.setup} {args.torque:g} Nm level {args.level}"
+    path = write_uff(args.output, time_functions(data.time, description=description), overwrite=args.force)
     print(f"wrote {path}: {data.time.data.shape[0]} channels x {data.time.n_samples} samples at "
           f"{acq.fs:g} Hz (setup {args.setup}, {args.torque:g} N m, level {args.level})")
     return 0

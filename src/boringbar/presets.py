@@ -39,7 +39,7 @@ HOUSE_6_SCREWS = ClampingHouse("8437-0, six screws", HOUSE_LENGTH, (0.035, 0.060
 HOUSES = {4: HOUSE_4_SCREWS, 6: HOUSE_6_SCREWS}
 
 
-def fixed_free(overhang: float = STANDARD_BAR.length - HOUSE_LENGTH) -> BeamModel:
+def fixed_free(*, overhang: float = STANDARD_BAR.length - HOUSE_LENGTH) -> BeamModel:
     """The bar rigidly clamped where the house ends: a cantilever of ``overhang`` m.
 
     Its z runs from the house mouth (z = 0) to the tool end.

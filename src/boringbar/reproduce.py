@@ -103,7 +103,7 @@ class TheoryDifference:
         return (self.euler_bernoulli_hz - self.timoshenko_hz) / self.timoshenko_hz
 
 
-def theory_differences(direction: str = "y", n_modes: int = 3) -> list[TheoryDifference]:
+def theory_differences(*, direction: str = "y", n_modes: int = 3) -> list[TheoryDifference]:
     """EB and Timoshenko (Cowper shear coefficient, nu = 0.3) for every preset."""
     rows = []
     for preset in BEAM_PRESETS:

@@ -53,7 +53,7 @@ def _shaped_noise(shape: tuple[int, int], fs: float, lo: float, hi: float, rng: 
     return np.fft.irfft(spec, n=n, axis=-1)
 
 
-def true_random(n_samples: int, fs: float, n_sources: int = 1, rms: float = 1.0,
+def true_random(n_samples: int, fs: float, *, n_sources: int = 1, rms: float = 1.0,
                 band: tuple[float, float] | None = None, seed=None) -> np.ndarray:
     """Gaussian noise, band-limited to ``band`` (Hz) if given, RMS ``rms``."""
     lo, hi = _check(fs, band, n_samples, "true random")
@@ -65,7 +65,7 @@ def true_random(n_samples: int, fs: float, n_sources: int = 1, rms: float = 1.0,
     return _normalise(x, rms)
 
 
-def burst_random(n_blocks: int, block_length: int, fs: float, burst_fraction: float = 0.9, n_sources: int = 1,
+def burst_random(n_blocks: int, block_length: int, fs: float, *, burst_fraction: float = 0.9, n_sources: int = 1,
                  rms: float = 1.0, band: tuple[float, float] | None = None, seed=None) -> np.ndarray:
     """Band-limited Gaussian bursts: each block is on for ``burst_fraction`` of it, then silent.
 
@@ -87,7 +87,7 @@ def burst_random(n_blocks: int, block_length: int, fs: float, burst_fraction: fl
     return out.reshape(n_sources, n_blocks * block_length)
 
 
-def pseudo_random(n_periods: int, period_length: int, fs: float, n_sources: int = 1, rms: float = 1.0,
+def pseudo_random(n_periods: int, period_length: int, fs: float, *, n_sources: int = 1, rms: float = 1.0,
                   band: tuple[float, float] | None = None, seed=None) -> np.ndarray:
     """Periodic noise: flat magnitude in the band, random phases, repeated ``n_periods`` times.
 
@@ -105,7 +105,7 @@ def pseudo_random(n_periods: int, period_length: int, fs: float, n_sources: int 
     return np.tile(period, (1, n_periods))
 
 
-def periodic_chirp(n_periods: int, period_length: int, fs: float, band: tuple[float, float] | None = None,
+def periodic_chirp(n_periods: int, period_length: int, fs: float, *, band: tuple[float, float] | None = None,
                    rms: float = 1.0) -> np.ndarray:
     """A linear sweep across ``band`` within each period, repeated: shape (1, n)."""
     lo, hi = _check(fs, band, period_length, "periodic chirp")
@@ -116,6 +116,6 @@ def periodic_chirp(n_periods: int, period_length: int, fs: float, band: tuple[fl
     return np.tile(period, (1, n_periods))
 
 
-def levels(signal: np.ndarray, proportions=(1, 2, 3, 4), base: float = 1.0) -> list[np.ndarray]:
+def levels(signal: np.ndarray, *, proportions=(1, 2, 3, 4), base: float = 1.0) -> list[np.ndarray]:
     """The signal scaled to ``base`` times each proportion (the report's levels 1:2:3:4)."""
     return [signal * (base * float(p)) for p in proportions]

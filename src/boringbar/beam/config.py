@@ -67,7 +67,7 @@ def _build(where: str, factory, **kwargs):
         raise InputError(f"{where}: {exc}") from None
 
 
-def model_from_dict(data: dict[str, Any], source: str = "config") -> BeamModel:
+def model_from_dict(data: dict[str, Any], *, source: str = "config") -> BeamModel:
     """A :class:`BeamModel` from parsed TOML; errors name ``source`` and the field."""
     from ..clamping.house import ClampingHouse, house_supports
 
@@ -118,4 +118,4 @@ def load_model(path: str | Path) -> BeamModel:
         data = tomllib.loads(text.decode("utf-8"))
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: malformed TOML: {exc}") from None
-    return model_from_dict(data, str(path))
+    return model_from_dict(data, source=str(path))

@@ -95,7 +95,7 @@ class FiniteElementModel:
         self.model = model
         self.direction = direction
         self.theory = theory
-        self.section = scaled_section(bar, direction, theory, kappa)
+        self.section = scaled_section(bar, direction, theory=theory, kappa=kappa)
         length = bar.length
         ei = bar.bending_stiffness(direction)
         rho_a = bar.mass_per_length

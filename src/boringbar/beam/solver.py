@@ -85,7 +85,7 @@ class DynamicStiffnessSolver:
         self.model = model
         self.direction = direction
         self.theory = theory
-        self.section: ScaledSection = scaled_section(bar, direction, theory, kappa)
+        self.section: ScaledSection = scaled_section(bar, direction, theory=theory, kappa=kappa)
         length = bar.length
         ei = bar.bending_stiffness(direction)
         rho_a = bar.mass_per_length

@@ -25,7 +25,7 @@ def cowper_rectangle(nu: float) -> float:
 SHEAR_COEFFICIENTS = {"cowper-circle": cowper_circle, "cowper-rectangle": cowper_rectangle}
 
 
-def shear_coefficient(bar: Bar, kappa: float | str = "cowper-circle") -> float:
+def shear_coefficient(bar: Bar, *, kappa: float | str = "cowper-circle") -> float:
     """kappa as a number: either given, or by name from the bar's Poisson's ratio."""
     if isinstance(kappa, str):
         try:
@@ -41,7 +41,7 @@ def shear_coefficient(bar: Bar, kappa: float | str = "cowper-circle") -> float:
 
 
 def scaled_section(
-    bar: Bar, direction: Direction, theory: Theory = "euler-bernoulli", kappa: float | str = "cowper-circle"
+    bar: Bar, direction: Direction, *, theory: Theory = "euler-bernoulli", kappa: float | str = "cowper-circle"
 ) -> ScaledSection:
     """The dimensionless (shear, rotary) parameters of one bending plane."""
     if theory == "euler-bernoulli":
@@ -49,7 +49,7 @@ def scaled_section(
     if theory != "timoshenko":
         raise InputError(f"theory must be one of {THEORIES}, got {theory!r}")
     inertia = bar.second_moment(direction)
-    k = shear_coefficient(bar, kappa)
+    k = shear_coefficient(bar, kappa=kappa)
     length2 = bar.length**2
     return ScaledSection(
         shear=bar.youngs_modulus * inertia / (k * bar.shear_modulus * bar.area * length2),

@@ -89,7 +89,7 @@ def _tables(data: dict, key: str, source: str) -> list[dict]:
     return value
 
 
-def campaign_from_dict(data: dict, source: str, base: Path = Path(".")) -> Campaign:
+def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Campaign:
     """Validate a parsed campaign file (``source`` names it in errors)."""
     allowed = {"name", "seed", "acquisition", "identification", "setup", "measurement"}
     unknown = set(data) - allowed
@@ -145,4 +145,4 @@ def load_campaign(path: str | Path) -> Campaign:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: malformed TOML: {exc}") from None
-    return campaign_from_dict(data, str(path), path.parent)
+    return campaign_from_dict(data, str(path), base=path.parent)

@@ -210,42 +210,43 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
 
     ylabel = f"|{DRIVING_NODE}-Y / {DRIVING_NODE}-Y| [dB rel 1 (m/s²)/N]"
     figs.append((plots.plot_frf_overlay([curve(r, f"{r.point.torque_nm:g} N m") for r in by_torque],
-                                        out / "frf_per_torque.png", band,
-                                        f"Driving point, level {lowest}, per torque (Fig. 3.3)", ylabel),
+                                        out / "frf_per_torque.png", band=band,
+                                        title=f"Driving point, level {lowest}, per torque (Fig. 3.3)", ylabel=ylabel),
                  "Driving-point accelerance per tightening torque: the fundamentals rise with torque."))
     t_low = min(r.point.torque_nm for r in results)
     by_level = [r for r in results if r.point.torque_nm == t_low]
     figs.append((plots.plot_frf_overlay([curve(r, f"level {r.point.level}") for r in by_level],
-                                        out / "frf_per_level.png", (470.0, 570.0),
-                                        f"Driving point, {t_low:g} N m, per level (Fig. 3.4)", ylabel),
+                                        out / "frf_per_level.png", band=(470.0, 570.0),
+                                        title=f"Driving point, {t_low:g} N m, per level (Fig. 3.4)", ylabel=ylabel),
                  "Driving-point accelerance per excitation level at the lowest torque: the softening joint."))
     ref = max((r for r in results if r.point.level == lowest), key=lambda r: r.point.torque_nm)
     name = f"{ref.point.torque_nm:g} N m, level {ref.point.level}"
     m = ref.modal
     figs.append((plots.plot_stability(m.diagram, m.mif, m.frf.frequencies, out / "stability.png",
-                                      [md.pole for md in m.modes], f"Stability diagram and MvMIF, {name}"),
+                                      selected=[md.pole for md in m.modes],
+                                      title=f"Stability diagram and MvMIF, {name}"),
                  "Stability diagram of PolyLSCE with the multivariate mode indicator function (Fig. 3.2)."))
     s = ref.frf.spectra
     figs.append((plots.plot_multiple_coherence(s.frequencies, ref.frf.multiple_coherence, s.responses,
-                                               out / "coherence.png", (20.0, 4000.0),
-                                               f"Multiple coherence, {name} (Fig. 3.17)"),
+                                               out / "coherence.png", band=(20.0, 4000.0),
+                                               title=f"Multiple coherence, {name} (Fig. 3.17)"),
                  "Multiple coherence of every response over the excited band."))
     figs.append((plots.plot_multiple_coherence(s.frequencies, ref.frf.multiple_coherence, s.responses,
-                                               out / "coherence_tones.png", (570.0, 620.0),
-                                               f"Multiple coherence near the hydraulic tones, {name}"),
+                                               out / "coherence_tones.png", band=(570.0, 620.0),
+                                               title=f"Multiple coherence near the hydraulic tones, {name}"),
                  "The lathe's hydraulic tones at 591 Hz and 600 Hz pull the coherence down."))
     shapes = np.stack([md.shape for md in m.modes], axis=1)
     labels = [f"{md.frequency_hz:.1f}" for md in m.modes]
-    figs.append((plots.plot_mac(mac(shapes), labels, out / "mac.png", f"AutoMAC, {name}"),
+    figs.append((plots.plot_mac(mac(shapes), labels, out / "mac.png", title=f"AutoMAC, {name}"),
                  "AutoMAC of the identified mode shapes (Fig. 3.18)."))
     positions = dict(ACCELEROMETER_STATIONS)
     positions[DRIVING_NODE] = DRIVING_Z
     figs.append((plots.plot_mode_shapes([md for md in ref.identified if md is not None], out / "mode_shapes.png",
-                                        positions, f"Fundamental mode shapes, {name} (Fig. 3.14)"),
+                                        positions=positions, title=f"Fundamental mode shapes, {name} (Fig. 3.14)"),
                  "Mode shapes of the fundamentals in the zy plane and seen along the bar (xy)."))
-    figs.append((plots.plot_trends(rows, out / "trends.png", "Identified fundamentals against torque"),
+    figs.append((plots.plot_trends(rows, out / "trends.png", title="Identified fundamentals against torque"),
                  "Frequency and mode angle of both fundamentals against torque, one line per level."))
-    figs.append((plots.plot_trends(rows, out / "trends_level.png", "Identified fundamentals against level",
+    figs.append((plots.plot_trends(rows, out / "trends_level.png", title="Identified fundamentals against level",
                                    along="level"),
                  "Frequency and mode angle of both fundamentals against excitation level, one line per torque."))
     return figs

@@ -100,7 +100,7 @@ def match(modes: list[Mode], targets: list[float]) -> list[Mode | None]:
     return out
 
 
-def strongest(modes: list[Mode], count: int = FUNDAMENTALS) -> list[Mode | None]:
+def strongest(modes: list[Mode], *, count: int = FUNDAMENTALS) -> list[Mode | None]:
     """The ``count`` modes with the largest residues (by frequency): the fundamentals of a
     measured file, where no truth says where to look."""
     ranked = sorted(modes, key=lambda m: -float(np.linalg.norm(m.residues)))[:count]
@@ -113,8 +113,8 @@ def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identificatio
     """Measure ``point`` on the twin in ``setup``, estimate FRFs (H1, rectangular window), identify."""
     t0 = time.perf_counter()
     model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar)
-    data = measure(model, acquisition, point.level, seed)
-    truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, data.skip)
+    data = measure(model, acquisition, point.level, seed=seed)
+    truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, skip=data.skip)
     linear = [model.truth(r) for r in range(FUNDAMENTALS)]
     frf = frf_from_time(data.time, acquisition.nfft)
     modal = identification.run(frf)

@@ -53,7 +53,7 @@ def house_supports(
         return tuple(Support(z, "pinned") for z in house.screw_planes)
     if kind != "elastic":
         raise InputError(f"support kind for a house must be 'elastic' or 'pinned', got {kind!r}")
-    k_t, k_r = plane_stiffness(ScrewSpring(size, overhang, youngs_modulus), house.screws_per_plane)
+    k_t, k_r = plane_stiffness(ScrewSpring(size, overhang, youngs_modulus), screws_per_plane=house.screws_per_plane)
     return tuple(Support(z, "elastic", k_t, k_r) for z in house.screw_planes)
 
 

@@ -49,6 +49,6 @@ class ScrewSpring:
         return self.youngs_modulus * self.thread.stress_inertia / self.overhang
 
 
-def plane_stiffness(spring: ScrewSpring, screws_per_plane: int = 2) -> tuple[float, float]:
+def plane_stiffness(spring: ScrewSpring, *, screws_per_plane: int = 2) -> tuple[float, float]:
     """(kT, kR) of one screw plane: the top and bottom screws act in parallel."""
     return screws_per_plane * spring.kT, screws_per_plane * spring.kR

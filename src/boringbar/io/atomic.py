@@ -22,7 +22,7 @@ _UMASK = _read_umask()
 _SUFFIX = ".tmp"
 
 
-def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], overwrite: bool = False) -> Path:
+def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwrite: bool = False) -> Path:
     """Call ``write(fh)`` on a temporary file beside ``path``, then rename it into place.
 
     An existing ``path`` is refused unless ``overwrite``; a failed write leaves no trace.

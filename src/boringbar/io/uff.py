@@ -61,7 +61,7 @@ class AxisInfo:
 _EXPONENTS = {"displacement": (1, 0, 0), "velocity": (1, 0, 0), "acceleration": (1, 0, 0), "force": (0, 1, 0)}
 
 
-def axis_for(quantity: str, label: str | None = None, units: str | None = None) -> AxisInfo:
+def axis_for(quantity: str, *, label: str | None = None, units: str | None = None) -> AxisInfo:
     """AxisInfo for a quantity name ("force", "acceleration", "time", ...), SI units."""
     code = CODE_OF_QUANTITY.get(quantity, 0)
     exps = _EXPONENTS.get(quantity, (0, 0, 0))
@@ -563,20 +563,20 @@ def _stamp() -> str:
     return datetime.now().strftime("%d-%b-%y %H:%M:%S")
 
 
-def time_functions(td: TimeData, description: str = "boringbar time data") -> list[Function58]:
+def time_functions(td: TimeData, *, description: str = "boringbar time data") -> list[Function58]:
     """Dataset-58 records (function type 1) of each channel of ``td``."""
     out = []
     for i, (dof, q, unit) in enumerate(zip(td.dofs, td.quantities, td.units)):
         out.append(Function58(
             func_type=1, response=dof, reference=Dof(0, 0), n_points=td.n_samples, dx=td.dt,
-            ordinate=axis_for(q, units=unit), abscissa=axis_for("time", "Time", "s"),
+            ordinate=axis_for(q, units=unit), abscissa=axis_for("time", label="Time", units="s"),
             ids=(f"{description} {dof.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
             func_id=i + 1, response_entity=f"{dof.label}"[:10], _values=np.asarray(td.data[i], dtype=float),
         ))
     return out
 
 
-def frf_functions(frf: FRF, response_quantity: str = "acceleration", reference_quantity: str = "force",
+def frf_functions(frf: FRF, *, response_quantity: str = "acceleration", reference_quantity: str = "force",
                   description: str = "boringbar FRF") -> list[Function58]:
     """Dataset-58 records (function type 4) of every (response, reference) pair."""
     out = []
@@ -587,7 +587,7 @@ def frf_functions(frf: FRF, response_quantity: str = "acceleration", reference_q
                 func_type=4, response=rsp, reference=ref, n_points=frf.frequencies.size,
                 x0=float(frf.frequencies[0]), dx=df, is_complex=True,
                 ordinate=axis_for(response_quantity), denominator=axis_for(reference_quantity),
-                abscissa=axis_for("frequency", "Frequency", "Hz"),
+                abscissa=axis_for("frequency", label="Frequency", units="Hz"),
                 ids=(f"{description} {frf.kind} {rsp.label}/{ref.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
                 func_id=len(out) + 1, response_entity=rsp.label[:10], reference_entity=ref.label[:10],
                 _values=np.asarray(frf.values[:, p, q], dtype=complex),
@@ -596,7 +596,7 @@ def frf_functions(frf: FRF, response_quantity: str = "acceleration", reference_q
 
 
 def coherence_functions(frequencies: np.ndarray, values: np.ndarray, responses: Sequence[Dof],
-                        references: Sequence[Dof] | None = None, description: str = "") -> list[Function58]:
+                        *, references: Sequence[Dof] | None = None, description: str = "") -> list[Function58]:
     """Multiple coherence (type 26, values (F, P)) or ordinary coherence (type 6, values (F, P, Q))."""
     out = []
     df = float(frequencies[1] - frequencies[0]) if frequencies.size > 1 else 1.0
@@ -608,7 +608,7 @@ def coherence_functions(frequencies: np.ndarray, values: np.ndarray, responses: 
         out.append(Function58(
             func_type=26 if q is None else 6, response=rsp, reference=ref, n_points=frequencies.size,
             x0=float(frequencies[0]), dx=df, ordinate=AxisInfo(0, 0, 0, 0, name.capitalize(), "NONE"),
-            abscissa=axis_for("frequency", "Frequency", "Hz"),
+            abscissa=axis_for("frequency", label="Frequency", units="Hz"),
             ids=(f"{description or name} {rsp.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
             func_id=len(out) + 1, response_entity=rsp.label[:10],
             _values=np.asarray(data, dtype=float),
@@ -687,7 +687,7 @@ def write_uff(path: str | Path, functions: Iterable[Function58], *, binary: bool
         if count == 0:
             raise InputError(f"{path}: nothing to write")
 
-    return write_atomic(path, write, overwrite)
+    return write_atomic(path, write, overwrite=overwrite)
 
 
 def read_frf(path: str | Path) -> FRF:

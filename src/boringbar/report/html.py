@@ -42,7 +42,7 @@ class HtmlReport:
         cls = ' class="note"' if note else ""
         self.parts.append(f"<p{cls}>{html.escape(text)}</p>")
 
-    def table(self, headers: Sequence[str], rows: Sequence[Sequence[object]], caption: str = "",
+    def table(self, headers: Sequence[str], rows: Sequence[Sequence[object]], *, caption: str = "",
               flagged: Sequence[Sequence[bool]] | None = None) -> None:
         """A table; ``flagged[i][j]`` marks a cell that misses its bar."""
         out = ["<table>"]
@@ -74,9 +74,9 @@ class HtmlReport:
                 f"</title><style>{_STYLE}</style></head><body>\n{body}\n<script>{_LOADED}</script>\n"
                 "</body></html>\n")
 
-    def write(self, path: str | Path, overwrite: bool = False) -> Path:
+    def write(self, path: str | Path, *, overwrite: bool = False) -> Path:
         text = self.render().encode("utf-8")
-        return write_atomic(path, lambda fh: fh.write(text), overwrite)
+        return write_atomic(path, lambda fh: fh.write(text), overwrite=overwrite)
 
 
 def _numeric(text: str) -> bool:

@@ -37,7 +37,7 @@ def driving_points(frf: FRF) -> list[tuple[int, int]]:
     return pairs
 
 
-def plot_driving_points(frf: FRF, path: str | Path, band: tuple[float, float] | None = None,
+def plot_driving_points(frf: FRF, path: str | Path, *, band: tuple[float, float] | None = None,
                         title: str = "") -> Path:
     """Driving-point FRFs in dB (Fig. 3.3 style): 20 log10 |H| re 1 (m/s^2)/N for accelerance."""
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
@@ -61,7 +61,7 @@ def plot_driving_points(frf: FRF, path: str | Path, band: tuple[float, float] | 
 
 
 def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, responses: Sequence[Dof],
-                            path: str | Path, band: tuple[float, float] | None = None, title: str = "") -> Path:
+                            path: str | Path, *, band: tuple[float, float] | None = None, title: str = "") -> Path:
     """Multiple coherence of every response (Fig. 3.17 style)."""
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     f = frequencies
@@ -81,7 +81,7 @@ def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, resp
     return save_figure(fig, path)
 
 
-def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str | Path, selected=None,
+def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str | Path, *, selected=None,
                    title: str = "") -> Path:
     """Stability diagram with the multivariate MIF overlaid (Fig. 3.2 style)."""
     from ..modal.poles import natural_frequency_hz
@@ -115,7 +115,7 @@ def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str 
     return save_figure(fig, path)
 
 
-def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, pairs=None, title: str = "") -> Path:
+def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, *, pairs=None, title: str = "") -> Path:
     """Measured and synthesised FRFs (Fig. 3.24 style) with the fit error per line."""
     fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     f = frf.frequencies
@@ -138,7 +138,7 @@ def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, pairs=None, t
     return save_figure(fig, path)
 
 
-def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, title: str = "AutoMAC") -> Path:
+def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, *, title: str = "AutoMAC") -> Path:
     """MAC matrix as a 3-D-like bar image (Fig. 3.18 style: a heat map with values)."""
     fig, ax = plt.subplots(figsize=(4.5, 4))
     im = ax.imshow(matrix, vmin=0, vmax=1, cmap="viridis")
@@ -153,7 +153,7 @@ def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, title:
     return save_figure(fig, path)
 
 
-def plot_mode_shapes(modes, path: str | Path, positions: dict[int, float] | None = None, title: str = "") -> Path:
+def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | None = None, title: str = "") -> Path:
     """Mode shapes in the zy and xy planes (Figs. 3.14-3.16 style).
 
     ``positions`` maps node -> z (m); by default node numbers are used.  Shapes are made
@@ -229,7 +229,7 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
     return paths
 
 
-def plot_discretisation_errors(path: str | Path, f0: float = 555.675, zeta: float = 0.00966,
+def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: float = 0.00966,
                                fs: float = 10000.0) -> Path:
     """Relative FRF error of each discretisation of one mode, as the mode moves towards Nyquist."""
     from ..modal.poles import pole
@@ -257,7 +257,7 @@ def plot_discretisation_errors(path: str | Path, f0: float = 555.675, zeta: floa
     return save_figure(fig, path)
 
 
-def plot_beam_shapes(results: dict, path: str | Path, title: str = "") -> Path:
+def plot_beam_shapes(results: dict, path: str | Path, *, title: str = "") -> Path:
     """Analytical mode shapes of each bending plane (Figs. 3.21-3.23 style), with the supports."""
     fig, axes = plt.subplots(1, len(results), figsize=(5.2 * len(results), 4.0), sharey=True, squeeze=False)
     for ax, (direction, modes) in zip(axes[0], results.items()):
@@ -275,7 +275,7 @@ def plot_beam_shapes(results: dict, path: str | Path, title: str = "") -> Path:
 
 
 def plot_frf_overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path: str | Path,
-                     band: tuple[float, float] | None = None, title: str = "", ylabel: str = "") -> Path:
+                     *, band: tuple[float, float] | None = None, title: str = "", ylabel: str = "") -> Path:
     """One FRF per curve (label, frequencies Hz, complex values) in dB (Figs. 3.3-3.4 style)."""
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     for label, f, h in curves:
@@ -292,7 +292,7 @@ def plot_frf_overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path:
     return save_figure(fig, path)
 
 
-def plot_trends(rows: Sequence[dict], path: str | Path, title: str = "", along: str = "torque_nm") -> Path:
+def plot_trends(rows: Sequence[dict], path: str | Path, *, title: str = "", along: str = "torque_nm") -> Path:
     """Identified frequency and angle of both fundamentals against torque (``along="torque_nm"``,
     one line per level) or against level (``along="level"``, one line per torque).
 

@@ -81,8 +81,8 @@ def shaker_forces(model: ModalModel, acquisition: Acquisition, level: float,
                   rng: np.random.Generator) -> np.ndarray:
     """Burst-random forces (n_shakers, (averages + 1) nfft), N, at ``level``."""
     acq = acquisition
-    return burst_random(acq.averages + 1, acq.nfft, acq.fs, acq.burst_fraction, n_sources=len(model.layout.references),
-                        rms=level * acq.level_rms, band=acq.band, seed=rng)
+    return burst_random(acq.averages + 1, acq.nfft, acq.fs, burst_fraction=acq.burst_fraction,
+                        n_sources=len(model.layout.references), rms=level * acq.level_rms, band=acq.band, seed=rng)
 
 
 def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: np.ndarray,
@@ -113,7 +113,8 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
                     ("force",) * force.shape[0] + ("acceleration",) * len(lay.responses))
 
 
-def measure(model: ModalModel, acquisition: Acquisition, level: float, seed: int | tuple[int, ...] = 0) -> Measurement:
+def measure(model: ModalModel, acquisition: Acquisition, level: float, *,
+            seed: int | tuple[int, ...] = 0) -> Measurement:
     """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
     first recorded block starts with the previous burst's tail, as on the rig.  ``seed``: an
     int or a tuple of ints (a campaign passes (campaign seed, matrix index))."""

@@ -66,7 +66,7 @@ class XYModes:
 class BarXY:
     """FE model of the bar bending in both planes on :class:`AnisotropicSupport` planes."""
 
-    def __init__(self, bar: Bar, supports: list[AnisotropicSupport], sensors: list[Sensor] = (),
+    def __init__(self, bar: Bar, supports: list[AnisotropicSupport], sensors: list[Sensor] = (), *,
                  theory: Theory = "euler-bernoulli", n_elements: int = 120) -> None:
         if not supports:
             raise InputError("the x-y bar model needs at least one support")
@@ -91,7 +91,7 @@ class BarXY:
         rho_a = bar.density * bar.area
         self._omega2_per_w2 = bar.omega2_per_w2("y")
         for plane, direction, offset in (("x", "x", 0), ("y", "y", 2)):
-            sec = scaled_section(bar, direction, theory)
+            sec = scaled_section(bar, direction, theory=theory)
             ratio = bar.second_moment(direction) / bar.Ix
             for e in range(n_nodes - 1):
                 h = (self.z[e + 1] - self.z[e]) / length

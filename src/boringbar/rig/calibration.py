@@ -31,7 +31,7 @@ from .twin import FUNDAMENTALS, ModalModel, modal_model
 LEVELS = (1, 2, 3, 4)
 
 
-def report_values(level_index: int = 0):
+def report_values(*, level_index: int = 0):
     """Torques (N m) and the report's (torque, mode) frequencies, damping ratios and angles."""
     torques = np.array(reference.TORQUES)
     f = np.array([[reference.TABLE_3_2[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques])
@@ -128,11 +128,11 @@ def _fit_damping(clamp: ClampModel, d_target: np.ndarray, torques) -> ClampModel
     return replace(clamp, zeta_locked=tuple(locked), zeta_slack=tuple(loose))
 
 
-def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds: int = 2) -> ClampModel:
+def calibrate(start: ClampModel, *, acquisition: Acquisition | None = None, rounds: int = 2) -> ClampModel:
     """All three steps from ``start``; ``rounds`` alternations of stiffness and softening."""
     acq = acquisition or Acquisition()
-    torques, f1, d1, a1 = report_values(0)
-    _, f4, _, _ = report_values(3)
+    torques, f1, d1, a1 = report_values(level_index=0)
+    _, f4, _, _ = report_values(level_index=3)
     clamp = start
     shift_1 = np.zeros_like(f1)
     for _ in range(rounds):
@@ -145,14 +145,14 @@ def calibrate(start: ClampModel, acquisition: Acquisition | None = None, rounds:
     return clamp
 
 
-def comparison(clamp: ClampModel, acquisition: Acquisition | None = None) -> list[dict]:
+def comparison(clamp: ClampModel, *, acquisition: Acquisition | None = None) -> list[dict]:
     """Per torque and level: the twin's predicted fundamentals beside the report's."""
     acq = acquisition or Acquisition()
     n = FUNDAMENTALS
     models = {float(t): modal_model(clamp, float(t)) for t in reference.TORQUES}
     rows = []
     for li, level in enumerate(LEVELS):
-        torques, f, d, a = report_values(li)
+        torques, f, d, a = report_values(level_index=li)
         for t, ft, dt, at in zip(torques, f, d, a):
             m = models[float(t)]
             rows.append({"torque_nm": float(t), "level": level,
@@ -189,7 +189,7 @@ def _apply(setup, names, p):
     return replace(setup, clamp=clamp, bar=bar)
 
 
-def fit_setup(setup, free: tuple[str, ...], acquisition: Acquisition | None = None, torque: float = 30.0,
+def fit_setup(setup, free: tuple[str, ...], *, acquisition: Acquisition | None = None, torque: float = 30.0,
               level: int = 4):
     """Fit the ``free`` parameters of a setup to its row of Table 3.10 (30 N m, level 4):
     frequencies and angles by least squares, then the damping of both fundamentals directly."""
@@ -213,7 +213,7 @@ def fit_setup(setup, free: tuple[str, ...], acquisition: Acquisition | None = No
     return replace(fitted, clamp=replace(fitted.clamp, zeta_locked=locked))
 
 
-def setup_comparison(setup, acquisition: Acquisition | None = None, torque: float = 30.0, level: int = 4) -> dict:
+def setup_comparison(setup, *, acquisition: Acquisition | None = None, torque: float = 30.0, level: int = 4) -> dict:
     """The twin's fundamentals (equivalent linearisation) beside the setup's row of Table 3.10."""
     acq = acquisition or Acquisition()
     m = modal_model(setup.clamp, torque, bar=setup.bar)

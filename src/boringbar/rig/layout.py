@@ -30,7 +30,7 @@ class Layout:
     responses: tuple[Dof, ...]      # accelerations: driving points first, then the accelerometers
 
 
-def report_layout(mass_loading: bool = True) -> Layout:
+def report_layout(*, mass_loading: bool = True) -> Layout:
     """Fig. 2.4's transducers; ``mass_loading=False`` gives them no mass."""
     acc = 2 * ACCELEROMETER_MASS if mass_loading else 0.0
     head = 2 * IMPEDANCE_HEAD_MASS if mass_loading else 0.0

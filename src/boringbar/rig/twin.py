@@ -92,11 +92,11 @@ class ModalModel:
                        joint_slopes=self.joint_slopes[:, keep], softening_limit=self.softening_limit[keep])
 
 
-def modal_model(clamp: ClampModel, torque: float, n_modes: int = 6, bar: Bar = STANDARD_BAR,
+def modal_model(clamp: ClampModel, torque: float, *, n_modes: int = 6, bar: Bar = STANDARD_BAR,
                 layout: Layout | None = None, n_elements: int = 60) -> ModalModel:
     """The twin's modes at ``torque`` (N m): shapes at the layout's DOFs, damping and softening."""
     layout = layout or report_layout()
-    model = BarXY(bar, clamp.supports(torque), list(layout.sensors), "timoshenko", n_elements)
+    model = BarXY(bar, clamp.supports(torque), list(layout.sensors), theory="timoshenko", n_elements=n_elements)
     modes = model.modes(n_modes)
     vec = modes.full_shapes
     generalised_mass = np.einsum("ir,ij,jr->r", vec, model.mass, vec) * bar.density * bar.area * bar.length
@@ -162,7 +162,7 @@ def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.n
 
 
 def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
-                      skip: int = 0) -> list[ModeTruth]:
+                      *, skip: int = 0) -> list[ModeTruth]:
     """Per fundamental mode: the SDOF fit of H1 = G(p, eta) / G(p, p) over blocks of ``nfft``
     (rectangular window, the bursts make it leakage free) of the noise-free modal records."""
     out = []

@@ -91,7 +91,7 @@ def hv(spec: SpectralMatrices) -> FRF:
 ESTIMATORS = {"H1": h1, "H2": h2, "HV": hv}
 
 
-def estimate_frf(spec: SpectralMatrices, estimator: str = "H1") -> FRF:
+def estimate_frf(spec: SpectralMatrices, *, estimator: str = "H1") -> FRF:
     """The named estimator ("H1", "H2" or "Hv")."""
     try:
         return ESTIMATORS[estimator.upper()](spec)

@@ -84,7 +84,7 @@ def frf_from_time(
                       "the random errors are zero by construction, not by measurement; use shorter blocks "
                       "or more data", stacklevel=2)
     spec = spec.band(*band) if band is not None else excited(spec)
-    return FrfResult(spec, estimate_frf(spec, estimator), multiple_coherence(spec), estimator.upper())
+    return FrfResult(spec, estimate_frf(spec, estimator=estimator), multiple_coherence(spec), estimator.upper())
 
 
 def write_frf_file(result: FrfResult, path: str | Path, *, binary: bool = True, overwrite: bool = False) -> Path:
@@ -92,6 +92,7 @@ def write_frf_file(result: FrfResult, path: str | Path, *, binary: bool = True, 
     s = result.spectra
     response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
-    funcs = frf_functions(result.frf, response_q, reference_q, description=f"boringbar {result.estimator}")
+    funcs = frf_functions(result.frf, response_quantity=response_q, reference_quantity=reference_q,
+                          description=f"boringbar {result.estimator}")
     funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)
     return write_uff(path, funcs, binary=binary, overwrite=overwrite)

@@ -273,7 +273,7 @@ class SpectralEstimator:
 
     def result(
         self,
-        references: Sequence[Dof] | None = None,
+        *, references: Sequence[Dof] | None = None,
         responses: Sequence[Dof] | None = None,
         reference_quantities: Sequence[str] | None = None,
         response_quantities: Sequence[str] | None = None,
@@ -388,6 +388,6 @@ def estimate(
                 progress(done, total)
     dofs, quantities = list(first.dofs), list(first.quantities)
     return est.result(
-        [dofs[i] for i in ref_idx], [dofs[i] for i in resp_idx],
-        [quantities[i] for i in ref_idx], [quantities[i] for i in resp_idx],
+        references=[dofs[i] for i in ref_idx], responses=[dofs[i] for i in resp_idx],
+        reference_quantities=[quantities[i] for i in ref_idx], response_quantities=[quantities[i] for i in resp_idx],
     )
