@@ -182,11 +182,11 @@ def test_campaign_values_are_checked_before_anything_runs(data, message, tmp_pat
         campaign_from_dict(data, "c.toml", base=tmp_path)
 
 
-def test_a_measured_file_without_force_channels_is_refused_by_name(peer_data, tmp_path):
+def test_a_measured_file_without_force_channels_is_refused_by_name(data_dir, tmp_path):
     """A commercial recorder's UFF 58 (four accelerations, no force): one line naming the file."""
-    name = "MPSTD#Set001_2024_10_08_10_27_07.uff"
-    shutil.copy(peer_data / "pyuff" / name, tmp_path / name)
+    name = "MPSTD_short.uff"      # the first 1200 samples of pyuff's MPSTD#Set001 file
+    shutil.copy(data_dir / "pyuff" / name, tmp_path / name)
     config = tmp_path / "c.toml"
-    config.write_text(f'[[measurement]]\nfile = "{name}"\n[acquisition]\nnfft = 4096\n')
-    with pytest.raises(InputError, match=r"MPSTD#Set001.*no force channel"):
+    config.write_text(f'[[measurement]]\nfile = "{name}"\n[acquisition]\nnfft = 1024\n')
+    with pytest.raises(InputError, match=r"MPSTD_short.*no force channel"):
         run_campaign(load_campaign(config), tmp_path / "out", workers=1)
