@@ -29,7 +29,7 @@ def case(seed: int = 0) -> tuple[FRF, np.ndarray]:
     lam = pole(freqs, zetas)
     res = np.einsum("pr,qr->pqr", rng.standard_normal((60, 12)), rng.standard_normal((3, 12))) / (2j * lam.imag)
     f = np.linspace(0.5, 2500.0, 5000)
-    h = synthesize(f, lam, res, "accelerance")
+    h = synthesize(f, lam, res, kind="accelerance")
     h += 0.002 * np.sqrt(np.mean(np.abs(h) ** 2)) * rng.standard_normal(h.shape)
     return FRF(f, h, tuple(Dof(i + 1, 3) for i in range(60)), tuple(Dof(i + 1, 3) for i in range(3)),
                "accelerance"), np.sort(freqs)

@@ -35,7 +35,7 @@ def fit(force, x, fs=10000.0, nfft=20480):
     est = SpectralEstimator(fs, nfft, 1, 1, "hann", overlap=0.5)
     est.feed(np.vstack([force, x]))
     spec = est.result(reference_quantities=("force",), response_quantities=("displacement",))
-    return sdof_fit(spec.frequencies, h1(spec).values[:, 0, 0], (450.0, 650.0), "receptance")
+    return sdof_fit(spec.frequencies, h1(spec).values[:, 0, 0], (450.0, 650.0), kind="receptance")
 
 
 def ode45_defaults(system: ModalSystem, model: str, k: float, force: np.ndarray, fs: float) -> np.ndarray:

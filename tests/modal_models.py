@@ -42,7 +42,7 @@ def modal_frf(seed: int = 0, angles_deg=(-20.0, -22.0, -110.0, -15.0, -100.0), d
     ref_idx = [dofs.index(q) for q in references]
     residues = shapes[:, None, :] * shapes[ref_idx][None, :, :] / (2j * lam.imag)[None, None, :]
     f = np.arange(0.0, f_max + df / 2, df)
-    h = synthesize(f, lam, residues, kind)
+    h = synthesize(f, lam, residues, kind=kind)
     h[0] = 0.0 if kind != "receptance" else h[0]
     truth = {"poles": lam, "shapes": shapes, "residues": residues, "angles": np.asarray(angles_deg)}
     return FRF(f, h, dofs, tuple(references), kind), truth

@@ -29,7 +29,7 @@ def add_noise(frf: FRF, level: float, seed: int = 0) -> FRF:
 @pytest.mark.parametrize("method", ["polylsce", "plscf"])
 def test_noise_free_modes_exact(method):
     frf, truth = modal_frf()
-    result = identify(frf, BAND, 40, method)
+    result = identify(frf, band=BAND, max_order=40, method=method)
     assert len(result.modes) == 3
     f = np.array([m.frequency_hz for m in result.modes])
     z = np.array([m.damping_ratio for m in result.modes])
@@ -45,7 +45,7 @@ def test_noise_free_modes_exact(method):
 def test_one_percent_noise(method):
     frf, truth = modal_frf(seed=1)
     noisy = add_noise(frf, 0.01, seed=2)
-    result = identify(noisy, BAND, 40, method)
+    result = identify(noisy, band=BAND, max_order=40, method=method)
     assert len(result.modes) == 3  # exactly the in-band modes
     f = np.array([m.frequency_hz for m in result.modes])
     z = np.array([m.damping_ratio for m in result.modes])
@@ -68,7 +68,7 @@ def close_pair_frf(references, noise=0.005):
     ref_idx = [dofs.index(q) for q in references]
     res = shapes[:, None, :] * shapes[ref_idx][None, :, :] / (2j * lam.imag)
     f = np.arange(300.0, 900.25, 0.25)
-    frf = FRF(f, synthesize(f, lam, res, "receptance"), dofs, tuple(references), "receptance")
+    frf = FRF(f, synthesize(f, lam, res, kind="receptance"), dofs, tuple(references), "receptance")
     return add_noise(frf, noise, seed=9)
 
 
@@ -76,8 +76,9 @@ def test_two_references_separate_a_close_pair_one_cannot():
     """A -y push excites both modes.  One reference blurs them (frequencies and angles wrong by
     far more than the noise explains); two references resolve them."""
     pair = (595.0, 605.0)
-    one = [m for m in identify(close_pair_frf([Dof(6, -2)]), (450, 750), 30).modes if pair[0] < m.frequency_hz < pair[1]]
-    two = [m for m in identify(close_pair_frf([Dof(6, -2), Dof(6, -1)]), (450, 750), 30).modes
+    one = [m for m in identify(close_pair_frf([Dof(6, -2)]), band=(450, 750), max_order=30).modes
+           if pair[0] < m.frequency_hz < pair[1]]
+    two = [m for m in identify(close_pair_frf([Dof(6, -2), Dof(6, -1)]), band=(450, 750), max_order=30).modes
            if pair[0] < m.frequency_hz < pair[1]]
     assert len(two) == 2
     np.testing.assert_allclose([m.frequency_hz for m in two], [600.0, 600.3], atol=0.02)
@@ -100,13 +101,13 @@ def test_periodic_disturbances_are_not_modes():
     refs = (Dof(6, -2), Dof(6, -1))
     res = shapes[:, None, :] * shapes[[dofs.index(q) for q in refs]][None] / (2j * lam.imag)
     f = np.arange(0.0, 1000.5, 0.5)
-    h = synthesize(f, lam, res, "accelerance")
+    h = synthesize(f, lam, res, kind="accelerance")
     for tone in (591.0, 600.0):
         k = np.flatnonzero(np.abs(f - tone) <= 0.5)
         h[k] += 3 * np.abs(h[k]).mean() * (rng.standard_normal((k.size,) + h.shape[1:])
                                             + 1j * rng.standard_normal((k.size,) + h.shape[1:]))
     frf = FRF(f, h, dofs, refs, "accelerance")
-    result = identify(frf, (550, 640), 40)
+    result = identify(frf, band=(550, 640), max_order=40)
     freqs = sorted(m.frequency_hz for m in result.modes)
     assert len(freqs) == 2, freqs
     np.testing.assert_allclose(freqs, [583.8, 602.3], rtol=2e-3)
@@ -116,8 +117,8 @@ def test_periodic_disturbances_are_not_modes():
 @pytest.mark.parametrize("method", ["polylsce", "plscf"])
 def test_zoomed_band_gives_the_poles_of_the_full_band(method):
     frf, _ = modal_frf()
-    full = identify(frf, (0.5, 1000.0), 60, method)
-    zoom = identify(frf, BAND, 40, method)
+    full = identify(frf, band=(0.5, 1000.0), max_order=60, method=method)
+    zoom = identify(frf, band=BAND, max_order=40, method=method)
     in_band = [m.frequency_hz for m in full.modes if BAND[0] <= m.frequency_hz <= BAND[1]]
     np.testing.assert_allclose(in_band, [m.frequency_hz for m in zoom.modes], rtol=1e-6)
     np.testing.assert_allclose(in_band, TRUE_F, rtol=1e-6)
@@ -140,10 +141,10 @@ def test_sdof_fit_with_noise_and_neighbours():
     f = np.arange(400, 700.5, 0.5)
     lam = pole(np.array([555.675, 640.0]), np.array([0.00966, 0.01]))
     res = np.array([[[-1.001e-4j, -0.5e-4j]]])
-    h = synthesize(f, lam, res, "accelerance")[:, 0, 0]
+    h = synthesize(f, lam, res, kind="accelerance")[:, 0, 0]
     rng = np.random.default_rng(0)
     h = h + 0.002 * np.abs(h).max() * (rng.standard_normal(f.size) + 1j * rng.standard_normal(f.size))
-    fit = sdof_fit(f, h, (530, 580), "accelerance")
+    fit = sdof_fit(f, h, (530, 580), kind="accelerance")
     assert fit.frequency_hz == pytest.approx(555.675, abs=0.05)
     assert fit.damping_ratio == pytest.approx(0.00966, rel=0.02)
     assert fit.residue == pytest.approx(-1.001e-4j, rel=0.02)
@@ -201,7 +202,7 @@ def test_real_measured_frfs_end_to_end(peer_data, tmp_path, capsys):
     f = np.arange(h.shape[0], dtype=float)
     frf = FRF(f, h[:, None, :], (Dof(1, 3),), (Dof(1, 3), Dof(2, 3), Dof(3, 3)), "accelerance")
     peaks = [52, 142, 279, 460, 687, 959]
-    result = identify(frf, (20, 980), 50, modes=peaks)
+    result = identify(frf, band=(20, 980), max_order=50, modes=peaks)
     found = [m.frequency_hz for m in result.modes]
     np.testing.assert_allclose(found, peaks, atol=1.0)
     assert result.fit.relative_error < 0.05      # synthesis against the measurement
@@ -217,8 +218,8 @@ def test_real_measured_frfs_end_to_end(peer_data, tmp_path, capsys):
 def test_unit_modal_mass_scaling_and_real_modes():
     """Residues A_pq = psi_p psi_q / (2 j w_d): shapes scaled at the driving point equal psi."""
     frf, truth = modal_frf()
-    complex_fit = identify(frf, BAND, 40)
-    real_fit = identify(frf, BAND, 40, real_modes=True)
+    complex_fit = identify(frf, band=BAND, max_order=40)
+    real_fit = identify(frf, band=BAND, max_order=40, real_modes=True)
     for m_c, m_r, r in zip(complex_fit.modes, real_fit.modes, range(IN_BAND.start, IN_BAND.stop)):
         assert m_c.scaled and m_r.scaled
         psi = truth["shapes"][:, r]

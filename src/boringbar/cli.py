@@ -206,15 +206,28 @@ def _cmd_frf(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- identify
 def _cmd_identify(args: argparse.Namespace) -> int:
-    from .io.uff import read_frf
-    from .modal.identify import identify
+    from .io.uff import read_frf, read_uff
+    from .modal.identify import NoModeError, identify
+    from .modal.stability import StabilityCriteria
+    from .spectral.pipeline import recorded_exponential_tau
 
     frf = read_frf(args.frf_file)
-    from .modal.stability import StabilityCriteria
-
-    criteria = StabilityCriteria(args.tol_frequency, args.tol_damping, args.tol_mac)
-    result = identify(frf, tuple(args.band) if args.band else None, args.max_order, args.method,
-                      args.modes if args.modes else None, criteria, real_modes=args.real_modes, refine=args.refine)
+    recorded, tau = recorded_exponential_tau(read_uff(args.frf_file))
+    if args.exp_window_tau is not None:
+        if recorded and (tau is None or not np.isclose(tau, args.exp_window_tau, rtol=1e-6, atol=0.0)):
+            said = "no exponential response window" if tau is None else f"an exponential response window of {tau:.6g} s"
+            raise InputError(f"{args.frf_file} records {said}; --exp-window-tau {args.exp_window_tau:g} contradicts it")
+        tau = args.exp_window_tau
+    criteria = StabilityCriteria(frequency=args.tol_frequency, damping=args.tol_damping, vector_mac=args.tol_mac)
+    try:
+        result = identify(frf, band=tuple(args.band) if args.band else None, max_order=args.max_order,
+                          method=args.method, modes=args.modes, criteria=criteria, real_modes=args.real_modes,
+                          refine=args.refine, exp_window_tau=tau)
+    except NoModeError as exc:
+        raise NoModeError(f"{args.frf_file}: {exc} (widen --band, raise --max-order, or pick modes with --modes)"
+                          ) from None
+    except InputError as exc:
+        raise InputError(f"{args.frf_file}: {exc}") from None
     summary = {"input": args.frf_file, **result.as_dict()}
     if args.plot:
         from .modal.mac import mac
@@ -224,7 +237,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
         summary["plots"] = [
             str(plot_stability(result.diagram, result.mif, result.frf.frequencies, f"{args.plot}_stability.png",
-                               [m.pole for m in result.modes])),
+                               list(result.fit.poles))),
             str(plot_synthesis(result.frf, result.fit.fitted, f"{args.plot}_synthesis.png")),
             str(plot_mac(mac(shapes), labels, f"{args.plot}_mac.png")),
             str(plot_mode_shapes(result.modes, f"{args.plot}_shapes.png")),
@@ -234,6 +247,9 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         return 0
     print(f"{args.frf_file}: {len(result.modes)} modes in {result.diagram.band[0]:g}-{result.diagram.band[1]:g} Hz "
           f"({args.method}, orders up to {args.max_order}); synthesis error {result.fit.relative_error:.2%}")
+    if tau is not None:
+        print(f"damping compensated for an exponential response window of tau = {tau:.6g} s "
+              f"({1 / tau:.6g} 1/s removed from every pole's decay rate)")
     rows = [(k + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}",
              "" if m.angle_deg is None else f"{m.angle_deg:.1f}", f"{m.mpc:.3f}")
             for k, m in enumerate(result.modes)]
@@ -437,6 +453,32 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if all(ok for _, ok, _ in demo.checks) else 1
 
 
+def _number(text: str, what: str, ok) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if not (np.isfinite(value) and ok(value)):
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
+    return value
+
+
+def _open_fraction(text: str) -> float:
+    return _number(text, "a number in (0, 1)", lambda v: 0.0 < v < 1.0)
+
+
+def _closed_fraction(text: str) -> float:
+    return _number(text, "a number in [0, 1]", lambda v: 0.0 <= v <= 1.0)
+
+
+def _frequency(text: str) -> float:
+    return _number(text, "a positive frequency in Hz", lambda v: v > 0.0)
+
+
+def _seconds(text: str) -> float:
+    return _number(text, "a positive time in seconds", lambda v: v > 0.0)
+
+
 def _fraction(text: str) -> float:
     try:
         value = float(text)
@@ -504,15 +546,24 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
     ident.add_argument("--max-order", type=_positive_int, default=40, help="highest model order (default 40)")
     ident.add_argument("--method", choices=("polylsce", "plscf"), default="polylsce")
-    pick = ident.add_mutually_exclusive_group()
-    pick.add_argument("--modes", type=float, nargs="+", metavar="F", help="pick the stable poles nearest these (Hz)")
-    pick.add_argument("--auto", action="store_true", help="automatic selection (the default)")
-    ident.add_argument("--tol-frequency", type=float, default=0.01, help="stability: relative frequency change")
-    ident.add_argument("--tol-damping", type=float, default=0.05, help="stability: relative damping change")
-    ident.add_argument("--tol-mac", type=float, default=0.98, help="stability: participation-vector MAC")
+    ident.add_argument("--modes", type=_frequency, nargs="+", metavar="F",
+                       help="pick the stable poles nearest these frequencies in Hz, each mode once (default: "
+                            "automatic selection of the modes the FRFs show)")
+    ident.add_argument("--tol-frequency", type=_open_fraction, default=0.01,
+                       help="stability: relative frequency change, in (0, 1) (default 0.01)")
+    ident.add_argument("--tol-damping", type=_open_fraction, default=0.05,
+                       help="stability: relative damping change, in (0, 1) (default 0.05)")
+    ident.add_argument("--tol-mac", type=_closed_fraction, default=0.98,
+                       help="stability: participation-vector MAC, in [0, 1] (default 0.98)")
     ident.add_argument("--real-modes", action="store_true", help="fit real (normal) modes")
     ident.add_argument("--refine", action="store_true", default=None,
-                       help="refine the poles by nonlinear least squares (default: when a mode is under-resolved)")
+                       help="refine every pole by nonlinear least squares (default: the poles of under-resolved "
+                            "modes, narrower than two lines)")
+    ident.add_argument("--exp-window-tau", type=_seconds, metavar="SECONDS",
+                       help="decay time tau of the exponential window exp(-t/tau) the responses were measured "
+                            "through (impact testing): 1/tau is removed from every pole's decay rate. FRF files "
+                            "written by `boringbar frf` record their window and are compensated without it; for "
+                            "exponential:END over N samples at fs, tau = -(N-1) / (fs ln END)")
     ident.add_argument("--plot", metavar="PREFIX",
                        help="write PREFIX_stability.png, _synthesis.png, _mac.png, _shapes.png")
     ident.add_argument("--json", action="store_true")

@@ -143,9 +143,22 @@ FRF_KINDS = ("receptance", "mobility", "accelerance")
 _KIND_OF_RESPONSE = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}
 
 
+_JW_POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
+
+
 def frf_kind(response_quantity: str) -> str:
     """FRF type of a response quantity over force ("general" for anything else)."""
     return _KIND_OF_RESPONSE.get(response_quantity, "general")
+
+
+def jw_power(kind: str) -> int:
+    """The power n of j omega that turns a receptance into an FRF of ``kind``: H = (j omega)^n x/f.
+
+    Receptance 0, mobility 1, accelerance 2.  Any other kind ("general": a response that
+    is no motion, or a reference that is no force) counts as 0: its modal model is fitted
+    as it stands, with residues in its own units.
+    """
+    return _JW_POWER.get(kind, 0)
 
 
 @dataclass(frozen=True)

@@ -13,11 +13,17 @@ from .lsce import polylsce
 from .lscf import plscf
 from .lsfd import LsfdResult, lsfd, refine_poles
 from .mif import multivariate_mif
-from .poles import damping_ratio, natural_frequency_hz
+from .poles import damping_ratio, inside_band, natural_frequency_hz
+from .selection import best_fitting, physical
 from .shapes import mode_angle, mpc, node_angles, scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
 
 METHODS = {"polylsce": polylsce, "plscf": plscf}
+
+
+class NoModeError(InputError):
+    """The band shows no physical mode: no stable pole, or none that passes the rules of
+    :mod:`~boringbar.modal.selection`."""
 
 
 @dataclass(frozen=True)
@@ -60,7 +66,11 @@ class Mode:
 
 @dataclass(frozen=True)
 class ModalResult:
-    """Modes with the diagram, MIF and fit they came from."""
+    """Modes with the diagram, MIF and fit they came from.
+
+    ``fit`` is the LSFD fit of the measured FRFs (its poles as measured); the modes' poles
+    are the structure's, compensated for an exponential window when one was given.
+    """
 
     modes: list[Mode]
     diagram: StabilityDiagram
@@ -68,34 +78,16 @@ class ModalResult:
     fit: LsfdResult
     frf: FRF
     method: str
+    exp_window_tau: float | None = None   # s; the modes' poles are compensated for it
 
     def as_dict(self) -> dict:
         return {"method": self.method, "band_hz": list(self.diagram.band),
-                "references": [d.label for d in self.frf.references],
+                "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
                 "fit_error": self.fit.relative_error, "modes": [m.as_dict() for m in self.modes]}
 
 
-SIGNIFICANCE = 0.05  # a mode must carry this fraction of the FRFs around its own resonance
-
-
-def _significant(data: FRF, fit: LsfdResult) -> np.ndarray:
-    """Modes whose synthesised contribution is at least 5 % of the measured FRFs over their
-    own half-power band (x 3): stable noise poles carry almost nothing and are dropped."""
-    f = data.frequencies
-    jw = 2j * np.pi * f
-    power = {"receptance": 0, "mobility": 1, "accelerance": 2}.get(data.kind, 0)
-    keep = []
-    for r, lam in enumerate(fit.poles):
-        fr, zeta = float(natural_frequency_hz(lam)), float(damping_ratio(lam))
-        near = np.abs(f - fr) <= max(3 * zeta * fr, 2 * (f[1] - f[0]))
-        res = fit.residues[:, :, r]
-        contrib = (res[None] / (jw[near, None, None] - lam) + np.conj(res)[None] / (jw[near, None, None] - np.conj(lam)))
-        contrib *= (jw[near] ** power)[:, None, None]
-        keep.append(np.linalg.norm(contrib) >= SIGNIFICANCE * np.linalg.norm(data.values[near]))
-    return np.array(keep)
-
-
 def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
+    """The lines of ``frf`` in ``band`` (Hz; default: all above 0 Hz), which must be finite."""
     if band is None:
         keep = frf.frequencies > 0
     else:
@@ -105,47 +97,128 @@ def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
         keep = (frf.frequencies >= lo) & (frf.frequencies <= hi)
     if keep.sum() < 8:
         raise InputError(f"the band holds {int(keep.sum())} lines; at least 8 are needed")
-    return FRF(frf.frequencies[keep], frf.values[keep], frf.responses, frf.references, frf.kind)
+    out = FRF(frf.frequencies[keep], frf.values[keep], frf.responses, frf.references, frf.kind)
+    bad = ~np.isfinite(out.values)
+    if bad.any():
+        k, p, q = np.argwhere(bad)[0]
+        raise InputError(f"FRF {out.responses[p].label}/{out.references[q].label} is not finite at "
+                         f"{out.frequencies[k]:g} Hz ({int(bad.any(axis=(1, 2)).sum())} of the band's lines)")
+    return out
 
 
-def identify(frf: FRF, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
+def compensate_exponential_window(poles: np.ndarray, tau: float) -> np.ndarray:
+    """The structure's poles from poles measured through an exponential window exp(-t / tau).
+
+    The window multiplies every decaying exponential of the response by exp(-t / tau), so
+    each measured pole is lambda - 1 / tau: its decay rate grows by 1 / tau, its damped
+    frequency is unchanged.  Raises when the window accounts for more than the measured
+    decay (tau is not the window of this measurement).
+    """
+    if not np.isfinite(tau) or tau <= 0:
+        raise InputError(f"exponential window decay time must be a positive number of seconds, got {tau!r}")
+    true = np.asarray(poles, dtype=complex) + 1.0 / tau
+    gone = np.flatnonzero(true.real >= 0)
+    if gone.size:
+        lam = poles[gone[0]]
+        raise InputError(f"an exponential window of tau = {tau:g} s adds a decay of {1 / tau:.4g} 1/s, more than "
+                         f"the {-lam.real:.4g} 1/s measured at {natural_frequency_hz(lam):.2f} Hz: it cannot be "
+                         "the window these FRFs were measured with")
+    return true
+
+
+def _picked(poles: np.ndarray, modes: Sequence[float]) -> np.ndarray:
+    """The hand-picked poles, refused when two picks land on the same pole."""
+    for i in range(poles.size):
+        for j in range(i):
+            if poles[i] == poles[j]:
+                raise InputError(f"{modes[j]:g} Hz and {modes[i]:g} Hz pick the same pole at "
+                                 f"{natural_frequency_hz(poles[i]):.3f} Hz: give each mode once")
+    return poles
+
+
+def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
              modes: Sequence[float] | None = None, criteria: StabilityCriteria | None = None,
-             real_modes: bool = False, refine: bool | None = None) -> ModalResult:
+             real_modes: bool = False, refine: bool | None = None,
+             exp_window_tau: float | None = None) -> ModalResult:
     """Identify the modes of ``frf`` in ``band`` (Hz).
 
-    ``modes``: frequencies (Hz) to pick by hand; default: automatic selection.  The
-    physical damping floor is half a line spacing over the frequency: a "mode" narrower
-    than one line (a periodic disturbance) is not a mode.  ``refine`` adjusts the poles by
-    nonlinear least squares; by default (None) it is done when a mode is under-resolved
-    (half-power bandwidth 2 zeta f below two line spacings), where the rational fits'
-    damping is biased.  With strong out-of-band modes the residual terms limit it.
+    Parameters
+    ----------
+    frf : FRF
+        Equally spaced lines; receptance, mobility, accelerance or general.
+    band : (float, float), optional
+        Analysis band in Hz (default: every line above 0 Hz).
+    max_order : int
+        Highest model order of the stability diagram.
+    method : {"polylsce", "plscf"}
+    modes : sequence of float, optional
+        Frequencies (Hz) to pick by hand; default: automatic selection
+        (:mod:`~boringbar.modal.selection` states its rules).
+    criteria : StabilityCriteria, optional
+    real_modes : bool
+        Fit real (normal) modes.
+    refine : bool, optional
+        Adjust the poles by nonlinear least squares: True all of them, False none; by
+        default (None) those of under-resolved modes (half-power bandwidth 2 zeta f below
+        two line spacings), where the rational fits are biased.  Refined poles stay physical; a
+        candidate that refines onto the boundary (no decay, band edge) is dropped, a
+        hand-picked one refused.
+    exp_window_tau : float, optional
+        Decay time (s) of an exponential window exp(-t / tau) applied to the responses
+        when the FRFs were estimated (impact testing).  The modes' poles are compensated
+        (see :func:`compensate_exponential_window`); the fit stays that of the windowed FRFs.
+
+    Raises
+    ------
+    NoModeError
+        (an InputError) The band shows no physical mode: no stable pole, or none that
+        passes the rules of :mod:`~boringbar.modal.selection`.
+    InputError
+        Bad options or data (non-finite lines, picks of one pole twice, a pick that is no
+        mode, an exponential window that accounts for more than the measured decay).
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}; choose one of {', '.join(METHODS)}")
+    crit = criteria or StabilityCriteria()
     data = band_of(frf, band)
     f = data.frequencies
     lo, hi = float(f[0]), float(f[-1])
     df = float(f[1] - f[0])
     estimates = METHODS[method](data, max_order)
-    diagram = StabilityDiagram.build(estimates, (lo, hi), criteria,
-                                     min_damping=0.5 * df / max(hi, 1e-9))
-    poles = diagram.pick(modes) if modes else diagram.select()
+    diagram = StabilityDiagram.build(estimates, (lo, hi), crit, line_spacing_hz=df)
+    choose = best_fitting(data)
+    poles = _picked(diagram.pick(modes, choose=choose), modes) if modes else diagram.select(choose=choose)
     if poles.size == 0:
-        raise InputError(f"no stable physical pole in {lo:g}-{hi:g} Hz up to order {max_order}; "
-                         "raise --max-order or pick modes with --modes")
-    if refine is None:
-        refine = bool(np.any(2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df))
-    if refine:
-        poles = refine_poles(data, poles, real_modes)
-    poles = poles[np.argsort(natural_frequency_hz(poles))]
-    fit = lsfd(data, poles, real_modes)
+        raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole up to order {max_order}")
+    if refine is None:   # the rational fits are biased for a mode narrower than two lines: refine those
+        free = 2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df
+    else:
+        free = np.full(poles.size, bool(refine))
+    while free.any():
+        refined, ok = refine_poles(data, poles, free=free, real_modes=real_modes, max_damping=crit.max_damping)
+        ok &= inside_band(refined, (lo, hi))
+        if modes and not ok.all():
+            k = int(np.flatnonzero(~ok)[0])
+            raise InputError(f"the pole picked at {modes[k]:g} Hz refines to {natural_frequency_hz(refined[k]):.3f} "
+                             f"Hz with damping {100 * damping_ratio(refined[k]):.4f} %, on the boundary of the physical "
+                             f"region (no decay, or its half-power band leaves {lo:g}-{hi:g} Hz): it is no mode")
+        if ok.all():
+            poles = refined
+            break
+        poles, free = poles[ok], free[ok]   # the others were fitted beside a pole that is gone: again
     if not modes:
-        significant = _significant(data, fit)
-        if not np.all(significant) and np.any(significant):
-            poles = poles[significant]
-            fit = lsfd(data, poles, real_modes)
+        poles = poles[np.argsort(natural_frequency_hz(poles))]
+        fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
+        keep = physical(data, fit) if fit is not None else np.zeros(0, bool)
+        if not keep.any():
+            raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole is a decaying resonance "
+                              "inside the band that stands above the misfit of the fit and shows in the FRFs")
+        poles = poles[keep]
+    poles = poles[np.argsort(natural_frequency_hz(poles))]
+    fit = lsfd(data, poles, real_modes=real_modes)
+    structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
     out = []
-    for r, lam in enumerate(poles):
+    for r, lam in enumerate(structural):
         res = fit.residues[:, :, r]
         scaled = scale_to_unit_modal_mass(res, lam, data.responses, data.references)
         if scaled is not None:
@@ -154,4 +227,4 @@ def identify(frf: FRF, band: tuple[float, float] | None = None, max_order: int =
             q = int(np.argmax(np.linalg.norm(res, axis=0)))
             shape = res[:, q] / res[np.argmax(np.abs(res[:, q])), q]
         out.append(Mode(complex(lam), shape, data.responses, scaled is not None, res))
-    return ModalResult(out, diagram, multivariate_mif(data), fit, data, method)
+    return ModalResult(out, diagram, multivariate_mif(data), fit, data, method, exp_window_tau)

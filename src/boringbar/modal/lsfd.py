@@ -11,7 +11,12 @@ of modes outside the band).  The unknowns are real (Re A, Im A, LR, UR), the sam
 P x Q functions, so one least-squares solve fits them all.  Real (normal) modes restrict
 A to be imaginary.  ``refine_poles`` then adjusts the poles themselves by nonlinear least
 squares on the same model (variable projection: residues eliminated), which makes the
-estimate exact for noise-free data and maximum-likelihood-like for white noise.
+estimate exact for noise-free data and maximum-likelihood-like for white noise.  The poles
+stay in the physical region while they move: natural frequency inside the band, damping
+between 0 and a ceiling.  A pole whose best fit lies on that boundary is no mode of the
+band: one that wants no decay is a periodic signal (a tone narrower than a line is fitted
+best by an undamped pole), one at a band edge is the skirt of a mode outside the band,
+one at the damping ceiling is no resonance.
 """
 
 from __future__ import annotations
@@ -20,11 +25,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import least_squares
+from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
-from ..types import FRF
-
-_POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
+from ..types import FRF, jw_power
+from .poles import damping_ratio, synthesize
 
 
 @dataclass(frozen=True)
@@ -40,25 +45,23 @@ class LsfdResult:
 
 
 def _basis(frequencies: np.ndarray, poles: np.ndarray, kind: str, real_modes: bool, residuals: bool) -> np.ndarray:
-    jw = 2j * np.pi * frequencies
-    b1 = 1.0 / (jw[:, None] - poles[None, :])
-    b2 = 1.0 / (jw[:, None] - np.conj(poles)[None, :])
-    cols = [] if real_modes else [b1 + b2]
-    cols.append(1j * (b1 - b2))
+    # each mode: its synthesis with a unit real residue and (complex modes) a unit imaginary one
+    unit = np.eye(poles.size)[:, None, :]
+    cols = [] if real_modes else [synthesize(frequencies, poles, unit, kind=kind)[:, :, 0]]
+    cols.append(synthesize(frequencies, poles, 1j * unit, kind=kind)[:, :, 0])
     if residuals:
         # out-of-band modes: below the band they act as mass lines (1/(jw)^2 and, damped, the
         # next terms of their Laurent series 1/(jw)^3, 1/(jw)^4), above as springs (1, jw, (jw)^2)
+        jw = 2j * np.pi * frequencies
         with np.errstate(divide="ignore", invalid="ignore"):
             inv = np.where(jw == 0, 0.0, 1.0 / np.where(jw == 0, 1.0, jw))
-        cols += [(inv**2)[:, None], np.ones((jw.size, 1)), (inv**3)[:, None], (inv**4)[:, None], jw[:, None],
-                 (jw**2)[:, None]]
-    basis = np.hstack(cols)
-    return basis * (jw ** _POWER.get(kind, 0))[:, None]
+        terms = np.stack([inv**2, np.ones_like(jw), inv**3, inv**4, jw, jw**2], axis=1)
+        cols.append(terms * (jw ** jw_power(kind))[:, None])
+    return np.hstack(cols)
 
 
 def _solve(frf: FRF, poles: np.ndarray, real_modes: bool, residuals: bool):
-    kind = frf.kind if frf.kind in _POWER else "receptance"
-    phi = _basis(frf.frequencies, poles, kind, real_modes, residuals)
+    phi = _basis(frf.frequencies, poles, frf.kind, real_modes, residuals)
     keep = np.all(np.isfinite(phi), axis=1)
     phi = phi[keep]
     h = frf.values[keep].reshape(int(keep.sum()), -1)
@@ -71,14 +74,15 @@ def _solve(frf: FRF, poles: np.ndarray, real_modes: bool, residuals: bool):
     return coef, phi, keep, h
 
 
-def lsfd(frf: FRF, poles: np.ndarray, real_modes: bool = False, residuals: bool = True) -> LsfdResult:
+def lsfd(frf: FRF, poles: np.ndarray, *, real_modes: bool = False, residuals: bool = True) -> LsfdResult:
     """Residues of every FRF for the given poles (rad/s, positive imaginary parts)."""
     poles = np.asarray(poles, dtype=complex)
     if poles.size == 0:
         raise InputError("LSFD needs at least one pole")
     if np.any(poles.imag <= 0):
         raise InputError("LSFD poles must have positive imaginary parts (one per conjugate pair)")
-    coef, phi, keep, h = _solve(frf, poles, real_modes, residuals)
+    with threadpool_limits(1, "blas"):   # a small least-squares problem: threads only contend
+        coef, phi, keep, h = _solve(frf, poles, real_modes, residuals)
     r = poles.size
     p_count, q_count = frf.values.shape[1:]
     if real_modes:
@@ -96,24 +100,44 @@ def lsfd(frf: FRF, poles: np.ndarray, real_modes: bool = False, residuals: bool 
     return LsfdResult(poles, a.T.reshape(p_count, q_count, r), lower, upper, fitted, float(err))
 
 
-def refine_poles(frf: FRF, poles: np.ndarray, real_modes: bool = False, residuals: bool = True) -> np.ndarray:
-    """Poles adjusted to minimise the LSFD misfit over all FRFs (variable projection)."""
-    poles = np.asarray(poles, dtype=complex)
-    wn = np.abs(poles)
+def refine_poles(frf: FRF, poles: np.ndarray, *, free: np.ndarray | None = None, real_modes: bool = False,
+                 residuals: bool = True, max_damping: float = 0.2) -> tuple[np.ndarray, np.ndarray]:
+    """Poles adjusted to minimise the LSFD misfit over all FRFs (variable projection).
 
-    def pack(lam):
-        return np.concatenate([lam.real / wn, lam.imag / wn])
+    The poles where ``free`` (default: all) move as (damping ratio, natural frequency)
+    within 0 <= zeta <= ``max_damping`` and the band of ``frf``; the others stay as given.
+    Returns (poles, physical): ``physical`` is False for a moved pole whose best fit lies
+    on that boundary (see the module docstring).
+    """
+    poles = np.asarray(poles, dtype=complex)
+    free = np.ones(poles.size, bool) if free is None else np.asarray(free, bool)
+    moving = poles[free]
+    n = moving.size
+    f = frf.frequencies
+    wn0 = np.abs(moving)
+    lo, hi = 2 * np.pi * float(f[0]) / wn0, 2 * np.pi * float(f[-1]) / wn0
+    lower = np.concatenate([np.zeros(n), lo])
+    upper = np.concatenate([np.full(n, max_damping), hi])
 
     def unpack(x):
-        return (x[: poles.size] + 1j * x[poles.size :]) * wn
+        zeta, wn = x[:n], x[n:] * wn0
+        out = poles.copy()
+        out[free] = wn * (-zeta + 1j * np.sqrt(1.0 - zeta**2))
+        return out
 
     def residual(x):
         coef, phi, _, h = _solve(frf, unpack(x), real_modes, residuals)
         e = h - phi @ coef
         return np.concatenate([e.real.ravel(), e.imag.ravel()]) / np.linalg.norm(h)
 
-    sol = least_squares(residual, pack(poles), method="lm", x_scale="jac", xtol=1e-14, ftol=1e-14, gtol=1e-14,
-                        max_nfev=200 * (2 * poles.size + 1))
-    refined = unpack(sol.x)
-    refined = np.where(refined.imag > 0, refined, np.conj(refined))
-    return refined
+    physical = np.ones(poles.size, bool)
+    if n == 0:
+        return poles, physical
+    start = np.concatenate([damping_ratio(moving), np.ones(n)])
+    margin = 1e-9 * (upper - lower)            # trust-region iterates start strictly inside
+    start = np.clip(start, lower + margin, upper - margin)
+    with threadpool_limits(1, "blas"):   # many small least-squares problems: threads only contend
+        sol = least_squares(residual, start, bounds=(lower, upper), method="trf", x_scale="jac", xtol=1e-10,
+                            ftol=1e-12, gtol=1e-12, max_nfev=200 * (2 * n + 1))
+    physical[free] = (sol.active_mask[:n] == 0) & (sol.active_mask[n:] == 0)
+    return unpack(sol.x), physical

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..types import jw_power
 
 
 def pole(frequency_hz: float | np.ndarray, damping_ratio: float | np.ndarray) -> np.ndarray:
@@ -34,6 +35,16 @@ def natural_frequency_hz(lam: complex | np.ndarray) -> np.ndarray:
 def damping_ratio(lam: complex | np.ndarray) -> np.ndarray:
     """zeta = -Re(lambda) / |lambda|."""
     return -np.real(lam) / np.abs(lam)
+
+
+def inside_band(poles: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    """True where a pole's half-power band f_n (1 +- zeta) lies strictly inside ``band`` (Hz).
+
+    A pole at the edge of a band-limited fit stands in for the skirt of a mode outside it.
+    """
+    fn = natural_frequency_hz(poles)
+    half_power = damping_ratio(poles) * fn
+    return (fn - band[0] > half_power) & (band[1] - fn > half_power)
 
 
 @dataclass(frozen=True)
@@ -79,12 +90,13 @@ def mck_from_pole(lam: complex, residue: complex) -> SdofParameters:
     return SdofParameters(mass, 2.0 * zeta * wn * mass, wn * wn * mass)
 
 
-def synthesize(frequencies_hz: np.ndarray, poles: np.ndarray, residues: np.ndarray, kind: str = "receptance",
+def synthesize(frequencies_hz: np.ndarray, poles: np.ndarray, residues: np.ndarray, *, kind: str = "receptance",
                lower: np.ndarray | None = None, upper: np.ndarray | None = None) -> np.ndarray:
     """FRFs (F, P, Q) from poles (R,) and receptance residues (P, Q, R), Eq. 2.14.
 
-    ``kind`` multiplies by (j w)^n (receptance 0, mobility 1, accelerance 2); ``lower`` and
-    ``upper`` residuals (P, Q) add -lower / w^2 and upper to the receptance.
+    ``kind`` multiplies by (j w)^n (:func:`boringbar.types.jw_power`: receptance 0, mobility
+    1, accelerance 2); ``lower`` and ``upper`` residuals (P, Q) add lower / (j w)^2 =
+    -lower / w^2 and upper to the receptance.
     """
     jw = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)
     lam = np.asarray(poles, dtype=complex)
@@ -97,5 +109,4 @@ def synthesize(frequencies_hz: np.ndarray, poles: np.ndarray, residues: np.ndarr
             h = h + np.asarray(lower)[None] / jw[:, None, None] ** 2
         if upper is not None:
             h = h + np.asarray(upper)[None]
-        power = {"receptance": 0, "mobility": 1, "accelerance": 2}[kind]
-        return h * jw[:, None, None] ** power
+        return h * jw[:, None, None] ** jw_power(kind)

@@ -13,9 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..types import jw_power
 from .poles import damping_ratio, natural_frequency_hz
-
-_POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
 
 
 @dataclass(frozen=True)
@@ -29,7 +28,7 @@ class SdofFit:
     relative_error: float
 
 
-def sdof_fit(frequencies: np.ndarray, frf: np.ndarray, band: tuple[float, float], kind: str = "receptance",
+def sdof_fit(frequencies: np.ndarray, frf: np.ndarray, band: tuple[float, float], *, kind: str = "receptance",
              iterations: int = 8) -> SdofFit:
     """Fit one mode to a single FRF (complex array over ``frequencies``) within ``band`` (Hz)."""
     f = np.asarray(frequencies, dtype=float)
@@ -37,7 +36,7 @@ def sdof_fit(frequencies: np.ndarray, frf: np.ndarray, band: tuple[float, float]
     if keep.sum() < 6:
         raise InputError(f"SDOF fit: band {band[0]}-{band[1]} Hz holds {int(keep.sum())} lines (6 needed)")
     s = 2j * np.pi * f[keep]
-    h = np.asarray(frf)[keep] / s ** _POWER.get(kind, 0)
+    h = np.asarray(frf)[keep] / s ** jw_power(kind)
     scale_s = np.abs(s).max()
     x = s / scale_s
     weight = np.ones(x.size)

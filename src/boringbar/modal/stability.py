@@ -7,8 +7,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from .mac import mac
-from .poles import damping_ratio, natural_frequency_hz
+from .poles import damping_ratio, inside_band, natural_frequency_hz
 
 
 @dataclass(frozen=True)
@@ -30,13 +29,72 @@ class StabilityCriteria:
     min_damping: float = 0.0
     max_damping: float = 0.2
 
+    def __post_init__(self) -> None:
+        for name, value, lo, hi, closed in (("frequency", self.frequency, 0.0, 1.0, False),
+                                            ("damping", self.damping, 0.0, 1.0, False),
+                                            ("vector_mac", self.vector_mac, 0.0, 1.0, True)):
+            if not (np.isfinite(value) and lo < value < hi or closed and value in (lo, hi)):
+                raise InputError(f"stability tolerance {name} must lie in {'[' if closed else '('}{lo:g}, {hi:g}"
+                                 f"{']' if closed else ')'}, got {value!r}")
+        if not (np.isfinite(self.min_damping) and np.isfinite(self.max_damping)
+                and 0.0 <= self.min_damping < self.max_damping < 1.0):
+            raise InputError(f"stability damping range must satisfy 0 <= min_damping < max_damping < 1, got "
+                             f"{self.min_damping!r}..{self.max_damping!r}")
+
+
+@dataclass(frozen=True)
+class Cluster:
+    """Stable poles of one mode across orders: the median frequency (Hz) of all of them and
+    the candidate representatives, each the m poles (rad/s) of one order."""
+
+    frequency_hz: float
+    candidates: list[np.ndarray]
+
+    def nearest_median(self) -> np.ndarray:
+        """The candidate whose farthest pole lies closest to the median frequency."""
+        spread = [float(np.max(np.abs(natural_frequency_hz(c) - self.frequency_hz))) for c in self.candidates]
+        return self.candidates[int(np.argmin(spread))]
+
+
+def _labels(fr: np.ndarray, zeta: np.ndarray, vec: np.ndarray, prev: tuple | None, crit: StabilityCriteria,
+            zeta_line: np.ndarray) -> np.ndarray:
+    """Each pole (sorted by frequency) labelled against the nearest pole of the previous order."""
+    labels = np.full(fr.size, "o", dtype="<U1")
+    if prev is None or prev[0].size == 0 or fr.size == 0:
+        return labels
+    pf, pz, pv = prev
+    idx = np.searchsorted(pf, fr)
+    below, above = np.clip(idx - 1, 0, pf.size - 1), np.clip(idx, 0, pf.size - 1)
+    j = np.where(np.abs(pf[below] - fr) <= np.abs(pf[above] - fr), below, above)
+    f_ok = np.abs(pf[j] - fr) <= crit.frequency * fr
+    # a damping below that of a mode one line wide (zeta_line) is resolved no finer than that
+    d_ok = np.abs(pz[j] - zeta) <= crit.damping * np.maximum(zeta, zeta_line)
+    # a repeated root (two previous poles at this frequency) has no unique participation
+    # vectors: any pair spanning the same plane is as good
+    near = (np.searchsorted(pf, fr * (1 + crit.frequency), side="right")
+            - np.searchsorted(pf, fr * (1 - crit.frequency), side="left"))
+    a, b = vec, pv[:, j]
+    num = np.abs(np.sum(np.conj(a) * b, axis=0)) ** 2
+    den = np.sum(np.abs(a) ** 2, axis=0) * np.sum(np.abs(b) ** 2, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v_ok = (vec.shape[0] < 2) | (near >= 2) | (num / den >= crit.vector_mac)
+    labels[f_ok & d_ok & v_ok] = "s"
+    labels[f_ok & d_ok & ~v_ok] = "d"
+    labels[f_ok & ~d_ok & v_ok] = "v"
+    labels[f_ok & ~d_ok & ~v_ok] = "f"
+    return labels
+
 
 @dataclass
 class StabilityDiagram:
     """Physical-looking poles per order, each labelled against the previous order.
 
     Labels: "o" new, "f" frequency stable, "d" frequency and damping stable, "v" frequency
-    and vector stable, "s" all stable.
+    and vector stable, "s" all stable.  Damping changes are judged relative to the pole's
+    damping, but never finer than the damping of a mode whose half-power band is one line
+    wide (zeta = df / 2 f): the rational fits cannot resolve the damping of a mode narrower
+    than a line (its damping comes from the refinement), and without that floor the very
+    lightly damped modes of real hammer tests never count as stable.
     """
 
     band: tuple[float, float]
@@ -50,35 +108,25 @@ class StabilityDiagram:
 
     @classmethod
     def build(cls, estimates: list[OrderPoles], band: tuple[float, float],
-              criteria: StabilityCriteria | None = None, min_damping: float | None = None) -> "StabilityDiagram":
+              criteria: StabilityCriteria | None = None, *, line_spacing_hz: float = 0.0) -> "StabilityDiagram":
+        """Filter and label the poles of every order.
+
+        Kept: positive frequency inside ``band`` (Hz) and damping strictly between the
+        criteria's ``min_damping`` (default 0: a mode decays) and ``max_damping``.
+        ``line_spacing_hz``: the FRFs' line spacing, which sets the damping floor above.
+        """
         crit = criteria or StabilityCriteria()
         diagram = cls(band, crit)
         prev = None
         for est in sorted(estimates, key=lambda e: e.order):
             lam = est.poles
             ok = np.isfinite(lam) & (np.imag(lam) > 0)
-            fr = np.where(ok, natural_frequency_hz(lam), np.nan)
-            zeta = np.where(ok, damping_ratio(lam), np.nan)
-            lo_damp = crit.min_damping if min_damping is None else max(crit.min_damping, min_damping)
-            keep = ok & (fr >= band[0]) & (fr <= band[1]) & (zeta > lo_damp) & (zeta < crit.max_damping)
-            fr, zeta, lam, vec = fr[keep], zeta[keep], lam[keep], est.participation[:, keep]
-            order = np.argsort(fr)
-            fr, zeta, lam, vec = fr[order], zeta[order], lam[order], vec[:, order]
-            labels = np.full(fr.size, "o", dtype="<U1")
-            if prev is not None and prev[0].size:
-                pf, pz, pv = prev
-                for i in range(fr.size):
-                    j = int(np.argmin(np.abs(pf - fr[i])))
-                    f_ok = abs(pf[j] - fr[i]) <= crit.frequency * fr[i]
-                    if not f_ok:
-                        continue
-                    d_ok = abs(pz[j] - zeta[i]) <= crit.damping * zeta[i]
-                    near = np.flatnonzero(np.abs(pf - fr[i]) <= crit.frequency * fr[i])
-                    # a repeated root (two previous poles at this frequency) has no unique
-                    # participation vectors: any pair spanning the same plane is as good
-                    v_ok = (vec.shape[0] < 2 or near.size >= 2
-                            or float(mac(vec[:, i], pv[:, j])[0, 0]) >= crit.vector_mac)
-                    labels[i] = "s" if d_ok and v_ok else ("d" if d_ok else ("v" if v_ok else "f"))
+            lam, vec = lam[ok], est.participation[:, ok]
+            fr, zeta = natural_frequency_hz(lam), damping_ratio(lam)
+            keep = (fr >= band[0]) & (fr <= band[1]) & (zeta > crit.min_damping) & (zeta < crit.max_damping)
+            order = np.argsort(fr[keep])
+            fr, zeta, lam, vec = fr[keep][order], zeta[keep][order], lam[keep][order], vec[:, keep][:, order]
+            labels = _labels(fr, zeta, vec, prev, crit, line_spacing_hz / (2 * np.maximum(fr, 1e-300)))
             diagram.orders.append(est.order)
             diagram.frequencies.append(fr)
             diagram.dampings.append(zeta)
@@ -97,22 +145,21 @@ class StabilityDiagram:
         o, f, p = zip(*rows)
         return np.array(o), np.array(f), np.array(p)
 
-    def select(self, min_count: int | None = None) -> np.ndarray:
-        """Physical poles by clustering stable poles across orders.
+    def clusters(self, min_count: int | None = None) -> list[Cluster]:
+        """Clusters of stable poles across orders that count as modes.
 
-        Stable poles are sorted by frequency and split where neighbours differ by more
-        than the frequency tolerance; a cluster is a mode when it holds stable poles from
-        at least ``min_count`` orders (default: a third of the orders, at least 3).  Each
-        mode is represented by its pole at the median frequency of the cluster.
+        Stable poles whose half-power band lies inside the band are sorted by frequency and
+        split where neighbours differ by more than half the frequency tolerance; a cluster
+        is a mode when it holds stable poles from at least ``min_count`` orders (default: a
+        third of the orders, at least 3).  A repeated root shows as m stable poles per
+        order (m the most common count): the cluster's candidates are the orders' sets of
+        m poles.
         """
         orders, freqs, poles = self.stable()
-        # a mode's half-power band must lie inside the analysis band: poles at the edges
-        # (a known artefact of band-limited fits) are not modes
-        half_power = damping_ratio(poles) * freqs
-        inside = (freqs - self.band[0] > half_power) & (self.band[1] - freqs > half_power)
+        inside = inside_band(poles, self.band)
         orders, freqs, poles = orders[inside], freqs[inside], poles[inside]
         if freqs.size == 0:
-            return np.zeros(0, complex)
+            return []
         need = min_count if min_count is not None else max(3, len(self.orders) // 3)
         idx = np.argsort(freqs)
         orders, freqs, poles = orders[idx], freqs[idx], poles[idx]
@@ -120,31 +167,30 @@ class StabilityDiagram:
         out = []
         for group in np.split(np.arange(freqs.size), breaks):
             group_orders = orders[group]
-            if np.unique(group_orders).size < need:
+            present, counts = np.unique(group_orders, return_counts=True)
+            if present.size < need:
                 continue
-            # a repeated root shows as m stable poles per order: keep m of them
-            counts = np.bincount(np.unique(group_orders, return_inverse=True)[1])
             m = int(np.bincount(counts).argmax())
-            med = np.median(freqs[group])
-            best = None
-            for o in np.unique(group_orders):
-                members = group[group_orders == o]
-                if members.size == m:
-                    score = float(np.max(np.abs(freqs[members] - med)))
-                    if best is None or score < best[0]:
-                        best = (score, members)
-            out.extend(poles[best[1]] if best is not None else [poles[group][int(np.argmin(np.abs(freqs[group] - med)))]])
-        return np.array(out)
+            candidates = [poles[group[group_orders == o]] for o in present[counts == m]]
+            out.append(Cluster(float(np.median(freqs[group])), candidates))
+        return out
 
-    def pick(self, frequencies_hz) -> np.ndarray:
-        """Manual selection: for each frequency the nearest cluster of stable poles (seen in at
-        least 2 orders), else the nearest single stable pole, within 2 %."""
-        clusters = self.select(min_count=2)
+    def select(self, min_count: int | None = None, *, choose=None) -> np.ndarray:
+        """One candidate per cluster (:meth:`clusters`): by default the one whose poles lie
+        closest to the cluster's median frequency; ``choose(cluster)`` may choose instead."""
+        chosen = [(choose or Cluster.nearest_median)(c) for c in self.clusters(min_count)]
+        return np.concatenate(chosen) if chosen else np.zeros(0, complex)
+
+    def pick(self, frequencies_hz, *, choose=None) -> np.ndarray:
+        """Manual selection: for each frequency the nearest pole of the clusters seen in at
+        least 2 orders (chosen as in :meth:`select`), else the nearest single stable pole,
+        within 2 %."""
+        clusters = self.select(min_count=2, choose=choose)
         _, freqs, poles = self.stable()
         if freqs.size == 0:
             raise InputError("the stability diagram has no stable pole to pick")
         candidates = clusters if clusters.size else poles
-        cand_f = np.abs(candidates) / (2 * np.pi)
+        cand_f = natural_frequency_hz(candidates)
         out = []
         for target in frequencies_hz:
             k = int(np.argmin(np.abs(cand_f - target)))

@@ -89,7 +89,7 @@ def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_L
         freqs = spec.frequencies
         h = h1(spec).values[:, 0, 0]
         coh = ordinary_coherence(spec)[:, 0, 0]
-        fit = sdof_fit(freqs, h, band, "receptance")
+        fit = sdof_fit(freqs, h, band, kind="receptance")
         in_band = (freqs >= band[0]) & (freqs <= band[1])
         out.append(LevelResult(float(level), fit.frequency_hz, fit.damping_ratio, float(np.min(coh[in_band])),
                                float(np.std(x))))

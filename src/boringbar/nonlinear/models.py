@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from ..modal.poles import SdofParameters, mck_from_pole, pole
+from ..modal.poles import SdofParameters, mck_from_pole, pole, synthesize
 
 
 @dataclass(frozen=True)
@@ -159,6 +159,4 @@ class ModalSystem:
         return mck_from_pole(self.poles[0], self.residues_force[0])
 
     def receptance(self, frequencies_hz: np.ndarray) -> np.ndarray:
-        jw = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)[:, None]
-        a, lam = self.residues_force[None], self.poles[None]
-        return np.sum(a / (jw - lam) + np.conj(a) / (jw - np.conj(lam)), axis=1)
+        return synthesize(frequencies_hz, self.poles, self.residues_force[None, None, :])[:, 0, 0]

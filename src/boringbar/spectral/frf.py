@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..types import FRF, FRF_KINDS, frf_kind
+from ..types import FRF, FRF_KINDS, frf_kind, jw_power
 from .welch import SpectralMatrices
 
 SINGULAR_RCOND = 1e-10   # lines whose Gxx is this close to singular cannot give H1
-_ORDER = {"receptance": 0, "mobility": 1, "accelerance": 2}
 
 
 def _kind(spec: SpectralMatrices) -> str:
@@ -104,11 +103,11 @@ def convert_frf(frf: FRF, to: str) -> FRF:
 
     Dividing by j omega leaves the 0 Hz line undefined: it is NaN in the result.
     """
-    if frf.kind not in _ORDER:
+    if frf.kind not in FRF_KINDS:
         raise InputError(f"cannot convert an FRF of kind {frf.kind!r}; it must be one of {FRF_KINDS}")
-    if to not in _ORDER:
+    if to not in FRF_KINDS:
         raise InputError(f"unknown FRF kind {to!r}; choose one of {FRF_KINDS}")
-    power = _ORDER[to] - _ORDER[frf.kind]
+    power = jw_power(to) - jw_power(frf.kind)
     jw = 2j * np.pi * frf.frequencies
     with np.errstate(divide="ignore", invalid="ignore"):
         factor = jw**power if power >= 0 else np.where(jw == 0, np.nan, 1.0 / np.where(jw == 0, 1.0, jw) ** -power)

@@ -2,17 +2,20 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..io.uff import coherence_functions, frf_functions, write_uff
 from ..types import FRF, Dof, TimeSource
 from .coherence import multiple_coherence
 from .frf import estimate_frf
 from .welch import SpectralMatrices, estimate
+from .windows import exponential_decay_time
 
 
 @dataclass(frozen=True)
@@ -80,11 +83,39 @@ def frf_from_time(
     return FrfResult(spec, estimate_frf(spec, estimator), multiple_coherence(spec), estimator.upper())
 
 
+_WINDOW_NOTE = re.compile(r"^response window (\S+)(?:, exponential tau ([0-9.eE+-]+) s)?\s*$")
+
+
+def window_note(spec: SpectralMatrices) -> str:
+    """ID line 4 of an FRF record: the response window and, if exponential, its decay time."""
+    name = spec.window.split("/")[-1]
+    tau = exponential_decay_time(name, spec.nfft, spec.fs)
+    return f"response window {name}" + ("" if tau is None else f", exponential tau {tau:.9g} s")
+
+
+def recorded_exponential_tau(functions) -> tuple[bool, float | None]:
+    """(recorded, tau): whether FRF records (dataset 58) note their response window as
+    :func:`write_frf_file` does, and its exponential decay time in s (None: not exponential)."""
+    notes = {m.groups() for m in (_WINDOW_NOTE.match(f.ids[3]) for f in functions if f.func_type == 4) if m}
+    if not notes:
+        return False, None
+    if len(notes) > 1:
+        raise InputError(f"FRF records note different response windows: {', '.join(sorted(n[0] for n in notes))}")
+    tau = notes.pop()[1]
+    return True, None if tau is None else float(tau)
+
+
 def write_frf_file(result: FrfResult, path: str | Path, binary: bool = True, overwrite: bool = False) -> Path:
-    """One FRF record per (response, reference) pair and one multiple-coherence record per response."""
+    """One FRF record per (response, reference) pair and one multiple-coherence record per response.
+
+    ID line 4 of each FRF record notes the response window (:func:`window_note`), so that
+    identification can compensate an exponential window.
+    """
     s = result.spectra
     response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
-    funcs = frf_functions(result.frf, response_q, reference_q, description=f"boringbar {result.estimator}")
+    note = window_note(s)
+    funcs = [replace(f, ids=(*f.ids[:3], note, f.ids[4]))
+             for f in frf_functions(result.frf, response_q, reference_q, description=f"boringbar {result.estimator}")]
     funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)
     return write_uff(path, funcs, binary=binary, overwrite=overwrite)

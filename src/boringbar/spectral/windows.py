@@ -106,3 +106,14 @@ def get_window(name: str, n: int) -> Window:
     else:
         raise InputError(f"unknown window {name!r}; choose one of {', '.join(WINDOW_NAMES)}")
     return Window(str(name), w)
+
+
+def exponential_decay_time(name: str, n: int, fs: float) -> float | None:
+    """Decay time tau (s) of the window ``name`` of ``n`` samples at ``fs`` Hz, if it is
+    "exponential:END" (w = exp(-t / tau), t = k / fs, END at the last sample k = n - 1:
+    tau = -(n - 1) / (fs ln END)); None for any other window."""
+    base, _, arg = str(name).strip().lower().partition(":")
+    if base != "exponential":
+        return None
+    end = _parameter(name, arg, None, 0.0, 1.0)
+    return None if end == 1.0 else -(n - 1) / (fs * np.log(end))
