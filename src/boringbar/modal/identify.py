@@ -136,6 +136,27 @@ def _picked(poles: np.ndarray, modes: Sequence[float]) -> np.ndarray:
     return poles
 
 
+def _refined(data: FRF, poles: np.ndarray, free: np.ndarray, modes: Sequence[float] | None, real_modes: bool,
+             max_damping: float) -> tuple[np.ndarray, np.ndarray]:
+    """The poles with the ``free`` ones refined, without those that refine onto the boundary of
+    the physical region (refused when picked by hand); (poles, free) sorted by frequency."""
+    lo, hi = float(data.frequencies[0]), float(data.frequencies[-1])
+    while free.any():
+        refined, ok = refine_poles(data, poles, free=free, real_modes=real_modes, max_damping=max_damping)
+        ok &= inside_band(refined, (lo, hi))
+        if modes and not ok.all():
+            k = int(np.flatnonzero(~ok)[0])
+            raise InputError(f"the pole picked at {modes[k]:g} Hz refines to {natural_frequency_hz(refined[k]):.3f} "
+                             f"Hz with damping {100 * damping_ratio(refined[k]):.4f} %, on the boundary of the physical "
+                             f"region (no decay, or its half-power band leaves {lo:g}-{hi:g} Hz): it is no mode")
+        if ok.all():
+            poles = refined
+            break
+        poles, free = poles[ok], free[ok]   # the others were fitted beside a pole that is gone: again
+    order = np.argsort(natural_frequency_hz(poles))
+    return poles[order], free[order]
+
+
 def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
              modes: Sequence[float] | None = None, criteria: StabilityCriteria | None = None,
              real_modes: bool = False, refine: bool | None = None,
@@ -194,26 +215,18 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
         free = 2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df
     else:
         free = np.full(poles.size, bool(refine))
-    while free.any():
-        refined, ok = refine_poles(data, poles, free=free, real_modes=real_modes, max_damping=crit.max_damping)
-        ok &= inside_band(refined, (lo, hi))
-        if modes and not ok.all():
-            k = int(np.flatnonzero(~ok)[0])
-            raise InputError(f"the pole picked at {modes[k]:g} Hz refines to {natural_frequency_hz(refined[k]):.3f} "
-                             f"Hz with damping {100 * damping_ratio(refined[k]):.4f} %, on the boundary of the physical "
-                             f"region (no decay, or its half-power band leaves {lo:g}-{hi:g} Hz): it is no mode")
-        if ok.all():
-            poles = refined
+    while True:
+        poles, free = _refined(data, poles, free, modes, real_modes, crit.max_damping)
+        if modes:
             break
-        poles, free = poles[ok], free[ok]   # the others were fitted beside a pole that is gone: again
-    if not modes:
-        poles = poles[np.argsort(natural_frequency_hz(poles))]
         fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
-        keep = physical(data, fit) if fit is not None else np.zeros(0, bool)
+        keep = physical(data, fit, same_shape=crit.vector_mac) if fit is not None else np.zeros(0, bool)
         if not keep.any():
             raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole is a decaying resonance "
                               "inside the band that stands above the misfit of the fit and shows in the FRFs")
-        poles = poles[keep]
+        if keep.all():
+            break
+        poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
     poles = poles[np.argsort(natural_frequency_hz(poles))]
     fit = lsfd(data, poles, real_modes=real_modes)
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)

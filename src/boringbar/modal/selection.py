@@ -22,6 +22,11 @@ reported as a mode only when the measurement shows it:
   frequencies) is a few per cent of every function at its own frequency.  Modes hidden
   under a neighbour in every function can still be picked by hand.
 
+* one mode once: two poles whose half-power bands overlap (or that lie within one line)
+  and whose residues have the same shape (MAC at least the stability criterion's vector
+  MAC) are one mode fitted twice; the one with the weaker evidence goes.  Close modes
+  differ in shape or participation (two references separate a pair a single one cannot).
+
 "Around its resonance" is the half-power band widened three times, but at least two
 lines on either side.  The evidence leaves out the line nearest the resonance: what one
 line carries cannot be told from a tone or an outlier on that line, while a lightly damped
@@ -34,6 +39,7 @@ import numpy as np
 
 from ..types import FRF
 from .lsfd import LsfdResult, lsfd
+from .mac import mac
 from .poles import damping_ratio, inside_band, natural_frequency_hz, synthesize
 from .stability import Cluster
 
@@ -104,7 +110,25 @@ def visibility(data: FRF, fit: LsfdResult) -> np.ndarray:
     return out
 
 
-def physical(data: FRF, fit: LsfdResult) -> np.ndarray:
-    """True for the fitted poles that pass all three rules of the module docstring."""
+def one_mode_twice(data: FRF, fit: LsfdResult, score: np.ndarray, same_shape: float) -> np.ndarray:
+    """False for the lower-scoring pole of every pair that is one mode fitted twice: their
+    half-power bands overlap (or they lie within one line) and their residues have a MAC of
+    at least ``same_shape``.  Close modes are told apart by their shapes or participation,
+    which a pair of poles on one mode does not have."""
+    f = natural_frequency_hz(fit.poles)
+    half = damping_ratio(fit.poles) * f
+    df = float(data.frequencies[1] - data.frequencies[0])
+    keep = np.ones(f.size, bool)
+    for i, j in sorted(((i, j) for i in range(f.size) for j in range(i)), key=lambda ij: -max(score[list(ij)])):
+        if keep[i] and keep[j] and abs(f[i] - f[j]) < max(half[i] + half[j], df):
+            if float(mac(fit.residues[:, :, i].ravel(), fit.residues[:, :, j].ravel())[0, 0]) >= same_shape:
+                keep[i if score[i] < score[j] else j] = False
+    return keep
+
+
+def physical(data: FRF, fit: LsfdResult, *, same_shape: float = 0.98) -> np.ndarray:
+    """True for the fitted poles that pass the rules of the module docstring."""
     band = (float(data.frequencies[0]), float(data.frequencies[-1]))
-    return inside_band(fit.poles, band) & (evidence(data, fit) > EVIDENCE) & (visibility(data, fit) > VISIBILITY)
+    score = evidence(data, fit)
+    ok = inside_band(fit.poles, band) & (score > EVIDENCE) & (visibility(data, fit) > VISIBILITY)
+    return ok & one_mode_twice(data, fit, np.where(ok, score, 0.0), same_shape)

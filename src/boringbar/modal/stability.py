@@ -182,23 +182,23 @@ class StabilityDiagram:
         return np.concatenate(chosen) if chosen else np.zeros(0, complex)
 
     def pick(self, frequencies_hz, *, choose=None) -> np.ndarray:
-        """Manual selection: for each frequency the nearest pole of the clusters seen in at
-        least 2 orders (chosen as in :meth:`select`), else the nearest single stable pole,
-        within 2 %."""
-        clusters = self.select(min_count=2, choose=choose)
+        """Manual selection: for each frequency a pole of the cluster seen in the most orders
+        (at least 2) within 2 % of it (chosen as in :meth:`select`, the nearest of its m
+        poles), else the nearest single stable pole within 2 %."""
         _, freqs, poles = self.stable()
         if freqs.size == 0:
             raise InputError("the stability diagram has no stable pole to pick")
-        candidates = clusters if clusters.size else poles
-        cand_f = natural_frequency_hz(candidates)
+        clusters = self.clusters(min_count=2)
+        chosen = [(choose or Cluster.nearest_median)(c) for c in clusters]
         out = []
         for target in frequencies_hz:
-            k = int(np.argmin(np.abs(cand_f - target)))
-            if abs(cand_f[k] - target) > 0.02 * target:
-                j = int(np.argmin(np.abs(freqs - target)))
-                if abs(freqs[j] - target) > 0.02 * target:
-                    raise InputError(f"no stable pole within 2 % of {target} Hz (nearest {freqs[j]:.2f} Hz)")
-                out.append(poles[j])
-            else:
-                out.append(candidates[k])
+            near = [k for k, c in enumerate(clusters) if abs(c.frequency_hz - target) <= 0.02 * target]
+            if near:
+                k = max(near, key=lambda k: (len(clusters[k].candidates), -abs(clusters[k].frequency_hz - target)))
+                out.append(chosen[k][int(np.argmin(np.abs(natural_frequency_hz(chosen[k]) - target)))])
+                continue
+            j = int(np.argmin(np.abs(freqs - target)))
+            if abs(freqs[j] - target) > 0.02 * target:
+                raise InputError(f"no stable pole within 2 % of {target} Hz (nearest {freqs[j]:.2f} Hz)")
+            out.append(poles[j])
         return np.array(out)
