@@ -1,6 +1,7 @@
 """Real data: five measured hammer hits (peer data from pyFRF), H1 side by side with pyFRF."""
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,11 +11,12 @@ from boringbar.spectral import estimate, h1, ordinary_coherence
 from boringbar.types import Dof, TimeData
 
 FS = 25600
+HITS = Path(__file__).parent / "data" / "pyfrf"     # vendored: see tests/data/README.md
 
 
 @pytest.fixture(scope="module")
-def hits(peer_data):
-    raw = [np.load(peer_data / "pyfrf" / f"measurements_{k}.npy") for k in range(1, 6)]
+def hits():
+    raw = [np.load(HITS / f"measurements_{k}.npy") for k in range(1, 6)]
     assert all(r.shape == (3, 25600) for r in raw)
     np.testing.assert_allclose(1 / np.diff(raw[0][0]).mean(), FS, rtol=1e-6)
     return raw

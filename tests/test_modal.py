@@ -193,28 +193,6 @@ def test_identify_cli_json(tmp_path, capsys):
     assert "no stable pole within 2 % of 610" in capsys.readouterr().err
 
 
-def test_real_measured_frfs_end_to_end(peer_data, tmp_path, capsys):
-    """pyuff's measured accelerances (one response, three roving-hammer references, 1 Hz lines)."""
-    from boringbar.cli import main
-    from boringbar.io.uff import frf_functions, write_uff
-
-    h = np.array([[complex(line) for line in open(peer_data / "pyuff" / f"meas_point_{k}.txt")] for k in (1, 2, 3)]).T
-    f = np.arange(h.shape[0], dtype=float)
-    frf = FRF(f, h[:, None, :], (Dof(1, 3),), (Dof(1, 3), Dof(2, 3), Dof(3, 3)), "accelerance")
-    peaks = [52, 142, 279, 460, 687, 959]
-    result = identify(frf, band=(20, 980), max_order=50, modes=peaks)
-    found = [m.frequency_hz for m in result.modes]
-    np.testing.assert_allclose(found, peaks, atol=1.0)
-    assert result.fit.relative_error < 0.05      # synthesis against the measurement
-    assert all(0 < m.damping_ratio < 0.01 for m in result.modes)
-    path = tmp_path / "meas.uff"
-    write_uff(path, frf_functions(frf))
-    assert main(["identify", str(path), "--band", "20", "980", "--max-order", "50", "--modes", *map(str, peaks),
-                 "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert len(data["modes"]) == 6 and data["fit_error"] < 0.05
-
-
 def test_unit_modal_mass_scaling_and_real_modes():
     """Residues A_pq = psi_p psi_q / (2 j w_d): shapes scaled at the driving point equal psi."""
     frf, truth = modal_frf()

@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import lstsq
 from scipy.optimize import least_squares
 from threadpoolctl import threadpool_limits
 
@@ -47,8 +48,8 @@ class LsfdResult:
 def _basis(frequencies: np.ndarray, poles: np.ndarray, kind: str, real_modes: bool, residuals: bool) -> np.ndarray:
     # each mode: its synthesis with a unit real residue and (complex modes) a unit imaginary one
     unit = np.eye(poles.size)[:, None, :]
-    cols = [] if real_modes else [synthesize(frequencies, poles, unit, kind=kind)[:, :, 0]]
-    cols.append(synthesize(frequencies, poles, 1j * unit, kind=kind)[:, :, 0])
+    cols = [synthesize(frequencies, poles, 1j * unit if real_modes else np.concatenate([unit, 1j * unit]),
+                       kind=kind)[:, :, 0]]
     if residuals:
         # out-of-band modes: below the band they act as mass lines (1/(jw)^2 and, damped, the
         # next terms of their Laurent series 1/(jw)^3, 1/(jw)^4), above as springs (1, jw, (jw)^2)
@@ -69,7 +70,7 @@ def _solve(frf: FRF, poles: np.ndarray, real_modes: bool, residuals: bool):
     b = np.vstack([h.real, h.imag])
     scale = np.linalg.norm(a, axis=0)
     scale[scale == 0] = 1.0
-    coef, *_ = np.linalg.lstsq(a / scale, b, rcond=None)
+    coef, *_ = lstsq(a / scale, b, lapack_driver="gelsy", check_finite=False)
     coef /= scale[:, None]
     return coef, phi, keep, h
 

@@ -116,4 +116,4 @@ def exponential_decay_time(name: str, n: int, fs: float) -> float | None:
     if base != "exponential":
         return None
     end = _parameter(name, arg, None, 0.0, 1.0)
-    return None if end == 1.0 else -(n - 1) / (fs * np.log(end))
+    return None if end == 1.0 else float(-(n - 1) / (fs * np.log(end)))
