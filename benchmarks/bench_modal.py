@@ -1,25 +1,35 @@
 """Benchmark: the full stability diagram (orders 1-60) for 60 responses x 3 references x 5000 lines.
 
-Bar: <= 1 s for the polyreference estimators here.  The peer, sdypy-EMA (PyPI), runs its
-single-reference LSCF (orders up to 60) on the same FRFs (reference 1) in the same
-process: the ratio peer / ours is printed, and its poles, picked nearest ours, are
-compared (bar: 0.01 % where both find them).
+Prints, all measured in this run (best of 3), for PolyLSCE and p-LSCF:
+- the time of estimator, diagram and selection (bar: 1 s);
+- its ratio to the bare eigenvalue computations it cannot avoid: the eigenvalues of 60
+  block companion matrices with random coefficients, of the estimators' sizes (3 .. 180)
+  and type (complex for PolyLSCE's zoomed band, real for p-LSCF), single-threaded as the
+  estimators run them (bar: 1.5);
+- the peer, sdypy-EMA (PyPI), running its single-reference LSCF (orders up to 60) on the
+  same FRFs (reference 1): the ratio peer / ours, and its poles picked nearest ours against
+  ours (bar: 1e-4 relative where both find them).
+Exits 1 when a bar is missed.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
-import time
+import sys
 import warnings
 
 import numpy as np
+from _timing import best_time
+from threadpoolctl import threadpool_limits
 
 from boringbar.modal.lsce import polylsce
 from boringbar.modal.lscf import plscf
 from boringbar.modal.poles import natural_frequency_hz, pole, synthesize
 from boringbar.modal.stability import StabilityDiagram
 from boringbar.types import FRF, Dof
+
+ORDER, TIME_BAR, RATIO_BAR, POLE_BAR = 60, 1.0, 1.5, 1e-4
 
 
 def case(seed: int = 0) -> tuple[FRF, np.ndarray]:
@@ -35,45 +45,70 @@ def case(seed: int = 0) -> tuple[FRF, np.ndarray]:
                "accelerance"), np.sort(freqs)
 
 
-def best_of(fn, repeats=3):
-    times, out = [], None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
+def eigenvalue_floor(references: int, dtype) -> float:
+    """Seconds for the eigenvalues of one block companion matrix per order (identity blocks,
+    random coefficients), of the estimators' sizes and type, single-threaded as they run."""
+    rng = np.random.default_rng(1)
+    mats = []
+    for n in range(1, ORDER + 1):
+        size = references * n
+        comp = np.zeros((size, size), dtype=dtype)
+        comp[references:, : size - references] = np.eye(size - references)
+        block = rng.standard_normal((size, references))
+        comp[:, size - references:] = block + 1j * rng.standard_normal(block.shape) if comp.dtype.kind == "c" else block
+        mats.append(comp)
+    with threadpool_limits(1, "blas"):
+        return best_time(lambda: [np.linalg.eigvals(m) for m in mats])
 
 
-def main() -> None:
+def main() -> int:
     frf, truth = case()
     band = (frf.frequencies[0], frf.frequencies[-1])
+    missed = []
     results = {}
-    for name, estimator in (("polylsce", polylsce), ("plscf", plscf)):
-        t, poles = best_of(lambda: StabilityDiagram.build(estimator(frf, 60), band).select())
-        f = np.sort(natural_frequency_hz(poles))
+    for name, estimator, dtype in (("polylsce", polylsce, complex), ("plscf", plscf, float)):
+        def diagram(estimator=estimator):
+            return StabilityDiagram.build(estimator(frf, ORDER), band).select()
+
+        t = best_time(diagram)
+        floor = eigenvalue_floor(3, dtype)
+        f = np.sort(natural_frequency_hz(diagram()))
         err = max(np.min(np.abs(f - t0)) / t0 for t0 in truth)
         results[name] = (t, f)
-        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-60: {t:.2f} s (bar 1 s); "
-              f"{f.size} modes, worst frequency error {err:.1e}")
+        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-{ORDER}: {t:.2f} s (bar {TIME_BAR:g} s); "
+              f"{t / floor:.2f} x its bare eigenvalues ({floor:.2f} s, bar {RATIO_BAR:g}); {f.size} modes, "
+              f"worst frequency error {err:.1e}")
+        if t > TIME_BAR:
+            missed.append(f"{name} time {t:.2f} s")
+        if t / floor > RATIO_BAR:
+            missed.append(f"{name} ratio {t / floor:.2f}")
+        if f.size != truth.size:
+            missed.append(f"{name} found {f.size} of {truth.size} modes")
     try:
         from sdypy import EMA
     except ImportError:
         print("sdypy-EMA not installed: peer comparison skipped")
-        return
-    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):  # the peer's progress bars
-        warnings.simplefilter("ignore")
-        model = EMA.Model(frf=frf.values[:, :, 0].T, freq=frf.frequencies, lower=band[0], upper=band[1],
-                          pol_order_high=60, frf_form="accelerance")
-        t_peer, _ = best_of(lambda: model.get_poles(method="lscf", show_progress=False), repeats=1)
-        model.select_closest_poles(list(results["polylsce"][1]), f_window=20)
-    peer_f = np.sort(np.asarray(model.nat_freq, dtype=float))
-    ours = results["polylsce"][1]
-    pairs = [(a, peer_f[np.argmin(np.abs(peer_f - a))]) for a in ours]
-    dev = max(abs(a - b) / a for a, b in pairs)
-    print(f"sdypy-EMA LSCF (single reference, orders up to 60): {t_peer:.2f} s -> ratio peer/ours "
-          f"{t_peer / results['polylsce'][0]:.1f} (PolyLSCE) and {t_peer / results['plscf'][0]:.1f} (p-LSCF)")
-    print(f"poles: ours vs sdypy-EMA agree within {dev:.1e} relative on {len(pairs)} modes (bar 1e-4)")
+    else:
+        with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):  # the peer's progress bars
+            warnings.simplefilter("ignore")
+            model = EMA.Model(frf=frf.values[:, :, 0].T, freq=frf.frequencies, lower=band[0], upper=band[1],
+                              pol_order_high=ORDER, frf_form="accelerance")
+            t_peer = best_time(lambda: model.get_poles(method="lscf", show_progress=False), repeats=1)
+            model.select_closest_poles(list(results["polylsce"][1]), f_window=20)
+        peer_f = np.sort(np.asarray(model.nat_freq, dtype=float))
+        ours = results["polylsce"][1]
+        pairs = [(a, peer_f[np.argmin(np.abs(peer_f - a))]) for a in ours]
+        dev = max(abs(a - b) / a for a, b in pairs)
+        print(f"sdypy-EMA LSCF (single reference, orders up to {ORDER}): {t_peer:.2f} s -> ratio peer/ours "
+              f"{t_peer / results['polylsce'][0]:.1f} (PolyLSCE) and {t_peer / results['plscf'][0]:.1f} (p-LSCF)")
+        print(f"poles: ours vs sdypy-EMA agree within {dev:.1e} relative on {len(pairs)} modes (bar {POLE_BAR:g})")
+        if dev > POLE_BAR:
+            missed.append(f"poles against the peer {dev:.1e}")
+    if missed:
+        print("missed: " + "; ".join(missed))
+        return 1
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

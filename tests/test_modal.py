@@ -190,7 +190,7 @@ def test_identify_cli_json(tmp_path, capsys):
     assert main(["identify", str(path), "--modes", "521", "--band", "400", "800"]) == 0
     assert "520.000" in capsys.readouterr().out
     assert main(["identify", str(path), "--modes", "610", "--band", "400", "800"]) == 2
-    assert "no stable pole within 2 % of 610" in capsys.readouterr().err
+    assert "no stable pole within 2 % of 610 Hz seen in at least 2 orders" in capsys.readouterr().err
 
 
 def test_unit_modal_mass_scaling_and_real_modes():

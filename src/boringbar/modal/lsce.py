@@ -5,7 +5,8 @@ Hermitian spectrum is implied); a band starting above 0 Hz gives the complex imp
 response of the band shifted down by its lower edge, whose poles are shifted back, so a
 zoomed band estimates the same poles.  Each response row satisfies
 h_p[t + n] = -sum_k h_p[t + k] W_k (W_k: Q x Q); W comes from one Gram matrix of the
-largest order (lower orders use its leading blocks), poles from the companion matrix.
+largest order (lower orders use its leading blocks), built along its block diagonals, and
+poles from the companion matrix.
 """
 
 from __future__ import annotations
@@ -45,18 +46,38 @@ def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, sample
     rms = np.sqrt(np.mean(np.abs(h[:use]) ** 2, axis=(0, 2)))
     scale = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)   # silent responses carry no weight
     hs = h[:use] * scale[None, :, None]
-    # Hankel blocks for all responses: columns (k, q) = h_p[t + k, q]
-    blocks = np.stack([hs[k : k + rows] for k in range(max_order + 1)], axis=2)  # (rows, P, n+1, Q)
-    a = blocks.reshape(rows * p_count, (max_order + 1) * q_count)
-    gram = a.conj().T @ a
-    gram = np.real(gram) if np.isrealobj(h) else gram
     out = []
-    with threadpool_limits(1, "blas"):  # many small factorisations: threads only contend
+    with threadpool_limits(1, "blas"):  # small products and many small factorisations: threads only contend
+        gram = _hankel_gram(hs, max_order, rows)
+        gram = np.real(gram) if np.isrealobj(h) else gram
         for n in range(min_order, max_order + 1, step):
             est = _order(gram, n, q_count, dt, shift)
             if est is not None:
                 out.append(est)
     return out
+
+
+def _hankel_gram(hs: np.ndarray, n: int, rows: int) -> np.ndarray:
+    """A^H A of the block-Hankel matrix A, rows (t, p) and columns (k, q) = hs[t + k, p, q].
+
+    Block (k, k + d) is sum_{t < rows} sum_p hs[t + k]^H hs[t + k + d]: the block (0, d) plus
+    what the window gains at its end and loses at its start as k grows, so the matrix costs
+    O(rows n Q^2 P) instead of the O(rows n^2 Q^2 P) of the product.
+    """
+    use, p_count, q_count = hs.shape
+    padded = np.concatenate([hs, np.zeros((n, p_count, q_count), hs.dtype)])
+    lagged = np.lib.stride_tricks.sliding_window_view(padded, n + 1, axis=0)   # [t, p, b, d] = hs[t + d, p, b]
+    first = (np.conj(hs[:rows]).reshape(-1, q_count).T @ lagged[:rows].reshape(-1, q_count * (n + 1)))
+    first = first.reshape(q_count, q_count, n + 1).transpose(2, 0, 1)        # [d, a, b]
+    gain = np.einsum("ipa,ipbd->idab", np.conj(hs[rows : rows + n]), lagged[rows : rows + n])
+    loss = np.einsum("ipa,ipbd->idab", np.conj(hs[:n]), lagged[:n])
+    blocks = first[None] + np.concatenate([np.zeros((1,) + first.shape, first.dtype),
+                                           np.cumsum(gain - loss, axis=0)])   # [k, d, a, b] = block (k, k + d)
+    k, d = np.nonzero(np.add.outer(np.arange(n + 1), np.arange(n + 1)) <= n)
+    gram = np.zeros((n + 1, q_count, n + 1, q_count), dtype=blocks.dtype)
+    gram[k, :, k + d, :] = blocks[k, d]
+    gram[k + d, :, k, :] = np.conj(blocks[k, d]).transpose(0, 2, 1)
+    return gram.reshape((n + 1) * q_count, (n + 1) * q_count)
 
 
 def _order(gram: np.ndarray, n: int, q_count: int, dt: float, shift: float) -> OrderPoles | None:

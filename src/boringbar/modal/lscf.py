@@ -6,8 +6,9 @@ the band is mapped onto the upper half of the unit circle whatever its lower edg
 basis stays well conditioned and a zoomed band gives the same poles.  The
 linearised least-squares problem is reduced to the denominator coefficients (Peeters et
 al., 2004): M = sum_o (T_o - S_o^T R^-1 S_o), solved with alpha_n = I.  All R, S, T are
-Toeplitz in the polynomial degree, so they are built from moments
-sum_k Omega_k^m (...) for m = -n..n: one matrix product for all outputs and orders.
+Toeplitz in the polynomial degree, so they are built from the real parts of the moments
+sum_k Omega_k^m (...) for m = -n..n: two real matrix products for all outputs and orders, and
+the reductions of all orders come from one Cholesky factorisation of the largest R.
 """
 
 from __future__ import annotations
@@ -23,10 +24,10 @@ from .stability import OrderPoles
 
 
 def _toeplitz_blocks(moments: np.ndarray, n: int) -> np.ndarray:
-    """Re(moments[s - r]) for r, s = 0..n as an (n+1, n+1, ...) array; moments indexed m + N."""
+    """moments[s - r] for r, s = 0..n as an (n+1, n+1, ...) array; moments indexed m + N."""
     center = (moments.shape[0] - 1) // 2
     idx = np.arange(n + 1)
-    return np.real(moments[center + idx[None, :] - idx[:, None]])
+    return moments[center + idx[None, :] - idx[:, None]]
 
 
 def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[OrderPoles]:
@@ -43,36 +44,52 @@ def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[O
     rms = np.sqrt(np.mean(np.abs(h) ** 2, axis=(0, 2)))
     weight = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)  # per output; silent ones drop out
     hw = h * weight[None, :, None]
-    m = np.arange(-max_order, max_order + 1)
-    omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * m[None, :])   # Omega_k^m, (F, 2n+1)
-    r_mom = omega.sum(axis=0)                                        # (2n+1,)
-    s_mom = -(omega.T @ hw.reshape(nf, -1)).reshape(-1, p_count, q_count)  # sum Omega^m H  (2n+1, P, Q)
-    cross = np.einsum("kpa,kpb->kab", np.conj(hw), hw).reshape(nf, -1)    # sum_o conj(H_oa) H_ob per line
-    t_mom = (omega.T @ cross).reshape(-1, q_count, q_count)
     out = []
-    with threadpool_limits(1, "blas"):  # many small factorisations: threads only contend
+    with threadpool_limits(1, "blas"):  # small products and many small factorisations: threads only contend
+        omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * np.arange(max_order + 1)[None, :])  # (F, n+1)
+        cross = np.einsum("kpa,kpb->kab", np.conj(hw), hw)               # sum_o conj(H_oa) H_ob per line
+        r_mom = _real_moments(omega, np.ones((nf, 1)))[:, 0]             # Re sum Omega^m      (2n+1,)
+        s_mom = -_real_moments(omega, hw.reshape(nf, -1)).reshape(-1, p_count, q_count)   # Re sum Omega^m H
+        t_mom = _real_moments(omega, cross.reshape(nf, -1)).reshape(-1, q_count, q_count)  # Re sum Omega^m cross
+        t_all, reduction = _reduction(max_order, r_mom, s_mom, t_mom)
         for n in range(min_order, max_order + 1, step):
-            est = _order(n, r_mom, s_mom, t_mom, p_count, q_count, dt, float(f[0]))
+            size = (n + 1) * q_count
+            reduced = t_all[:size, :size] - reduction[n, :size, :size]
+            est = _order(0.5 * (reduced + reduced.T), n, q_count, dt, float(f[0]))
             if est is not None:
                 out.append(est)
     return out
 
 
-def _order(n, r_mom, s_mom, t_mom, p_count, q_count, dt, f_lo):
-    """Poles of polynomial order n from the moment arrays."""
+def _real_moments(omega: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Re sum_k Omega_k^m x_k for m = -n..n (row m + n), from Omega_k^m for m = 0..n only:
+    Omega^-m is the conjugate of Omega^m, so both come from the same two real products."""
+    a = omega.real.T @ x.real
+    b = omega.imag.T @ x.imag
+    return np.concatenate([(a + b)[:0:-1], a - b])
+
+
+def _reduction(n: int, r_mom, s_mom, t_mom) -> tuple[np.ndarray, np.ndarray]:
+    """T and the cumulative reductions sum_o S_o^T R^-1 S_o of every order up to n.
+
+    R, S_o and T of a lower order are the leading blocks of those of order n (Toeplitz in
+    the degree).  With R = L L^T, V_o = L^-1 S_o, and the leading rows of V_o are those of
+    the lower order (L is triangular), so sum_o S_o^T R^-1 S_o of order k is the leading
+    (k+1)Q block of sum_{i <= k} U_i, U_i = sum_o V_o[i]^T V_o[i]: one factorisation and
+    one pass for all orders.
+    """
+    p_count, q_count = s_mom.shape[1:]
+    size = (n + 1) * q_count
     r = _toeplitz_blocks(r_mom, n)                               # (n+1, n+1)
     s = _toeplitz_blocks(s_mom, n)                               # (n+1, n+1, P, Q)
-    t = _toeplitz_blocks(t_mom, n)                               # (n+1, n+1, Q, Q)
-    size = (n + 1) * q_count
-    t_sum = t.transpose(0, 2, 1, 3).reshape(size, size)
-    # S_o as (n+1) x (n+1)Q for every output, reduced through R^-1
-    s_o = s.transpose(2, 0, 1, 3).reshape(p_count, n + 1, size)
-    # sum_o S_o^T R^-1 S_o = V^T V with V = L^-1 [S_1 ... S_P] (R = L L^T)
-    chol = cholesky(r, lower=True)
-    v = solve_triangular(chol, s_o.transpose(1, 0, 2).reshape(n + 1, -1), lower=True)
-    v = v.reshape(n + 1, p_count, size).transpose(1, 0, 2).reshape(-1, size)
-    reduced = t_sum - v.T @ v
-    reduced = 0.5 * (reduced + reduced.T)
+    t = _toeplitz_blocks(t_mom, n).transpose(0, 2, 1, 3).reshape(size, size)
+    s_o = s.transpose(0, 2, 1, 3).reshape(n + 1, p_count * size)  # rows: degree; columns (o, degree, q)
+    v = solve_triangular(cholesky(r, lower=True), s_o, lower=True).reshape(n + 1, p_count, size)
+    return t, np.cumsum(np.matmul(v.transpose(0, 2, 1), v), axis=0)
+
+
+def _order(reduced, n, q_count, dt, f_lo):
+    """Poles of polynomial order n from its reduced normal matrix ((n+1)Q square)."""
     a_blk, b_blk = reduced[: n * q_count, : n * q_count], reduced[: n * q_count, n * q_count :]
     try:
         alpha = -np.linalg.solve(a_blk, b_blk)                     # alpha_0..alpha_{n-1}, (nQ, Q)

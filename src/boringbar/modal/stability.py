@@ -183,22 +183,17 @@ class StabilityDiagram:
 
     def pick(self, frequencies_hz, *, choose=None) -> np.ndarray:
         """Manual selection: for each frequency a pole of the cluster seen in the most orders
-        (at least 2) within 2 % of it (chosen as in :meth:`select`, the nearest of its m
-        poles), else the nearest single stable pole within 2 %."""
-        _, freqs, poles = self.stable()
-        if freqs.size == 0:
-            raise InputError("the stability diagram has no stable pole to pick")
+        (at least 2: a pole stable in one order only estimates nothing) within 2 % of it,
+        chosen as in :meth:`select` (the nearest of its m poles)."""
         clusters = self.clusters(min_count=2)
         chosen = [(choose or Cluster.nearest_median)(c) for c in clusters]
         out = []
         for target in frequencies_hz:
             near = [k for k, c in enumerate(clusters) if abs(c.frequency_hz - target) <= 0.02 * target]
-            if near:
-                k = max(near, key=lambda k: (len(clusters[k].candidates), -abs(clusters[k].frequency_hz - target)))
-                out.append(chosen[k][int(np.argmin(np.abs(natural_frequency_hz(chosen[k]) - target)))])
-                continue
-            j = int(np.argmin(np.abs(freqs - target)))
-            if abs(freqs[j] - target) > 0.02 * target:
-                raise InputError(f"no stable pole within 2 % of {target} Hz (nearest {freqs[j]:.2f} Hz)")
-            out.append(poles[j])
+            if not near:
+                nearest = min((c.frequency_hz for c in clusters), key=lambda f: abs(f - target), default=None)
+                nearest = "" if nearest is None else f"; the nearest is at {nearest:.2f} Hz"
+                raise InputError(f"no stable pole within 2 % of {target:g} Hz seen in at least 2 orders{nearest}")
+            k = max(near, key=lambda k: (len(clusters[k].candidates), -abs(clusters[k].frequency_hz - target)))
+            out.append(chosen[k][int(np.argmin(np.abs(natural_frequency_hz(chosen[k]) - target)))])
         return np.array(out)
