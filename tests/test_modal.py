@@ -206,3 +206,30 @@ def test_unit_modal_mass_scaling_and_real_modes():
         np.testing.assert_allclose(np.abs(m_r.shape), np.abs(psi), rtol=1e-3, atol=1e-3 * np.abs(psi).max())
         assert np.allclose(np.real(m_r.residues), 0.0)        # real modes: imaginary residues
         assert abs(m_r.frequency_hz - m_c.frequency_hz) < 1e-9 * m_c.frequency_hz
+
+
+@pytest.mark.parametrize("dtype", [float, complex])
+def test_hankel_gram_along_its_diagonals_equals_the_product(dtype):
+    from boringbar.modal.lsce import _hankel_gram
+
+    rng = np.random.default_rng(3)
+    n, rows, p_count, q_count = 9, 37, 4, 3
+    h = rng.standard_normal((rows + n, p_count, q_count)).astype(dtype)
+    if dtype is complex:
+        h += 1j * rng.standard_normal(h.shape)
+    a = np.stack([h[k : k + rows] for k in range(n + 1)], axis=2).reshape(rows * p_count, (n + 1) * q_count)
+    np.testing.assert_allclose(_hankel_gram(h, n, rows), a.conj().T @ a, rtol=1e-12, atol=1e-12)
+
+
+def test_one_power_of_jw_per_frf_kind():
+    from boringbar.spectral.frf import convert_frf
+    from boringbar.types import jw_power
+
+    assert [jw_power(k) for k in ("receptance", "mobility", "accelerance", "general")] == [0, 1, 2, 0]
+    f = np.array([10.0, 20.0])
+    lam = pole(np.array([15.0]), np.array([0.01]))
+    res = np.full((1, 1, 1), -1e-3j)
+    acc = synthesize(f, lam, res, kind="accelerance")
+    np.testing.assert_allclose(acc, synthesize(f, lam, res) * ((2j * np.pi * f) ** 2)[:, None, None], rtol=1e-14)
+    frf = FRF(f, acc, (Dof(1, 3),), (Dof(1, 3),), "accelerance")
+    np.testing.assert_allclose(convert_frf(frf, "receptance").values, synthesize(f, lam, res), rtol=1e-14)

@@ -12,25 +12,28 @@ reported as a mode only when the measurement shows it:
 
 * inside the band: its half-power band f_n (1 +- zeta) lies in the analysis band
   (:func:`~boringbar.modal.poles.inside_band`).
-* evidence: around its resonance its own contribution to the FRFs is larger than what the
-  whole fit leaves unexplained there.  Poles that fit noise explain less than the noise
-  they fit; with nothing but noise in the band no candidate passes.  The misfit is taken
-  as the median over the lines, so that a few lines hit by a tone do not hide a mode.
-* visibility: at its resonance the mode is the larger part of the fitted FRF in at least
-  one function.  A pole that only reshapes the peak of a neighbour (a "companion", as
-  roving-hammer tests produce when the references were hit at slightly different
-  frequencies) is a few per cent of every function at its own frequency.  Modes hidden
-  under a neighbour in every function can still be picked by hand.
-
+* evidence: around its resonance its own contribution to the FRFs is more than twice
+  (6 dB above) what the whole fit leaves unexplained there.  A pole that fits noise
+  explains no more than the noise it fits (about once the misfit, for the best of many
+  candidates); with nothing but noise in the band no candidate passes.  The misfit is the
+  median over the lines, so that a few lines hit by a tone do not hide a mode, and the two
+  lines around the resonance are left out: what they carry cannot be told from a tone or
+  an outlier there, while a lightly damped mode narrower than one line still has a skirt
+  over the lines beyond them.
+* visibility: at its resonance the mode is larger than the rest of the fit, seen through
+  its own modal filter (its response shape on the left, its participation on the right).
+  A pole that only reshapes the peak of a neighbour (a "companion", as roving-hammer tests
+  produce when the references were hit at slightly different frequencies), or a step in
+  the FRFs that no mode explains, is a fraction of the rest there.  Modes hidden under a
+  neighbour can still be picked by hand.
 * one mode once: two poles whose half-power bands overlap (or that lie within one line)
   and whose residues have the same shape (MAC at least the stability criterion's vector
   MAC) are one mode fitted twice; the one with the weaker evidence goes.  Close modes
   differ in shape or participation (two references separate a pair a single one cannot).
 
-"Around its resonance" is the half-power band widened three times, but at least two
-lines on either side.  The evidence leaves out the line nearest the resonance: what one
-line carries cannot be told from a tone or an outlier on that line, while a lightly damped
-mode narrower than one line still has a skirt over the neighbouring lines.
+"Around its resonance" is three half-power half-widths on either side of the damped
+frequency, at least three lines (evidence); "at its resonance" one half-width, at least
+two lines (visibility).
 """
 
 from __future__ import annotations
