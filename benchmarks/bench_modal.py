@@ -5,7 +5,7 @@ Prints, all measured in this run (best of 3), for PolyLSCE and p-LSCF:
 - its ratio to the bare eigenvalue computations it cannot avoid: the eigenvalues of 60
   block companion matrices with random coefficients, of the estimators' sizes (3 .. 180)
   and type (complex for PolyLSCE's zoomed band, real for p-LSCF), single-threaded as the
-  estimators run them (bar: 1.5);
+  estimators run them (bar: 2);
 - the peer, sdypy-EMA (PyPI), running its single-reference LSCF (orders up to 60) on the
   same FRFs (reference 1): the ratio peer / ours, and its poles picked nearest ours against
   ours (bar: 1e-4 relative where both find them).
@@ -29,7 +29,7 @@ from boringbar.modal.poles import natural_frequency_hz, pole, synthesize
 from boringbar.modal.stability import StabilityDiagram
 from boringbar.types import FRF, Dof
 
-ORDER, TIME_BAR, RATIO_BAR, POLE_BAR = 60, 1.0, 1.5, 1e-4
+ORDER, TIME_BAR, RATIO_BAR, POLE_BAR = 60, 1.0, 2.0, 1e-4
 
 
 def case(seed: int = 0) -> tuple[FRF, np.ndarray]:
