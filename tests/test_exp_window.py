@@ -103,7 +103,7 @@ def test_frf_files_record_the_window_and_identify_compensates(hits, tmp_path, ca
     assert "hits.uff records an exponential response window" in err and err.count("\n") == 1
     # a file from elsewhere (no note): compensated only when told
     bare = tmp_path / "bare.uff"
-    write_uff(bare, frf_functions(result.frf, "displacement", "force"))
+    write_uff(bare, frf_functions(result.frf, response_quantity="displacement", reference_quantity="force"))
     assert recorded_exponential_tau(read_uff(bare)) == (False, None)
     for extra, expect in (([], lambda z: z > 1.5 * ZETAS[0]), (["--exp-window-tau", repr(float(tau))],
                                                                 lambda z: abs(z / ZETAS[0] - 1) < 0.02)):

@@ -17,6 +17,7 @@ from boringbar.modal.identify import NoModeError, identify
 from boringbar.modal.lsfd import refine_poles
 from boringbar.modal.poles import damping_ratio, inside_band, natural_frequency_hz, pole
 from boringbar.modal.stability import StabilityCriteria
+from boringbar.types import FRF
 from modal_models import modal_frf
 
 REPRO = Path(__file__).parent / "data" / "repro"
@@ -110,11 +111,16 @@ def test_repro_5_pure_noise_has_no_physical_mode(capsys):
 
 
 def test_nan_inside_an_frf_is_named(capsys):
-    """NaN inside an FRF gave a LinAlgError traceback (repro 13)."""
-    with pytest.raises(InputError, match=r"FRF \S+/\S+ is not finite at \d"):
-        identify(read_frf(NAN), band=(450, 650))
+    """NaN inside an FRF gave a LinAlgError traceback (repro 13): the reader names the record,
+    and identification names the DOF pair of an FRF made in memory."""
     code, _, err = run(capsys, NAN, "--band", "450", "650")
-    assert code == 2 and "identify_nan_inside.uff" in err and "not finite" in err and err.count("\n") == 1
+    assert code == 2 and "identify_nan_inside.uff" in err and "non-finite value" in err and err.count("\n") == 1
+    good = read_frf(TWO_MODES)
+    values = good.values.copy()
+    values[np.searchsorted(good.frequencies, 500.0), 2, 1] = np.nan
+    spoiled = FRF(good.frequencies, values, good.responses, good.references, good.kind)
+    with pytest.raises(InputError, match=rf"FRF {good.responses[2].label}/{good.references[1].label} is not finite at"):
+        identify(spoiled, band=(450, 650))
 
 
 @pytest.mark.parametrize("flag, value", [("--tol-mac", "2"), ("--tol-mac", "-0.1"), ("--tol-frequency", "0"),

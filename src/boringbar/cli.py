@@ -76,6 +76,7 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     from .beam.solver import natural_modes
     from .presets import beam_preset
 
+    _check_outputs([args.plot] if args.plot else [], force=args.force)
     model = beam_preset(args.preset) if args.preset else load_model(args.config)
     points = args.shapes or (201 if args.plot else None)   # a plot needs shapes even if not printed
     results = {d: natural_modes(model, d, n_modes=args.modes, theory=args.theory, kappa=args.kappa,
@@ -248,8 +249,11 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .modal.stability import StabilityCriteria
     from .spectral.pipeline import recorded_exponential_tau
 
-    frf = read_frf(args.frf_file)
-    recorded, tau = recorded_exponential_tau(read_uff(args.frf_file))
+    plots = [f"{args.plot}_{name}.png" for name in ("stability", "synthesis", "mac", "shapes")] if args.plot else []
+    _check_outputs(plots, force=args.force)
+    records = read_uff(args.frf_file)
+    frf = read_frf(args.frf_file, records=records)
+    recorded, tau = recorded_exponential_tau(records)
     if args.exp_window_tau is not None:
         if recorded and (tau is None or not np.isclose(tau, args.exp_window_tau, rtol=1e-6, atol=0.0)):
             said = "no exponential response window" if tau is None else f"an exponential response window of {tau:.6g} s"
@@ -273,11 +277,11 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         shapes = np.array([m.shape for m in result.modes]).T
         labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
         summary["plots"] = [
-            str(plot_stability(result.diagram, result.mif, result.frf.frequencies, f"{args.plot}_stability.png",
+            str(plot_stability(result.diagram, result.mif, result.frf.frequencies, plots[0],
                                selected=list(result.fit.poles))),
-            str(plot_synthesis(result.frf, result.fit.fitted, f"{args.plot}_synthesis.png")),
-            str(plot_mac(mac(shapes), labels, f"{args.plot}_mac.png")),
-            str(plot_mode_shapes(result.modes, f"{args.plot}_shapes.png")),
+            str(plot_synthesis(result.frf, result.fit.fitted, plots[1])),
+            str(plot_mac(mac(shapes), labels, plots[2])),
+            str(plot_mode_shapes(result.modes, plots[3])),
         ]
     if args.json:
         print(json.dumps(summary, indent=2))
@@ -302,6 +306,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     from .nonlinear.models import ModalSystem, Nonlinearity
     from .progress import Progress
 
+    _check_outputs([f"{args.plot}_{name}.png" for name in ("frf", "coherence")] if args.plot else [], force=args.force)
     if args.mass is not None or args.damping is not None or args.stiffness is not None:
         if None in (args.mass, args.damping, args.stiffness):
             raise BoringBarError("give all of --mass, --damping and --stiffness, or none")
@@ -575,6 +580,7 @@ def build_parser() -> argparse.ArgumentParser:
                       help="Timoshenko shear coefficient: a number, cowper-circle (default) or cowper-rectangle")
     beam.add_argument("--shapes", type=_positive_int, metavar="NPTS", help="sample mode shapes on NPTS stations")
     beam.add_argument("--plot", metavar="FILE.png", help="plot the mode shapes of both planes")
+    beam.add_argument("--force", action="store_true", help="replace existing plot files")
     beam.add_argument("--json", action="store_true", help="machine-readable output")
     beam.set_defaults(func=_cmd_beam)
 
@@ -634,6 +640,7 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--plot", metavar="PREFIX",
                        help="write PREFIX_stability.png, _synthesis.png, _mac.png, _shapes.png")
     ident.add_argument("--json", action="store_true")
+    ident.add_argument("--force", action="store_true", help="replace existing plot files")
     ident.set_defaults(func=_cmd_identify)
 
     sim = sub.add_parser("simulate", help="nonlinear clamp: level sweep by the filter or ODE method")
@@ -658,6 +665,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--band", type=float, nargs=2, default=[450.0, 650.0], metavar=("LO", "HI"))
     sim.add_argument("--seed", type=_seed, default=1)
     sim.add_argument("--plot", metavar="PREFIX", help="write PREFIX_frf.png and PREFIX_coherence.png")
+    sim.add_argument("--force", action="store_true", help="replace existing plot files")
     sim.add_argument("--json", action="store_true")
     sim.set_defaults(func=_cmd_simulate)
 

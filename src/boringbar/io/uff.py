@@ -690,14 +690,15 @@ def write_uff(path: str | Path, functions: Iterable[Function58], *, binary: bool
     return write_atomic(path, write, overwrite=overwrite)
 
 
-def read_frf(path: str | Path) -> FRF:
+def read_frf(path: str | Path, *, records: Sequence[Function58] | None = None) -> FRF:
     """The FRF records (function type 4) of a UFF file as one (F, P, Q) set.
 
     Every (response, reference) pair must be present once, on one frequency axis, with
     the same response and reference quantities and finite values; anything else is an
-    :class:`InputError` naming the file and the records.
+    :class:`InputError` naming the file and the records.  ``records``: the file's records
+    already read by :func:`read_uff` (the file is then not read again).
     """
-    funcs = [f for f in read_uff(path) if f.func_type == 4]
+    funcs = [f for f in (read_uff(path) if records is None else records) if f.func_type == 4]
     if not funcs:
         raise InputError(f"{path}: no FRF records (dataset 58, function type 4)")
     responses = list(dict.fromkeys(f.response for f in funcs))
