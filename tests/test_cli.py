@@ -125,3 +125,14 @@ def test_beam_plot_writes_the_mode_shapes(capsys, tmp_path):
     assert main(["beam", "--preset", "pinned-6", "--plot", str(path)]) == 0
     assert f"wrote {path}" in capsys.readouterr().out
     assert path.stat().st_size > 20000
+
+
+def test_importing_the_plots_leaves_matplotlibs_backend_alone():
+    """A notebook's backend must survive `import boringbar.report.plots` (figures are made without pyplot)."""
+    import subprocess
+    import sys
+
+    code = ("import matplotlib; matplotlib.use('svg'); import boringbar, boringbar.report.plots, boringbar.cli; "
+            "print(matplotlib.get_backend())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "svg"

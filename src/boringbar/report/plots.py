@@ -1,18 +1,26 @@
-"""Figures in the report's style (matplotlib, files only: the Agg backend)."""
+"""Figures in the report's style, written as PNG files.
+
+Figures are made with matplotlib's object API (``matplotlib.figure.Figure``), not pyplot:
+they render to files without a GUI backend, and importing this module leaves the user's
+backend (a notebook's inline one, say) as it is.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from ..errors import InputError
+from ..types import FRF, Dof
 
-from ..errors import InputError  # noqa: E402
-from ..types import FRF, Dof  # noqa: E402
+
+def _subplots(*grid, figsize: tuple[float, float], **kwargs):
+    """(figure, axes) like ``pyplot.subplots``, without pyplot's global state."""
+    fig = Figure(figsize=figsize)
+    return fig, fig.subplots(*grid, **kwargs)
 
 
 def save_figure(fig, path: str | Path) -> Path:
@@ -22,7 +30,6 @@ def save_figure(fig, path: str | Path) -> Path:
     path = Path(path)
     fig.tight_layout()
     write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=120), overwrite=True)
-    plt.close(fig)
     return path
 
 
@@ -40,7 +47,7 @@ def driving_points(frf: FRF) -> list[tuple[int, int]]:
 def plot_driving_points(frf: FRF, path: str | Path, *, band: tuple[float, float] | None = None,
                         title: str = "") -> Path:
     """Driving-point FRFs in dB (Fig. 3.3 style): 20 log10 |H| re 1 (m/s^2)/N for accelerance."""
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     f = frf.frequencies
     keep = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
     pairs = driving_points(frf) or [(0, q) for q in range(len(frf.references))]
@@ -63,7 +70,7 @@ def plot_driving_points(frf: FRF, path: str | Path, *, band: tuple[float, float]
 def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, responses: Sequence[Dof],
                             path: str | Path, *, band: tuple[float, float] | None = None, title: str = "") -> Path:
     """Multiple coherence of every response (Fig. 3.17 style)."""
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     f = frequencies
     keep = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
     for p, dof in enumerate(responses):
@@ -86,7 +93,7 @@ def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str 
     """Stability diagram with the multivariate MIF overlaid (Fig. 3.2 style)."""
     from ..modal.poles import natural_frequency_hz
 
-    fig, ax = plt.subplots(figsize=(8, 4.8))
+    fig, ax = _subplots(figsize=(8, 4.8))
     marks = {"o": ("o", "0.7", 3), "f": ("x", "tab:orange", 4), "d": ("d", "tab:blue", 4),
              "v": ("v", "tab:purple", 4), "s": ("+", "tab:red", 7)}
     names = {"o": "new", "f": "frequency", "d": "freq. + damping", "v": "freq. + vector", "s": "stable"}
@@ -117,7 +124,7 @@ def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str 
 
 def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, *, pairs=None, title: str = "") -> Path:
     """Measured and synthesised FRFs (Fig. 3.24 style) with the fit error per line."""
-    fig, (ax, ax_err) = plt.subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    fig, (ax, ax_err) = _subplots(2, 1, figsize=(8, 6), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     f = frf.frequencies
     pairs = pairs or driving_points(frf) or [(0, 0)]
     for k, (p, q) in enumerate(pairs):
@@ -140,7 +147,7 @@ def plot_synthesis(frf: FRF, fitted: np.ndarray, path: str | Path, *, pairs=None
 
 def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, *, title: str = "AutoMAC") -> Path:
     """MAC matrix as a 3-D-like bar image (Fig. 3.18 style: a heat map with values)."""
-    fig, ax = plt.subplots(figsize=(4.5, 4))
+    fig, ax = _subplots(figsize=(4.5, 4))
     im = ax.imshow(matrix, vmin=0, vmax=1, cmap="viridis")
     ax.set_xticks(range(len(labels)), labels, rotation=45, fontsize=8)
     ax.set_yticks(range(len(labels)), labels, fontsize=8)
@@ -161,7 +168,7 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
     """
     from ..modal.shapes import realify
 
-    fig, (ax_zy, ax_xy) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, (ax_zy, ax_xy) = _subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.6, 1]})
     for k, mode in enumerate(modes):
         real = realify(mode.shape)
         comp: dict[int, dict[str, float]] = {}
@@ -208,7 +215,7 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
     f = result.frequencies
     keep = (f >= band[0]) & (f <= band[1])
     w2 = (2 * np.pi * f[keep]) ** 2
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     for r, h in zip(result.levels, result.frfs):
         ax.plot(f[keep], 20 * np.log10(np.abs(h[keep]) * w2), lw=1.0, label=f"{r.level:g} N: {r.frequency_hz:.2f} Hz")
     ax.set_xlabel("Frequency [Hz]")
@@ -217,7 +224,7 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
     ax.grid(True, alpha=0.4)
     ax.legend(fontsize=8)
     paths = [save_figure(fig, f"{prefix}_frf.png")]
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     for r, c in zip(result.levels, result.coherences):
         ax.plot(f[keep], c[keep], lw=1.0, label=f"{r.level:g} N")
     ax.set_xlabel("Frequency [Hz]")
@@ -236,7 +243,7 @@ def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: f
     from ..nonlinear.discretize import METHODS, frequency_response, modal_sections
 
     ratios = np.linspace(0.02, 0.48, 47)            # f0 / fs
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     for method in METHODS:
         errors = []
         for r in ratios:
@@ -259,7 +266,7 @@ def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: f
 
 def plot_beam_shapes(results: dict, path: str | Path, *, title: str = "") -> Path:
     """Analytical mode shapes of each bending plane (Figs. 3.21-3.23 style), with the supports."""
-    fig, axes = plt.subplots(1, len(results), figsize=(5.2 * len(results), 4.0), sharey=True, squeeze=False)
+    fig, axes = _subplots(1, len(results), figsize=(5.2 * len(results), 4.0), sharey=True, squeeze=False)
     for ax, (direction, modes) in zip(axes[0], results.items()):
         for r, (f, u) in enumerate(zip(modes.frequencies_hz, modes.shapes)):
             ax.plot(modes.z, u, lw=1.3, label=f"mode {r + 1}: {f:.1f} Hz")
@@ -277,7 +284,7 @@ def plot_beam_shapes(results: dict, path: str | Path, *, title: str = "") -> Pat
 def plot_frf_overlay(curves: Sequence[tuple[str, np.ndarray, np.ndarray]], path: str | Path,
                      *, band: tuple[float, float] | None = None, title: str = "", ylabel: str = "") -> Path:
     """One FRF per curve (label, frequencies Hz, complex values) in dB (Figs. 3.3-3.4 style)."""
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    fig, ax = _subplots(figsize=(7.5, 4.2))
     for label, f, h in curves:
         keep = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
         ax.plot(f[keep], 20 * np.log10(np.maximum(np.abs(h[keep]), 1e-300)), lw=1.0, label=label)
@@ -301,7 +308,7 @@ def plot_trends(rows: Sequence[dict], path: str | Path, *, title: str = "", alon
         raise InputError(f"trends run along 'torque_nm' or 'level', got {along!r}")
     other = "level" if along == "torque_nm" else "torque_nm"
     label = {"level": "level {:g}", "torque_nm": "{:g} N m"}[other]
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.5), sharex=True)
+    fig, axes = _subplots(2, 2, figsize=(10, 6.5), sharex=True)
     for mode in (1, 2):
         for value in sorted({r[other] for r in rows}):
             sel = sorted((r for r in rows if r["mode"] == mode and r[other] == value and r["frequency_hz"] != ""),
