@@ -239,7 +239,7 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
 def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: float = 0.00966,
                                fs: float = 10000.0) -> Path:
     """Relative FRF error of each discretisation of one mode, as the mode moves towards Nyquist."""
-    from ..modal.poles import pole
+    from ..modal.poles import pole, synthesize
     from ..nonlinear.discretize import METHODS, frequency_response, modal_sections
 
     ratios = np.linspace(0.02, 0.48, 47)            # f0 / fs
@@ -251,7 +251,7 @@ def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: f
             res = -1j / (2 * lam.imag)
             b, a = modal_sections(np.array([lam]), np.array([res]), 1 / fs, method)
             f = np.linspace(0.5 * r * fs, min(1.5 * r * fs, 0.499 * fs), 400)
-            exact = res / (2j * np.pi * f - lam) + np.conj(res) / (2j * np.pi * f - np.conj(lam))
+            exact = synthesize(f, np.array([lam]), np.array([[[res]]]))[:, 0, 0]
             errors.append(np.max(np.abs(frequency_response(b, a, f, 1 / fs) / exact - 1)))
         ax.semilogy(ratios, errors, lw=1.4, label=method)
     ax.axvline(f0 / fs, color="0.5", ls=":", lw=1)
