@@ -61,11 +61,11 @@ def mutated(draw, seeds):
     return bytes(data)
 
 
-def _only_input_errors(call, *args):
+def _only_input_errors(call, *args, **kwargs):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
-            return call(*args)
+            return call(*args, **kwargs)
         except InputError:
             return None
 
@@ -139,7 +139,7 @@ def mutated_tree(draw, seed: Path):
 @fuzz(100)
 @given(tree=st.one_of(mutated_tree(CORPUS / "beam.toml"), mutated_tree(CORPUS / "beam_clamping.toml")))
 def test_beam_model_from_dict_raises_only_input_errors(tree):
-    model = _only_input_errors(model_from_dict, tree, "fuzz")
+    model = _only_input_errors(model_from_dict, tree, source="fuzz")
     if model is not None:           # what it accepts is physical
         assert model.bar.length > 0 and math.isfinite(model.bar.length)
         assert all(0 <= s.z <= model.bar.length for s in model.supports)
@@ -152,7 +152,7 @@ def test_campaign_from_dict_raises_only_input_errors(tmp_path, tree):
     from boringbar.campaign.config import campaign_from_dict
 
     (tmp_path / "ours_time_binary.uff").write_bytes((CORPUS / "ours_time_binary.uff").read_bytes())
-    campaign = _only_input_errors(campaign_from_dict, tree, "fuzz", tmp_path)
+    campaign = _only_input_errors(campaign_from_dict, tree, "fuzz", base=tmp_path)
     if campaign is not None:
         assert campaign.points and campaign.acquisition.averages >= 1
 
