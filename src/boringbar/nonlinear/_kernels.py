@@ -1,10 +1,11 @@
-"""Compiled per-sample loops of the filter method and the ODE solvers (numba).
+"""Compiled per-sample loops of the filter method (general: several modes, any polynomial;
+the driving-point mode on parallel stretches is in _stretches) and the ODE solvers (numba).
 
 A pure-Python reference of the filter loop lives in the tests.
 """
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 
 @njit(cache=True, inline="always")
@@ -105,102 +106,6 @@ def _advance(b, a, s1, s2, u):
         yr = b[r, 0] * u + s1[r]
         s1[r] = b[r, 1] * u - a[r, 1] * yr + s2[r]
         s2[r] = b[r, 2] * u - a[r, 2] * yr
-
-
-@njit(cache=True)
-def filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts, warm, x, tail):  # pragma: no cover
-    """The driving-point filter method for one mode (scalar states), on several stretches at once.
-
-    Chain c computes samples [starts[c], starts[c + 1]) after starting from rest ``warm``
-    samples earlier: a damped system forgets its initial state (the caller makes the
-    transient decay below rounding), and independent chains interleaved in one loop run
-    in parallel in the processor instead of waiting on one long dependency chain.
-    ``tail[c]`` receives chain c's last warm-up samples, to be compared with chain c - 1's
-    output there (the proof that the initial state was forgotten).
-    Kinds: 0 linear, 1 k y|y|, 2 k y^3, 4 k (y - aux tanh(y / aux)) (saturating softening).
-    Returns -1 or the first index where no solution exists."""
-    n_chains = starts.size - 1
-    s1 = np.zeros(n_chains)
-    s2 = np.zeros(n_chains)
-    ys = np.zeros(n_chains)
-    gs = np.zeros(n_chains)
-    longest = 0
-    for c in range(n_chains):
-        longest = max(longest, starts[c + 1] - starts[c] + min(warm, starts[c]))
-    failed = f.size
-    for i in range(longest):
-        for c in range(n_chains):
-            begin = starts[c] - min(warm, starts[c])
-            n = begin + i
-            if n >= starts[c + 1]:
-                continue
-            fn = f[n]
-            known = b0 * fn + s1[c]
-            y = known + b0 * gs[c]
-            gy = 0.0
-            ok = False
-            for _ in range(8):
-                if kind == 1:
-                    ay = abs(y)
-                    gy = k_nl * y * ay
-                    dg = 2.0 * k_nl * ay
-                    ddg = 2.0 * k_nl
-                elif kind == 2:
-                    gy = k_nl * y * y * y
-                    dg = 3.0 * k_nl * y * y
-                    ddg = 6.0 * k_nl * abs(y)
-                elif kind == 4:
-                    th = np.tanh(y / aux)
-                    gy = k_nl * (y - aux * th)
-                    dg = k_nl * th * th
-                    ddg = 0.7698003589195010 * k_nl / aux   # sup |g''| = 4 k / (3 sqrt(3) aux): the
-                    # stopping test must hold over the whole step, and g'' vanishes at 0 and far out
-                else:
-                    gy = 0.0
-                    dg = 0.0
-                    ddg = 0.0
-                dphi = 1.0 - b0 * dg
-                if dphi <= 0.0:
-                    break
-                step = (y - b0 * gy - known) / dphi
-                y -= step
-                gy -= dg * step
-                if 0.5 * b0 * ddg * step * step <= 1e-13 * abs(y) * dphi + 1e-300:
-                    ok = True
-                    break
-            if not ok:
-                failed = min(failed, n)
-                continue
-            u = fn + gy
-            yr = b0 * u + s1[c]
-            s1[c] = b1 * u - a1 * yr + s2[c]
-            s2[c] = b2 * u - a2 * yr
-            ys[c] = y
-            gs[c] = gy
-            if n >= starts[c]:
-                x[n] = y
-            elif n >= starts[c] - tail.shape[1]:
-                tail[c, n - starts[c] + tail.shape[1]] = y
-    return -1 if failed == f.size else failed
-
-
-@njit(cache=True, parallel=True)
-def filter_sdof_parallel(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts, warm, groups, x, tail):  # pragma: no cover
-    """:func:`filter_sdof_chains` with the chains split into ``groups`` run on separate cores."""
-    n_chains = starts.size - 1
-    per = (n_chains + groups - 1) // groups
-    status = np.full(groups, -1)
-    for g in prange(groups):
-        lo = g * per
-        hi = min(n_chains, lo + per)
-        if lo < hi:
-            status[g] = filter_sdof_chains(f, b0, b1, b2, a1, a2, kind, k_nl, aux, starts[lo : hi + 1], warm, x,
-                                           tail[lo:hi])
-    first = -1
-    for g in range(groups):
-        if status[g] >= 0 and (first < 0 or status[g] < first):
-            first = status[g]
-    return first
 
 
 @njit(cache=True)

@@ -9,19 +9,16 @@ the unknown sample, so x(n) solves x - b_0 g(x) = K(n), K collecting everything 
 
 from __future__ import annotations
 
-import os
-
+import numba
 import numpy as np
 
 from ..errors import ConvergenceError, InputError
-from . import _kernels
+from . import _kernels, _stretches
 from .discretize import modal_sections, quadratic_hold_weights
 from .models import SATURATING, ModalSystem, Nonlinearity, SaturatingSoftening
 
 
-CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
-CORES = max(1, min(2, os.cpu_count() or 1))  # groups of stretches on separate cores
-CHECK_SAMPLES = 64    # samples at each stretch boundary compared with the previous stretch
+CHAINS = None         # stretches of the record computed side by side (None: LANES on each of numba's threads)
 FORGET_DECADES = 30.0 # warm-up per stretch: the linear free response decays by 10^-30 (margin for the nonlinear)
 
 
@@ -31,30 +28,36 @@ def _forgetting_samples(system: ModalSystem, dt: float) -> int:
     Valid for the softening springs while the response stays well inside the fold: the
     linearised system at any state is damped like the linear one to first order."""
     decay = float(np.min(-system.poles.real))
-    return int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt)))
+    return max(_stretches.CHECK, int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt))))
 
 
-def _chained(force, b, a, kind, k_nl, aux, warm, x) -> int:
+def _chained(force, section, kind, k_nl, aux, warm, x) -> int:
     """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
-    on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles."""
+    on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles.
+
+    Stretches of at least four warm-ups, at most CHAINS of them, spread over numba's threads
+    (``numba.get_num_threads()``: the cores this process may use, or NUMBA_NUM_THREADS)."""
+    cores = numba.get_num_threads()
+    check = _stretches.CHECK
     while True:
-        chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
-        starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
-        tail = np.zeros((chains, CHECK_SAMPLES))
-        status = _kernels.filter_sdof_parallel(force, b[0], b[1], b[2], a[1], a[2], kind, k_nl, aux, starts, warm,
-                                               min(CORES, chains), x, tail)
+        chains = max(1, min(CHAINS or _stretches.LANES * cores, force.size // (4 * warm)))
+        if chains == 1:
+            warm = min(warm, force.size)     # one stretch: its warm-up is output from the true start
+        span = (force.size - warm) // chains
+        tail = np.zeros((chains, check))
+        status, peak = _stretches.filter_stretches(force, section, kind, k_nl, aux, span, warm, min(cores, chains),
+                                                   x, tail)
         if status >= 0 or chains == 1:
             return status
-        peak = float(np.max(np.abs(x))) or 1.0
-        mismatch = max(float(np.max(np.abs(tail[c] - x[starts[c] - CHECK_SAMPLES : starts[c]])))
+        mismatch = max(float(np.max(np.abs(tail[c] - x[c * span + warm - check : c * span + warm])))
                        for c in range(1, chains))
-        if mismatch <= 1e-12 * peak:  # the per-sample Newton tolerance, times the resonance gain
+        if mismatch <= 1e-12 * (peak or 1.0):  # the per-sample Newton tolerance, times the resonance gain
             return status
         warm *= 2
 
 
 def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | SaturatingSoftening, force: np.ndarray, dt: float,
-                    method: str = "ramp", hold: str = "linear") -> np.ndarray:
+                    *, method: str = "ramp", hold: str = "linear") -> np.ndarray:
     """Response (m) at the nonlinear DOF to ``force`` (N) sampled every ``dt`` s.
 
     ``hold="linear"`` is the report's filter method: the total force f + g(x), linear between
@@ -80,7 +83,8 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | Saturating
     status = -1
     fast = same_dof and system.poles.size == 1 and kind != 3
     if fast:
-        status = _chained(force, bf[0], a[0], kind, k_nl, nonlinearity.aux, _forgetting_samples(system, dt), x)
+        status = _chained(force, np.concatenate([bf[0], a[0]]), kind, k_nl, float(nonlinearity.aux),
+                          _forgetting_samples(system, dt), x)
     if kind != SATURATING and (status >= 0 or not fast):
         # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
         bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
@@ -108,7 +112,7 @@ def _quadratic_hold(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     return x
 
 
-def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: float, dg=None,
+def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: float, *, dg=None,
                              method: str = "ramp") -> np.ndarray:
     """Filter method for any restoring force ``g(x)`` (N, with x in m) at the driving point.
 
@@ -142,7 +146,7 @@ def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: floa
 
 
 def simulate_ode(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
-                 method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
+                 *, method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
                  substeps: int = 4) -> np.ndarray:
     """Response at the nonlinear DOF by integrating the ODE, force linear between samples.
 
