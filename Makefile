@@ -22,8 +22,11 @@ test: $(STAMP)
 test-slow: $(STAMP)
 	$(BIN)/python -m pytest -q -m slow
 
+# every benchmark runs; the target fails at the end if any missed a bar (or failed)
+BENCHMARKS ?= $(sort $(wildcard benchmarks/bench_*.py))
 bench: $(STAMP)
-	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+	@failed=""; for b in $(BENCHMARKS); do echo "== $$b"; $(BIN)/python $$b || failed="$$failed $$b"; done; \
+	if [ -n "$$failed" ]; then echo "make bench: missed bars or errors in$$failed"; exit 1; fi
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache

@@ -3,7 +3,9 @@
 The six-screw elastic model (elastic-6-M8), all three modes in both planes.  For each
 target accuracy the FE mesh is doubled until its worst relative frequency error (against
 the exact solver) is within the target; both are then timed (best of several runs, in
-this process, so the ratio is insensitive to machine load).  Prints ratios FE / exact.
+this process, so the ratio is insensitive to machine load).  Bars: the FE mesh reaches
+each target, and the ratio of times FE / exact is >= 1 at each (the exact solver is the
+faster at equal accuracy).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import io
 
 import numpy as np
 
-from _timing import best_time
+from _timing import best_time, check, run
 
 from boringbar.beam.fe import FiniteElementModel
 from boringbar.beam.solver import natural_modes
@@ -41,6 +43,7 @@ def main_bench() -> None:
     t_exact = best_time(run_cli)
     print(f"boringbar beam --preset {PRESET} (3 modes, y and x): {t_exact * 1e3:.1f} ms")
     print(f"{'target':>8} {'FE elements':>11} {'FE error':>10} {'FE time':>9} {'ratio FE/exact':>15}")
+    results = []
     for target in TARGETS:
         n = 25
         while True:
@@ -51,7 +54,12 @@ def main_bench() -> None:
             n *= 2
         t_fe = best_time(lambda: fe_frequencies(model, n), repeats=3 if n > 200 else REPEATS)
         print(f"{target:8.0e} {n:11d} {err:10.2e} {t_fe * 1e3:7.1f}ms {t_fe / t_exact:15.1f}")
+        results.append((target, n, err, t_fe))
+    for target, n, err, t_fe in results:
+        check(f"FE error with {n} elements, target {target:.0e}", err, target, False)
+        check(f"ratio FE / exact at {target:.0e}", t_fe / t_exact, 1.0, True,
+              f"FE {t_fe * 1e3:.1f} ms, exact {t_exact * 1e3:.1f} ms in this run")
 
 
 if __name__ == "__main__":
-    main_bench()
+    run(main_bench)

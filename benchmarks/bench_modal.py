@@ -15,6 +15,8 @@ import warnings
 
 import numpy as np
 
+from _timing import check, run
+
 from boringbar.modal.lsce import polylsce
 from boringbar.modal.lscf import plscf
 from boringbar.modal.poles import natural_frequency_hz, pole, synthesize
@@ -53,8 +55,9 @@ def main() -> None:
         f = np.sort(natural_frequency_hz(poles))
         err = max(np.min(np.abs(f - t0)) / t0 for t0 in truth)
         results[name] = (t, f)
-        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-60: {t:.2f} s (bar 1 s); "
+        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-60: {t:.2f} s; "
               f"{f.size} modes, worst frequency error {err:.1e}")
+        check(f"{name} stability diagram, s", t, 1.0, False)
     try:
         from sdypy import EMA
     except ImportError:
@@ -72,8 +75,8 @@ def main() -> None:
     dev = max(abs(a - b) / a for a, b in pairs)
     print(f"sdypy-EMA LSCF (single reference, orders up to 60): {t_peer:.2f} s -> ratio peer/ours "
           f"{t_peer / results['polylsce'][0]:.1f} (PolyLSCE) and {t_peer / results['plscf'][0]:.1f} (p-LSCF)")
-    print(f"poles: ours vs sdypy-EMA agree within {dev:.1e} relative on {len(pairs)} modes (bar 1e-4)")
+    check(f"poles, ours vs sdypy-EMA on {len(pairs)} modes: largest relative deviation", dev, 1e-4, False)
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

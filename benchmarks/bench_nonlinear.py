@@ -1,7 +1,7 @@
 """Benchmark: the nonlinear simulators (section 3.3) against scipy baselines, in one run.
 
-1. Filter method (signed square, 8.2 M samples) against scipy.signal.lfilter of the linear
-   system on the same input: ratio lfilter / filter (bar >= 0.4).
+1. Filter method (signed square and cubic, 8.2 M samples) against scipy.signal.lfilter of
+   the linear system on the same input, timed in turn: ratio lfilter / filter (bar >= 0.5).
 2. Compiled Dormand-Prince against scipy.integrate.solve_ivp (RK45) at equal accuracy:
    solve_ivp is timed on 100 k samples and scaled to 8.2 M (bar >= 1000x).
 3. The whole of Table 3.14: 8 simulations of 8.2 M samples plus estimation (bar < 30 s).
@@ -15,7 +15,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.signal import lfilter
 
-from _timing import best_time
+from _timing import best_time, best_times, check, run
 
 from boringbar.nonlinear.discretize import mode_section
 from boringbar.nonlinear.experiment import REPORT_KC, REPORT_KS, level_sweep
@@ -31,13 +31,14 @@ N = 8_202_240
 def main() -> None:
     rng = np.random.default_rng(1)
     force = 0.4 * rng.standard_normal(N)
-    squared = Nonlinearity.named("squared", REPORT_KS)
-    simulate_filter(SYSTEM, squared, force[:1000], 1 / FS)   # compile
     b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], 1 / FS, "ramp")
-    t_lfilter = best_time(lambda: lfilter(b, a, force))
-    t_filter = best_time(lambda: simulate_filter(SYSTEM, squared, force, 1 / FS))
-    print(f"filter method, signed square, {N / 1e6:.1f} M samples: {t_filter:.3f} s; lfilter (linear) "
-          f"{t_lfilter:.3f} s -> ratio {t_lfilter / t_filter:.2f} (bar >= 0.4)")
+    for model, k in (("squared", REPORT_KS), ("cubic", REPORT_KC)):
+        law = Nonlinearity.named(model, k)
+        simulate_filter(SYSTEM, law, force[:1000], 1 / FS)   # compile
+        t_lfilter, t_filter = best_times(lambda: lfilter(b, a, force),
+                                         lambda: simulate_filter(SYSTEM, law, force, 1 / FS), repeats=5)
+        check(f"filter method ({model}, {N / 1e6:.1f} M samples): ratio lfilter / filter", t_lfilter / t_filter, 0.5,
+              True, f"filter {t_filter:.3f} s, lfilter (linear) {t_lfilter:.3f} s in this run")
 
     n = 100_000
     f = force[:n] * 0.25
@@ -63,16 +64,16 @@ def main() -> None:
         if err <= err_ours * 1.5:
             break
     scaled = t_scipy * N / n
-    print(f"ODE, cubic, {N / 1e6:.1f} M samples: compiled Dormand-Prince {t_ours:.2f} s (RMS error {err_ours:.1e}); "
-          f"solve_ivp RK45 at rtol {rtol:g} (error {err:.1e}) {t_scipy:.1f} s on 100 k samples -> {scaled:.0f} s "
-          f"scaled -> ratio {scaled / t_ours:.0f}x (bar >= 1000x)")
+    check(f"ODE (cubic, {N / 1e6:.1f} M samples): ratio solve_ivp / compiled Dormand-Prince", scaled / t_ours, 1000.0,
+          True, f"ours {t_ours:.2f} s (RMS error {err_ours:.1e}); solve_ivp RK45 at rtol {rtol:g} (error {err:.1e}) "
+          f"{t_scipy:.1f} s on 100 k samples -> {scaled:.0f} s scaled")
 
     t0 = time.perf_counter()
     for model, k in (("squared", REPORT_KS), ("cubic", REPORT_KC)):
         level_sweep(SYSTEM, Nonlinearity.named(model, k))
-    print(f"Table 3.14 (8 simulations of {N / 1e6:.1f} M samples + estimation): {time.perf_counter() - t0:.1f} s "
-          "(bar < 30 s)")
+    check(f"Table 3.14 (8 simulations of {N / 1e6:.1f} M samples + estimation), s", time.perf_counter() - t0, 30.0,
+          False)
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

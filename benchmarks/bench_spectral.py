@@ -25,7 +25,7 @@ import numpy as np
 import scipy.fft
 import scipy.signal as ss
 
-from _timing import best_time
+from _timing import best_time, check, run
 
 from boringbar.io.uff import Function58, axis_for, write_uff
 from boringbar.signals import burst_random
@@ -98,8 +98,9 @@ def main() -> None:
         subprocess.run([sys.executable, "-c", CHILD, str(path)], check=True, capture_output=True)
         out = subprocess.run([sys.executable, "-c", CHILD, str(path)], check=True, capture_output=True, text=True)
         child = json.loads(out.stdout)
-        print(f"streaming from the file: peak RSS {child['rss_mb']:.0f} MB (imports alone {child['rss_imports_mb']:.0f}"
-              f" MB; bar 300 MB), {child['averages']} averages in {child['seconds']:.2f} s")
+        check("streaming from the file: peak RSS, MB", child["rss_mb"], 300.0, False,
+              f"imports alone {child['rss_imports_mb']:.0f} MB; {child['averages']} averages in "
+              f"{child['seconds']:.2f} s")
 
     data = np.vstack([s for _, _, s in channels()])
     dofs = (Dof(6, -2), Dof(6, -1)) + tuple(Dof(p // 2 + 1, -2 if p % 2 == 0 else -1) for p in range(N_RESP))
@@ -125,11 +126,11 @@ def main() -> None:
                 ss.csd(data[q], data[p], **kw)
 
     t_scipy = best_time(scipy_pairs, repeats=1)
-    print(f"in memory: engine {t_engine:.2f} s, bare batched rfft {t_rfft:.2f} s -> ratio engine/rfft "
-          f"{t_engine / t_rfft:.2f} (bar <= 1.5)")
-    print(f"scipy.signal.csd/welch for the 45 needed pairs {t_scipy:.2f} s -> engine is {t_scipy / t_engine:.1f}x "
-          f"faster (bar >= 5)")
+    check("in memory: ratio engine / bare batched rfft", t_engine / t_rfft, 1.5, False,
+          f"engine {t_engine:.2f} s, rfft {t_rfft:.2f} s in this run")
+    check("ratio scipy.signal.csd/welch (the 45 needed pairs) / engine", t_scipy / t_engine, 5.0, True,
+          f"scipy {t_scipy:.2f} s, engine {t_engine:.2f} s in this run")
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

@@ -18,7 +18,7 @@ import time
 import numpy as np
 from scipy.signal import lfilter
 
-from _timing import best_time
+from _timing import best_time, best_times, check, run
 
 from boringbar.campaign.demo import run_demo
 from boringbar.campaign.run import Identification
@@ -49,28 +49,29 @@ def main() -> None:
     acq = Acquisition()
     model = modal_model(SETUP_1, 10.0).below(acq.fs / 2)
     measure(model, Acquisition(averages=2), 4, seed=0)                       # compile
-    t_twin = best_time(lambda: measure(model, acq, 4, seed=1))
-    t_linear = best_time(lambda: linear_chain(model, acq, 4, 1))
+    t_twin, t_linear = best_times(lambda: measure(model, acq, 4, seed=1), lambda: linear_chain(model, acq, 4, 1))
     samples = (acq.averages + 1) * acq.nfft
-    print(f"twin measurement ({samples / 1e6:.1f} M samples x {model.frequencies_hz.size} modes, "
-          f"16 channels): {t_twin:.2f} s; linear lfilter chain {t_linear:.2f} s -> ratio "
-          f"{t_linear / t_twin:.2f} (bar >= 0.4)")
+    check(f"twin measurement ({samples / 1e6:.1f} M samples x {model.frequencies_hz.size} modes, 16 channels): "
+          "ratio linear lfilter chain / twin", t_linear / t_twin, 0.4, True,
+          f"twin {t_twin:.2f} s, linear chain {t_linear:.2f} s in this run")
 
     data = measure(model, acq, 4, seed=1)
     t_frf = best_time(lambda: frf_from_time(data.time, acq.nfft))
     frf = frf_from_time(data.time, acq.nfft)
     t_id = best_time(lambda: Identification().run(frf))
     per = t_twin + t_frf + t_id
-    print(f"one demo measurement: twin {t_twin:.2f} s + FRFs {t_frf:.2f} s + identification {t_id:.2f} s "
-          f"= {per:.2f} s; 20 measurements ~ {20 * per:.0f} s (bar < 600 s)")
+    check("20 demo measurements (estimated from one), s", 20 * per, 600.0, False,
+          f"one: twin {t_twin:.2f} s + FRFs {t_frf:.2f} s + identification {t_id:.2f} s")
 
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         demo = run_demo(out, quick=True, overwrite=True)
         t_quick = time.perf_counter() - t0
     passed = sum(ok for _, ok, _ in demo.checks)
-    print(f"boringbar demo --quick: {t_quick:.1f} s (bar < 90 s), checks passed {passed}/{len(demo.checks)}")
+    check("boringbar demo --quick, s", t_quick, 90.0, False)
+    check("boringbar demo --quick: checks failed", len(demo.checks) - passed, 0, False,
+          f"{passed} of {len(demo.checks)} passed")
 
 
 if __name__ == "__main__":
-    main()
+    run(main)
