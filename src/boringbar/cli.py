@@ -260,8 +260,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise BoringBarError(f"--residue {args.residue!r} is not a complex number (e.g. -1.001e-4j)") from None
         system = ModalSystem.from_pole(args.f0, args.zeta, residue)
     knl = args.knl if args.knl is not None else {"squared": REPORT_KS, "cubic": REPORT_KC, "linear": 0.0}[args.model]
-    result = level_sweep(system, Nonlinearity.named(args.model, knl), args.levels, args.method, args.fs, args.nfft,
-                         args.averages, tuple(args.band), args.reading, args.seed, args.model,
+    result = level_sweep(system, Nonlinearity.named(args.model, knl), levels=args.levels, method=args.method, fs=args.fs,
+                         nfft=args.nfft, averages=args.averages, band=tuple(args.band), reading=args.reading,
+                         seed=args.seed, model_name=args.model,
                          progress=Progress(f"simulating {args.model} ({args.method})"), hold=args.hold)
     out = result.as_dict()
     if args.plot:

@@ -66,7 +66,7 @@ def gaussian_force(n: int, level: float, reading: str, seed: int) -> np.ndarray:
     return f * level if reading == "std" else f * (level / np.max(np.abs(f)))
 
 
-def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, levels=REPORT_LEVELS, method: str = "filter",
+def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, *, levels=REPORT_LEVELS, method: str = "filter",
                 fs: float = 10000.0, nfft: int = 20480, averages: int = 800, band: tuple[float, float] = (450.0, 650.0),
                 reading: str = "std", seed: int = 1, model_name: str = "", progress=None,
                 hold: str = "linear") -> SweepResult:

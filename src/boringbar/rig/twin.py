@@ -33,6 +33,7 @@ import numpy as np
 import scipy.fft as sp_fft
 
 from ..beam.model import Bar
+from ..cores import available_cores
 from ..errors import InputError
 from ..modal.sdof import sdof_fit
 from ..modal.shapes import mode_angle
@@ -155,9 +156,10 @@ def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.n
     n = response.coordinates.shape[1]
     m = sp_fft.next_fast_len(n, real=True)
     w = 2 * np.pi * np.fft.rfftfreq(m, dt)
-    spectrum = sp_fft.rfft(response.coordinates, n=m, axis=1, workers=2)
+    workers = available_cores()
+    spectrum = sp_fft.rfft(response.coordinates, n=m, axis=1, workers=workers)
     spectrum *= -(w**2)
-    return model.shapes @ sp_fft.irfft(spectrum, n=m, axis=1, workers=2)[:, :n]
+    return model.shapes @ sp_fft.irfft(spectrum, n=m, axis=1, workers=workers)[:, :n]
 
 
 def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
