@@ -3,7 +3,6 @@ the Newton blocks that take over where they are not certified, the split over th
 
 from fractions import Fraction
 
-import numba
 import numpy as np
 import pytest
 
@@ -69,27 +68,24 @@ def test_stretches_equal_the_general_loop(model, k):
                                atol=1e-12 * np.max(np.abs(reference)))
 
 
-def test_threads_come_from_numba(monkeypatch):
-    """One thread or two: LANES stretches per thread, the same answer."""
+def test_one_stretch_group_per_core(monkeypatch):
+    """LANES stretches on each core this process may use, one call each: on one core or on
+    two, the same answer."""
     f = np.random.default_rng(13).standard_normal(1_500_000) * 0.4
     nl = Nonlinearity.named("squared", 8e12)
     calls = []
-    kernel = _stretches.filter_stretches
+    kernel = _stretches.filter_chains
 
-    def spy(force, section, kind, k_nl, aux, span, warm, groups, x, tail):
-        calls.append((groups, tail.shape[0]))
-        return kernel(force, section, kind, k_nl, aux, span, warm, groups, x, tail)
+    def spy(force, section, kind, k_nl, aux, first, lanes, span, warm, x, tail):
+        calls.append((first, lanes, tail.shape[0]))
+        return kernel(force, section, kind, k_nl, aux, first, lanes, span, warm, x, tail)
 
-    monkeypatch.setattr(sim._stretches, "filter_stretches", spy)
-    before = numba.get_num_threads()
-    try:
-        numba.set_num_threads(1)
-        one = simulate_filter(SYSTEM, nl, f, DT)
-        numba.set_num_threads(before)
-        many = simulate_filter(SYSTEM, nl, f, DT)
-    finally:
-        numba.set_num_threads(before)
-    assert calls[0] == (1, _stretches.LANES)
-    warm = sim._forgetting_samples(SYSTEM, DT)
-    assert calls[1] == (before, min(_stretches.LANES * before, f.size // (4 * warm)))
-    np.testing.assert_allclose(one, many, rtol=0, atol=1e-12 * np.max(np.abs(many)))
+    monkeypatch.setattr(sim._stretches, "filter_chains", spy)
+    results = []
+    for cores in (1, 2):
+        monkeypatch.setattr(sim, "available_cores", lambda: cores)
+        calls.clear()
+        results.append(simulate_filter(SYSTEM, nl, f, DT))
+        lanes = _stretches.LANES
+        assert sorted(calls) == [(k * lanes, lanes, cores * lanes) for k in range(cores)]
+    np.testing.assert_allclose(results[0], results[1], rtol=0, atol=1e-12 * np.max(np.abs(results[1])))

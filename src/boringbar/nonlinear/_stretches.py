@@ -34,7 +34,7 @@ saturating law).
 from math import comb
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from .models import SATURATING
 
@@ -112,7 +112,7 @@ def _cubic_block(ba, k_nl, f, src, span, out, dst, stride, st, m):  # pragma: no
             out[np.uint64(dst + lane * stride + j)] = y
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _newton(kind, k_nl, aux, b0, known, g_prev):  # pragma: no cover - compiled
     """Root of y - b0 g(y) = known from the guess known + b0 g_prev: (y, g(y), converged).
 
@@ -189,10 +189,15 @@ def _advance(kind, k_nl, aux, ba, f, src, span, out, dst, stride, st, saved, m, 
         _newton_block(kind, k_nl, aux, ba, f, src, span, out, dst, stride, st, m, fail, i0)
 
 
-@njit(cache=True)
-def _chains(f, ba, kind, k_nl, aux, first, lanes, span, warm, x, tail):  # pragma: no cover - compiled
-    """Chains first .. first + lanes - 1 on one core.  Returns (first sample without a root
-    or -1, peak |x| of the output)."""
+@njit(cache=True, nogil=True)
+def filter_chains(f, ba, kind, k_nl, aux, first, lanes, span, warm, x, tail):  # pragma: no cover - compiled
+    """The filter loop on chains first .. first + lanes - 1 of tail.shape[0] chains of
+    ``span`` samples (see the module's text), on one core; without the GIL, so that other
+    threads run the other chains at the same time.
+
+    ``ba``: the mode's section b0, b1, b2, 1, a1, a2; kinds 0 linear, 1 k x|x|, 2 k x^3,
+    SATURATING k (x - aux tanh(x / aux)).  ``tail[c]``: chain c's last CHECK warm-up
+    samples.  Returns (first sample without a root or -1, peak |x| of the output)."""
     n_chains = tail.shape[0]
     st = np.zeros((5, lanes))
     saved = np.zeros_like(st)
@@ -200,58 +205,31 @@ def _chains(f, ba, kind, k_nl, aux, first, lanes, span, warm, x, tail):  # pragm
     never = np.iinfo(np.int64).max
     fail = np.full(lanes, never)
     peak = 0.0
-    for i0 in range(0, warm, BLOCK):              # warm-up: output to the buffer
-        m = min(BLOCK, warm - i0)
-        _advance(kind, k_nl, aux, ba, f, first * span + i0, span, buffer, 0, BLOCK, st, saved, m, fail, i0)
-        for lane in range(lanes):
-            c = first + lane
-            for j in range(max(0, warm - CHECK - i0), m):
-                tail[c, i0 + j - warm + CHECK] = buffer[lane * BLOCK + j]
-            if c == 0:                            # the true start: its warm-up is output
-                for j in range(m):
-                    x[i0 + j] = buffer[j]
-                    peak = max(peak, abs(buffer[j]))
-    st[_PEAK, :] = 0.0
-    for i0 in range(warm, warm + span, BLOCK):    # output in place
-        m = min(BLOCK, warm + span - i0)
-        _advance(kind, k_nl, aux, ba, f, first * span + i0, span, x, first * span + i0, span, st, saved, m, fail, i0)
-    last = lanes - 1
+    i0 = 0
+    while i0 < warm + span:
+        warming = i0 < warm                       # warm-up rows go to the buffer, output rows in place
+        m = min(BLOCK, (warm if warming else warm + span) - i0)
+        if i0 == warm:
+            st[_PEAK, :] = 0.0
+        out, dst, stride = (buffer, 0, BLOCK) if warming else (x, first * span + i0, span)
+        _advance(kind, k_nl, aux, ba, f, first * span + i0, span, out, dst, stride, st, saved, m, fail, i0)
+        if warming:
+            for lane in range(lanes):
+                c = first + lane
+                for j in range(max(0, warm - CHECK - i0), m):
+                    tail[c, i0 + j - warm + CHECK] = buffer[lane * BLOCK + j]
+                if c == 0:                        # the true start: its warm-up is output
+                    for j in range(m):
+                        x[i0 + j] = buffer[j]
+                        peak = max(peak, abs(buffer[j]))
+        i0 += m
     if first + lanes == n_chains:                 # the last chain runs to the record's end
-        for n in range(n_chains * span + warm, f.size):
-            fn = f[n]
-            y, gy, ok = _newton(kind, k_nl, aux, ba[0], ba[0] * fn + st[_S1, last], st[_G, last])
-            x[n] = y
-            if ok:
-                _update(st, last, fn, y, gy, False, ba[1], ba[2], ba[4], ba[5])
-            else:
-                fail[last] = min(fail[last], n - (first + last) * span)
+        end = n_chains * span + warm
+        _newton_block(kind, k_nl, aux, ba, f, end, span, x, end, span, st[:, lanes - 1 :], f.size - end,
+                      fail[lanes - 1 :], warm + span)
     status = never
     for lane in range(lanes):
         peak = max(peak, st[_PEAK, lane])
         if fail[lane] < never:
             status = min(status, (first + lane) * span + fail[lane])
     return (-1 if status == never else status), peak
-
-
-@njit(cache=True, parallel=True)
-def filter_stretches(f, ba, kind, k_nl, aux, span, warm, groups, x, tail):  # pragma: no cover - compiled
-    """The filter loop on tail.shape[0] chains of ``span`` samples (see the module's text),
-    spread evenly over ``groups`` cores.
-
-    ``ba``: the mode's section b0, b1, b2, 1, a1, a2; kinds 0 linear, 1 k x|x|, 2 k x^3,
-    SATURATING k (x - aux tanh(x / aux)).  ``tail[c]``: chain c's last CHECK warm-up
-    samples.  Returns (first sample without a root or -1, peak |x| of the output)."""
-    n_chains = tail.shape[0]
-    per = (n_chains + groups - 1) // groups
-    status = np.full(groups, -1)
-    peaks = np.zeros(groups)
-    for g in prange(groups):
-        lo = g * per
-        hi = min(n_chains, lo + per)
-        if lo < hi:
-            status[g], peaks[g] = _chains(f, ba, kind, k_nl, aux, lo, hi - lo, span, warm, x, tail)
-    first = -1
-    for g in range(groups):
-        if status[g] >= 0 and (first < 0 or status[g] < first):
-            first = status[g]
-    return first, float(np.max(peaks))

@@ -1,5 +1,5 @@
-"""Simulate the nonlinear system: the filter method (ramp invariant + Newton per sample) and
-the ODE method (compiled Dormand-Prince 5(4), or RK4), both in modal coordinates.
+"""Simulate the nonlinear system: the filter method (ramp invariant, x - b0 g(x) = K solved per
+sample) and the ODE method (compiled Dormand-Prince 5(4), or RK4), both in modal coordinates.
 
 Derivation of the filter method (the report's Eq. 2.91 has x and f swapped): the linear
 part maps the total force u = f + g(x) to x through second-order sections
@@ -9,16 +9,18 @@ the unknown sample, so x(n) solves x - b_0 g(x) = K(n), K collecting everything 
 
 from __future__ import annotations
 
-import numba
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
+from ..cores import available_cores
 from ..errors import ConvergenceError, InputError
 from . import _kernels, _stretches
 from .discretize import modal_sections, quadratic_hold_weights
 from .models import SATURATING, ModalSystem, Nonlinearity, SaturatingSoftening
 
 
-CHAINS = None         # stretches of the record computed side by side (None: LANES on each of numba's threads)
+CHAINS = None         # stretches of the record computed side by side (None: LANES on each core)
 FORGET_DECADES = 30.0 # warm-up per stretch: the linear free response decays by 10^-30 (margin for the nonlinear)
 
 
@@ -35,9 +37,9 @@ def _chained(force, section, kind, k_nl, aux, warm, x) -> int:
     """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
     on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles.
 
-    Stretches of at least four warm-ups, at most CHAINS of them, spread over numba's threads
-    (``numba.get_num_threads()``: the cores this process may use, or NUMBA_NUM_THREADS)."""
-    cores = numba.get_num_threads()
+    Stretches of at least four warm-ups, at most CHAINS of them (LANES a core), in as many
+    threads as this process has cores (:func:`~boringbar.cores.available_cores`)."""
+    cores = available_cores()
     check = _stretches.CHECK
     while True:
         chains = max(1, min(CHAINS or _stretches.LANES * cores, force.size // (4 * warm)))
@@ -45,10 +47,22 @@ def _chained(force, section, kind, k_nl, aux, warm, x) -> int:
             warm = min(warm, force.size)     # one stretch: its warm-up is output from the true start
         span = (force.size - warm) // chains
         tail = np.zeros((chains, check))
-        status, peak = _stretches.filter_stretches(force, section, kind, k_nl, aux, span, warm, min(cores, chains),
-                                                   x, tail)
+        per = -(-chains // min(cores, chains))
+
+        def run(first):
+            return _stretches.filter_chains(force, section, kind, k_nl, aux, first, min(per, chains - first), span,
+                                            warm, x, tail)
+
+        if per == chains:
+            results = [run(0)]
+        else:
+            with ThreadPoolExecutor(max_workers=-(-chains // per)) as pool:
+                results = list(pool.map(run, range(0, chains, per)))
+        failed = [status for status, _ in results if status >= 0]
+        status = min(failed) if failed else -1
         if status >= 0 or chains == 1:
             return status
+        peak = max(p for _, p in results)
         mismatch = max(float(np.max(np.abs(tail[c] - x[c * span + warm - check : c * span + warm])))
                        for c in range(1, chains))
         if mismatch <= 1e-12 * (peak or 1.0):  # the per-sample Newton tolerance, times the resonance gain
