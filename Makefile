@@ -28,8 +28,11 @@ test-slow: $(STAMP)
 fuzz: $(STAMP)
 	BORINGBAR_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(BIN)/python -m pytest -q tests/test_fuzz_inputs.py
 
+# every benchmark runs; the target fails at the end if any missed a bar (or failed)
+BENCHMARKS ?= $(sort $(wildcard benchmarks/bench_*.py))
 bench: $(STAMP)
-	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+	@failed=""; for b in $(BENCHMARKS); do echo "== $$b"; $(BIN)/python $$b || failed="$$failed $$b"; done; \
+	if [ -n "$$failed" ]; then echo "make bench: missed bars or errors in$$failed"; exit 1; fi
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache

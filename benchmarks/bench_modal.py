@@ -9,18 +9,17 @@ Prints, all measured in this run (best of 3), for PolyLSCE and p-LSCF:
 - the peer, sdypy-EMA (PyPI), running its single-reference LSCF (orders up to 60) on the
   same FRFs (reference 1): the ratio peer / ours, and its poles picked nearest ours against
   ours (bar: 1e-4 relative where both find them).
-Exits 1 when a bar is missed.
+Every bar goes through ``_timing.check``; the script exits 1 when one is missed.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
-import sys
 import warnings
 
 import numpy as np
-from _timing import best_time
+from _timing import best_time, check, run
 from threadpoolctl import threadpool_limits
 
 from boringbar.modal.lsce import polylsce
@@ -61,10 +60,9 @@ def eigenvalue_floor(references: int, dtype) -> float:
         return best_time(lambda: [np.linalg.eigvals(m) for m in mats])
 
 
-def main() -> int:
+def main() -> None:
     frf, truth = case()
     band = (frf.frequencies[0], frf.frequencies[-1])
-    missed = []
     results = {}
     for name, estimator, dtype in (("polylsce", polylsce, complex), ("plscf", plscf, float)):
         def diagram(estimator=estimator):
@@ -75,40 +73,31 @@ def main() -> int:
         f = np.sort(natural_frequency_hz(diagram()))
         err = max(np.min(np.abs(f - t0)) / t0 for t0 in truth)
         results[name] = (t, f)
-        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-{ORDER}: {t:.2f} s (bar {TIME_BAR:g} s); "
-              f"{t / floor:.2f} x its bare eigenvalues ({floor:.2f} s, bar {RATIO_BAR:g}); {f.size} modes, "
-              f"worst frequency error {err:.1e}")
-        if t > TIME_BAR:
-            missed.append(f"{name} time {t:.2f} s")
-        if t / floor > RATIO_BAR:
-            missed.append(f"{name} ratio {t / floor:.2f}")
-        if f.size != truth.size:
-            missed.append(f"{name} found {f.size} of {truth.size} modes")
+        print(f"{name}: stability diagram 60 x 3 x 5000 lines, orders 1-{ORDER}: {f.size} modes, worst frequency "
+              f"error {err:.1e}")
+        check(f"{name} stability diagram, s", t, TIME_BAR, False)
+        check(f"{name} time / its bare eigenvalues", t / floor, RATIO_BAR, False,
+              f"eigenvalues of the same companion sizes {floor:.2f} s in this run")
+        check(f"{name} modes found of {truth.size}", f.size, truth.size, True)
     try:
         from sdypy import EMA
     except ImportError:
         print("sdypy-EMA not installed: peer comparison skipped")
-    else:
-        with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):  # the peer's progress bars
-            warnings.simplefilter("ignore")
-            model = EMA.Model(frf=frf.values[:, :, 0].T, freq=frf.frequencies, lower=band[0], upper=band[1],
-                              pol_order_high=ORDER, frf_form="accelerance")
-            t_peer = best_time(lambda: model.get_poles(method="lscf", show_progress=False), repeats=1)
-            model.select_closest_poles(list(results["polylsce"][1]), f_window=20)
-        peer_f = np.sort(np.asarray(model.nat_freq, dtype=float))
-        ours = results["polylsce"][1]
-        pairs = [(a, peer_f[np.argmin(np.abs(peer_f - a))]) for a in ours]
-        dev = max(abs(a - b) / a for a, b in pairs)
-        print(f"sdypy-EMA LSCF (single reference, orders up to {ORDER}): {t_peer:.2f} s -> ratio peer/ours "
-              f"{t_peer / results['polylsce'][0]:.1f} (PolyLSCE) and {t_peer / results['plscf'][0]:.1f} (p-LSCF)")
-        print(f"poles: ours vs sdypy-EMA agree within {dev:.1e} relative on {len(pairs)} modes (bar {POLE_BAR:g})")
-        if dev > POLE_BAR:
-            missed.append(f"poles against the peer {dev:.1e}")
-    if missed:
-        print("missed: " + "; ".join(missed))
-        return 1
-    return 0
+        return
+    with warnings.catch_warnings(), contextlib.redirect_stderr(io.StringIO()):  # the peer's progress bars
+        warnings.simplefilter("ignore")
+        model = EMA.Model(frf=frf.values[:, :, 0].T, freq=frf.frequencies, lower=band[0], upper=band[1],
+                          pol_order_high=ORDER, frf_form="accelerance")
+        t_peer = best_time(lambda: model.get_poles(method="lscf", show_progress=False), repeats=1)
+        model.select_closest_poles(list(results["polylsce"][1]), f_window=20)
+    peer_f = np.sort(np.asarray(model.nat_freq, dtype=float))
+    ours = results["polylsce"][1]
+    pairs = [(a, peer_f[np.argmin(np.abs(peer_f - a))]) for a in ours]
+    dev = max(abs(a - b) / a for a, b in pairs)
+    print(f"sdypy-EMA LSCF (single reference, orders up to {ORDER}): {t_peer:.2f} s -> ratio peer/ours "
+          f"{t_peer / results['polylsce'][0]:.1f} (PolyLSCE) and {t_peer / results['plscf'][0]:.1f} (p-LSCF)")
+    check(f"poles, ours vs sdypy-EMA on {len(pairs)} modes: largest relative deviation", dev, POLE_BAR, False)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run(main)

@@ -246,7 +246,7 @@ def test_workers_default_to_the_cpus_available(tmp_path, monkeypatch):
     monkeypatch.setattr(execute, "run_campaign", lambda campaign, out, **kw: seen.append(kw["workers"]) or [])
     assert run("campaign", "run", REPRO / "campaign_6.toml", "-o", tmp_path / "a")[0] == 0
     assert run("campaign", "run", REPRO / "campaign_6.toml", "-o", tmp_path / "a", "--workers", 1)[0] == 0
-    assert seen == [len(os.sched_getaffinity(0)), 1] and execute.available_cpus() == seen[0]
+    assert seen == [len(os.sched_getaffinity(0)), 1] and execute.available_cores() == seen[0]
     with pytest.raises(SystemExit, match="2"):
         run("campaign", "run", REPRO / "campaign_6.toml", "--workers", 0)
 

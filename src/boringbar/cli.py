@@ -318,8 +318,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             raise BoringBarError(f"--residue {args.residue!r} is not a complex number (e.g. -1.001e-4j)") from None
         system = ModalSystem.from_pole(args.f0, args.zeta, residue)
     knl = args.knl if args.knl is not None else {"squared": REPORT_KS, "cubic": REPORT_KC, "linear": 0.0}[args.model]
-    result = level_sweep(system, Nonlinearity.named(args.model, knl), args.levels, args.method, args.fs, args.nfft,
-                         args.averages, tuple(args.band), args.reading, args.seed, args.model,
+    result = level_sweep(system, Nonlinearity.named(args.model, knl), levels=args.levels, method=args.method, fs=args.fs,
+                         nfft=args.nfft, averages=args.averages, band=tuple(args.band), reading=args.reading,
+                         seed=args.seed, model_name=args.model,
                          progress=Progress(f"simulating {args.model} ({args.method})"), hold=args.hold)
     out = result.as_dict()
     if args.plot:
@@ -453,7 +454,8 @@ _RUN_HINTS = {"unfinished": "add --resume to finish it, or --force to start over
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from .campaign.config import load_campaign
-    from .campaign.execute import available_cpus, merge_results, parse_shard, run_campaign
+    from .campaign.execute import merge_results, parse_shard, run_campaign
+    from .cores import available_cores
     from .campaign.store import ExistingRun, read_manifest, stored
     from .progress import Progress
 
@@ -477,7 +479,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         measured.append(done)
         bar(done, total)
 
-    workers = args.workers or available_cpus()
+    workers = args.workers or available_cores()
     try:
         records = run_campaign(campaign, args.output, shard=shard, workers=workers, resume=args.resume,
                                overwrite=args.force, progress=progress)

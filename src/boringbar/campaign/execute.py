@@ -22,7 +22,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import ConvergenceError, InputError
-from ..machine import available_cpus
+from ..cores import available_cores
 from ..rig.setups import SETUPS
 from . import store
 from .config import Campaign
@@ -141,7 +141,7 @@ def run_campaign(campaign: Campaign, out_dir: str | Path, *, shard: tuple[int, i
     only a run in this process has (``workers=1``).  Interrupted (Ctrl-C), the pool is stopped
     and the measurements finished so far stay stored.
     """
-    workers = available_cpus() if workers is None else workers
+    workers = available_cores() if workers is None else workers
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
         raise InputError(f"workers must be an integer >= 1, got {workers!r}")
     if on_result is not None and workers != 1:

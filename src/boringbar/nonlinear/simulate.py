@@ -1,5 +1,5 @@
-"""Simulate the nonlinear system: the filter method (ramp invariant + Newton per sample) and
-the ODE method (compiled Dormand-Prince 5(4), or RK4), both in modal coordinates.
+"""Simulate the nonlinear system: the filter method (ramp invariant, x - b0 g(x) = K solved per
+sample) and the ODE method (compiled Dormand-Prince 5(4), or RK4), both in modal coordinates.
 
 Derivation of the filter method (the report's Eq. 2.91 has x and f swapped): the linear
 part maps the total force u = f + g(x) to x through second-order sections
@@ -9,19 +9,18 @@ the unknown sample, so x(n) solves x - b_0 g(x) = K(n), K collecting everything 
 
 from __future__ import annotations
 
-import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+from ..cores import available_cores
 from ..errors import ConvergenceError, InputError
-from . import _kernels
+from . import _kernels, _stretches
 from .discretize import modal_sections, quadratic_hold_weights
 from .models import SATURATING, ModalSystem, Nonlinearity, SaturatingSoftening
 
 
-CHAINS = 8            # stretches of the record computed side by side (instruction-level parallelism)
-CORES = max(1, min(2, os.cpu_count() or 1))  # groups of stretches on separate cores
-CHECK_SAMPLES = 64    # samples at each stretch boundary compared with the previous stretch
+CHAINS = None         # stretches of the record computed side by side (None: LANES on each core)
 FORGET_DECADES = 30.0 # warm-up per stretch: the linear free response decays by 10^-30 (margin for the nonlinear)
 
 
@@ -31,30 +30,48 @@ def _forgetting_samples(system: ModalSystem, dt: float) -> int:
     Valid for the softening springs while the response stays well inside the fold: the
     linearised system at any state is damped like the linear one to first order."""
     decay = float(np.min(-system.poles.real))
-    return int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt)))
+    return max(_stretches.CHECK, int(np.ceil(FORGET_DECADES * np.log(10.0) / (decay * dt))))
 
 
-def _chained(force, b, a, kind, k_nl, aux, warm, x) -> int:
+def _chained(force, section, kind, k_nl, aux, warm, x) -> int:
     """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
-    on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles."""
+    on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles.
+
+    Stretches of at least four warm-ups, at most CHAINS of them (LANES a core), in as many
+    threads as this process has cores (:func:`~boringbar.cores.available_cores`)."""
+    cores = available_cores()
+    check = _stretches.CHECK
     while True:
-        chains = CHAINS if force.size >= 4 * CHAINS * warm else 1
-        starts = np.linspace(0, force.size, chains + 1).astype(np.int64)
-        tail = np.zeros((chains, CHECK_SAMPLES))
-        status = _kernels.filter_sdof_parallel(force, b[0], b[1], b[2], a[1], a[2], kind, k_nl, aux, starts, warm,
-                                               min(CORES, chains), x, tail)
+        chains = max(1, min(CHAINS or _stretches.LANES * cores, force.size // (4 * warm)))
+        if chains == 1:
+            warm = min(warm, force.size)     # one stretch: its warm-up is output from the true start
+        span = (force.size - warm) // chains
+        tail = np.zeros((chains, check))
+        per = -(-chains // min(cores, chains))
+
+        def run(first):
+            return _stretches.filter_chains(force, section, kind, k_nl, aux, first, min(per, chains - first), span,
+                                            warm, x, tail)
+
+        if per == chains:
+            results = [run(0)]
+        else:
+            with ThreadPoolExecutor(max_workers=-(-chains // per)) as pool:
+                results = list(pool.map(run, range(0, chains, per)))
+        failed = [status for status, _ in results if status >= 0]
+        status = min(failed) if failed else -1
         if status >= 0 or chains == 1:
             return status
-        peak = float(np.max(np.abs(x))) or 1.0
-        mismatch = max(float(np.max(np.abs(tail[c] - x[starts[c] - CHECK_SAMPLES : starts[c]])))
+        peak = max(p for _, p in results)
+        mismatch = max(float(np.max(np.abs(tail[c] - x[c * span + warm - check : c * span + warm])))
                        for c in range(1, chains))
-        if mismatch <= 1e-12 * peak:  # the per-sample Newton tolerance, times the resonance gain
+        if mismatch <= 1e-12 * (peak or 1.0):  # the per-sample Newton tolerance, times the resonance gain
             return status
         warm *= 2
 
 
 def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | SaturatingSoftening, force: np.ndarray, dt: float,
-                    method: str = "ramp", hold: str = "linear") -> np.ndarray:
+                    *, method: str = "ramp", hold: str = "linear") -> np.ndarray:
     """Response (m) at the nonlinear DOF to ``force`` (N) sampled every ``dt`` s.
 
     ``hold="linear"`` is the report's filter method: the total force f + g(x), linear between
@@ -80,7 +97,8 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | Saturating
     status = -1
     fast = same_dof and system.poles.size == 1 and kind != 3
     if fast:
-        status = _chained(force, bf[0], a[0], kind, k_nl, nonlinearity.aux, _forgetting_samples(system, dt), x)
+        status = _chained(force, np.concatenate([bf[0], a[0]]), kind, k_nl, float(nonlinearity.aux),
+                          _forgetting_samples(system, dt), x)
     if kind != SATURATING and (status >= 0 or not fast):
         # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
         bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
@@ -108,7 +126,7 @@ def _quadratic_hold(system: ModalSystem, nonlinearity: Nonlinearity, force: np.n
     return x
 
 
-def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: float, dg=None,
+def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: float, *, dg=None,
                              method: str = "ramp") -> np.ndarray:
     """Filter method for any restoring force ``g(x)`` (N, with x in m) at the driving point.
 
@@ -142,7 +160,7 @@ def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: floa
 
 
 def simulate_ode(system: ModalSystem, nonlinearity: Nonlinearity, force: np.ndarray, dt: float,
-                 method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
+                 *, method: str = "dopri", rtol: float = 1e-7, atol: float | None = None,
                  substeps: int = 4) -> np.ndarray:
     """Response at the nonlinear DOF by integrating the ODE, force linear between samples.
 
