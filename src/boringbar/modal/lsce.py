@@ -16,8 +16,9 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
+from ._eigen import complex_eigvals, real_eigvals
 from .polynomial import left_null_vectors
-from .stability import OrderPoles
+from .stability import OrderPoles, per_order
 
 
 def impulse_responses(frf: FRF) -> tuple[np.ndarray, float, float]:
@@ -46,15 +47,10 @@ def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, sample
     rms = np.sqrt(np.mean(np.abs(h[:use]) ** 2, axis=(0, 2)))
     scale = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)   # silent responses carry no weight
     hs = h[:use] * scale[None, :, None]
-    out = []
     with threadpool_limits(1, "blas"):  # small products and many small factorisations: threads only contend
         gram = _hankel_gram(hs, max_order, rows)
         gram = np.real(gram) if np.isrealobj(h) else gram
-        for n in range(min_order, max_order + 1, step):
-            est = _order(gram, n, q_count, dt, shift)
-            if est is not None:
-                out.append(est)
-    return out
+        return per_order(lambda n: _order(gram, n, q_count, dt, shift), range(min_order, max_order + 1, step))
 
 
 def _hankel_gram(hs: np.ndarray, n: int, rows: int) -> np.ndarray:
@@ -93,7 +89,7 @@ def _order(gram: np.ndarray, n: int, q_count: int, dt: float, shift: float) -> O
     if n > 1:
         comp[q_count:, : size - q_count] = np.eye(size - q_count)
     comp[:, size - q_count :] = -w
-    z = np.linalg.eigvals(comp)
+    z = complex_eigvals(comp) if np.iscomplexobj(comp) else real_eigvals(comp)
     with np.errstate(divide="ignore", invalid="ignore"):
         if shift:   # complex band IRF: shifted frequencies lie in [0, 1/dt), not (-1/2dt, 1/2dt]
             lam = (np.log(np.abs(z)) + 1j * np.mod(np.angle(z), 2 * np.pi)) / dt + 2j * np.pi * shift

@@ -19,8 +19,9 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF
+from ._eigen import real_eigvals
 from .polynomial import left_null_vectors
-from .stability import OrderPoles
+from .stability import OrderPoles, per_order
 
 
 def _toeplitz_blocks(moments: np.ndarray, n: int) -> np.ndarray:
@@ -44,7 +45,6 @@ def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[O
     rms = np.sqrt(np.mean(np.abs(h) ** 2, axis=(0, 2)))
     weight = np.where(rms > 0, 1.0 / np.where(rms > 0, rms, 1.0), 0.0)  # per output; silent ones drop out
     hw = h * weight[None, :, None]
-    out = []
     with threadpool_limits(1, "blas"):  # small products and many small factorisations: threads only contend
         omega = np.exp(-2j * np.pi * (f - f[0])[:, None] * dt * np.arange(max_order + 1)[None, :])  # (F, n+1)
         cross = np.einsum("kpa,kpb->kab", np.conj(hw), hw)               # sum_o conj(H_oa) H_ob per line
@@ -52,13 +52,13 @@ def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[O
         s_mom = -_real_moments(omega, hw.reshape(nf, -1)).reshape(-1, p_count, q_count)   # Re sum Omega^m H
         t_mom = _real_moments(omega, cross.reshape(nf, -1)).reshape(-1, q_count, q_count)  # Re sum Omega^m cross
         t_all, reduction = _reduction(max_order, r_mom, s_mom, t_mom)
-        for n in range(min_order, max_order + 1, step):
+
+        def estimate(n: int) -> OrderPoles | None:
             size = (n + 1) * q_count
             reduced = t_all[:size, :size] - reduction[n, :size, :size]
-            est = _order(0.5 * (reduced + reduced.T), n, q_count, dt, float(f[0]))
-            if est is not None:
-                out.append(est)
-    return out
+            return _order(0.5 * (reduced + reduced.T), n, q_count, dt, float(f[0]))
+
+        return per_order(estimate, range(min_order, max_order + 1, step))
 
 
 def _real_moments(omega: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -108,7 +108,7 @@ def _companion_poles(alpha: np.ndarray, n: int, q: int, dt: float, order: int, s
     if n > 1:
         comp[: (n - 1) * q, q:] = np.eye((n - 1) * q)
     comp[(n - 1) * q :, :] = -alpha.reshape(n, q, q).transpose(1, 0, 2).reshape(q, n * q)
-    w = np.linalg.eigvals(comp)
+    w = real_eigvals(comp)
     with np.errstate(divide="ignore", invalid="ignore"):
         lam = -np.log(w.astype(complex)) / dt + 2j * np.pi * shift_hz
     coefficients = np.concatenate([alpha.reshape(n, q, q), np.eye(q)[None]])

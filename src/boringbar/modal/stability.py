@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..cores import available_cores
 from ..errors import InputError
 from .poles import damping_ratio, inside_band, natural_frequency_hz
 
@@ -17,6 +20,17 @@ class OrderPoles:
     order: int
     poles: np.ndarray
     participation: np.ndarray
+
+
+def per_order(estimate: Callable[[int], OrderPoles | None], orders: range) -> list[OrderPoles]:
+    """``estimate(n)`` for every order, on as many threads as the process has cores.
+
+    Each order's poles are an independent eigenvalue problem, most of the diagram's time;
+    LAPACK releases the GIL, so the orders run side by side (with BLAS single-threaded by
+    the caller, they do not contend).  Orders that give no estimate (None) are left out.
+    """
+    with ThreadPoolExecutor(max_workers=min(available_cores(), max(1, len(orders)))) as pool:
+        return [est for est in pool.map(estimate, orders) if est is not None]
 
 
 @dataclass(frozen=True)

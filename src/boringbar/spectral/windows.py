@@ -12,7 +12,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
 from ..errors import InputError
 
@@ -82,7 +81,9 @@ def get_window(name: str, n: int) -> Window:
     if base in ("rectangular", "boxcar", "none", "rect"):
         w = np.ones(n)
     elif base in ("hann", "hanning", "flattop"):
-        w = scipy.signal.get_window("hann" if base != "flattop" else "flattop", n, fftbins=True)
+        from scipy.signal import get_window as scipy_window   # here: importing scipy.signal costs ~50 MB
+
+        w = scipy_window("hann" if base != "flattop" else "flattop", n, fftbins=True)
     elif base == "force":
         width = _parameter(name, arg, None, 0.0, 1.0)
         w = np.zeros(n)
