@@ -31,7 +31,7 @@ N = 8_202_240
 def main() -> None:
     rng = np.random.default_rng(1)
     force = 0.4 * rng.standard_normal(N)
-    b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], 1 / FS, "ramp")
+    b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], 1 / FS, method="ramp")
     for model, k in (("squared", REPORT_KS), ("cubic", REPORT_KC)):
         law = Nonlinearity.named(model, k)
         simulate_filter(SYSTEM, law, force[:1000], 1 / FS)   # compile

@@ -40,7 +40,7 @@ def linear_chain(model, acq: Acquisition, level: float, seed: int):
     for r, (f0, zeta) in enumerate(zip(model.frequencies_hz, model.damping_ratios)):
         w = 2 * np.pi * f0
         system = ModalSystem.sdof(1.0, 2 * zeta * w, w * w)
-        b, a = mode_section(system.poles[0], system.residues_force[0], dt, "ramp")
+        b, a = mode_section(system.poles[0], system.residues_force[0], dt, method="ramp")
         eta[r] = lfilter(b, a, modal_force[r])
     return record(model, acq, force, accelerations(model, ModalResponse(eta, modal_force), dt), rng)
 

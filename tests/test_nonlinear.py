@@ -17,7 +17,7 @@ DT = 1e-4
 
 def filter_reference(system, nonlinearity, force, dt):
     """The filter method in plain Python (Newton by finite differences): checks the kernel."""
-    b, a = mode_section(system.poles[0], system.residues_force[0], dt, "ramp")
+    b, a = mode_section(system.poles[0], system.residues_force[0], dt, method="ramp")
     s1 = s2 = 0.0
     out = np.empty_like(force)
     y = 0.0
@@ -43,14 +43,14 @@ def test_discretisations_match_scipy_cont2discrete():
     p = SYSTEM.mck()
     tf = ([1.0], [p.mass, p.damping, p.stiffness])
     for ours, theirs in (("step", "zoh"), ("ramp", "foh"), ("bilinear", "bilinear")):
-        b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], DT, ours)
+        b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], DT, method=ours)
         bd, ad, _ = cont2discrete(tf, DT, method=theirs)
         np.testing.assert_allclose(a, ad, rtol=1e-10)
         np.testing.assert_allclose(b, np.ravel(bd)[-3:] if np.ravel(bd).size >= 3 else np.ravel(bd), rtol=1e-6)
 
 
 def test_impulse_invariant_samples_the_impulse_response():
-    b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], DT, "impulse")
+    b, a = mode_section(SYSTEM.poles[0], SYSTEM.residues_force[0], DT, method="impulse")
     from scipy.signal import lfilter
     imp = np.zeros(50)
     imp[0] = 1 / DT
@@ -83,7 +83,7 @@ def test_discretisation_errors_near_nyquist():
     exact = SYSTEM.receptance(f)
     err = {}
     for method in METHODS:
-        b, a = modal_sections(SYSTEM.poles, SYSTEM.residues_force, DT, method)
+        b, a = modal_sections(SYSTEM.poles, SYSTEM.residues_force, DT, method=method)
         err[method] = np.max(np.abs(frequency_response(b, a, f, DT) / exact - 1))
         dc = frequency_response(b, a, np.array([0.0]), DT)[0] / SYSTEM.receptance(np.array([0.0]))[0]
         if method in ("ramp", "step", "bilinear"):
@@ -91,7 +91,7 @@ def test_discretisation_errors_near_nyquist():
     assert err["impulse"] < 0.025 and err["ramp"] < 0.025
     assert err["step"] > 0.1 and err["bilinear"] > 0.5
     near = ModalSystem.from_pole(4000.0, 0.00966, -1e-4j)
-    b, a = modal_sections(near.poles, near.residues_force, DT, "ramp")
+    b, a = modal_sections(near.poles, near.residues_force, DT, method="ramp")
     f = np.linspace(3000, 4900, 400)
     assert np.max(np.abs(frequency_response(b, a, f, DT) / near.receptance(f) - 1)) > 0.2
 

@@ -206,7 +206,7 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
     lo, hi = float(f[0]), float(f[-1])
     df = float(f[1] - f[0])
     estimates = METHODS[method](data, max_order)
-    diagram = StabilityDiagram.build(estimates, (lo, hi), crit, line_spacing_hz=df)
+    diagram = StabilityDiagram.build(estimates, (lo, hi), criteria=crit, line_spacing_hz=df)
     choose = best_fitting(data)
     poles = _picked(diagram.pick(modes, choose=choose), modes) if modes else diagram.select(choose=choose)
     if poles.size == 0:

@@ -35,7 +35,8 @@ def impulse_responses(frf: FRF) -> tuple[np.ndarray, float, float]:
     return h, 1.0 / (df * h.shape[0]), float(f[0])
 
 
-def polylsce(frf: FRF, max_order: int, min_order: int = 1, step: int = 1, samples: int | None = None) -> list[OrderPoles]:
+def polylsce(frf: FRF, max_order: int, *, min_order: int = 1, step: int = 1,
+             samples: int | None = None) -> list[OrderPoles]:
     """Poles and participation vectors for orders min_order..max_order (n Q poles each)."""
     h, dt, shift = impulse_responses(frf)
     n_t, p_count, q_count = h.shape

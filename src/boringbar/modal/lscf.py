@@ -31,7 +31,7 @@ def _toeplitz_blocks(moments: np.ndarray, n: int) -> np.ndarray:
     return moments[center + idx[None, :] - idx[:, None]]
 
 
-def plscf(frf: FRF, max_order: int, min_order: int = 1, step: int = 1) -> list[OrderPoles]:
+def plscf(frf: FRF, max_order: int, *, min_order: int = 1, step: int = 1) -> list[OrderPoles]:
     """Poles and participation vectors for polynomial orders min_order..max_order.
 
     Each order n gives n*Q poles (physical and computational); stability sorts them out.

@@ -122,7 +122,7 @@ class StabilityDiagram:
 
     @classmethod
     def build(cls, estimates: list[OrderPoles], band: tuple[float, float],
-              criteria: StabilityCriteria | None = None, *, line_spacing_hz: float = 0.0) -> "StabilityDiagram":
+              *, criteria: StabilityCriteria | None = None, line_spacing_hz: float = 0.0) -> "StabilityDiagram":
         """Filter and label the poles of every order.
 
         Kept: positive frequency inside ``band`` (Hz) and damping strictly between the
@@ -159,7 +159,7 @@ class StabilityDiagram:
         o, f, p = zip(*rows)
         return np.array(o), np.array(f), np.array(p)
 
-    def clusters(self, min_count: int | None = None) -> list[Cluster]:
+    def clusters(self, *, min_count: int | None = None) -> list[Cluster]:
         """Clusters of stable poles across orders that count as modes.
 
         Stable poles whose half-power band lies inside the band are sorted by frequency and
@@ -189,10 +189,10 @@ class StabilityDiagram:
             out.append(Cluster(float(np.median(freqs[group])), candidates))
         return out
 
-    def select(self, min_count: int | None = None, *, choose=None) -> np.ndarray:
+    def select(self, *, min_count: int | None = None, choose=None) -> np.ndarray:
         """One candidate per cluster (:meth:`clusters`): by default the one whose poles lie
         closest to the cluster's median frequency; ``choose(cluster)`` may choose instead."""
-        chosen = [(choose or Cluster.nearest_median)(c) for c in self.clusters(min_count)]
+        chosen = [(choose or Cluster.nearest_median)(c) for c in self.clusters(min_count=min_count)]
         return np.concatenate(chosen) if chosen else np.zeros(0, complex)
 
     def pick(self, frequencies_hz, *, choose=None) -> np.ndarray:

@@ -20,7 +20,7 @@ from ..errors import InputError
 METHODS = ("impulse", "step", "ramp", "bilinear")
 
 
-def mode_section(lam: complex, residue: complex, dt: float, method: str = "ramp") -> tuple[np.ndarray, np.ndarray]:
+def mode_section(lam: complex, residue: complex, dt: float, *, method: str = "ramp") -> tuple[np.ndarray, np.ndarray]:
     """Real (b, a) of A/(s - l) + conj(A)/(s - conj(l)), each of length 3 (a[0] = 1)."""
     lam, a_r = complex(lam), complex(residue)
     p = np.exp(lam * dt)
@@ -41,9 +41,10 @@ def mode_section(lam: complex, residue: complex, dt: float, method: str = "ramp"
     return np.real(b), np.real(a)
 
 
-def modal_sections(poles: np.ndarray, residues: np.ndarray, dt: float, method: str = "ramp") -> tuple[np.ndarray, np.ndarray]:
+def modal_sections(poles: np.ndarray, residues: np.ndarray, dt: float, *,
+                   method: str = "ramp") -> tuple[np.ndarray, np.ndarray]:
     """Arrays (R, 3) of numerators and denominators, one section per mode."""
-    secs = [mode_section(l, a, dt, method) for l, a in zip(np.atleast_1d(poles), np.atleast_1d(residues))]
+    secs = [mode_section(l, a, dt, method=method) for l, a in zip(np.atleast_1d(poles), np.atleast_1d(residues))]
     return np.array([s[0] for s in secs]), np.array([s[1] for s in secs])
 
 

@@ -92,7 +92,7 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | Saturating
         return _quadratic_hold(system, nonlinearity, force, dt)
     if hold != "linear":
         raise InputError(f"hold must be 'linear' or 'quadratic', got {hold!r}")
-    bf, a = modal_sections(system.poles, system.residues_force, dt, method)
+    bf, a = modal_sections(system.poles, system.residues_force, dt, method=method)
     x = np.empty_like(force)
     status = -1
     fast = same_dof and system.poles.size == 1 and kind != 3
@@ -101,7 +101,7 @@ def simulate_filter(system: ModalSystem, nonlinearity: Nonlinearity | Saturating
                           _forgetting_samples(system, dt), x)
     if kind != SATURATING and (status >= 0 or not fast):
         # the general loop (safeguarded Newton): MDOF, polynomials, or the fast path stuck
-        bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method)[0]
+        bg = bf if same_dof else modal_sections(system.poles, system.residues_nonlinear, dt, method=method)[0]
         status = _kernels.filter_nonlinear(force, bf, bg, a, nonlinearity.array(), x)
     if status >= 0 and kind == SATURATING:
         raise ConvergenceError(f"filter method: Newton did not converge at sample {status} (t = {status * dt:.6g} s) "
@@ -150,7 +150,7 @@ def simulate_filter_callable(system: ModalSystem, g, force: np.ndarray, dt: floa
         raise InputError(f"the restoring force cannot be compiled by numba ({type(exc).__name__}); "
                          "write it with plain arithmetic and math functions") from None
     force = np.ascontiguousarray(force, dtype=float)
-    b, a = modal_sections(system.poles, system.residues_force, dt, method)
+    b, a = modal_sections(system.poles, system.residues_force, dt, method=method)
     x = np.empty_like(force)
     status = _kernels.filter_callable(force, b, a, g_c, dg_c, x)
     if status >= 0:

@@ -249,7 +249,7 @@ def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: f
         for r in ratios:
             lam = pole(r * fs, zeta)
             res = -1j / (2 * lam.imag)
-            b, a = modal_sections(np.array([lam]), np.array([res]), 1 / fs, method)
+            b, a = modal_sections(np.array([lam]), np.array([res]), 1 / fs, method=method)
             f = np.linspace(0.5 * r * fs, min(1.5 * r * fs, 0.499 * fs), 400)
             exact = synthesize(f, np.array([lam]), np.array([[[res]]]))[:, 0, 0]
             errors.append(np.max(np.abs(frequency_response(b, a, f, 1 / fs) / exact - 1)))
