@@ -119,3 +119,15 @@ def test_screws_per_plane_must_be_a_whole_number(tmp_path, capsys, count, messag
 def test_beam_modes_have_an_upper_limit(capsys):
     line = refused(capsys, "beam", "--preset", "fixed-free", "--modes", "100000")
     assert "number of modes must lie in 1..100" in line
+
+
+def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
+    """Ctrl-C in any command (here during beam): no traceback, exit code 130."""
+    import boringbar.beam.solver as solver
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(solver, "natural_modes", interrupted)
+    code, out, err = run(capsys, "beam", "--preset", "fixed-free")
+    assert code == 130 and err == "boringbar: interrupted\n"
