@@ -7,7 +7,8 @@ a near-mechanism) below the rounding error of K, eps/h^3: at h = 1e-4 of the bar
 spring-borne mode came out at 16 Hz, and the rigid-body count read real roots as zero.
 Carried inside a piece, the stations enter through transfer matrices (a link of length h
 is T ~ I + A h, harmless), and the piece's dynamic stiffness is that of a normal-length
-segment.  Nodes then sit only at the bar's ends, its clamped and pinned stations and the
+segment.  Nodes then sit only at the bar's ends, its clamped and pinned stations, its
+springs stiffer than a piece (inside one they would swamp its transfer matrix) and the
 even subdivision of the runs between them.
 
 Each piece is exact: its transfer matrix is the product of the segment transfer matrices
@@ -25,6 +26,7 @@ from functools import cached_property
 import numpy as np
 
 from .segment import (
+    SWAP,
     ScaledSection,
     clamped_count,
     clamped_frequency_lower_bound,
@@ -146,7 +148,6 @@ def cut_run(length: float, n_pieces: int, sec: ScaledSection, offsets: np.ndarra
     return pieces, node_spring, node_inertia
 
 
-
 @dataclass(frozen=True)
 class FreeEnd:
     """A piece ending at a free end of the bar, condensed onto the one node it keeps.
@@ -171,15 +172,18 @@ class FreeEnd:
         """C of the end's point matrix [[I, 0], [C, I]]: rows [M, Q], columns [v, psi]."""
         return point_matrix(w2, self.spring, self.inertia)[2:, :2]
 
+    def _blocks(self, w2: float) -> tuple[np.ndarray, ...]:
+        """T11, T12, T21, T22 of the piece's transfer matrix and C of the end's point matrix."""
+        t = self.piece.transfer(w2)
+        return t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:], self._end_point(w2)
+
     def dsm(self, w2: float) -> np.ndarray:
         """Condensed scaled dynamic stiffness at the node, DOFs [v, psi]."""
-        t = self.piece.transfer(w2)
-        c = self._end_point(w2)
-        t11, t12, t21, t22 = t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:]
+        t11, t12, t21, t22, c = self._blocks(w2)
         if self.at_start:   # y(0+) = [d; C d]: nodal forces at the piece end are SWAP [M, Q]
-            k = _SWAP @ np.linalg.solve((t11 + t12 @ c).T, (t21 + t22 @ c).T).T
+            k = SWAP @ np.linalg.solve((t11 + t12 @ c).T, (t21 + t22 @ c).T).T
         else:               # [M, Q] + C [v, psi] = 0 beyond the end: f0 = -(T22 + C T12)^-1 (T21 + C T11) d0
-            k = _SWAP @ np.linalg.solve(t22 + c @ t12, t21 + c @ t11)
+            k = SWAP @ np.linalg.solve(t22 + c @ t12, t21 + c @ t11)
         return 0.5 * (k + k.T)
 
     @cached_property
@@ -217,13 +221,8 @@ class FreeEnd:
 
     def start_state(self, w2: float, d_node: np.ndarray) -> np.ndarray:
         """State [v, psi, M, Q] at the piece's start from the node's [v, psi]."""
-        t = self.piece.transfer(w2)
-        c = self._end_point(w2)
-        t11, t12, t21, t22 = t[:2, :2], t[:2, 2:], t[2:, :2], t[2:, 2:]
+        t11, t12, t21, t22, c = self._blocks(w2)
         if self.at_start:
             d = np.linalg.solve(t11 + t12 @ c, d_node)
             return np.concatenate([d, c @ d])
         return np.concatenate([d_node, -np.linalg.solve(t22 + c @ t12, (t21 + c @ t11) @ d_node)])
-
-
-_SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])  # [M, Q] -> [Q, M]

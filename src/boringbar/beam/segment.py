@@ -31,7 +31,7 @@ from scipy.linalg import expm
 # no segment has a pole (J0 = 0) in the range it is used for.
 MAX_SEGMENT_EXPONENT = 4.5
 
-_SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])  # [M, Q] -> [Q, M]
+SWAP = np.array([[0.0, 1.0], [1.0, 0.0]])  # [M, Q] -> [Q, M]
 
 
 @dataclass(frozen=True)
@@ -178,10 +178,10 @@ def dsm_from_transfer(t: np.ndarray) -> np.ndarray:
     fl_d0 = t21 + t22 @ f0_d0      # fL = fl_d0 d0 + fl_dL dL
     fl_dl = t22 @ f0_dl
     k = np.empty((4, 4))
-    k[:2, :2] = -_SWAP @ f0_d0
-    k[:2, 2:] = -_SWAP @ f0_dl
-    k[2:, :2] = _SWAP @ fl_d0
-    k[2:, 2:] = _SWAP @ fl_dl
+    k[:2, :2] = -SWAP @ f0_d0
+    k[:2, 2:] = -SWAP @ f0_dl
+    k[2:, :2] = SWAP @ fl_d0
+    k[2:, 2:] = SWAP @ fl_dl
     return 0.5 * (k + k.T)
 
 

@@ -1,11 +1,12 @@
 """Natural frequencies and mode shapes of a multi-span bar by exact dynamic stiffness.
 
-The bar is cut at every station (ends, supports, masses) and each span into segments
-short enough that the transfer matrix loses no digits.  The global dynamic stiffness
-K(w2) is assembled from the exact segment matrices (``segment.py``), the support springs
-and the point masses; pinned and clamped DOFs are removed.  The Wittrick-Williams count
+Nodes sit at the ends, the clamps and pins and the stiff springs; each run between them is
+cut into pieces short enough that the transfer matrix loses no digits, and the soft
+springs and masses ride inside the pieces (``pieces.py`` says why).  The global dynamic
+stiffness K(w2) is assembled from the exact piece matrices, the springs and masses on
+nodes; pinned and clamped DOFs are removed.  The Wittrick-Williams count
 
-    J(w2) = sum of segment J0 + number of negative eigenvalues of K(w2)
+    J(w2) = sum of piece J0 + number of negative eigenvalues of K(w2)
 
 is the exact number of natural frequencies below w2, so bisection on J isolates every
 root (none can be missed), and each isolated root is polished by Brent's method on the
