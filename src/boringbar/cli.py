@@ -51,13 +51,10 @@ def _kappa(text: str) -> float | str:
 def _check_outputs(paths: Sequence[str | Path], *, force: bool) -> None:
     """Refuse, before any work, outputs that are directories, sit in no directory, or exist
     (unless ``force``)."""
-    for path in map(Path, paths):
-        if path.is_dir():
-            raise InputError(f"{path} is a directory; give a file name")
-        if not (path.parent if str(path.parent) else Path(".")).is_dir():
-            raise InputError(f"{path}: directory {path.parent} does not exist")
-        if path.exists() and not force:
-            raise OutputExistsError(f"{path} exists; refusing to overwrite it")
+    from .io.atomic import check_target
+
+    for path in paths:
+        check_target(path, overwrite=force)
 
 
 def _check_plot_band(band: tuple[float, float], frequencies: np.ndarray) -> None:

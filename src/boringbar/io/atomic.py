@@ -22,11 +22,9 @@ _UMASK = _read_umask()
 _SUFFIX = ".tmp"
 
 
-def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwrite: bool = False) -> Path:
-    """Call ``write(fh)`` on a temporary file beside ``path``, then rename it into place.
-
-    An existing ``path`` is refused unless ``overwrite``; a failed write leaves no trace.
-    """
+def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
+    """``path`` as a file that may be written: not a directory, in a directory that exists,
+    and not existing unless ``overwrite`` (:class:`OutputExistsError`).  Returns its folder."""
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{path} is a directory; give a file name")
@@ -35,6 +33,16 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwri
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
         raise InputError(f"{path}: directory {directory} does not exist")
+    return directory
+
+
+def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwrite: bool = False) -> Path:
+    """Call ``write(fh)`` on a temporary file beside ``path``, then rename it into place.
+
+    An existing ``path`` is refused unless ``overwrite``; a failed write leaves no trace.
+    """
+    path = Path(path)
+    directory = check_target(path, overwrite=overwrite)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; a saved file gets the usual mode
