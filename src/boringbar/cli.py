@@ -196,6 +196,7 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     from .io.uff import read_time_records
     from .progress import Progress
     from .spectral.pipeline import frf_from_time, write_frf_file
+    from .spectral.welch import NoReferenceError
     from .types import Dof
 
     plots = [f"{args.plot}_driving_points.png", f"{args.plot}_multiple_coherence.png"] if args.plot else []
@@ -204,11 +205,14 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     source = records[0] if len(records) == 1 else records
     nfft = args.nfft or min(8192, records[0].n_samples)
     references = [Dof.parse(r) for r in args.references] if args.references else None
-    result = frf_from_time(
-        source, nfft, references=references, window=args.window, response_window=args.response_window,
-        overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None,
-        progress=Progress("spectral estimation"),
-    )
+    try:
+        result = frf_from_time(
+            source, nfft, references=references, window=args.window, response_window=args.response_window,
+            overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None,
+            progress=Progress("spectral estimation"),
+        )
+    except NoReferenceError as exc:
+        raise NoReferenceError(f"{args.time_file}: {exc} (--references NODE±DIR, e.g. 6-Y)") from None
     zoom = tuple(args.plot_band) if args.plot_band else None
     if zoom is not None:
         _check_plot_band(zoom, result.spectra.frequencies)
@@ -551,13 +555,7 @@ def _seconds(text: str) -> float:
 
 
 def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1), got {text!r}") from None
-    if not 0.0 <= value < 1.0:
-        raise argparse.ArgumentTypeError(f"expected a fraction in [0, 1), got {text!r}")
-    return value
+    return _number(text, "a fraction in [0, 1)", lambda v: 0.0 <= v < 1.0)
 
 
 # ---------------------------------------------------------------------------- parser

@@ -30,7 +30,7 @@ from typing import BinaryIO
 import numpy as np
 
 from ..errors import InputError
-from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData
+from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData, frf_kind
 from .atomic import write_atomic
 from .uff_blocks import BadToken, end_after, find_end, parse_ascii, read_ascii_block
 
@@ -730,7 +730,5 @@ def read_frf(path: str | Path, *, records: Sequence[Function58] | None = None) -
             if (rsp, ref) not in seen:
                 raise InputError(f"{path}: no FRF for response {rsp.label} and reference {ref.label}")
     numerator, denominator = quantities
-    kind = {"displacement": "receptance", "velocity": "mobility", "acceleration": "accelerance"}.get(numerator, "general")
-    if denominator != "force":
-        kind = "general"
+    kind = frf_kind(numerator) if denominator == "force" else "general"
     return FRF(x, h, tuple(responses), tuple(references), kind)

@@ -100,6 +100,10 @@ class SpectralMatrices:
                        gyy=self.gyy[keep])
 
 
+class NoReferenceError(InputError):
+    """No reference channel named and none of the channels is a force."""
+
+
 def welch_effective_averages(n_segments: int, window: Window, hop: int) -> float:
     """Welch (1967): L / (1 + 2 sum_k (1 - k/L) rho(k)^2) for L overlapped segments."""
     if n_segments <= 1:
@@ -325,7 +329,7 @@ def _channel_order(source: TimeSource, references: Sequence[Dof] | None) -> tupl
     else:
         ref_idx = [i for i, q in enumerate(source.quantities) if q == "force"]
         if not ref_idx:
-            raise InputError("no force channel to use as reference: name the references (e.g. --references 6-Y)")
+            raise NoReferenceError("no force channel to use as reference: name the reference channels")
     resp_idx = [i for i in range(len(dofs)) if i not in ref_idx]
     if not resp_idx:
         where = getattr(source, "path", "") or "time data"
