@@ -76,8 +76,11 @@ class _BinaryData:
     dtype: np.dtype
 
     def read(self, first: int, n: int) -> np.ndarray:
+        """Numbers [first, first + n) of the block as float64."""
         n = max(0, min(n, self.count - first))
-        return np.fromfile(self.path, dtype=self.dtype, count=n, offset=self.offset + first * self.dtype.itemsize)
+        raw = np.fromfile(self.path, dtype=self.dtype, count=n, offset=self.offset + first * self.dtype.itemsize)
+        with np.errstate(invalid="ignore"):   # a signalling NaN in single precision: NaN, refused by the readers
+            return raw.astype(np.float64)
 
 
 @dataclass(frozen=True)
@@ -142,8 +145,7 @@ class Function58:
         if not self.even:  # interleaved with abscissa: load whole
             return self.values[start:stop]
         per = 2 if self.is_complex else 1
-        with np.errstate(invalid="ignore"):   # a signalling NaN in single precision: NaN, refused by the readers
-            raw = self._lazy.read(start * per, (stop - start) * per).astype(np.float64)
+        raw = self._lazy.read(start * per, (stop - start) * per)
         return np.ascontiguousarray(raw).view(np.complex128) if self.is_complex else raw
 
     @property
@@ -153,8 +155,7 @@ class Function58:
             return self._values
         if self.even:
             return self.read(0, self.n_points)
-        with np.errstate(invalid="ignore"):
-            raw = self._lazy.read(0, self._lazy.count).astype(np.float64)
+        raw = self._lazy.read(0, self._lazy.count)
         per = 3 if self.is_complex else 2
         raw = raw[: per * self.n_points].reshape(-1, per)
         return raw[:, 1] + 1j * raw[:, 2] if self.is_complex else raw[:, 1]
@@ -384,8 +385,7 @@ def _binary_record(fh: BinaryIO, ident: bytes, path: Path, where: str, size: int
     even = header.pop("_even")
     func = Function58(**header, _lazy=lazy, source=str(path), **ids)
     if not even:
-        with np.errstate(invalid="ignore"):
-            raw = lazy.read(0, count).astype(float).reshape(n, per)
+        raw = lazy.read(0, count).reshape(n, per)
         func = replace(func, abscissa_values=raw[:, 0].copy())
     return func
 
