@@ -43,7 +43,8 @@ def real_eigvals(a: np.ndarray) -> np.ndarray:
 
     query = np.empty(1)
     call(query, -1)
-    call(np.empty(max(int(query[0]), 4 * n, 1)), max(int(query[0]), 4 * n, 1))
+    lwork = max(int(query[0]), 4 * n, 1)
+    call(np.empty(lwork), lwork)
     if info.value != 0:
         return np.full(n, np.nan + 0j)
     return wr + 1j * wi

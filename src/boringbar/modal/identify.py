@@ -216,10 +216,10 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
     else:
         free = np.full(poles.size, bool(refine))
     while True:
-        poles, free = _refined(data, poles, free, modes, real_modes, crit.max_damping)
+        poles, free = _refined(data, poles, free, modes, real_modes, crit.max_damping)   # sorted by frequency
+        fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
         if modes:
             break
-        fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
         keep = physical(data, fit, same_shape=crit.vector_mac) if fit is not None else np.zeros(0, bool)
         if not keep.any():
             raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole is a decaying resonance "
@@ -227,8 +227,6 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
         if keep.all():
             break
         poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
-    poles = poles[np.argsort(natural_frequency_hz(poles))]
-    fit = lsfd(data, poles, real_modes=real_modes)
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
     out = []
     for r, lam in enumerate(structural):

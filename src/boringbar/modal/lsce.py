@@ -50,7 +50,6 @@ def polylsce(frf: FRF, max_order: int, *, min_order: int = 1, step: int = 1,
     hs = h[:use] * scale[None, :, None]
     with threadpool_limits(1, "blas"):  # small products and many small factorisations: threads only contend
         gram = _hankel_gram(hs, max_order, rows)
-        gram = np.real(gram) if np.isrealobj(h) else gram
         return per_order(lambda n: _order(gram, n, q_count, dt, shift), range(min_order, max_order + 1, step))
 
 

@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF, jw_power
-from .poles import damping_ratio, synthesize
+from .poles import damping_ratio, partial_fractions
 
 
 @dataclass(frozen=True)
@@ -46,10 +46,12 @@ class LsfdResult:
 
 
 def _basis(frequencies: np.ndarray, poles: np.ndarray, kind: str, real_modes: bool, residuals: bool) -> np.ndarray:
-    # each mode: its synthesis with a unit real residue and (complex modes) a unit imaginary one
-    unit = np.eye(poles.size)[:, None, :]
-    cols = [synthesize(frequencies, poles, 1j * unit if real_modes else np.concatenate([unit, 1j * unit]),
-                       kind=kind)[:, :, 0]]
+    # each mode: its synthesis (Eq. 2.14) with a unit real residue and (complex modes) a unit
+    # imaginary one, without synthesising through an identity tensor (R^2 work for R columns)
+    b1, b2 = partial_fractions(frequencies, poles)
+    imaginary = b1 * 1j + b2 * (-1j)
+    power = (2j * np.pi * np.asarray(frequencies, dtype=float)) ** jw_power(kind)
+    cols = [(imaginary if real_modes else np.hstack([b1 + b2, imaginary])) * power[:, None]]
     if residuals:
         # out-of-band modes: below the band they act as mass lines (1/(jw)^2 and, damped, the
         # next terms of their Laurent series 1/(jw)^3, 1/(jw)^4), above as springs (1, jw, (jw)^2)

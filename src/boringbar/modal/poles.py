@@ -90,6 +90,14 @@ def mck_from_pole(lam: complex, residue: complex) -> SdofParameters:
     return SdofParameters(mass, 2.0 * zeta * wn * mass, wn * wn * mass)
 
 
+def partial_fractions(frequencies_hz: np.ndarray, poles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """1 / (jw - lambda_r) and 1 / (jw - conj(lambda_r)), each (F, R): the terms of Eq. 2.14."""
+    jw = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)
+    lam = np.asarray(poles, dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 1.0 / (jw[:, None] - lam[None, :]), 1.0 / (jw[:, None] - np.conj(lam)[None, :])
+
+
 def synthesize(frequencies_hz: np.ndarray, poles: np.ndarray, residues: np.ndarray, *, kind: str = "receptance",
                lower: np.ndarray | None = None, upper: np.ndarray | None = None) -> np.ndarray:
     """FRFs (F, P, Q) from poles (R,) and receptance residues (P, Q, R), Eq. 2.14.
@@ -99,11 +107,9 @@ def synthesize(frequencies_hz: np.ndarray, poles: np.ndarray, residues: np.ndarr
     -lower / w^2 and upper to the receptance.
     """
     jw = 2j * np.pi * np.asarray(frequencies_hz, dtype=float)
-    lam = np.asarray(poles, dtype=complex)
     res = np.asarray(residues, dtype=complex)
+    b1, b2 = partial_fractions(frequencies_hz, poles)
     with np.errstate(divide="ignore", invalid="ignore"):
-        b1 = 1.0 / (jw[:, None] - lam[None, :])
-        b2 = 1.0 / (jw[:, None] - np.conj(lam)[None, :])
         h = np.einsum("fr,pqr->fpq", b1, res) + np.einsum("fr,pqr->fpq", b2, np.conj(res))
         if lower is not None:
             h = h + np.asarray(lower)[None] / jw[:, None, None] ** 2

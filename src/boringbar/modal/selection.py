@@ -100,8 +100,9 @@ def visibility(data: FRF, fit: LsfdResult) -> np.ndarray:
     either side of its damped frequency); the largest ratio there."""
     f = data.frequencies
     out = np.zeros(fit.poles.size)
+    finite = np.all(np.isfinite(fit.fitted), axis=(1, 2))
     for r, lam in enumerate(fit.poles):
-        near = _window(f, lam, 1.0, 2) & np.all(np.isfinite(fit.fitted), axis=(1, 2))
+        near = _window(f, lam, 1.0, 2) & finite
         own = synthesize(f[near], lam[None], fit.residues[:, :, r : r + 1], kind=data.kind)
         u, _, vh = np.linalg.svd(fit.residues[:, :, r])
         shape, participation = u[:, 0], vh[0].conj()

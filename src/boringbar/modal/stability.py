@@ -200,7 +200,7 @@ class StabilityDiagram:
         (at least 2: a pole stable in one order only estimates nothing) within 2 % of it,
         chosen as in :meth:`select` (the nearest of its m poles)."""
         clusters = self.clusters(min_count=2)
-        chosen = [(choose or Cluster.nearest_median)(c) for c in clusters]
+        choose = choose or Cluster.nearest_median
         out = []
         for target in frequencies_hz:
             near = [k for k, c in enumerate(clusters) if abs(c.frequency_hz - target) <= 0.02 * target]
@@ -209,5 +209,6 @@ class StabilityDiagram:
                 nearest = "" if nearest is None else f"; the nearest is at {nearest:.2f} Hz"
                 raise InputError(f"no stable pole within 2 % of {target:g} Hz seen in at least 2 orders{nearest}")
             k = max(near, key=lambda k: (len(clusters[k].candidates), -abs(clusters[k].frequency_hz - target)))
-            out.append(chosen[k][int(np.argmin(np.abs(natural_frequency_hz(chosen[k]) - target)))])
+            chosen = choose(clusters[k])    # only the picked clusters: choosing may fit the FRFs
+            out.append(chosen[int(np.argmin(np.abs(natural_frequency_hz(chosen) - target)))])
         return np.array(out)

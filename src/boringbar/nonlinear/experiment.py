@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..modal.poles import natural_frequency_hz
 from ..modal.sdof import sdof_fit
 from ..spectral.coherence import ordinary_coherence
 from ..spectral.frf import h1
@@ -107,7 +108,7 @@ def _check_sweep(system: ModalSystem, levels, fs: float, nfft: int, averages: in
     if not (np.isfinite(fs) and fs > 0):
         raise InputError(f"sampling frequency must be positive, got {fs!r} Hz")
     nyquist = fs / 2
-    natural = np.abs(system.poles) / (2 * np.pi)
+    natural = natural_frequency_hz(system.poles)
     above = natural[natural >= nyquist]
     if above.size:
         raise InputError(f"the system's mode at {above[0]:.6g} Hz lies at or above the Nyquist frequency "
