@@ -16,12 +16,7 @@ _missed: list[str] = []
 
 def best_time(fn, repeats: int = 3) -> float:
     """Shortest wall time of ``repeats`` calls of ``fn`` in seconds."""
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+    return best_times(fn, repeats=repeats)[0]
 
 
 def best_times(*fns, repeats: int = 3) -> list[float]:

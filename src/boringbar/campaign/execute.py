@@ -47,14 +47,10 @@ def shard_indices(campaign: Campaign, shard: tuple[int, int]) -> list[int]:
 
 
 def _file_digest(path: str) -> str:
-    h = hashlib.sha256()
     try:
-        with open(path, "rb") as fh:
-            while block := fh.read(1 << 20):
-                h.update(block)
+        return store.file_sha256(path)
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
-    return h.hexdigest()
 
 
 def fingerprint(campaign: Campaign) -> str:

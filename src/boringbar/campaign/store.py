@@ -148,13 +148,18 @@ def _write_json(path: Path, doc: dict) -> str:
     return text
 
 
-def _digest(path: Path) -> tuple[int, str]:
-    """Size (bytes) and SHA-256 of a file."""
+def file_sha256(path: str | Path) -> str:
+    """SHA-256 of a file's content, read 1 MiB at a time."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         while block := fh.read(1 << 20):
             h.update(block)
-    return path.stat().st_size, h.hexdigest()
+    return h.hexdigest()
+
+
+def _digest(path: Path) -> tuple[int, str]:
+    """Size (bytes) and SHA-256 of a file."""
+    return path.stat().st_size, file_sha256(path)
 
 
 def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str) -> dict:
@@ -227,10 +232,9 @@ def complete(out: str | Path, manifest: Manifest) -> list[dict]:
     return [checked[i][0] for i in manifest.indices]
 
 
-def _describe(out: Path, old: Manifest, new: Manifest) -> ExistingRun:
-    same = (old.fingerprint, old.points, old.shard, old.frf, old.extra) == \
-        (new.fingerprint, new.points, new.shard, new.frf, new.extra)
-    if not same:
+def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | None) -> ExistingRun:
+    """Why ``out`` is refused; ``found``: the results stored there when ``old`` is this run."""
+    if found is None:
         if old.fingerprint == new.fingerprint and old.shard != new.shard:
             what = f"shard {old.shard[0]}/{old.shard[1]} of this campaign, not {new.shard[0]}/{new.shard[1]}"
         elif old.fingerprint == new.fingerprint:
@@ -239,7 +243,7 @@ def _describe(out: Path, old: Manifest, new: Manifest) -> ExistingRun:
             what = (f"a run of another campaign ({old.campaign!r}, fingerprint {old.fingerprint}; this one is "
                     f"{new.fingerprint})")
         return ExistingRun(f"{out} holds {what}", "other")
-    done = len(stored(out, old))
+    done = len(found)
     if done == len(old.indices) and (out / SUMMARY[-1]).is_file():
         return ExistingRun(f"{out} holds the finished results of campaign {old.campaign!r}", "finished")
     return ExistingRun(f"{out} holds an unfinished run of campaign {old.campaign!r}: {done} of {len(old.indices)} "
@@ -282,13 +286,12 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
     if out.exists() and not out.is_dir():
         raise InputError(f"{out} exists and is not a directory")
     old = read_manifest(out) if out.is_dir() else None
-    if old is not None:
-        refusal = _describe(out, old, manifest)
-        if resume and refusal.state != "other":
+    if old is not None and not overwrite:
+        found = stored(out, old) if old == manifest else None    # the same run (hashes its FRFs once)
+        if resume and found is not None:
             remove_leftovers(out, old)
-            return stored(out, old)
-        if not overwrite:
-            raise refusal
+            return found
+        raise _describe(out, old, manifest, found)
     ours = set(old.files()) | {MANIFEST} if old is not None else set()
     for name in [MANIFEST] + manifest.files():
         if name not in ours and (out / name).exists():
