@@ -8,21 +8,10 @@ from pathlib import Path
 import pytest
 
 from boringbar.cli import main
-from cli_run import run
+from cli_run import refused, run
 from boringbar.io.uff import read_frf
 
 REPRO = Path(__file__).parent / "data" / "repro"
-
-
-
-
-def refused(capsys, *argv) -> str:
-    """The one stderr line of a refused command (exit code 2)."""
-    code, _, err = run(capsys, *argv)
-    assert code == 2
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    return lines[0]
 
 
 def test_2_simulate_refuses_a_mode_above_nyquist(capsys):

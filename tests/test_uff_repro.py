@@ -12,8 +12,6 @@ from boringbar.io.uff import read_uff
 REPRO = Path(__file__).parent / "data" / "repro"
 
 
-
-
 REFUSED = [
     # (number in the README, command, the one line on stderr after "boringbar: error: FILE: ")
     ("6", ["identify", "identify_dup_pair.uff", "--band", "450", "650"],

@@ -38,7 +38,7 @@ class HtmlReport:
     def heading(self, text: str) -> None:
         self.parts.append(f"<h2>{html.escape(text)}</h2>")
 
-    def paragraph(self, text: str, note: bool = False) -> None:
+    def paragraph(self, text: str, *, note: bool = False) -> None:
         cls = ' class="note"' if note else ""
         self.parts.append(f"<p{cls}>{html.escape(text)}</p>")
 
