@@ -1,0 +1,290 @@
+"""Modes: the one result type of every path that makes modes, and the one comparison.
+
+Beam models, the twin and identification all return :class:`Modes`: natural frequencies,
+damping ratios and complex shapes over labelled DOFs, with the shapes' scaling and where
+they came from.  :func:`compare` matches the modes of one set to another and gives, per
+matched pair, the frequency and damping deviation, the mode-angle difference and the MAC.
+
+Shapes are shaped ``(n_dofs, n_modes)`` like FRF responses; a DOF's value is the motion
+along its signed direction (a -Y accelerometer's value is the deflection along -y).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from .errors import InputError
+from .modal.mac import mac
+from .modal.shapes import angle_difference, mode_angle, mpc, node_angles
+from .types import Dof
+
+SCALINGS = ("unit modal mass", "peak one", "unscaled")
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Modes of one structure, ascending in frequency or in the order their source gave.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray, shape (R,)
+        Undamped natural frequencies in Hz (rigid-body modes: 0).
+    damping_ratios : ndarray, shape (R,)
+        Viscous damping ratios (0 for an undamped model).
+    shapes : ndarray, shape (n_dofs, R), complex
+        Mode shapes at ``dofs``; ``(0, R)`` when the source gave none.
+    dofs : tuple of Dof
+        The DOF of each shape row.
+    scaling : {"unit modal mass", "peak one", "unscaled"}
+        "unit modal mass": phi^T M phi = 1 (m per sqrt(kg)); "peak one": max |u| = 1.
+    source : str
+        Where the modes came from, e.g. ``"beam elastic-4-M8 y euler-bernoulli"``.
+    positions : ndarray or None, shape (n_dofs,)
+        Station z of each DOF along the bar (m), where known.
+    """
+
+    frequencies_hz: np.ndarray
+    damping_ratios: np.ndarray
+    shapes: np.ndarray = None
+    dofs: tuple[Dof, ...] = ()
+    scaling: str = "unscaled"
+    source: str = ""
+    positions: np.ndarray | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        f = np.atleast_1d(np.asarray(self.frequencies_hz, dtype=float))
+        zeta = np.atleast_1d(np.asarray(self.damping_ratios, dtype=float))
+        if f.ndim != 1 or zeta.shape != f.shape:
+            raise InputError(f"modes need one damping ratio per frequency, got {zeta.shape} for {f.shape}")
+        if not (np.all(np.isfinite(f)) and np.all(f >= 0)):
+            raise InputError(f"mode frequencies must be finite and non-negative, got {f}")
+        if not (np.all(np.isfinite(zeta)) and np.all(zeta >= 0) and np.all(zeta < 1)):
+            raise InputError(f"damping ratios must lie in [0, 1), got {zeta}")
+        shapes = np.zeros((0, f.size), dtype=complex) if self.shapes is None else np.asarray(self.shapes,
+                                                                                              dtype=complex)
+        dofs = tuple(self.dofs)
+        if shapes.ndim != 2 or shapes.shape != (len(dofs), f.size):
+            raise InputError(f"mode shapes must be (n_dofs, n_modes) = ({len(dofs)}, {f.size}), got {shapes.shape}")
+        if self.scaling not in SCALINGS:
+            raise InputError(f"mode scaling must be one of {', '.join(SCALINGS)}, got {self.scaling!r}")
+        positions = None if self.positions is None else np.asarray(self.positions, dtype=float)
+        if positions is not None and positions.shape != (len(dofs),):
+            raise InputError(f"mode positions must give one z per DOF ({len(dofs)}), got {positions.shape}")
+        object.__setattr__(self, "frequencies_hz", f)
+        object.__setattr__(self, "damping_ratios", zeta)
+        object.__setattr__(self, "shapes", shapes)
+        object.__setattr__(self, "dofs", dofs)
+        object.__setattr__(self, "positions", positions)
+
+    def __len__(self) -> int:
+        return int(self.frequencies_hz.size)
+
+    def __getitem__(self, index) -> "Modes":
+        """The modes at ``index`` (an int, slice or index array), as Modes."""
+        keep = np.arange(len(self))[index]
+        keep = np.atleast_1d(keep)
+        return replace(self, frequencies_hz=self.frequencies_hz[keep], damping_ratios=self.damping_ratios[keep],
+                       shapes=self.shapes[:, keep])
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Complex poles lambda_r = -zeta w + j w sqrt(1 - zeta^2), rad/s."""
+        w = 2 * np.pi * self.frequencies_hz
+        return -self.damping_ratios * w + 1j * w * np.sqrt(1 - self.damping_ratios**2)
+
+    @property
+    def angles_deg(self) -> np.ndarray:
+        """Each mode's direction in the x-y plane, degrees from +x in (-180, 0] (NaN: no
+        node with both an x and a y DOF)."""
+        out = [mode_angle(self.shapes[:, r], self.dofs) if self.dofs else None for r in range(len(self))]
+        return np.array([np.nan if a is None else a for a in out])
+
+    @property
+    def mpc(self) -> np.ndarray:
+        """Modal phase collinearity of each shape (1 for a real mode; NaN without shapes)."""
+        return np.array([mpc(self.shapes[:, r]) if self.dofs else np.nan for r in range(len(self))])
+
+    def node_angles(self, r: int) -> dict[int, tuple[float, float]]:
+        """Mode r's direction (degrees) and amplitude at each node with an x and a y DOF."""
+        return node_angles(self.shapes[:, r], self.dofs)
+
+    def at(self, dofs) -> np.ndarray:
+        """Shape rows at ``dofs`` (Dof or labels like "7+X"), shape (len(dofs), R); a DOF
+        stored with the opposite sign is negated."""
+        rows = []
+        for item in dofs:
+            dof = item if isinstance(item, Dof) else Dof.parse(item)
+            for k, have in enumerate(self.dofs):
+                if have.node == dof.node and abs(have.direction) == abs(dof.direction):
+                    rows.append(self.shapes[k] * (have.sign * dof.sign))
+                    break
+            else:
+                where = f" (from {self.source})" if self.source else ""
+                raise InputError(f"the modes{where} have no DOF {dof.label}; they have "
+                                 f"{', '.join(d.label for d in self.dofs) or 'no shapes'}")
+        return np.array(rows).reshape(len(rows), len(self))
+
+    def as_dict(self) -> dict:
+        """JSON-ready: the list format ``boringbar identify --json`` writes under "modes"."""
+        labels = [d.label for d in self.dofs]
+        angles, mpcs = self.angles_deg, self.mpc
+        out = []
+        for r in range(len(self)):
+            entry = {"frequency_hz": float(self.frequencies_hz[r]), "damping_ratio": float(self.damping_ratios[r]),
+                     "angle_deg": None if np.isnan(angles[r]) else float(angles[r]),
+                     "mpc": None if np.isnan(mpcs[r]) else float(mpcs[r]),
+                     "scaled": self.scaling == "unit modal mass"}
+            if self.dofs:
+                entry["shape"] = {"dofs": labels, "real": self.shapes[:, r].real.tolist(),
+                                  "imag": self.shapes[:, r].imag.tolist()}
+            out.append(entry)
+        return {"source": self.source, "scaling": self.scaling, "modes": out,
+                **({"positions_m": self.positions.tolist()} if self.positions is not None else {})}
+
+    @classmethod
+    def from_dict(cls, data: dict, *, source: str = "modes") -> "Modes":
+        """Modes from :meth:`as_dict` output or a ``boringbar identify --json`` summary."""
+        if not isinstance(data, dict) or not isinstance(data.get("modes"), list):
+            raise InputError(f"{source}: expected a JSON object with a list under 'modes'")
+        entries = data["modes"]
+        if not entries:
+            raise InputError(f"{source}: the 'modes' list is empty")
+        try:
+            f = [float(e["frequency_hz"]) for e in entries]
+            zeta = [float(e["damping_ratio"]) for e in entries]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"{source}: every mode needs a number 'frequency_hz' and 'damping_ratio' ({exc})") from None
+        labels, columns = None, []
+        for k, entry in enumerate(entries):
+            shape = entry.get("shape")
+            if shape is None:
+                continue
+            try:
+                these = tuple(shape["dofs"])
+                column = np.asarray(shape["real"], dtype=float) + 1j * np.asarray(shape.get("imag", 0.0), dtype=float)
+            except (KeyError, TypeError, ValueError) as exc:
+                raise InputError(f"{source}: mode {k + 1}'s shape needs 'dofs', 'real' and 'imag' ({exc})") from None
+            if labels is not None and these != labels:
+                raise InputError(f"{source}: mode {k + 1}'s shape has other DOFs than mode 1's")
+            if column.shape != (len(these),):
+                raise InputError(f"{source}: mode {k + 1}'s shape has {column.size} values for {len(these)} DOFs")
+            labels = these
+            columns.append(column)
+        if labels is not None and len(columns) != len(entries):
+            raise InputError(f"{source}: some modes have shapes and some do not")
+        scaling = data.get("scaling")
+        if scaling is None:
+            scaled = {bool(e.get("scaled", False)) for e in entries}
+            scaling = "unit modal mass" if scaled == {True} else "unscaled"
+        dofs = tuple(Dof.parse(label) for label in labels) if labels else ()
+        shapes = np.array(columns).T if columns else None
+        try:
+            return cls(f, zeta, shapes, dofs, scaling=scaling, source=str(data.get("source") or data.get("input") or source),
+                       positions=data.get("positions_m"))
+        except InputError as exc:
+            raise InputError(f"{source}: {exc}") from None
+
+    @classmethod
+    def read_json(cls, path: str | Path) -> "Modes":
+        """Modes from a JSON file (``boringbar identify --json`` output or :meth:`as_dict`)."""
+        try:
+            data = json.loads(Path(path).read_text())
+        except OSError as exc:
+            raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise InputError(f"{path}: not JSON ({exc})") from None
+        return cls.from_dict(data, source=str(path))
+
+
+@dataclass(frozen=True)
+class ModeComparison:
+    """Modes of ``a`` matched to the modes of ``b`` (the reference), one row per b mode.
+
+    Attributes
+    ----------
+    index_a : ndarray of int, shape (Rb,)
+        The matched mode of a for each mode of b; -1 where none lies within the tolerance.
+    frequency_deviation, damping_deviation : ndarray, shape (Rb,)
+        (a - b) / b; NaN where unmatched (damping: also where b's is 0).
+    angle_difference_deg : ndarray, shape (Rb,)
+        a's mode angle minus b's, in [-90, 90) degrees (NaN without angles).
+    mac : ndarray, shape (Rb,)
+        MAC over the DOFs both share (NaN when they share none).
+    """
+
+    index_a: np.ndarray
+    frequency_deviation: np.ndarray
+    damping_deviation: np.ndarray
+    angle_difference_deg: np.ndarray
+    mac: np.ndarray
+
+    @property
+    def matched(self) -> np.ndarray:
+        return self.index_a >= 0
+
+    def rows(self) -> list[dict]:
+        """One dict per mode of b (JSON-ready; None where unmatched or undefined)."""
+        def num(x):
+            return None if np.isnan(x) else float(x)
+
+        return [{"mode": k + 1, "matched": int(i) + 1 if i >= 0 else None,
+                 "frequency_deviation": num(self.frequency_deviation[k]),
+                 "damping_deviation": num(self.damping_deviation[k]),
+                 "angle_difference_deg": num(self.angle_difference_deg[k]), "mac": num(self.mac[k])}
+                for k, i in enumerate(self.index_a)]
+
+
+def shared_shapes(a: Modes, b: Modes) -> tuple[np.ndarray, np.ndarray]:
+    """Rows of a's and b's shapes over the DOFs (node and axis) both have, b's signs."""
+    common = [d for d in b.dofs if any(h.node == d.node and abs(h.direction) == abs(d.direction) for h in a.dofs)]
+    if not common:
+        return np.zeros((0, len(a))), np.zeros((0, len(b)))
+    return a.at(common), b.at(common)
+
+
+def compare(a: Modes, b: Modes, *, tolerance: float = 0.02) -> ModeComparison:
+    """Match every mode of ``b`` to one mode of ``a`` and compare them.
+
+    Pairs are the assignment that minimises the summed relative frequency distance plus
+    (1 - MAC) where the two share DOFs, each mode used once; a pair further apart in
+    frequency than ``tolerance`` (relative) is no match.
+
+    Examples
+    --------
+    >>> a = Modes([100.0, 203.0], [0.01, 0.02])
+    >>> b = Modes([200.0, 101.0, 900.0], [0.02, 0.01, 0.01])
+    >>> c = compare(a, b)
+    >>> c.index_a.tolist(), [round(float(x), 4) for x in c.frequency_deviation[:2]]
+    ([1, 0, -1], [0.015, -0.0099])
+    """
+    if not 0 < tolerance:
+        raise InputError(f"the match tolerance must be positive, got {tolerance}")
+    fa, fb = a.frequencies_hz, b.frequencies_hz
+    rb = len(b)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        distance = np.abs(fa[:, None] - fb[None, :]) / np.where(fb > 0, fb, 1.0)[None, :]
+    sa, sb = shared_shapes(a, b)
+    m = mac(sa, sb) if sa.shape[0] else np.full((len(a), rb), np.nan)
+    cost = distance + np.nan_to_num(1 - m, nan=0.0)
+    cost = np.where(distance <= tolerance, cost, 1e6)
+    index = np.full(rb, -1)
+    if len(a) and rb:
+        rows, cols = linear_sum_assignment(cost)
+        for i, j in zip(rows, cols):
+            if distance[i, j] <= tolerance:
+                index[j] = i
+    ok = index >= 0
+    pick = np.where(ok, index, 0)
+    nan = np.full(rb, np.nan)
+    freq = np.where(ok, fa[pick] / np.where(fb > 0, fb, np.nan) - 1, nan) if len(a) else nan
+    with np.errstate(divide="ignore", invalid="ignore"):
+        damp = np.where(ok & (b.damping_ratios > 0), a.damping_ratios[pick] / b.damping_ratios - 1, nan) \
+            if len(a) else nan
+    angle = np.where(ok, angle_difference(a.angles_deg[pick], b.angles_deg), nan) if len(a) else nan
+    macs = np.where(ok, m[pick, np.arange(rb)], nan) if len(a) else nan
+    return ModeComparison(index, freq, damp, angle, macs)
