@@ -81,21 +81,21 @@ def test_frequency_formula_in_hz():
 def test_mode_shape_of_cantilever_matches_closed_form(unit_bar):
     model = BeamModel(unit_bar, (Support(0.0, "clamped"),))
     modes = natural_modes(model, "y", n_modes=3, shape_points=201)
-    z = modes.z
+    z = modes.positions
     for r, bl in enumerate(FIXED_FREE_BETA_L):
         sigma = (math.cosh(bl) + math.cos(bl)) / (math.sinh(bl) + math.sin(bl))
         u = np.cosh(bl * z) - np.cos(bl * z) - sigma * (np.sinh(bl * z) - np.sin(bl * z))
         u /= u[np.argmax(np.abs(u))]
-        np.testing.assert_allclose(modes.shapes[r], u, atol=2e-8)
-        assert np.max(np.abs(modes.shapes[r])) == pytest.approx(1.0)
+        np.testing.assert_allclose(modes.shapes[:, r].real, u, atol=2e-8)
+        assert np.max(np.abs(modes.shapes[:, r])) == pytest.approx(1.0)
 
 
 def test_pinned_supports_have_no_deflection():
     modes = natural_modes(beam_preset("pinned-6"), "y", n_modes=3, shape_points=301)
     for z_support in (0.035, 0.060, 0.085):
-        i = int(np.argmin(np.abs(modes.z - z_support)))
-        assert modes.z[i] == pytest.approx(z_support)
-        np.testing.assert_allclose(modes.shapes[:, i], 0.0, atol=1e-10)
+        i = int(np.argmin(np.abs(modes.positions - z_support)))
+        assert modes.positions[i] == pytest.approx(z_support)
+        np.testing.assert_allclose(modes.shapes[i], 0.0, atol=1e-10)
 
 
 def test_repeated_root_is_reported_twice():
@@ -106,6 +106,6 @@ def test_repeated_root_is_reported_twice():
     span_beta_l = w2**0.25 * 0.5  # scaled by Lref = 2 m; each span is half of it
     expected = [FIXED_FREE_BETA_L[0]] * 2 + [FIXED_FREE_BETA_L[1]] * 2
     np.testing.assert_allclose(span_beta_l, expected, rtol=1e-9)
-    shapes = natural_modes(model, "y", n_modes=2, shape_points=101).shapes
+    shapes = natural_modes(model, "y", n_modes=2, shape_points=101).shapes.real.T
     cosine = abs(shapes[0] @ shapes[1]) / (np.linalg.norm(shapes[0]) * np.linalg.norm(shapes[1]))
     assert cosine < 0.99  # two independent shapes span the double root's eigenspace

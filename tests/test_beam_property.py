@@ -63,10 +63,10 @@ def test_shapes_match_fe():
             continue  # rigid or (nearly) repeated roots have no unique shape
         fe = FiniteElementModel(model, "y", n_elements=FE_ELEMENTS).modes(N_MODES)
         exact = np.array([
-            solver.sample_shape(r, vec, fe.z / model.bar.length)
+            solver.sample_shape(r, vec, fe.positions / model.bar.length)
             for r in w2 for vec in solver._nodal_vectors(r, 1)
         ])
-        for a, b in zip(exact, fe.shapes):
+        for a, b in zip(exact, fe.shapes.real.T):
             mac = (a @ b) ** 2 / ((a @ a) * (b @ b))
             assert mac > 0.99999
         checked += 1

@@ -113,11 +113,11 @@ def test_campaign_file_on_the_twin_and_on_its_own_uff_file(tmp_path, capsys):
     results = []
     records = run_campaign(campaign, tmp_path / "out", workers=1, on_result=results.append)
     twin, measured = results
-    assert len(twin.identified) == len(measured.identified) == 2
-    assert None not in twin.identified and None not in measured.identified
-    for a, b in zip(twin.identified, measured.identified):
-        assert abs(a.frequency_hz - b.frequency_hz) < 1e-6 * a.frequency_hz      # float64 UFF: the same data
-        assert abs(a.damping_ratio - b.damping_ratio) < 1e-6
+    assert len(twin.fundamentals) == len(measured.fundamentals) == 2
+    assert np.all(twin.fundamentals >= 0) and np.all(measured.fundamentals >= 0)
+    a, b = twin.modal.modes[twin.fundamentals], measured.modal.modes[measured.fundamentals]
+    np.testing.assert_allclose(a.frequencies_hz, b.frequencies_hz, rtol=1e-6)     # float64 UFF: the same data
+    np.testing.assert_allclose(a.damping_ratios, b.damping_ratios, atol=1e-6)
     rows = tidy_rows(results)
     assert rows[0]["truth_frequency_hz"] and "truth_frequency_hz" not in rows[2]
     assert [row for r in records for row in r["rows"]] == json.loads(json.dumps(rows))   # as stored

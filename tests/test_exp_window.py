@@ -75,12 +75,11 @@ def test_known_system_true_damping_after_compensation(hits, end):
     frf = h1(estimate(hits, N, window="force:0.01", response_window=window))
     raw = identify(frf, band=(50, 500), max_order=20)
     comp = identify(frf, band=(50, 500), max_order=20, exp_window_tau=tau)
-    np.testing.assert_allclose([m.frequency_hz for m in comp.modes], FREQS, rtol=1e-5)
-    np.testing.assert_allclose([m.damping_ratio for m in comp.modes], ZETAS, rtol=0.02)
-    assert all(m.damping_ratio > 1.5 * z for m, z in zip(raw.modes, ZETAS[:1]))   # what it was without
+    np.testing.assert_allclose(comp.modes.frequencies_hz, FREQS, rtol=1e-5)
+    np.testing.assert_allclose(comp.modes.damping_ratios, ZETAS, rtol=0.02)
+    assert raw.modes.damping_ratios[0] > 1.5 * ZETAS[0]   # what it was without
     # decay rates: measured = true + 1/tau
-    np.testing.assert_allclose([-m.pole.real for m in raw.modes], [-m.pole.real + 1 / tau for m in comp.modes],
-                               rtol=1e-9)
+    np.testing.assert_allclose(-raw.modes.poles.real, -comp.modes.poles.real + 1 / tau, rtol=1e-9)
     assert comp.fit.relative_error == raw.fit.relative_error      # the fit is of the windowed FRFs
 
 
@@ -134,8 +133,8 @@ def test_real_hammer_hits_two_decays_agree_after_compensation():
         for rec in records:
             frf = h1(estimate([rec], 25600, window="force:0.02", response_window=window))
             r = identify(frf, band=(2550, 2750), max_order=20)
-            assert len(r.modes) == 1 and abs(r.modes[0].frequency_hz - 2640.3) < 0.1
-            raw[window].append(r.modes[0].damping_ratio)
+            assert len(r.modes) == 1 and abs(r.modes.frequencies_hz[0] - 2640.3) < 0.1
+            raw[window].append(r.modes.damping_ratios[0])
             comp[window].append(compensate_exponential_window(r.fit.poles, tau)[0])
         comp[window] = -np.real(comp[window]) / np.abs(comp[window])
     a, b = (np.array(raw[w]) for w in raw)

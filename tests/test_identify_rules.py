@@ -44,8 +44,8 @@ def frf():
 def test_the_two_modes_and_not_the_tone(frf):
     for refine in (None, True):
         result = identify(frf, band=(450, 650), refine=refine)
-        np.testing.assert_allclose([m.frequency_hz for m in result.modes], MODES, atol=0.05)
-        assert all(0.008 < m.damping_ratio < 0.0095 for m in result.modes)
+        np.testing.assert_allclose(result.modes.frequencies_hz, MODES, atol=0.05)
+        assert np.all((0.008 < result.modes.damping_ratios) & (result.modes.damping_ratios < 0.0095))
 
 
 def test_repro_3_a_band_without_modes_reports_none(frf, capsys):
@@ -66,8 +66,8 @@ def test_no_mode_is_ever_reported_outside_its_band(frf, band, refine):
         result = identify(frf, band=band, refine=refine)
     except NoModeError:
         return
-    poles = np.array([m.pole for m in result.modes])
-    assert np.all(inside_band(poles, band)), [m.frequency_hz for m in result.modes]
+    poles = result.modes.poles
+    assert np.all(inside_band(poles, band)), result.modes.frequencies_hz
     assert np.all(damping_ratio(poles) > 0)
 
 

@@ -31,14 +31,15 @@ def test_noise_free_modes_exact(method):
     frf, truth = modal_frf()
     result = identify(frf, band=BAND, max_order=40, method=method)
     assert len(result.modes) == 3
-    f = np.array([m.frequency_hz for m in result.modes])
-    z = np.array([m.damping_ratio for m in result.modes])
+    f = result.modes.frequencies_hz
+    z = result.modes.damping_ratios
     np.testing.assert_allclose(f, TRUE_F, rtol=1e-6)
     np.testing.assert_allclose(z, TRUE_Z, rtol=1e-4)
-    for m, r in zip(result.modes, range(IN_BAND.start, IN_BAND.stop)):
-        assert float(mac(m.shape, truth["shapes"][:, r])[0, 0]) > 0.99999
-        assert abs(m.angle_deg - truth["angles"][r]) < 0.01
-        assert m.mpc > 0.9999
+    modes = result.modes
+    for k, r in enumerate(range(IN_BAND.start, IN_BAND.stop)):
+        assert float(mac(modes.shapes[:, k], truth["shapes"][:, r])[0, 0]) > 0.99999
+        assert abs(modes.angles_deg[k] - truth["angles"][r]) < 0.01
+        assert modes.mpc[k] > 0.9999
 
 
 @pytest.mark.parametrize("method", ["polylsce", "plscf"])
@@ -47,13 +48,14 @@ def test_one_percent_noise(method):
     noisy = add_noise(frf, 0.01, seed=2)
     result = identify(noisy, band=BAND, max_order=40, method=method)
     assert len(result.modes) == 3  # exactly the in-band modes
-    f = np.array([m.frequency_hz for m in result.modes])
-    z = np.array([m.damping_ratio for m in result.modes])
+    f = result.modes.frequencies_hz
+    z = result.modes.damping_ratios
     np.testing.assert_allclose(f, TRUE_F, rtol=5e-4)
     np.testing.assert_allclose(z, TRUE_Z, rtol=0.05)
-    for m, r in zip(result.modes, range(IN_BAND.start, IN_BAND.stop)):
-        assert float(mac(m.shape, truth["shapes"][:, r])[0, 0]) > 0.995
-        assert abs(m.angle_deg - truth["angles"][r]) < 1.0
+    modes = result.modes
+    for k, r in enumerate(range(IN_BAND.start, IN_BAND.stop)):
+        assert float(mac(modes.shapes[:, k], truth["shapes"][:, r])[0, 0]) > 0.995
+        assert abs(modes.angles_deg[k] - truth["angles"][r]) < 1.0
 
 
 def close_pair_frf(references, noise=0.005):
@@ -76,14 +78,15 @@ def test_two_references_separate_a_close_pair_one_cannot():
     """A -y push excites both modes.  One reference blurs them (frequencies and angles wrong by
     far more than the noise explains); two references resolve them."""
     pair = (595.0, 605.0)
-    one = [m for m in identify(close_pair_frf([Dof(6, -2)]), band=(450, 750), max_order=30).modes
-           if pair[0] < m.frequency_hz < pair[1]]
-    two = [m for m in identify(close_pair_frf([Dof(6, -2), Dof(6, -1)]), band=(450, 750), max_order=30).modes
-           if pair[0] < m.frequency_hz < pair[1]]
+    def in_pair(modes):
+        return modes[(pair[0] < modes.frequencies_hz) & (modes.frequencies_hz < pair[1])]
+
+    one = in_pair(identify(close_pair_frf([Dof(6, -2)]), band=(450, 750), max_order=30).modes)
+    two = in_pair(identify(close_pair_frf([Dof(6, -2), Dof(6, -1)]), band=(450, 750), max_order=30).modes)
     assert len(two) == 2
-    np.testing.assert_allclose([m.frequency_hz for m in two], [600.0, 600.3], atol=0.02)
-    np.testing.assert_allclose(sorted(m.angle_deg for m in two), [-135.0, -45.0], atol=1.0)
-    one_angles = sorted(m.angle_deg for m in one)
+    np.testing.assert_allclose(two.frequencies_hz, [600.0, 600.3], atol=0.02)
+    np.testing.assert_allclose(np.sort(two.angles_deg), [-135.0, -45.0], atol=1.0)
+    one_angles = np.sort(one.angles_deg)
     assert len(one) != 2 or max(abs(one_angles[0] + 135), abs(one_angles[1] + 45)) > 10
     # the second MvMIF eigenvalue of two references dips at the pair
     mif = multivariate_mif(band(close_pair_frf([Dof(6, -2), Dof(6, -1)], 0.0), 599, 601.5))
@@ -108,10 +111,10 @@ def test_periodic_disturbances_are_not_modes():
                                             + 1j * rng.standard_normal((k.size,) + h.shape[1:]))
     frf = FRF(f, h, dofs, refs, "accelerance")
     result = identify(frf, band=(550, 640), max_order=40)
-    freqs = sorted(m.frequency_hz for m in result.modes)
+    freqs = np.sort(result.modes.frequencies_hz)
     assert len(freqs) == 2, freqs
     np.testing.assert_allclose(freqs, [583.8, 602.3], rtol=2e-3)
-    np.testing.assert_allclose(sorted(m.damping_ratio for m in result.modes), [0.0076, 0.021], rtol=0.1)
+    np.testing.assert_allclose(np.sort(result.modes.damping_ratios), [0.0076, 0.021], rtol=0.1)
 
 
 @pytest.mark.parametrize("method", ["polylsce", "plscf"])
@@ -119,8 +122,9 @@ def test_zoomed_band_gives_the_poles_of_the_full_band(method):
     frf, _ = modal_frf()
     full = identify(frf, band=(0.5, 1000.0), max_order=60, method=method)
     zoom = identify(frf, band=BAND, max_order=40, method=method)
-    in_band = [m.frequency_hz for m in full.modes if BAND[0] <= m.frequency_hz <= BAND[1]]
-    np.testing.assert_allclose(in_band, [m.frequency_hz for m in zoom.modes], rtol=1e-6)
+    f = full.modes.frequencies_hz
+    in_band = f[(BAND[0] <= f) & (f <= BAND[1])]
+    np.testing.assert_allclose(in_band, zoom.modes.frequencies_hz, rtol=1e-6)
     np.testing.assert_allclose(in_band, TRUE_F, rtol=1e-6)
 
 
@@ -198,14 +202,15 @@ def test_unit_modal_mass_scaling_and_real_modes():
     frf, truth = modal_frf()
     complex_fit = identify(frf, band=BAND, max_order=40)
     real_fit = identify(frf, band=BAND, max_order=40, real_modes=True)
-    for m_c, m_r, r in zip(complex_fit.modes, real_fit.modes, range(IN_BAND.start, IN_BAND.stop)):
-        assert m_c.scaled and m_r.scaled
+    c, r_ = complex_fit.modes, real_fit.modes
+    assert c.scaling == r_.scaling == "unit modal mass"
+    assert np.allclose(np.real(real_fit.fit.residues), 0.0)        # real modes: imaginary residues
+    np.testing.assert_allclose(r_.frequencies_hz, c.frequencies_hz, rtol=1e-9)
+    for k, r in enumerate(range(IN_BAND.start, IN_BAND.stop)):
         psi = truth["shapes"][:, r]
-        sign = np.sign(np.real(m_c.shape[np.argmax(np.abs(psi))] / psi[np.argmax(np.abs(psi))]))
-        np.testing.assert_allclose(m_c.shape * sign, psi, rtol=1e-3, atol=1e-3 * np.abs(psi).max())
-        np.testing.assert_allclose(np.abs(m_r.shape), np.abs(psi), rtol=1e-3, atol=1e-3 * np.abs(psi).max())
-        assert np.allclose(np.real(m_r.residues), 0.0)        # real modes: imaginary residues
-        assert abs(m_r.frequency_hz - m_c.frequency_hz) < 1e-9 * m_c.frequency_hz
+        sign = np.sign(np.real(c.shapes[np.argmax(np.abs(psi)), k] / psi[np.argmax(np.abs(psi))]))
+        np.testing.assert_allclose(c.shapes[:, k] * sign, psi, rtol=1e-3, atol=1e-3 * np.abs(psi).max())
+        np.testing.assert_allclose(np.abs(r_.shapes[:, k]), np.abs(psi), rtol=1e-3, atol=1e-3 * np.abs(psi).max())
 
 
 @pytest.mark.parametrize("dtype", [float, complex])

@@ -62,8 +62,8 @@ def peer(frf) -> tuple[np.ndarray, np.ndarray]:
 def test_six_modes_narrower_than_a_line_automatically(frf, auto, peer, method, band, order):
     result = auto if (method, band, order) == ("polylsce", None, 40) else identify(frf, band=band, max_order=order,
                                                                                    method=method)
-    f = np.array([m.frequency_hz for m in result.modes])
-    zeta = np.array([m.damping_ratio for m in result.modes])
+    f = result.modes.frequencies_hz
+    zeta = result.modes.damping_ratios
     assert f.size == 6, f
     np.testing.assert_allclose(f, PEAKS, atol=0.5)                 # each at its peak line
     np.testing.assert_allclose(f, peer[0], atol=0.02)              # the peer's poles
@@ -82,10 +82,10 @@ def test_six_modes_narrower_than_a_line_automatically(frf, auto, peer, method, b
 def test_the_modes_do_not_depend_on_band_or_order(frf, auto, band, order):
     reference = auto
     other = identify(frf, band=band, max_order=order)
-    np.testing.assert_allclose([m.frequency_hz for m in other.modes], [m.frequency_hz for m in reference.modes],
+    np.testing.assert_allclose(other.modes.frequencies_hz, reference.modes.frequencies_hz,
                                atol=0.002)
-    np.testing.assert_allclose([m.damping_ratio for m in other.modes[1:]],
-                               [m.damping_ratio for m in reference.modes[1:]], rtol=0.1)
+    np.testing.assert_allclose(other.modes.damping_ratios[1:],
+                               reference.modes.damping_ratios[1:], rtol=0.1)
 
 
 def test_identify_a_uff_file_of_them_automatically(frf, auto, tmp_path, capsys):
@@ -95,7 +95,7 @@ def test_identify_a_uff_file_of_them_automatically(frf, auto, tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     library = auto
     assert len(data["modes"]) == 6 and data["fit_error"] < 0.05
-    np.testing.assert_allclose([m["frequency_hz"] for m in data["modes"]], [m.frequency_hz for m in library.modes],
+    np.testing.assert_allclose([m["frequency_hz"] for m in data["modes"]], library.modes.frequencies_hz,
                                rtol=1e-9)
     assert main(["identify", str(path)]) == 0
     assert "6 modes in 1-1000 Hz" in capsys.readouterr().out
@@ -106,8 +106,8 @@ def test_hand_picked_modes_give_the_same(frf, auto, tmp_path, capsys):
     write_uff(path, frf_functions(frf))
     assert main(["identify", str(path), "--modes", *map(str, PEAKS), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)
-    np.testing.assert_allclose([m["frequency_hz"] for m in data["modes"]], [m.frequency_hz for m in auto.modes],
+    np.testing.assert_allclose([m["frequency_hz"] for m in data["modes"]], auto.modes.frequencies_hz,
                                rtol=1e-9)
-    np.testing.assert_allclose([m["damping_ratio"] for m in data["modes"]], [m.damping_ratio for m in auto.modes],
+    np.testing.assert_allclose([m["damping_ratio"] for m in data["modes"]], auto.modes.damping_ratios,
                                rtol=1e-4)   # the same optimum, reached from other starts
     assert data["fit_error"] < 0.05

@@ -15,17 +15,19 @@ def test_setup_1_against_tables_3_2_3_3_3_7():
     rows = comparison(SETUP_1)
     assert len(rows) == 4 * len(reference.TORQUES)
     for row in rows:
-        f, ft = np.array(row["frequency_hz"]), np.array(row["report_frequency_hz"])
-        assert np.all(np.abs(f / ft - 1) < 0.015), row
-        d, dt = np.array(row["damping_ratio"]), np.array(row["report_damping_ratio"])
-        misprint = row["torque_nm"] == 10 and row["level"] == 4
-        assert np.all(np.abs(d / dt - 1)[: 1 if misprint else 2] < 0.25), row
-        da = angle_difference(row["angle_deg"], row["report_angle_deg"])
-        assert np.all(np.abs(da) < 5.0), row
+        c = row.comparison
+        assert c.index_a.tolist() == [0, 1], row
+        assert np.all(np.abs(c.frequency_deviation) < 0.015), row
+        misprint = row.torque_nm == 10 and row.level == 4
+        assert np.all(np.abs(c.damping_deviation)[: 1 if misprint else 2] < 0.25), row
+        assert np.all(np.abs(c.angle_difference_deg) < 5.0), row
+        # the deviations are those of the values side by side
+        np.testing.assert_allclose(c.frequency_deviation, row.twin.frequencies_hz / row.report.frequencies_hz - 1)
+        np.testing.assert_allclose(c.angle_difference_deg, angle_difference(row.twin.angles_deg, row.report.angles_deg))
 
 
 def test_stiffening_saturates_and_softening_grows_with_level():
-    rows = {(r["torque_nm"], r["level"]): r["frequency_hz"] for r in comparison(SETUP_1)}
+    rows = {(r.torque_nm, r.level): r.twin.frequencies_hz for r in comparison(SETUP_1)}
     f1 = [rows[(t, 1)][0] for t in reference.TORQUES]
     assert f1[1] - f1[0] > f1[4] - f1[3] > 0                    # rises with torque, saturating
     for t in reference.TORQUES:
@@ -65,7 +67,7 @@ def test_calibration_from_a_rough_start_recovers_the_stored_fit():
     assert fitted.softening_along == pytest.approx(SETUP_1.softening_along, rel=0.1)
     again, stored = comparison(fitted), comparison(SETUP_1)
     for a, b in zip(again, stored):
-        np.testing.assert_allclose(a["frequency_hz"], b["frequency_hz"], atol=0.1)   # Hz: 2e-4
+        np.testing.assert_allclose(a.twin.frequencies_hz, b.twin.frequencies_hz, atol=0.1)   # Hz: 2e-4
     for name in ("angle_deg", "angle_slack_deg"):
         assert getattr(fitted, name) == pytest.approx(getattr(SETUP_1, name), abs=0.2), name
     assert fitted.softening_exponent < 0.05
@@ -82,13 +84,11 @@ def test_six_setups_against_table_3_10():
 
     assert sorted(SETUPS) == [1, 2, 3, 4, 5, 6]
     for setup in SETUPS.values():
-        row = setup_comparison(setup)
-        f, ft = np.array(row["frequency_hz"]), np.array(row["report_frequency_hz"])
-        assert np.all(np.abs(f / ft - 1) < 0.03), row
-        d, dt = np.array(row["damping_ratio"]), np.array(row["report_damping_ratio"])
-        assert np.all(np.abs(d / dt - 1) < 0.25), row
-        da = angle_difference(row["angle_deg"], row["report_angle_deg"])
-        assert np.all(np.abs(da) < 5.0), row
+        c = setup_comparison(setup).comparison
+        assert c.index_a.tolist() == [0, 1], setup.number
+        assert np.all(np.abs(c.frequency_deviation) < 0.03), c
+        assert np.all(np.abs(c.damping_deviation) < 0.25), c
+        assert np.all(np.abs(c.angle_difference_deg) < 5.0), c
     # the physics each setup changes: the active bar's cavity softens bending in y
     assert SETUPS[4].bar.Ix < 0.9 * SETUPS[1].bar.Ix and SETUPS[4].bar.Iy == SETUPS[1].bar.Iy
     assert SETUPS[6].clamp.softening_slack == 0.0            # linearized: no softening joint

@@ -41,9 +41,10 @@ def test_linear_twin_frfs_match_modal_synthesis():
 def test_truth_of_a_linear_twin_is_its_linear_modes():
     model = modal_model(LINEAR, 30.0)
     data = measure(model, QUIET, 4, seed=2)
-    for r, t in enumerate(best_linear_truth(model, data.modal, QUIET.nfft, QUIET.fs, skip=data.skip)):
-        assert abs(t.frequency_hz / model.frequencies_hz[r] - 1) < 1e-6
-        assert abs(t.damping_ratio / model.damping_ratios[r] - 1) < 1e-4
+    truth = best_linear_truth(model, data.modal, QUIET.nfft, QUIET.fs, skip=data.skip)
+    np.testing.assert_allclose(truth.frequencies_hz, model.frequencies_hz[:2], rtol=1e-6)
+    np.testing.assert_allclose(truth.damping_ratios, model.damping_ratios[:2], rtol=1e-4)
+    np.testing.assert_allclose(truth.angles_deg, model.angles_deg[:2], atol=1e-9)
 
 
 def test_transducer_masses_lower_the_fundamentals():
@@ -61,7 +62,7 @@ def test_softening_drop_agrees_with_equivalent_linearisation():
     acq = replace(QUIET, averages=60)
     data = measure(model, acq, 4, seed=5)
     truth = best_linear_truth(model, data.modal, acq.nfft, acq.fs, skip=data.skip)
-    simulated = model.frequencies_hz[:2] - np.array([t.frequency_hz for t in truth])
+    simulated = model.frequencies_hz[:2] - truth.frequencies_hz
     predicted = model.frequencies_hz[:2] - equivalent_frequencies(model, acq, 4)
     assert np.all(simulated > 0.3)
     np.testing.assert_allclose(simulated, predicted, rtol=0.15)
@@ -94,5 +95,5 @@ def test_loose_joints_at_the_top_level_simulate(setup_number):
     model = modal_model(setup.clamp, 2.0, bar=setup.bar)
     data = measure(model, replace(QUIET, averages=4), 4, seed=1)
     truth = best_linear_truth(model, data.modal, QUIET.nfft, QUIET.fs, skip=data.skip)
-    assert all(t.frequency_hz < f for t, f in zip(truth, model.frequencies_hz))
+    assert np.all(truth.frequencies_hz < model.frequencies_hz[:2])
     assert np.all(model.softening_limit[:2] < (2 * np.pi * model.frequencies_hz[:2]) ** 2)

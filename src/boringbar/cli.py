@@ -90,7 +90,7 @@ def _cmd_beam(args: argparse.Namespace) -> int:
         for d, m in results.items():
             entry = {"frequencies_hz": [float(f) for f in m.frequencies_hz]}
             if args.shapes:
-                entry["shapes"] = {"z": m.z.tolist(), "modes": m.shapes.tolist()}
+                entry["shapes"] = {"z": m.positions.tolist(), "modes": m.shapes.real.T.tolist()}
             out["directions"][d] = entry
         print(json.dumps(out, indent=2))
         return 0
@@ -105,11 +105,12 @@ def _cmd_beam(args: argparse.Namespace) -> int:
     if args.shapes:
         for d, m in results.items():
             print(f"\nmode shapes in {d} (normalised, max |u| = 1):")
-            step = max(1, len(m.z) // 10)
-            idx = list(range(0, len(m.z), step))
-            if idx[-1] != len(m.z) - 1:
-                idx.append(len(m.z) - 1)
-            shape_rows = [(f"{m.z[i] * 1e3:.1f}", *(f"{m.shapes[r, i]:+.4f}" for r in range(args.modes))) for i in idx]
+            z, u = m.positions, m.shapes.real
+            step = max(1, len(z) // 10)
+            idx = list(range(0, len(z), step))
+            if idx[-1] != len(z) - 1:
+                idx.append(len(z) - 1)
+            shape_rows = [(f"{z[i] * 1e3:.1f}", *(f"{u[i, r]:+.4f}" for r in range(args.modes))) for i in idx]
             print(format_table(("z [mm]", *(f"mode {r + 1}" for r in range(args.modes))), shape_rows))
     return 0
 
@@ -275,8 +276,8 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         from .modal.mac import mac
         from .report.plots import plot_mac, plot_mode_shapes, plot_stability, plot_synthesis
 
-        shapes = np.array([m.shape for m in result.modes]).T
-        labels = [f"{m.frequency_hz:.1f}" for m in result.modes]
+        shapes = result.modes.shapes
+        labels = [f"{f:.1f}" for f in result.modes.frequencies_hz]
         summary["plots"] = [
             str(plot_stability(result.diagram, result.mif, result.frf.frequencies, plots[0],
                                selected=list(result.fit.poles))),
@@ -292,9 +293,10 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     if tau is not None:
         print(f"damping compensated for an exponential response window of tau = {tau:.6g} s "
               f"({1 / tau:.6g} 1/s removed from every pole's decay rate)")
-    rows = [(k + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}",
-             "" if m.angle_deg is None else f"{m.angle_deg:.1f}", f"{m.mpc:.3f}")
-            for k, m in enumerate(result.modes)]
+    found = result.modes
+    rows = [(k + 1, f"{f:.3f}", f"{100 * z:.3f}", "" if np.isnan(a) else f"{a:.1f}", f"{p:.3f}")
+            for k, (f, z, a, p) in enumerate(zip(found.frequencies_hz, found.damping_ratios, found.angles_deg,
+                                                 found.mpc))]
     print(format_table(("mode", "frequency [Hz]", "damping [%]", "angle [deg]", "MPC"), rows))
     for plot in summary.get("plots", []):
         print(f"wrote {plot}")
@@ -346,8 +348,6 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- rig
 def _cmd_rig(args: argparse.Namespace) -> int:
-    from .modal.shapes import angle_difference
-
     if args.action == "measure":
         return _rig_measure(args)
     if args.action == "setups":
@@ -358,7 +358,7 @@ def _cmd_rig(args: argparse.Namespace) -> int:
     model = calibrate(SETUP_1) if args.action == "calibrate" else SETUP_1
     rows = comparison(model)
     if args.json:
-        print(json.dumps({"parameters": as_dict(model), "comparison": rows}, indent=2))
+        print(json.dumps({"parameters": as_dict(model), "comparison": [r.as_dict() for r in rows]}, indent=2))
         return 0
     print(f"clamp joint ({'fitted now' if args.action == 'calibrate' else 'stored'}): kt = {model.kt:.4g} N/m, "
           f"kr = {model.kr_major:.4g} / {model.kr_minor:.4g} N m/rad along/across {model.angle_deg:.1f} deg, "
@@ -366,50 +366,53 @@ def _cmd_rig(args: argparse.Namespace) -> int:
           f"across, x{model.softening_along:.3g} along; damping {model.zeta_locked} + {model.zeta_slack} (1 - s)")
     body, worst = [], np.zeros(3)
     for r in rows:
-        f, ft = np.array(r["frequency_hz"]), np.array(r["report_frequency_hz"])
-        d, dt = 100 * np.array(r["damping_ratio"]), 100 * np.array(r["report_damping_ratio"])
-        a, at = np.array(r["angle_deg"]), np.array(r["report_angle_deg"])
-        df, dd, da = 100 * (f / ft - 1), 100 * (d / dt - 1), angle_difference(a, at)
-        cells = [f"{r['torque_nm']:g}", r["level"]]
-        for k in range(2):
-            cells += [f"{f[k]:.2f}", f"{ft[k]:.2f}", f"{df[k]:+.2f}%", f"{d[k]:.2f}", f"{dt[k]:.2f}",
-                      f"{a[k]:.1f}", f"{at[k]:.1f}"]
-        body.append(cells)
-        typo = (r["torque_nm"] == 10 and r["level"] == 4)   # the report's 0.26 % (mode 2) is a misprint
+        c = r.comparison
+        df, dd, da = 100 * c.frequency_deviation, 100 * c.damping_deviation, c.angle_difference_deg
+        body.append([f"{r.torque_nm:g}", r.level, *_comparison_cells(r)])
+        typo = (r.torque_nm == 10 and r.level == 4)   # the report's 0.26 % (mode 2) is a misprint
         worst = np.maximum(worst, [np.max(np.abs(df)), np.max(np.abs(dd[:1] if typo else dd)), np.max(np.abs(da))])
-    heads = ["torque", "level"] + [f"{q}{k}" for k in (1, 2) for q in ("f", "report ", "dev ", "zeta% ", "report ",
-                                                                      "angle ", "report ")]
-    print(format_table(heads, body, title="setup 1: twin (equivalent linearisation) against Tables 3.2, 3.3 and 3.7"))
+    print(format_table(["torque", "level", *_COMPARISON_HEADS], body,
+                       title="setup 1: twin (equivalent linearisation) against Tables 3.2, 3.3 and 3.7"))
     print(f"worst: frequency {worst[0]:.2f} % (bar 1.5), damping {worst[1]:.1f} % (bar 25; the misprinted "
           f"0.26 % left out), angle {worst[2]:.1f} deg (bar 5)")
     return 0
 
 
+_COMPARISON_HEADS = [f"{q}{k}" for k in (1, 2) for q in ("f", "report ", "dev ", "zeta% ", "report ", "angle ",
+                                                          "report ", "dev ")]
+
+
+def _comparison_cells(row) -> list[str]:
+    """Per fundamental of a calibration.TableComparison: twin, report and deviation of f, zeta, angle."""
+    c, twin, table = row.comparison, row.twin, row.report
+    cells = []
+    for k in range(2):
+        i = int(c.index_a[k])
+        if i < 0:
+            cells += ["-", f"{table.frequencies_hz[k]:.2f}", "no match", "-", f"{100 * table.damping_ratios[k]:.2f}",
+                      "-", f"{table.angles_deg[k]:.1f}", "-"]
+            continue
+        cells += [f"{twin.frequencies_hz[i]:.2f}", f"{table.frequencies_hz[k]:.2f}",
+                  f"{100 * c.frequency_deviation[k]:+.2f}%", f"{100 * twin.damping_ratios[i]:.2f}",
+                  f"{100 * table.damping_ratios[k]:.2f}", f"{twin.angles_deg[i]:.1f}", f"{table.angles_deg[k]:.1f}",
+                  f"{c.angle_difference_deg[k]:+.1f}"]
+    return cells
+
+
 def _rig_setups(args: argparse.Namespace) -> int:
-    from .modal.shapes import angle_difference
     from .rig.calibration import fit_setup, setup_comparison
     from .rig.setups import FREE, SETUPS, STARTS
 
     setups = {n: (fit_setup(STARTS[n], FREE[n]) if args.fit and n in FREE else s) for n, s in SETUPS.items()}
     rows = [setup_comparison(s) for s in setups.values()]
     if args.json:
-        print(json.dumps({"comparison": rows}, indent=2))
+        print(json.dumps({"comparison": [r.as_dict() for r in rows]}, indent=2))
         return 0
-    body = []
-    for n, r in zip(setups, rows):
-        s = setups[n]
-        cells = [n, s.bar_name, s.screws, s.tightened_first_from]
-        for k in range(2):
-            f, ft = r["frequency_hz"][k], r["report_frequency_hz"][k]
-            da = angle_difference(r["angle_deg"][k], r["report_angle_deg"][k])
-            cells += [f"{f:.1f}", f"{ft:.2f}", f"{100 * (f / ft - 1):+.2f}%", f"{100 * r['damping_ratio'][k]:.2f}",
-                      f"{100 * r['report_damping_ratio'][k]:.2f}", f"{r['angle_deg'][k]:.1f}",
-                      f"{r['report_angle_deg'][k]:.1f}", f"{da:+.1f}"]
-        body.append(cells)
-    heads = ["setup", "bar", "screws", "first"] + [f"{q}{k}" for k in (1, 2) for q in (
-        "f", "report ", "dev ", "zeta% ", "report ", "angle ", "report ", "dev ")]
+    body = [[n, s.bar_name, s.screws, s.tightened_first_from, *_comparison_cells(r)]
+            for (n, s), r in zip(setups.items(), rows)]
     fitted = "fitted now" if args.fit else "stored"
-    print(format_table(heads, body, title=f"Table 3.10 (30 N m, level 4): twin ({fitted}) against the report"))
+    print(format_table(["setup", "bar", "screws", "first", *_COMPARISON_HEADS], body,
+                       title=f"Table 3.10 (30 N m, level 4): twin ({fitted}) against the report"))
     return 0
 
 

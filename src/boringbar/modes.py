@@ -12,7 +12,7 @@ along its signed direction (a -Y accelerometer's value is the deflection along -
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -26,9 +26,11 @@ from .types import Dof
 SCALINGS = ("unit modal mass", "peak one", "unscaled")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Modes:
     """Modes of one structure, ascending in frequency or in the order their source gave.
+
+    Equality is identity (arrays inside); compare values with :func:`compare` or numpy.
 
     Attributes
     ----------
@@ -46,6 +48,9 @@ class Modes:
         Where the modes came from, e.g. ``"beam elastic-4-M8 y euler-bernoulli"``.
     positions : ndarray or None, shape (n_dofs,)
         Station z of each DOF along the bar (m), where known.
+    angles : ndarray or None, shape (R,)
+        Mode angles (degrees from +x) of a table that gives no shapes, such as the report's
+        Table 3.7; modes with shapes take their angles from the shapes.
     """
 
     frequencies_hz: np.ndarray
@@ -54,7 +59,8 @@ class Modes:
     dofs: tuple[Dof, ...] = ()
     scaling: str = "unscaled"
     source: str = ""
-    positions: np.ndarray | None = field(default=None, compare=False)
+    positions: np.ndarray | None = None
+    angles: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         f = np.atleast_1d(np.asarray(self.frequencies_hz, dtype=float))
@@ -75,6 +81,10 @@ class Modes:
         positions = None if self.positions is None else np.asarray(self.positions, dtype=float)
         if positions is not None and positions.shape != (len(dofs),):
             raise InputError(f"mode positions must give one z per DOF ({len(dofs)}), got {positions.shape}")
+        angles = None if self.angles is None else np.asarray(self.angles, dtype=float)
+        if angles is not None and (dofs or angles.shape != f.shape):
+            raise InputError("tabulated mode angles are for modes without shapes, one per mode")
+        object.__setattr__(self, "angles", angles)
         object.__setattr__(self, "frequencies_hz", f)
         object.__setattr__(self, "damping_ratios", zeta)
         object.__setattr__(self, "shapes", shapes)
@@ -89,7 +99,7 @@ class Modes:
         keep = np.arange(len(self))[index]
         keep = np.atleast_1d(keep)
         return replace(self, frequencies_hz=self.frequencies_hz[keep], damping_ratios=self.damping_ratios[keep],
-                       shapes=self.shapes[:, keep])
+                       shapes=self.shapes[:, keep], angles=None if self.angles is None else self.angles[keep])
 
     @property
     def poles(self) -> np.ndarray:
@@ -100,7 +110,9 @@ class Modes:
     @property
     def angles_deg(self) -> np.ndarray:
         """Each mode's direction in the x-y plane, degrees from +x in (-180, 0] (NaN: no
-        node with both an x and a y DOF)."""
+        node with both an x and a y DOF); a table's own angles where there are no shapes."""
+        if self.angles is not None:
+            return self.angles.copy()
         out = [mode_angle(self.shapes[:, r], self.dofs) if self.dofs else None for r in range(len(self))]
         return np.array([np.nan if a is None else a for a in out])
 
@@ -183,9 +195,15 @@ class Modes:
             scaling = "unit modal mass" if scaled == {True} else "unscaled"
         dofs = tuple(Dof.parse(label) for label in labels) if labels else ()
         shapes = np.array(columns).T if columns else None
+        angles = None
+        if not columns and any(e.get("angle_deg") is not None for e in entries):
+            try:
+                angles = [np.nan if e.get("angle_deg") is None else float(e["angle_deg"]) for e in entries]
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"{source}: a mode's 'angle_deg' is no number ({exc})") from None
         try:
             return cls(f, zeta, shapes, dofs, scaling=scaling, source=str(data.get("source") or data.get("input") or source),
-                       positions=data.get("positions_m"))
+                       positions=data.get("positions_m"), angles=angles)
         except InputError as exc:
             raise InputError(f"{source}: {exc}") from None
 

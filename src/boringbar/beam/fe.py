@@ -23,7 +23,9 @@ from scipy.linalg import cholesky, solve_triangular, svd
 from ..errors import InputError
 from .model import BeamModel, Direction
 from .segment import ScaledSection
-from .solver import BeamModes, _normalise
+from ..modes import Modes
+from .mesh import station_mesh
+from .solver import _normalise, beam_modes
 from .theory import Theory, scaled_section
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(5)
@@ -89,8 +91,6 @@ class FiniteElementModel:
         kappa: float | str = "cowper-circle",
         n_elements: int = 100,
     ) -> None:
-        if n_elements < 1:
-            raise InputError(f"n_elements must be at least 1, got {n_elements}")
         bar = model.bar
         self.model = model
         self.direction = direction
@@ -100,14 +100,7 @@ class FiniteElementModel:
         ei = bar.bending_stiffness(direction)
         rho_a = bar.mass_per_length
         self._omega2_per_w2 = bar.omega2_per_w2(direction)
-        stations = np.array(model.stations()) / length
-        spans = np.diff(stations)
-        per_span = np.maximum(1, np.round(spans * n_elements).astype(int))
-        z = [0.0]
-        for a, span, n in zip(stations[:-1], spans, per_span):
-            z.extend(a + span * np.arange(1, n + 1) / n)
-        z = np.array(z)
-        z[np.searchsorted(z, stations[-1] - 1e-12):] = stations[-1]
+        z, node_of = station_mesh(np.array(model.stations()) / length, n_elements=n_elements)
         self.z = z
         n_nodes = len(z)
         n_el = n_nodes - 1
@@ -116,7 +109,6 @@ class FiniteElementModel:
         h_node = np.concatenate([[h[0]], 0.5 * (h[:-1] + h[1:]), [h[-1]]])
         d = np.ones(2 * n_nodes)
         d[1::2] = 1.0 / h_node
-        node_of = {float(s): int(np.argmin(np.abs(z - s))) for s in stations}
         springs = [sup for sup in model.supports if sup.kind == "elastic"]
         b = np.zeros((2 * n_el + 2 * len(springs), 2 * n_nodes))
         m = np.zeros((2 * n_nodes, 2 * n_nodes))
@@ -170,11 +162,11 @@ class FiniteElementModel:
         y = solve_triangular(chol, vt[order].T, lower=True, trans="T")
         return sigma[order] ** 2, y * self._scale[:, None]
 
-    def modes(self, n_modes: int) -> BeamModes:
+    def modes(self, n_modes: int) -> Modes:
         """Frequencies in Hz and nodal deflection shapes (normalised to max |u| = 1)."""
         w2, vec = self.roots(n_modes)
         freqs = np.sqrt(w2 * self._omega2_per_w2) / (2.0 * np.pi)
         full = np.zeros((2 * len(self.z), n_modes))
         full[self._free] = vec
         shapes = np.array([_normalise(full[0::2, j]) for j in range(n_modes)])
-        return BeamModes(self.direction, self.theory, freqs, self.z * self.model.bar.length, shapes)
+        return beam_modes(self.model, self.direction, self.theory, freqs, self.z * self.model.bar.length, shapes)

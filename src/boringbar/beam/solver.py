@@ -17,12 +17,12 @@ function.  Everything runs on the dimensionless quantities of ``segment.py``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 import numpy as np
 from scipy.optimize import brentq
 
 from ..errors import ConvergenceError, InputError
+from ..modes import Modes
+from ..types import Dof
 from .model import BeamModel, Direction
 from .pieces import FreeEnd, Piece, cut_run
 from .segment import MAX_SEGMENT_EXPONENT, ScaledSection, spectral_radius
@@ -33,29 +33,19 @@ MAX_MODES = 100      # per bending plane; beyond, the wavelength is far below th
 CERTIFY = 1e-6       # relative distance in w2 (5e-7 in frequency) within which the count must step
 
 
-@dataclass(frozen=True)
-class BeamModes:
-    """Natural modes of one bending plane.
-
-    Attributes
-    ----------
-    direction : str
-        "y" (uses Ix) or "x" (uses Iy).
-    theory : str
-        "euler-bernoulli" or "timoshenko".
-    frequencies_hz : ndarray, shape (n_modes,)
-        Natural frequencies in Hz, ascending; rigid-body modes appear as 0.
-    z : ndarray or None, shape (n_points,)
-        Stations of the sampled shapes in m.
-    shapes : ndarray or None, shape (n_modes, n_points)
-        Transverse deflection of each mode, normalised to max |u| = 1 (largest entry +1).
-    """
-
-    direction: str
-    theory: str
-    frequencies_hz: np.ndarray
-    z: np.ndarray | None = None
-    shapes: np.ndarray | None = None
+def beam_modes(model: BeamModel, direction: Direction, theory: Theory, frequencies_hz: np.ndarray,
+               z: np.ndarray | None = None, shapes: np.ndarray | None = None) -> Modes:
+    """Modes of one bending plane: undamped, shapes (if sampled) as deflection along +y
+    (``direction`` "y") or +x at stations z (m), one DOF per station (nodes 1, 2, ...),
+    normalised to max |u| = 1."""
+    source = f"beam {model.name or 'model'}: {direction} plane, {theory}"
+    freqs = np.asarray(frequencies_hz, dtype=float)
+    if shapes is None:
+        return Modes(freqs, np.zeros_like(freqs), source=source, scaling="peak one")
+    code = 2 if direction == "y" else 1
+    dofs = tuple(Dof(i + 1, code) for i in range(len(z)))
+    return Modes(freqs, np.zeros_like(freqs), np.asarray(shapes).T, dofs, scaling="peak one", source=source,
+                 positions=np.asarray(z, dtype=float))
 
 
 class DynamicStiffnessSolver:
@@ -389,12 +379,12 @@ class DynamicStiffnessSolver:
             return 0.0 if element.at_start else float(self._node_z[nodes[0]])
         return float(self._node_z[nodes[0]])
 
-    def modes(self, n_modes: int, *, shape_points: int | None = None) -> BeamModes:
+    def modes(self, n_modes: int, *, shape_points: int | None = None) -> Modes:
         """The first ``n_modes`` modes, with shapes on ``shape_points`` stations if given."""
         w2 = self.roots(n_modes)
         freqs = np.array([self.to_hz(x) for x in w2])
         if not shape_points:
-            return BeamModes(self.direction, self.theory, freqs)
+            return beam_modes(self.model, self.direction, self.theory, freqs)
         if shape_points < 2:
             raise InputError(f"shape points must be at least 2, got {shape_points}")
         z = np.linspace(0.0, 1.0, int(shape_points))
@@ -407,7 +397,7 @@ class DynamicStiffnessSolver:
             for vec in vectors:
                 shapes[k] = _normalise(self.sample_shape(w2[k], vec, z))
                 k += 1
-        return BeamModes(self.direction, self.theory, freqs, z * self.model.bar.length, shapes)
+        return beam_modes(self.model, self.direction, self.theory, freqs, z * self.model.bar.length, shapes)
 
 
 def _jacobi(k: np.ndarray) -> np.ndarray:
@@ -437,7 +427,7 @@ def natural_modes(
     theory: Theory = "euler-bernoulli",
     kappa: float | str = "cowper-circle",
     shape_points: int | None = None,
-) -> BeamModes:
+) -> Modes:
     """The first natural modes of ``model`` bending in ``direction``.
 
     Examples

@@ -113,9 +113,10 @@ def analytical_frequencies() -> dict[str, tuple[float, float]]:
 
 def analytical_rows(results: list[MeasurementResult], models: dict[str, tuple[float, float]]) -> list[list]:
     """Euler-Bernoulli f1 in y and x beside the twin's identified fundamentals at 30 N m, max level."""
-    top = max((r for r in results if r.identified[0] is not None),
+    top = max((r for r in results if r.fundamentals[0] >= 0),
               key=lambda r: (r.point.torque_nm, r.point.level), default=None)
-    twin = [m.frequency_hz if m is not None else np.nan for m in top.identified] if top else [np.nan, np.nan]
+    twin = [top.modal.modes.frequencies_hz[i] if i >= 0 else np.nan for i in top.fundamentals] if top \
+        else [np.nan, np.nan]
     measured = [reference.TABLE_3_10[1][0][0], reference.TABLE_3_10[1][1][0]]
     rows = []
     for name, (fy, fx) in models.items():
@@ -223,7 +224,7 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
     name = f"{ref.point.torque_nm:g} N m, level {ref.point.level}"
     m = ref.modal
     figs.append((plots.plot_stability(m.diagram, m.mif, m.frf.frequencies, out / "stability.png",
-                                      selected=[md.pole for md in m.modes],
+                                      selected=list(m.modes.poles),
                                       title=f"Stability diagram and MvMIF, {name}"),
                  "Stability diagram of PolyLSCE with the multivariate mode indicator function (Fig. 3.2)."))
     s = ref.frf.spectra
@@ -235,13 +236,12 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
                                                out / "coherence_tones.png", band=(570.0, 620.0),
                                                title=f"Multiple coherence near the hydraulic tones, {name}"),
                  "The lathe's hydraulic tones at 591 Hz and 600 Hz pull the coherence down."))
-    shapes = np.stack([md.shape for md in m.modes], axis=1)
-    labels = [f"{md.frequency_hz:.1f}" for md in m.modes]
-    figs.append((plots.plot_mac(mac(shapes), labels, out / "mac.png", title=f"AutoMAC, {name}"),
+    labels = [f"{f:.1f}" for f in m.modes.frequencies_hz]
+    figs.append((plots.plot_mac(mac(m.modes.shapes), labels, out / "mac.png", title=f"AutoMAC, {name}"),
                  "AutoMAC of the identified mode shapes (Fig. 3.18)."))
     positions = dict(ACCELEROMETER_STATIONS)
     positions[DRIVING_NODE] = DRIVING_Z
-    figs.append((plots.plot_mode_shapes([md for md in ref.identified if md is not None], out / "mode_shapes.png",
+    figs.append((plots.plot_mode_shapes(m.modes[ref.fundamentals[ref.fundamentals >= 0]], out / "mode_shapes.png",
                                         positions=positions, title=f"Fundamental mode shapes, {name} (Fig. 3.14)"),
                  "Mode shapes of the fundamentals in the zy plane and seen along the bar (xy)."))
     figs.append((plots.plot_trends(rows, out / "trends.png", title="Identified fundamentals against torque"),

@@ -3,23 +3,23 @@
 Per measurement the result holds the FRFs and multiple coherence, the identified modes and,
 on the twin, its truth (the best linear approximation of each fundamental, see
 :mod:`~boringbar.rig.twin`) and its linear modes.  Identified modes are matched to the
-truth by frequency: the nearest identified mode within 2 % of each fundamental.
+truth by :func:`~boringbar.modes.compare`: by frequency (within 2 %) and shape.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
 from ..io.uff import read_time
-from ..modal.identify import METHODS, Mode, ModalResult, identify
-from ..modal.shapes import angle_difference
+from ..modal.identify import METHODS, ModalResult, identify
+from ..modes import ModeComparison, Modes, compare
 from ..rig.acquisition import Acquisition, measure
 from ..rig.setups import Setup
-from ..rig.twin import FUNDAMENTALS, ModeTruth, best_linear_truth, modal_model
+from ..rig.twin import FUNDAMENTALS, best_linear_truth, modal_model
 from ..spectral.pipeline import FrfResult, frf_from_time
 
 MATCH_TOLERANCE = 0.02  # relative frequency window for matching an identified mode to the truth
@@ -60,52 +60,61 @@ class Point:
 
 @dataclass
 class MeasurementResult:
+    """One measurement: its FRFs and identified modes and, on the twin, its truth.
+
+    ``fundamentals`` indexes ``modal.modes`` per fundamental (-1: not identified).  On the
+    twin ``comparison`` holds :func:`~boringbar.modes.compare` of the identified modes with
+    the truth, which is also what chose ``fundamentals``.
+    """
+
     point: Point
     frf: FrfResult
     modal: ModalResult
-    identified: list[Mode | None]           # matched to each fundamental (None: not found)
-    truth: list[ModeTruth] = field(default_factory=list)
-    linear: list[ModeTruth] = field(default_factory=list)
+    fundamentals: np.ndarray
+    truth: Modes | None = None              # the twin's best linear modes at the level
+    linear: Modes | None = None             # the twin's linear modes
+    comparison: ModeComparison | None = None
     seconds: float = 0.0
     index: int = 0                          # position in the campaign's matrix
 
+    def identified(self, k: int) -> Modes | None:
+        """Fundamental k as identified (one mode), or None."""
+        i = int(self.fundamentals[k])
+        return None if i < 0 else self.modal.modes[i]
+
     def as_dict(self) -> dict:
+        found = self.modal.modes
+        angles, mpcs = found.angles_deg, found.mpc
         modes = []
-        for k, mode in enumerate(self.identified):
-            entry = {"identified": None if mode is None else {
-                "frequency_hz": mode.frequency_hz, "damping_ratio": mode.damping_ratio, "angle_deg": mode.angle_deg,
-                "mpc": mode.mpc}}
-            if self.truth:
-                entry["truth"] = self.truth[k].as_dict()
-                entry["linear"] = self.linear[k].as_dict()
+        for k, i in enumerate(self.fundamentals):
+            entry = {"identified": None if i < 0 else {
+                "frequency_hz": float(found.frequencies_hz[i]), "damping_ratio": float(found.damping_ratios[i]),
+                "angle_deg": _number(angles[i]), "mpc": _number(mpcs[i])}}
+            if self.truth is not None:
+                entry["truth"] = _summary(self.truth, k)
+                entry["linear"] = _summary(self.linear, k)
             modes.append(entry)
         return {"index": self.index, "setup": self.point.setup, "torque_nm": self.point.torque_nm,
                 "level": self.point.level, "source": self.point.source, "seconds": self.seconds, "modes": modes,
-                "all_modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
-                               "angle_deg": m.angle_deg} for m in self.modal.modes]}
+                "all_modes": [{"frequency_hz": float(f), "damping_ratio": float(z), "angle_deg": _number(a)}
+                              for f, z, a in zip(found.frequencies_hz, found.damping_ratios, angles)]}
 
 
-def match(modes: list[Mode], targets: list[float]) -> list[Mode | None]:
-    """The identified mode nearest each target frequency (Hz), within 2 %, each used once."""
-    out, used = [], set()
-    for target in targets:
-        best, gap = None, MATCH_TOLERANCE
-        for i, mode in enumerate(modes):
-            rel = abs(mode.frequency_hz / target - 1)
-            if i not in used and rel < gap:
-                best, gap = i, rel
-        out.append(None if best is None else modes[best])
-        if best is not None:
-            used.add(best)
-    return out
+def _number(x: float) -> float | None:
+    return None if np.isnan(x) else float(x)
 
 
-def strongest(modes: list[Mode], *, count: int = FUNDAMENTALS) -> list[Mode | None]:
-    """The ``count`` modes with the largest residues (by frequency): the fundamentals of a
-    measured file, where no truth says where to look."""
-    ranked = sorted(modes, key=lambda m: -float(np.linalg.norm(m.residues)))[:count]
-    found: list[Mode | None] = sorted(ranked, key=lambda m: m.frequency_hz)
-    return found + [None] * (count - len(found))
+def _summary(modes: Modes, k: int) -> dict:
+    return {"frequency_hz": float(modes.frequencies_hz[k]), "damping_ratio": float(modes.damping_ratios[k]),
+            "angle_deg": _number(modes.angles_deg[k])}
+
+
+def strongest(result: ModalResult, *, count: int = FUNDAMENTALS) -> np.ndarray:
+    """Indices of the ``count`` modes with the largest residues (by frequency; -1 where
+    fewer were found): the fundamentals of a measured file, where no truth says where to look."""
+    strength = np.linalg.norm(result.fit.residues, axis=(0, 1))
+    found = np.sort(np.argsort(-strength)[:count])
+    return np.concatenate([found, np.full(count - found.size, -1)]).astype(int)
 
 
 def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification, *,
@@ -115,11 +124,11 @@ def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identificatio
     model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar)
     data = measure(model, acquisition, point.level, seed=seed)
     truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, skip=data.skip)
-    linear = [model.truth(r) for r in range(FUNDAMENTALS)]
     frf = frf_from_time(data.time, acquisition.nfft)
     modal = identification.run(frf)
-    identified = match(modal.modes, [t.frequency_hz for t in truth])
-    return MeasurementResult(point, frf, modal, identified, truth, linear, time.perf_counter() - t0)
+    comparison = compare(modal.modes, truth, tolerance=MATCH_TOLERANCE)
+    return MeasurementResult(point, frf, modal, comparison.index_a, truth, model.modes(count=FUNDAMENTALS),
+                             comparison, time.perf_counter() - t0)
 
 
 def run_file(point: Point, nfft: int, identification: Identification) -> MeasurementResult:
@@ -134,42 +143,32 @@ def run_file(point: Point, nfft: int, identification: Identification) -> Measure
         modal = identification.run(frf)
     except InputError as exc:
         raise InputError(f"{point.source}: {exc}") from None
-    identified = strongest(modal.modes)
-    return MeasurementResult(point, frf, modal, identified, seconds=time.perf_counter() - t0)
-
-
-def deviations(result: MeasurementResult) -> list[dict]:
-    """Per fundamental: identified minus truth (frequency %, damping % relative, angle deg)."""
-    out = []
-    for mode, truth in zip(result.identified, result.truth):
-        if mode is None:
-            out.append({"frequency_pct": np.nan, "damping_pct": np.nan, "angle_deg": np.nan})
-            continue
-        da = float(angle_difference(mode.angle_deg, truth.angle_deg))
-        out.append({"frequency_pct": 100 * (mode.frequency_hz / truth.frequency_hz - 1),
-                    "damping_pct": 100 * (mode.damping_ratio / truth.damping_ratio - 1), "angle_deg": da})
-    return out
+    return MeasurementResult(point, frf, modal, strongest(modal), seconds=time.perf_counter() - t0)
 
 
 def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
     """One row per measurement and fundamental: identified, truth and deviation columns ("" where
-    a fundamental was not identified)."""
+    a fundamental was not identified).  Deviations: frequency and damping in % of the truth,
+    angle in degrees."""
     rows = []
     for res in results:
-        devs = deviations(res) if res.truth else [{}] * len(res.identified)
-        for k, mode in enumerate(res.identified):
+        found = res.modal.modes
+        angles, mpcs = found.angles_deg, found.mpc
+        for k, i in enumerate(res.fundamentals):
+            have = i >= 0
             row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm,
-                   "level": res.point.level,
-                   "mode": k + 1, "source": res.point.source,
-                   "frequency_hz": mode.frequency_hz if mode else "",
-                   "damping_pct": 100 * mode.damping_ratio if mode else "",
-                   "angle_deg": mode.angle_deg if mode else "", "mpc": mode.mpc if mode else ""}
-            if res.truth:
-                t = res.truth[k]
-                row.update({"truth_frequency_hz": t.frequency_hz, "truth_damping_pct": 100 * t.damping_ratio,
-                            "truth_angle_deg": t.angle_deg, "linear_frequency_hz": res.linear[k].frequency_hz,
-                            "frequency_error_pct": devs[k]["frequency_pct"] if mode else "",
-                            "damping_error_pct": devs[k]["damping_pct"] if mode else "",
-                            "angle_error_deg": devs[k]["angle_deg"] if mode else ""})
+                   "level": res.point.level, "mode": k + 1, "source": res.point.source,
+                   "frequency_hz": float(found.frequencies_hz[i]) if have else "",
+                   "damping_pct": 100 * float(found.damping_ratios[i]) if have else "",
+                   "angle_deg": float(angles[i]) if have else "", "mpc": float(mpcs[i]) if have else ""}
+            if res.truth is not None:
+                c = res.comparison
+                row.update({"truth_frequency_hz": float(res.truth.frequencies_hz[k]),
+                            "truth_damping_pct": 100 * float(res.truth.damping_ratios[k]),
+                            "truth_angle_deg": float(res.truth.angles_deg[k]),
+                            "linear_frequency_hz": float(res.linear.frequencies_hz[k]),
+                            "frequency_error_pct": 100 * float(c.frequency_deviation[k]) if have else "",
+                            "damping_error_pct": 100 * float(c.damping_deviation[k]) if have else "",
+                            "angle_error_deg": float(c.angle_difference_deg[k]) if have else ""})
             rows.append(row)
     return rows

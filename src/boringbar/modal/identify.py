@@ -8,14 +8,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..types import FRF, Dof
+from ..modes import Modes
+from ..types import FRF
 from .lsce import polylsce
 from .lscf import plscf
 from .lsfd import LsfdResult, lsfd, refine_poles
 from .mif import multivariate_mif
 from .poles import damping_ratio, inside_band, natural_frequency_hz
 from .selection import best_fitting, physical
-from .shapes import mode_angle, mpc, node_angles, scale_to_unit_modal_mass
+from .shapes import scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
 
 METHODS = {"polylsce": polylsce, "plscf": plscf}
@@ -27,52 +28,15 @@ class NoModeError(InputError):
 
 
 @dataclass(frozen=True)
-class Mode:
-    """One identified mode."""
-
-    pole: complex
-    shape: np.ndarray               # complex, one entry per response DOF
-    dofs: tuple[Dof, ...]
-    scaled: bool                    # True: unit modal mass from a driving point
-    residues: np.ndarray            # receptance residues (P, Q)
-
-    @property
-    def frequency_hz(self) -> float:
-        return float(natural_frequency_hz(self.pole))
-
-    @property
-    def damping_ratio(self) -> float:
-        return float(damping_ratio(self.pole))
-
-    @property
-    def mpc(self) -> float:
-        return mpc(self.shape)
-
-    @property
-    def angle_deg(self) -> float | None:
-        return mode_angle(self.shape, self.dofs)
-
-    def node_angles(self) -> dict[int, tuple[float, float]]:
-        return node_angles(self.shape, self.dofs)
-
-    def as_dict(self) -> dict:
-        return {
-            "frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio, "angle_deg": self.angle_deg,
-            "mpc": self.mpc, "scaled": self.scaled,
-            "shape": {"dofs": [d.label for d in self.dofs], "real": self.shape.real.tolist(),
-                      "imag": self.shape.imag.tolist()},
-        }
-
-
-@dataclass(frozen=True)
 class ModalResult:
     """Modes with the diagram, MIF and fit they came from.
 
-    ``fit`` is the LSFD fit of the measured FRFs (its poles as measured); the modes' poles
-    are the structure's, compensated for an exponential window when one was given.
+    ``fit`` is the LSFD fit of the measured FRFs (its poles and receptance residues as
+    measured, one per mode); the modes are the structure's, compensated for an exponential
+    window when one was given.
     """
 
-    modes: list[Mode]
+    modes: Modes
     diagram: StabilityDiagram
     mif: np.ndarray
     fit: LsfdResult
@@ -83,7 +47,8 @@ class ModalResult:
     def as_dict(self) -> dict:
         return {"method": self.method, "band_hz": list(self.diagram.band),
                 "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
-                "fit_error": self.fit.relative_error, "modes": [m.as_dict() for m in self.modes]}
+                "fit_error": self.fit.relative_error, "scaling": self.modes.scaling,
+                "modes": self.modes.as_dict()["modes"]}
 
 
 def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
@@ -228,14 +193,16 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
             break
         poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
-    out = []
-    for r, lam in enumerate(structural):
-        res = fit.residues[:, :, r]
-        scaled = scale_to_unit_modal_mass(res, lam, data.responses, data.references)
-        if scaled is not None:
-            shape, _ = scaled
-        else:
-            q = int(np.argmax(np.linalg.norm(res, axis=0)))
-            shape = res[:, q] / res[np.argmax(np.abs(res[:, q])), q]
-        out.append(Mode(complex(lam), shape, data.responses, scaled is not None, res))
+    scaled = [scale_to_unit_modal_mass(fit.residues[:, :, r], lam, data.responses, data.references)
+              for r, lam in enumerate(structural)]
+    if all(s is not None for s in scaled):
+        shapes, scaling = np.array([s[0] for s in scaled]).T, "unit modal mass"
+    else:   # no driving point (or a mode without one): each shape from its strongest reference, peak one
+        shapes, scaling = np.empty((len(data.responses), poles.size), complex), "peak one"
+        for r in range(poles.size):
+            res = fit.residues[:, :, r]
+            column = res[:, int(np.argmax(np.linalg.norm(res, axis=0)))]
+            shapes[:, r] = column / column[np.argmax(np.abs(column))]
+    out = Modes(natural_frequency_hz(structural), damping_ratio(structural), shapes, data.responses,
+                scaling=scaling, source=f"identified by {method} in {lo:g}-{hi:g} Hz")
     return ModalResult(out, diagram, multivariate_mif(data), fit, data, method, exp_window_tau)

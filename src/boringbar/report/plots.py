@@ -161,18 +161,22 @@ def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, *, tit
 
 
 def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | None = None, title: str = "") -> Path:
-    """Mode shapes in the zy and xy planes (Figs. 3.14-3.16 style).
+    """Mode shapes of :class:`~boringbar.modes.Modes` in the zy and xy planes (Figs. 3.14-3.16 style).
 
-    ``positions`` maps node -> z (m); by default node numbers are used.  Shapes are made
-    real (phase-rotated), signs of -x/-y sensors honoured, and scaled to max deflection 1.
+    ``positions`` maps node -> z (m); by default the modes' own positions, else node
+    numbers.  Shapes are made real (phase-rotated), signs of -x/-y sensors honoured, and
+    scaled to max deflection 1.
     """
     from ..modal.shapes import realify
 
+    if positions is None and modes.positions is not None:
+        positions = {d.node: float(z) for d, z in zip(modes.dofs, modes.positions)}
+    angles = modes.angles_deg
     fig, (ax_zy, ax_xy) = _subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.6, 1]})
-    for k, mode in enumerate(modes):
-        real = realify(mode.shape)
+    for r in range(len(modes)):
+        real = realify(modes.shapes[:, r])
         comp: dict[int, dict[str, float]] = {}
-        for value, dof in zip(real, mode.dofs):
+        for value, dof in zip(real, modes.dofs):
             if dof.axis in ("X", "Y"):
                 comp.setdefault(dof.node, {})[dof.axis] = dof.sign * value
         nodes = sorted(n for n, c in comp.items() if "X" in c and "Y" in c)
@@ -183,8 +187,8 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
         scale = np.max(np.hypot(ux, uy)) or 1.0
         ux, uy = ux / scale, uy / scale
         z = np.array([positions.get(n, n) if positions else n for n in nodes], dtype=float)
-        angle = mode.angle_deg
-        label = f"{mode.frequency_hz:.1f} Hz" + (f", {angle:.1f}°" if angle is not None else "")
+        angle = None if np.isnan(angles[r]) else float(angles[r])
+        label = f"{modes.frequencies_hz[r]:.1f} Hz" + (f", {angle:.1f}°" if angle is not None else "")
         line, = ax_zy.plot(z, uy, "o-", lw=1.2, ms=3, label=f"{label} (y)")
         ax_zy.plot(z, ux, "s--", lw=1.0, ms=3, color=line.get_color(), alpha=0.7, label=f"{label} (x)")
         ax_xy.plot(ux, uy, "o", ms=4, color=line.get_color())
@@ -265,11 +269,12 @@ def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: f
 
 
 def plot_beam_shapes(results: dict, path: str | Path, *, title: str = "") -> Path:
-    """Analytical mode shapes of each bending plane (Figs. 3.21-3.23 style), with the supports."""
+    """Analytical mode shapes of each bending plane (Figs. 3.21-3.23 style): ``results`` maps
+    "y"/"x" to that plane's :class:`~boringbar.modes.Modes` with shapes."""
     fig, axes = _subplots(1, len(results), figsize=(5.2 * len(results), 4.0), sharey=True, squeeze=False)
     for ax, (direction, modes) in zip(axes[0], results.items()):
-        for r, (f, u) in enumerate(zip(modes.frequencies_hz, modes.shapes)):
-            ax.plot(modes.z, u, lw=1.3, label=f"mode {r + 1}: {f:.1f} Hz")
+        for r, (f, u) in enumerate(zip(modes.frequencies_hz, modes.shapes.real.T)):
+            ax.plot(modes.positions, u, lw=1.3, label=f"mode {r + 1}: {f:.1f} Hz")
         ax.axhline(0, color="0.6", lw=0.6)
         ax.set_xlabel("Feed direction z [m]")
         ax.set_title(f"bending in {direction} ({'cutting speed' if direction == 'y' else 'cutting depth'})")

@@ -13,15 +13,17 @@ DOFs per node: [u_x, theta_x, u_y, theta_y] (theta_x: slope du_x/dz, theta_y: du
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import eigh
 
 from ..beam.fe import element_matrices
+from ..beam.mesh import station_mesh
 from ..beam.model import Bar
 from ..beam.theory import Theory, scaled_section
 from ..errors import InputError
+from ..modes import Modes
 from ..types import Dof
 
 
@@ -54,17 +56,18 @@ class Sensor:
     node: int
 
 
-@dataclass(frozen=True)
-class XYModes:
-    frequencies_hz: np.ndarray
-    shapes: np.ndarray              # (n_dof_out, n_modes), real
-    dofs: tuple[Dof, ...]           # +X and +Y DOFs of every sensor node
-    z: np.ndarray                   # node stations (m)
-    full_shapes: np.ndarray = field(repr=False, default=None)
-
-
 class BarXY:
-    """FE model of the bar bending in both planes on :class:`AnisotropicSupport` planes."""
+    """FE model of the bar bending in both planes on :class:`AnisotropicSupport` planes.
+
+    Attributes
+    ----------
+    z : ndarray
+        Node stations (m), a node on every support and sensor.
+    node_of : dict
+        Each support's and sensor's z (m) -> its node index.
+    stiffness, mass : ndarray
+        Assembled matrices, scaled by the y plane's EI / L^3 and rho A L.
+    """
 
     def __init__(self, bar: Bar, supports: list[AnisotropicSupport], sensors: list[Sensor] = (), *,
                  theory: Theory = "euler-bernoulli", n_elements: int = 120) -> None:
@@ -74,12 +77,8 @@ class BarXY:
         for item in list(supports) + list(sensors):
             if not 0.0 <= item.z <= length:
                 raise InputError(f"station z={item.z} m lies outside the bar (length {length} m)")
-        stations = sorted({0.0, length, *(s.z for s in supports), *(s.z for s in sensors)})
-        z = [0.0]
-        for a, b in zip(stations[:-1], stations[1:]):
-            n = max(1, int(round((b - a) / length * n_elements)))
-            z.extend(a + (b - a) * np.arange(1, n + 1) / n)
-        self.z = np.array(z)
+        self.z, self.node_of = station_mesh([0.0, length, *(s.z for s in supports), *(s.z for s in sensors)],
+                                            n_elements=n_elements)
         self.bar = bar
         self.supports = list(supports)
         self.sensors = list(sensors)
@@ -90,7 +89,7 @@ class BarXY:
         ei = bar.youngs_modulus * bar.Ix
         rho_a = bar.density * bar.area
         self._omega2_per_w2 = bar.omega2_per_w2("y")
-        for plane, direction, offset in (("x", "x", 0), ("y", "y", 2)):
+        for direction, offset in (("x", 0), ("y", 2)):
             sec = scaled_section(bar, direction, theory=theory)
             ratio = bar.second_moment(direction) / bar.Ix
             for e in range(n_nodes - 1):
@@ -99,32 +98,42 @@ class BarXY:
                 dofs = np.array([4 * e + offset, 4 * e + offset + 1, 4 * e + 4 + offset, 4 * e + 5 + offset])
                 k[np.ix_(dofs, dofs)] += ratio * (be.T @ be)
                 m[np.ix_(dofs, dofs)] += me
-        node_of = {float(s): int(np.argmin(np.abs(self.z - s))) for s in stations}
         for sup in self.supports:
             kt, kr = sup.matrices()
-            i = node_of[float(sup.z)]
+            i = self.node_of[float(sup.z)]
             t = [4 * i, 4 * i + 2]            # u_x, u_y
             r = [4 * i + 1, 4 * i + 3]        # slopes du_x/dz, du_y/dz: same rotation of axes
             k[np.ix_(t, t)] += kt * length**3 / ei
             k[np.ix_(r, r)] += kr * length / ei
         for sen in self.sensors:
-            i = node_of[float(sen.z)]
+            i = self.node_of[float(sen.z)]
             for d in (4 * i, 4 * i + 2):
                 m[d, d] += sen.mass / (rho_a * length)
         self.stiffness, self.mass = k, m
 
-    def modes(self, n_modes: int = 4) -> XYModes:
-        """Lowest modes: frequencies (Hz) and real shapes at the sensor nodes (+X, +Y)."""
-        sigma = 1.0
+    def vectors(self, n_modes: int) -> tuple[np.ndarray, np.ndarray]:
+        """The lowest ``n_modes``: frequencies (Hz) and nodal vectors scaled to unit modal
+        mass, rows [u_x, du_x/dz, u_y, du_y/dz] per node (m and rad per sqrt(kg))."""
         n = self.stiffness.shape[0]
+        if not 1 <= n_modes <= n:
+            raise InputError(f"number of modes must lie in 1..{n} for this mesh, got {n_modes}")
+        sigma = 1.0
         mu, vec = eigh(self.mass, self.stiffness + sigma * self.mass, subset_by_index=[n - n_modes, n - 1])
         w2 = np.maximum(1.0 / mu[::-1] - sigma, 0.0)
         vec = vec[:, ::-1]
-        freqs = np.sqrt(w2 * self._omega2_per_w2) / (2 * np.pi)
+        bar = self.bar
+        vec = vec / np.sqrt(np.einsum("ir,ij,jr->r", vec, self.mass, vec) * bar.density * bar.area * bar.length)
+        vec[1::2] /= bar.length           # slopes per scaled length -> per metre
+        return np.sqrt(w2 * self._omega2_per_w2) / (2 * np.pi), vec
+
+    def modes(self, n_modes: int = 4) -> Modes:
+        """Lowest modes with real shapes at the sensor nodes (+X, +Y), unit modal mass."""
+        freqs, vec = self.vectors(n_modes)
         dofs, rows = [], []
         for sen in self.sensors:
-            i = int(np.argmin(np.abs(self.z - sen.z)))
+            i = self.node_of[float(sen.z)]
             dofs += [Dof(sen.node, 1), Dof(sen.node, 2)]
             rows += [4 * i, 4 * i + 2]
-        shapes = vec[rows] if rows else np.zeros((0, n_modes))
-        return XYModes(freqs, shapes, tuple(dofs), self.z, vec)
+        return Modes(freqs, np.zeros(n_modes), vec[rows], tuple(dofs), scaling="unit modal mass",
+                     source="x-y bar on anisotropic clamp planes",
+                     positions=np.repeat([sen.z for sen in self.sensors], 2))

@@ -16,7 +16,7 @@ Three steps, each a small fit against the report's measurements:
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import brentq, least_squares, nnls
@@ -24,20 +24,21 @@ from scipy.optimize import brentq, least_squares, nnls
 from .. import reference
 from ..errors import InputError
 from ..modal.shapes import angle_difference
+from ..modes import ModeComparison, Modes, compare
 from .acquisition import Acquisition
 from .clamp import ClampModel
 from .twin import FUNDAMENTALS, ModalModel, modal_model
 
 LEVELS = (1, 2, 3, 4)
+MATCH = 0.05   # relative: the twin's fundamentals lie within 3 % of the tables, the pair 5.5 % apart
 
 
 def report_values(*, level_index: int = 0):
     """Torques (N m) and the report's (torque, mode) frequencies, damping ratios and angles."""
     torques = np.array(reference.TORQUES)
-    f = np.array([[reference.TABLE_3_2[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques])
-    d = np.array([[reference.TABLE_3_3[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques]) / 100
-    a = np.array([[reference.TABLE_3_7[t][k][level_index] for k in range(FUNDAMENTALS)] for t in torques])
-    return torques, f, d, a
+    rows = [report_modes(float(t), level_index + 1) for t in torques]
+    return (torques, np.array([m.frequencies_hz for m in rows]), np.array([m.damping_ratios for m in rows]),
+            np.array([m.angles_deg for m in rows]))
 
 
 def _mean_loss(law, sigma: float) -> float:
@@ -145,21 +146,49 @@ def calibrate(start: ClampModel, *, acquisition: Acquisition | None = None, roun
     return clamp
 
 
-def comparison(clamp: ClampModel, *, acquisition: Acquisition | None = None) -> list[dict]:
-    """Per torque and level: the twin's predicted fundamentals beside the report's."""
+@dataclass(frozen=True)
+class TableComparison:
+    """The twin's fundamentals (equivalent linearisation) beside one row of the report's tables."""
+
+    torque_nm: float
+    level: int
+    twin: Modes
+    report: Modes
+    comparison: ModeComparison
+    setup: int = 1
+
+    def as_dict(self) -> dict:
+        return {"setup": self.setup, "torque_nm": self.torque_nm, "level": self.level,
+                "twin": self.twin.as_dict()["modes"], "report": self.report.as_dict()["modes"],
+                "comparison": self.comparison.rows()}
+
+
+def report_modes(torque: float, level: int) -> Modes:
+    """Setup 1's fundamentals at ``torque`` (N m) and ``level`` (1-4) from Tables 3.2, 3.3 and 3.7."""
+    k = level - 1
+    rows = [(reference.TABLE_3_2[torque][r][k], reference.TABLE_3_3[torque][r][k] / 100,
+             reference.TABLE_3_7[torque][r][k]) for r in range(FUNDAMENTALS)]
+    f, d, a = np.array(rows).T
+    return Modes(f, d, angles=a, source=f"report Tables 3.2, 3.3, 3.7 at {torque:g} N m, level {level}")
+
+
+def linearised_modes(model: ModalModel, acquisition: Acquisition, level: float) -> Modes:
+    """The twin's fundamentals at ``level``: frequencies by :func:`equivalent_frequencies`,
+    the linear damping and shapes."""
+    linear = model.modes(count=FUNDAMENTALS)
+    return replace(linear, frequencies_hz=equivalent_frequencies(model, acquisition, level),
+                   source=f"twin at level {level:g}: equivalent linearisation")
+
+
+def comparison(clamp: ClampModel, *, acquisition: Acquisition | None = None) -> list[TableComparison]:
+    """Per level and torque: the twin's predicted fundamentals beside the report's."""
     acq = acquisition or Acquisition()
-    n = FUNDAMENTALS
     models = {float(t): modal_model(clamp, float(t)) for t in reference.TORQUES}
     rows = []
-    for li, level in enumerate(LEVELS):
-        torques, f, d, a = report_values(level_index=li)
-        for t, ft, dt, at in zip(torques, f, d, a):
-            m = models[float(t)]
-            rows.append({"torque_nm": float(t), "level": level,
-                         "frequency_hz": equivalent_frequencies(m, acq, level).tolist(),
-                         "report_frequency_hz": ft.tolist(), "damping_ratio": m.damping_ratios[:n].tolist(),
-                         "report_damping_ratio": dt.tolist(), "angle_deg": m.angles_deg[:n].tolist(),
-                         "report_angle_deg": at.tolist()})
+    for level in LEVELS:
+        for t, m in models.items():
+            twin, table = linearised_modes(m, acq, level), report_modes(t, level)
+            rows.append(TableComparison(t, level, twin, table, compare(twin, table, tolerance=MATCH)))
     return rows
 
 
@@ -213,12 +242,12 @@ def fit_setup(setup, free: tuple[str, ...], *, acquisition: Acquisition | None =
     return replace(fitted, clamp=replace(fitted.clamp, zeta_locked=locked))
 
 
-def setup_comparison(setup, *, acquisition: Acquisition | None = None, torque: float = 30.0, level: int = 4) -> dict:
+def setup_comparison(setup, *, acquisition: Acquisition | None = None, torque: float = 30.0,
+                     level: int = 4) -> TableComparison:
     """The twin's fundamentals (equivalent linearisation) beside the setup's row of Table 3.10."""
     acq = acquisition or Acquisition()
     m = modal_model(setup.clamp, torque, bar=setup.bar)
-    (f1, d1, a1), (f2, d2, a2) = reference.TABLE_3_10[setup.number]
-    return {"setup": setup.number, "frequency_hz": equivalent_frequencies(m, acq, level).tolist(),
-            "report_frequency_hz": [f1, f2], "damping_ratio": m.damping_ratios[:FUNDAMENTALS].tolist(),
-            "report_damping_ratio": [d1 / 100, d2 / 100], "angle_deg": m.angles_deg[:FUNDAMENTALS].tolist(),
-            "report_angle_deg": [a1, a2]}
+    f, d, a = np.array(reference.TABLE_3_10[setup.number]).T
+    table = Modes(f, d / 100, angles=a, source=f"report Table 3.10, setup {setup.number}")
+    twin = linearised_modes(m, acq, level)
+    return TableComparison(torque, level, twin, table, compare(twin, table, tolerance=MATCH), setup=setup.number)

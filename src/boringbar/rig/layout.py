@@ -12,6 +12,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..types import Dof
 from .bar_xy import Sensor
 
@@ -28,6 +30,11 @@ class Layout:
     sensors: tuple[Sensor, ...]
     references: tuple[Dof, ...]     # shaker forces (impedance heads)
     responses: tuple[Dof, ...]      # accelerations: driving points first, then the accelerometers
+
+    def positions(self, dofs: tuple[Dof, ...]) -> np.ndarray:
+        """Station z (m) of each DOF's transducer."""
+        z = {s.node: s.z for s in self.sensors}
+        return np.array([z[d.node] for d in dofs])
 
 
 def report_layout(*, mass_loading: bool = True) -> Layout:

@@ -37,6 +37,7 @@ from ..cores import available_cores
 from ..errors import InputError
 from ..modal.sdof import sdof_fit
 from ..modal.shapes import mode_angle
+from ..modes import Modes
 from ..nonlinear.models import ModalSystem, SaturatingSoftening
 from ..nonlinear.simulate import simulate_filter
 from ..presets import STANDARD_BAR
@@ -45,18 +46,6 @@ from .clamp import ClampModel
 from .layout import Layout, report_layout
 
 FUNDAMENTALS = 2   # the two lowest modes: the pair the report studies
-
-
-@dataclass(frozen=True)
-class ModeTruth:
-    """One mode of the twin: frequency (Hz), damping ratio and angle (degrees from +x)."""
-
-    frequency_hz: float
-    damping_ratio: float
-    angle_deg: float
-
-    def as_dict(self) -> dict:
-        return {"frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio, "angle_deg": self.angle_deg}
 
 
 @dataclass(frozen=True)
@@ -78,8 +67,13 @@ class ModalModel:
         stiffness is lost (no fold: every level can be simulated)."""
         return SaturatingSoftening.from_cubic(float(self.softening[r]), float(self.softening_limit[r]))
 
-    def truth(self, r: int) -> ModeTruth:
-        return ModeTruth(float(self.frequencies_hz[r]), float(self.damping_ratios[r]), float(self.angles_deg[r]))
+    def modes(self, *, count: int | None = None) -> Modes:
+        """The linear modes (the first ``count``; default all) with their shapes at the
+        response DOFs, unit modal mass."""
+        keep = slice(None, count)
+        return Modes(self.frequencies_hz[keep], self.damping_ratios[keep], self.shapes[:, keep],
+                     self.layout.responses, scaling="unit modal mass", source="twin: linear modes",
+                     positions=self.layout.positions(self.layout.responses))
 
     def below(self, frequency_hz: float) -> "ModalModel":
         """The modes under ``frequency_hz``: what a recorder with an anti-aliasing filter at
@@ -97,23 +91,19 @@ def modal_model(clamp: ClampModel, torque: float, *, n_modes: int = 6, bar: Bar 
     """The twin's modes at ``torque`` (N m): shapes at the layout's DOFs, damping and softening."""
     layout = layout or report_layout()
     model = BarXY(bar, clamp.supports(torque), list(layout.sensors), theory="timoshenko", n_elements=n_elements)
-    modes = model.modes(n_modes)
-    vec = modes.full_shapes
-    generalised_mass = np.einsum("ir,ij,jr->r", vec, model.mass, vec) * bar.density * bar.area * bar.length
-    vec = vec / np.sqrt(generalised_mass)
-    station = {s.node: s.z for s in layout.sensors}
+    freqs, vec = model.vectors(n_modes)
+    node = {s.node: model.node_of[float(s.z)] for s in layout.sensors}
 
     def rows(dofs):
         out = np.empty((len(dofs), n_modes))
         for k, dof in enumerate(dofs):
-            if dof.node not in station:
+            if dof.node not in node:
                 raise InputError(f"channel {dof.label}: node {dof.node} has no transducer in the layout")
-            i = int(np.argmin(np.abs(model.z - station[dof.node])))
-            out[k] = dof.sign * vec[4 * i + (0 if dof.axis == "X" else 2)]
+            out[k] = dof.sign * vec[4 * node[dof.node] + (0 if dof.axis == "X" else 2)]
         return out
 
-    front = int(np.argmin(np.abs(model.z - max(clamp.planes))))
-    slope_x, slope_y = vec[4 * front + 1] / bar.length, vec[4 * front + 3] / bar.length
+    front = model.node_of[float(max(clamp.planes))]
+    slope_x, slope_y = vec[4 * front + 1], vec[4 * front + 3]
     a = np.radians(clamp.screw_angle(torque))
     along = slope_x * np.cos(a) + slope_y * np.sin(a)
     across = -slope_x * np.sin(a) + slope_y * np.cos(a)
@@ -122,7 +112,7 @@ def modal_model(clamp: ClampModel, torque: float, *, n_modes: int = 6, bar: Bar 
     shapes = rows(layout.responses)
     angles = np.array([mode_angle(shapes[:, r], layout.responses) for r in range(n_modes)])
     zeta = clamp.damping(torque, n_modes)
-    return ModalModel(modes.frequencies_hz, zeta, shapes, rows(layout.references),
+    return ModalModel(freqs, zeta, shapes, rows(layout.references),
                       kc_across * across**4 + kc_along * along**4, angles, layout, np.array([across, along]), limit)
 
 
@@ -163,10 +153,11 @@ def accelerations(model: ModalModel, response: ModalResponse, dt: float) -> np.n
 
 
 def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs: float,
-                      *, skip: int = 0) -> list[ModeTruth]:
-    """Per fundamental mode: the SDOF fit of H1 = G(p, eta) / G(p, p) over blocks of ``nfft``
-    (rectangular window, the bursts make it leakage free) of the noise-free modal records."""
-    out = []
+                      *, skip: int = 0) -> Modes:
+    """The fundamentals as the records saw them: per mode, the SDOF fit of H1 = G(p, eta) /
+    G(p, p) over blocks of ``nfft`` (rectangular window, the bursts make it leakage free) of
+    the noise-free modal records, with the mode's linear shape."""
+    fitted, zetas = [], []
     n_blocks = (response.coordinates.shape[1] - skip) // nfft
     freqs = np.fft.rfftfreq(nfft, 1 / fs)
     for r in range(FUNDAMENTALS):
@@ -177,5 +168,7 @@ def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs:
         band = (freqs >= f0 - half) & (freqs <= f0 + half)
         h = np.sum(np.conj(p[:, band]) * q[:, band], axis=0) / np.sum(np.abs(p[:, band]) ** 2, axis=0)
         fit = sdof_fit(freqs[band], h, (f0 - half, f0 + half))
-        out.append(ModeTruth(fit.frequency_hz, fit.damping_ratio, float(model.angles_deg[r])))
-    return out
+        fitted.append(fit.frequency_hz)
+        zetas.append(fit.damping_ratio)
+    linear = model.modes(count=FUNDAMENTALS)
+    return replace(linear, frequencies_hz=fitted, damping_ratios=zetas, source="twin: best linear modes")
