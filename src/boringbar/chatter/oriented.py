@@ -1,0 +1,90 @@
+"""The oriented FRF Phi(w) = n^T G(jw) d at the tool point, from unit-modal-mass modes.
+
+The tool point's receptance in +x, +y (m/N) from modes with unit-modal-mass shapes psi_r
+(m per modal unit, two rows: x and y) and poles lambda_r = -zeta_r w_r + j w_dr, in the
+pole/residue form that identification fits,
+
+    G(jw) = sum_r [ psi_r psi_r^T / (2j w_dr (jw - lambda_r)) + conj(...) / (jw - conj(lambda_r)) ],
+
+which for real shapes is sum_r phi_r phi_r^T / (w_r^2 - w^2 + 2j zeta_r w_r w).  Oriented by
+the process (:mod:`~boringbar.chatter.process`): Phi(w) = sum_r a_r / (jw - lambda_r) +
+conj(a_r) / (jw - conj(lambda_r)) with the scalar residues a_r = (n^T psi_r)(psi_r^T d) / (2j w_dr)
+(m/N times N/m^2 = 1/m per unit chip width... so b Phi is dimensionless).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..modes import Modes
+from ..types import Dof
+from .process import CuttingProcess
+
+
+def tool_point(modes: Modes, node: int) -> Modes:
+    """The modes' shapes at ``node``'s +X and +Y (UFF signs handled by :meth:`Modes.at`).
+
+    Raises InputError unless the shapes are scaled to unit modal mass (otherwise every depth
+    would be off by the unknown scale squared), every mode has a positive frequency and
+    damping, and the node has an X and a Y DOF."""
+    where = modes.source or "the modes"
+    if modes.scaling != "unit modal mass":
+        raise InputError(f"{where}: mode shapes are {modes.scaling!r}, not scaled to unit modal mass; "
+                         "critical depths need unit-modal-mass shapes (identify them with a driving point)")
+    if len(modes) == 0:
+        raise InputError(f"{where}: no modes")
+    if np.any(modes.frequencies_hz <= 0):
+        raise InputError(f"{where}: every mode needs a positive frequency, got {modes.frequencies_hz}")
+    if np.any(modes.damping_ratios <= 0):
+        raise InputError(f"{where}: every mode needs damping > 0 (an undamped mode chatters at any depth), "
+                         f"got {modes.damping_ratios}")
+    dofs = (Dof(int(node), 1), Dof(int(node), 2))
+    shapes = modes.at(dofs)
+    return Modes(modes.frequencies_hz, modes.damping_ratios, shapes, dofs, scaling=modes.scaling,
+                 source=f"{modes.source} at node {int(node)}" if modes.source else f"node {int(node)}")
+
+
+@dataclass(frozen=True)
+class OrientedFRF:
+    """Phi(w) as poles and scalar residues (1/m: b Phi is dimensionless for b in m).
+
+    Attributes
+    ----------
+    poles : ndarray, shape (R,), complex
+        lambda_r in the upper half plane, rad/s.
+    residues : ndarray, shape (R,), complex
+        a_r = (n^T psi_r)(psi_r^T d) / (2j w_dr).
+    """
+
+    poles: np.ndarray
+    residues: np.ndarray
+
+    @classmethod
+    def from_modes(cls, modes: Modes, process: CuttingProcess) -> "OrientedFRF":
+        """From tool-point modes (two DOFs, +X then +Y, as :func:`tool_point` gives)."""
+        if [(d.axis, d.sign) for d in modes.dofs] != [("X", 1), ("Y", 1)]:
+            raise InputError(f"oriented FRF needs tool-point shapes at +X and +Y, got "
+                             f"{', '.join(d.label for d in modes.dofs) or 'none'}")
+        lam = modes.poles
+        psi = modes.shapes
+        a = (process.chip_normal @ psi) * (process.force_direction @ psi) / (2j * lam.imag)
+        return cls(lam, a)
+
+    def __call__(self, omega) -> np.ndarray:
+        """Phi at ``omega`` (rad/s, any shape)."""
+        jw = 1j * np.asarray(omega, dtype=float)[..., None]
+        return np.sum(self.residues / (jw - self.poles) + np.conj(self.residues) / (jw - np.conj(self.poles)), axis=-1)
+
+    def derivative(self, omega) -> np.ndarray:
+        """dPhi/dw at ``omega`` (rad/s)."""
+        jw = 1j * np.asarray(omega, dtype=float)[..., None]
+        return np.sum(-1j * (self.residues / (jw - self.poles) ** 2
+                             + np.conj(self.residues) / (jw - np.conj(self.poles)) ** 2), axis=-1)
+
+    @property
+    def regenerates(self) -> bool:
+        """False when Phi vanishes identically (no mode moves the chip, or no force reaches it)."""
+        return bool(np.any(self.residues != 0))

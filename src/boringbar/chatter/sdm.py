@@ -1,0 +1,152 @@
+"""Semi-discretisation (Insperger & Stepan) of the boring delay equation: an independent check.
+
+The same physics as the zero-order solution, in the time domain.  Each mode's pole and
+oriented residue a_r (:class:`~boringbar.chatter.oriented.OrientedFRF`) make two real modal
+states (p, q) with
+
+    p' = sigma_r p - w_dr q + f,   q' = w_dr p + sigma_r q,   y = sum_r 2 (Re a_r p - Im a_r q),
+
+so that y = Phi(w) f: y = n^T u is the chip-thickness displacement cos(kappa) x and
+f = -b [y(t) - y(t - tau)] the regenerative force per unit of d.  The state x (2R) obeys
+
+    x' = (A0 - b B C) x(t) + b B y(t - tau),
+
+whose delayed term is the scalar y, so the delay chain is scalar.  First-order
+semi-discretisation: steps dt = tau / m, the undelayed part integrated exactly
+(P = exp(A dt)), the delayed y linear between its samples y_{i-m} and y_{i-m+1}:
+
+    x_{i+1} = P x_i + b (W1 - W2/dt) y_{i-m} + b (W2/dt) y_{i-m+1},
+    W1 = int_0^dt e^{A s} ds B,  W2 = int_0^dt e^{A s} (dt - s) ds B,
+
+both from one matrix exponential of the augmented [[A, B, 0], [0, 0, 1], [0, 0, 0]] dt.
+The discrete state [x_i; y_{i-1} .. y_{i-m}] has dimension 2R + m; the monodromy over one
+revolution is built by the compiled kernel (:mod:`~boringbar.chatter._kernels`), which
+shifts the chain instead of multiplying matrices, and the cut is stable when its spectral
+radius is below 1.
+
+The critical width at a speed is found by bracketing and Brent's method on
+log(spectral radius) against the width, from a start scaled by the modes' peak oriented
+receptance (sum of |a_r| / (zeta_r w_r)) or the previous speed's answer, never from the
+zero-order solution.  Steps: m = ceil(steps_per_period f_max tau) so that the fastest mode's
+period holds ``steps_per_period`` steps (first-order SDM errs by O(dt^2)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.optimize import brentq, minimize_scalar
+from threadpoolctl import threadpool_limits
+
+from ..errors import ConvergenceError, InputError
+from ..modes import Modes
+from ._kernels import monodromy
+from .oriented import OrientedFRF
+from .process import CuttingProcess
+from .result import StabilityResult
+from .zoa import speed_grid
+
+MAX_STATES = 1500   # 2R + m above this: the eigenvalues of one monodromy take seconds
+
+
+class DelayModel:
+    """The state-space form of Phi: A0 (2R, 2R), B, C (2R,) from an :class:`OrientedFRF`."""
+
+    def __init__(self, frf: OrientedFRF) -> None:
+        r = frf.poles.size
+        a0 = np.zeros((2 * r, 2 * r))
+        for i, lam in enumerate(frf.poles):
+            a0[2 * i:2 * i + 2, 2 * i:2 * i + 2] = [[lam.real, -lam.imag], [lam.imag, lam.real]]
+        self.a0 = a0
+        self.b = np.tile([1.0, 0.0], r)
+        self.c = np.ravel(np.column_stack([2 * frf.residues.real, -2 * frf.residues.imag]))
+        damping = -frf.poles.real
+        self.width_scale = 1.0 / float(np.sum(np.abs(frf.residues) / damping))
+        self.f_max = float(np.max(np.abs(frf.poles))) / (2 * np.pi)
+
+    def steps(self, tau: float, steps_per_period: int) -> int:
+        return max(2, int(np.ceil(steps_per_period * self.f_max * tau)))
+
+    def step(self, width: float, tau: float, m: int):
+        """P, w0, w1 (depth included) of one step dt = tau / m at chip width ``width`` (m)."""
+        n = self.a0.shape[0]
+        dt = tau / m
+        aug = np.zeros((n + 2, n + 2))
+        aug[:n, :n] = self.a0 - width * np.outer(self.b, self.c)
+        aug[:n, n] = self.b
+        aug[n, n + 1] = 1.0
+        e = expm(aug * dt)
+        w1_int, w2_int = e[:n, n], e[:n, n + 1]
+        return e[:n, :n], width * (w1_int - w2_int / dt), width * (w2_int / dt)
+
+    def spectral_radius(self, width: float, tau: float, m: int) -> float:
+        p, w0, w1 = self.step(width, tau, m)
+        return float(np.max(np.abs(np.linalg.eigvals(monodromy(p, w0, w1, self.c, m)))))
+
+
+def critical_width(model: DelayModel, tau: float, m: int, *, start: float | None = None,
+                   rtol: float = 1e-5) -> float:
+    """The smallest chip width (m) whose monodromy has spectral radius 1 (inf: none up to
+    1e12 times the start)."""
+    def log_rho(b):
+        return np.log(model.spectral_radius(b, tau, m))
+
+    if log_rho(0.0) >= 0:
+        raise InputError("the structure is unstable without cutting (a mode with negative damping)")
+    b0 = start if start is not None else model.width_scale
+    lo, hi = b0 / 1.5, b0 * 1.5
+    f_lo = log_rho(lo)
+    while f_lo >= 0:
+        hi, lo = lo, lo / 4.0
+        f_lo = log_rho(lo)
+        if lo < 1e-12 * b0:
+            raise ConvergenceError(f"SDM: no stable width found below {lo:.3g} m at tau = {tau:.4g} s")
+    f_hi = log_rho(hi)
+    while f_hi < 0:
+        lo, f_lo, hi = hi, f_hi, hi * 4.0
+        if hi > 1e12 * b0:
+            return np.inf
+        f_hi = log_rho(hi)
+    return brentq(log_rho, lo, hi, rtol=rtol)
+
+
+def sdm_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float, float], *,
+                  points: int = 100, steps_per_period: int = 20) -> StabilityResult:
+    """The envelope (critical depth per speed) and its minimum by semi-discretisation.
+
+    No lobes (the SDM gives the boundary, not its parametrisation); the chatter frequency is
+    not given (NaN).  ``steps_per_period``: steps per period of the fastest mode.
+    """
+    rpm = speed_grid(rpm_range, points)
+    frf = OrientedFRF.from_modes(modes, process)
+    width = np.full(rpm.size, np.inf)
+    nan = np.full(rpm.size, np.nan)
+    if not frf.regenerates:
+        return StabilityResult(rpm, width, nan, np.full(rpm.size, -1), (), None, None, None, "sdm")
+    model = DelayModel(frf)
+    longest = model.steps(60.0 / rpm[0], steps_per_period)
+    if 2 * len(modes) + longest > MAX_STATES:
+        raise InputError(f"SDM at {rpm[0]:g} rpm needs {longest} steps per revolution for modes up to "
+                         f"{model.f_max:.0f} Hz (over {MAX_STATES} states); use higher speeds or fewer modes")
+
+    def at(n, start=None):
+        tau = 60.0 / n
+        return critical_width(model, tau, model.steps(tau, steps_per_period), start=start)
+
+    with threadpool_limits(1, "blas"):   # many small eigenproblems: threads only contend
+        start = None
+        for s in range(rpm.size - 1, -1, -1):      # from the fastest speed: fewest steps first
+            width[s] = at(rpm[s], start)
+            if np.isfinite(width[s]):
+                start = width[s]
+        j = int(np.argmin(width))
+        b, n = width[j], rpm[j]
+        if np.isfinite(b) and 0 < j < rpm.size - 1:
+            sol = minimize_scalar(lambda x: at(x, b), bounds=(rpm[j - 1], rpm[j + 1]), method="bounded",
+                                  options={"xatol": 1e-6 * rpm[j]})
+            if sol.fun < b:
+                b, n = float(sol.fun), float(sol.x)
+    found = np.isfinite(b)
+    return StabilityResult(rpm, process.depth_of_width(width) * 1e3, nan, np.full(rpm.size, -1), (),
+                           float(process.depth_of_width(b) * 1e3) if found else None,
+                           float(n) if found else None, None, "sdm")

@@ -1,0 +1,234 @@
+"""Zero-order (Tlusty / Altintas) stability of boring: lobes, envelope, minimum depth.
+
+Boring has one tool and no rotating cutter, so the directional factors do not vary in time
+and the zero-order solution of the single-delay scalar loop is exact (not an approximation).
+
+Derivation (signs in :mod:`~boringbar.chatter.process`).  With the dynamic chip
+dh = cos(kappa)[x(t) - x(t - tau)] and the force on the tool -b dh d, the tool-point
+displacement is u = -b G d dh, so dh = n^T (1 - e^{-j w tau}) u gives the characteristic
+equation at a chatter frequency w on the imaginary axis
+
+    1 + b (1 - e^{-j w tau}) Phi(w) = 0,        Phi = n^T G(jw) d = R + jI.
+
+Its real and imaginary parts give b = -1 / (2R): a real positive width needs R < 0.  For the
+phase, write E = 1 - e^{-j theta} with theta = w tau: Re E = 1 - cos(theta) >= 0 and, for
+theta in (0, 2 pi), arg E = pi/2 - theta/2 (E is 2pi-periodic in theta).  b E Phi = -1 needs
+arg E + arg Phi = pi (mod 2 pi).  With psi = arg Phi taken in (pi/2, 3pi/2) (R < 0) and
+theta = eps + 2 pi k, eps in (0, 2 pi):
+
+    eps = 2 psi - pi,     w tau = eps + 2 pi k,     n_k(w) = 60 w / (eps + 2 pi k)  rpm,
+
+k = 0, 1, 2, ... the whole chatter waves left on the surface per revolution, and eps the
+extra phase.  Each w with R(w) < 0 lies on every lobe k at speed n_k(w), with depth
+a_p = b sin(kappa) and chatter frequency w / 2 pi on all of them (the chatter frequency is
+the w of the point, never the revolution frequency).  (Altintas writes eps = 3 pi + 2 psi'
+with psi' = arctan(I/R) in (-pi, -pi/2): the same angle.)  Check: one mode along x,
+G_xx = 1/(k - m w^2 + j c w), Phi = Kr cos^2(kappa) G_xx; min Re G_xx = -1/(4 k zeta (1 + zeta))
+exactly, at w^2 = w_n^2 (1 + 2 zeta), so min a_p = sin(kappa) 2 k zeta (1 + zeta) / (Kr cos^2 kappa).
+
+Envelope at a speed n (tau = 60/n): the depths of all w with R < 0 that satisfy the phase
+condition, w tau - eps(w) = 2 pi k for some integer k >= 0; the smallest is the critical
+depth, its w the chatter frequency, its k the lobe.  The crossings are bracketed on a
+frequency grid fine around each mode (steps of a fraction of zeta_r w_r) and polished by
+Newton on the exact Phi.  Every lobe counts for the envelope (low speeds need lobes above
+the number listed); the listed lobes are those with k below the number asked that reach the
+speed range.
+
+Minimum over the range [lo, hi]: along a lobe the depth is b(w), so the minimum lies where
+db/dw = 0 (a local minimum of -1/(2R)) at a speed n_k(w) inside the range, or at lo or hi.
+Both are evaluated exactly (bounded minimisation of b(w), the envelope at lo and hi); where a
+minimum depth is reached on several lobes, the highest speed is reported.  None when R >= 0
+at every frequency (no depth chatters), e.g. a mode moving along y only (n^T phi = 0).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from ..errors import InputError
+from ..modes import Modes
+from .oriented import OrientedFRF
+from .process import CuttingProcess
+from .result import Lobe, StabilityResult
+
+TWO_PI = 2.0 * np.pi
+
+
+def frequency_grid(modes: Modes, *, points: int = 2000, per_mode: int = 241) -> np.ndarray:
+    """Angular frequencies (rad/s) from 0.1 f_min to 2 f_max: ``points`` uniform, plus
+    ``per_mode`` around each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]."""
+    f = modes.frequencies_hz
+    lo, hi = 0.1 * f.min(), 2.0 * f.max()
+    grid = [np.linspace(lo, hi, points)]
+    s = np.sinh(np.linspace(-np.arcsinh(80.0), np.arcsinh(80.0), per_mode))
+    for fr, zr in zip(f, modes.damping_ratios):
+        grid.append(fr * (1.0 + zr * s))
+    w = TWO_PI * np.unique(np.concatenate(grid))
+    return w[(w >= TWO_PI * lo) & (w <= TWO_PI * hi)]
+
+
+def _phase_and_width(phi: np.ndarray):
+    """eps in (0, 2 pi) and the chip width b = -1/(2 Re Phi) (m) where Re Phi < 0; NaN elsewhere."""
+    valid = phi.real < 0
+    psi = np.mod(np.angle(phi), TWO_PI)               # (pi/2, 3pi/2) where valid
+    eps = np.where(valid, 2.0 * psi - np.pi, np.nan)
+    with np.errstate(divide="ignore"):
+        b = np.where(valid, -0.5 / np.where(valid, phi.real, -1.0), np.nan)
+    return eps, b
+
+
+class _Grid:
+    """Phi, eps and b on the frequency grid, with the contiguous pairs where Re Phi < 0."""
+
+    def __init__(self, frf: OrientedFRF, w: np.ndarray) -> None:
+        self.frf, self.w = frf, w
+        self.eps, self.b = _phase_and_width(frf(w))
+        valid = np.isfinite(self.b)
+        self.valid = valid
+        self.pairs = np.flatnonzero(valid[:-1] & valid[1:])
+
+    def crossings(self, tau: np.ndarray, *, prune: float = 1.5):
+        """For each delay tau_s: (w, b, k) of the phase crossings whose depth is within
+        ``prune`` of that speed's smallest; returns flat arrays and the speed index of each."""
+        i = self.pairs
+        w0, w1 = self.w[i], self.w[i + 1]
+        g0 = (w0[None, :] * tau[:, None] - self.eps[i][None, :]) / TWO_PI
+        g1 = (w1[None, :] * tau[:, None] - self.eps[i + 1][None, :]) / TWO_PI
+        f0, f1 = np.floor(g0), np.floor(g1)
+        count = np.abs(f1 - f0).astype(np.int64)
+        s_idx, p_idx = np.nonzero(count)
+        n = count[s_idx, p_idx]
+        s_rep, p_rep = np.repeat(s_idx, n), np.repeat(p_idx, n)
+        first = np.minimum(f0, f1)[s_idx, p_idx] + 1
+        offset = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
+        k = np.repeat(first, n) + offset
+        a, c = g0[s_rep, p_rep], g1[s_rep, p_rep]
+        t = (k - a) / (c - a)
+        wl, wr = w0[p_rep], w1[p_rep]
+        w = wl + t * (wr - wl)
+        ib = 1.0 / self.b[i][p_rep] + t * (1.0 / self.b[i + 1][p_rep] - 1.0 / self.b[i][p_rep])   # -2 Re Phi
+        keep = k >= 0
+        best = np.full(tau.size, np.inf)
+        np.minimum.at(best, s_rep[keep], 1.0 / ib[keep])
+        keep &= (1.0 / ib) <= prune * best[s_rep]
+        s_rep, w, k, wl, wr = s_rep[keep], w[keep], k[keep], wl[keep], wr[keep]
+        tau_c = tau[s_rep]
+        for _ in range(4):   # Newton on w tau - eps(w) - 2 pi k, kept inside the bracket
+            phi, dphi = self.frf(w), self.frf.derivative(w)
+            eps, _ = _phase_and_width(phi)
+            h = w * tau_c - eps - TWO_PI * k
+            dh = tau_c - 2.0 * np.imag(dphi / phi)
+            w = np.clip(w - h / dh, wl, wr)
+        eps, b = _phase_and_width(self.frf(w))
+        ok = np.isfinite(b) & (np.abs(w * tau_c - eps - TWO_PI * k) < 1e-6 * TWO_PI * np.maximum(k, 1))
+        return w[ok], b[ok], k[ok].astype(np.int64), s_rep[ok]
+
+    def envelope(self, rpm: np.ndarray):
+        """Critical width (m), chatter w (rad/s) and lobe k at each speed (inf, NaN, -1: none)."""
+        tau = 60.0 / rpm
+        w, b, k, s = self.crossings(tau)
+        width = np.full(rpm.size, np.inf)
+        np.minimum.at(width, s, b)
+        at = np.flatnonzero(b == width[s])
+        chatter = np.full(rpm.size, np.nan)
+        lobe = np.full(rpm.size, -1, dtype=np.int64)
+        chatter[s[at]], lobe[s[at]] = w[at], k[at]
+        return width, chatter, lobe
+
+    def local_minima(self):
+        """(w, b) of every local minimum of b(w), refined by bounded minimisation."""
+        b = np.where(self.valid, self.b, np.inf)
+        inner = np.flatnonzero((b[1:-1] <= b[:-2]) & (b[1:-1] <= b[2:]) & np.isfinite(b[1:-1])) + 1
+        out = []
+        for i in inner:
+            lo, hi = self.w[i - 1], self.w[i + 1]
+
+            def width(x):
+                phi = self.frf(np.array([x]))[0]
+                return -0.5 / phi.real if phi.real < 0 else np.inf
+
+            if np.isfinite(b[i - 1]) and np.isfinite(b[i + 1]):
+                sol = minimize_scalar(width, bounds=(lo, hi), method="bounded",
+                                      options={"xatol": 1e-10 * self.w[i]})
+                x = float(sol.x) if sol.fun <= b[i] else float(self.w[i])
+            else:
+                x = float(self.w[i])
+            out.append((x, width(x)))
+        return out
+
+
+def _lobes(grid: _Grid, process: CuttingProcess, n_lobes: int, lo: float, hi: float) -> tuple[Lobe, ...]:
+    v = grid.valid
+    w, eps, b = grid.w[v], grid.eps[v], grid.b[v]
+    breaks = np.flatnonzero(np.diff(np.flatnonzero(v)) > 1)        # a gap in the Re Phi < 0 bands
+    rpm = 60.0 * w[None, :] / (eps[None, :] + TWO_PI * np.arange(n_lobes)[:, None])
+    depth = process.depth_of_width(b) * 1e3
+    hz = w / TWO_PI
+    out = []
+    for k in range(n_lobes):
+        inside = (rpm[k] >= lo) & (rpm[k] <= hi)
+        if not inside.any():
+            continue
+        r, d, f = (np.where(inside, x, np.nan) for x in (rpm[k], depth, hz))
+        if breaks.size:
+            r, d, f = (np.insert(x, breaks + 1, np.nan) for x in (r, d, f))
+        # NaN runs collapse to one separator; none at the ends
+        keep = np.isfinite(r) | np.concatenate([[False], np.isfinite(r[:-1])])
+        r, d, f = r[keep], d[keep], f[keep]
+        while r.size and not np.isfinite(r[-1]):
+            r, d, f = r[:-1], d[:-1], f[:-1]
+        out.append(Lobe(k, r, d, f))
+    return tuple(out)
+
+
+def speed_grid(rpm_range: tuple[float, float], points: int) -> np.ndarray:
+    """``points`` speeds from lo to hi (rpm), both included; refuses a bad range."""
+    lo, hi = (float(v) for v in rpm_range)
+    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
+        raise InputError(f"the speed range must be 0 < lo < hi rpm, got {lo:g} {hi:g}")
+    if points < 2:
+        raise InputError(f"the envelope needs at least 2 speeds, got {points}")
+    return np.linspace(lo, hi, int(points))
+
+
+def zoa_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float, float], *,
+                  points: int = 400, lobes: int = 40) -> StabilityResult:
+    """Lobes, envelope and minimum stable depth by the zero-order solution.
+
+    Parameters
+    ----------
+    modes : Modes
+        Tool-point modes with unit-modal-mass shapes at +X, +Y (:func:`~boringbar.chatter.oriented.tool_point`).
+    process : CuttingProcess
+        Cutting coefficients and lead angle.
+    rpm_range : (float, float)
+        Spindle speeds (rev/min) of the envelope.
+    points : int
+        Speeds of the envelope, evenly spaced, both ends included.
+    lobes : int
+        Lobes k = 0 .. lobes-1 to list (the envelope uses every lobe).
+    """
+    if lobes < 1:
+        raise InputError(f"at least one lobe is needed, got {lobes}")
+    rpm = speed_grid(rpm_range, points)
+    lo, hi = rpm[0], rpm[-1]
+    frf = OrientedFRF.from_modes(modes, process)
+    grid = _Grid(frf, frequency_grid(modes))
+    width, chatter, lobe = grid.envelope(rpm)
+    listed = _lobes(grid, process, lobes, lo, hi)
+    # the minimum: interior minima of b(w) on a lobe inside the range, or the range's ends
+    candidates = [(width[0], lo, chatter[0]), (width[-1], hi, chatter[-1])]
+    for w, b in grid.local_minima():
+        eps, _ = _phase_and_width(frf(np.array([w])))
+        k = max(0, int(np.ceil((60.0 * w / hi - eps[0]) / TWO_PI)))
+        n = 60.0 * w / (eps[0] + TWO_PI * k)
+        if lo <= n <= hi:
+            candidates.append((b, n, w))
+    j = int(np.argmin(width))
+    candidates.append((width[j], rpm[j], chatter[j]))
+    b, n, w = min(candidates, key=lambda c: (c[0], -c[1]))
+    found = np.isfinite(b)
+    return StabilityResult(rpm, process.depth_of_width(width) * 1e3, chatter / TWO_PI, lobe, listed,
+                           float(process.depth_of_width(b) * 1e3) if found else None,
+                           float(n) if found else None, float(w / TWO_PI) if found else None, "zoa")
