@@ -436,6 +436,72 @@ def _rig_measure(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- stability
+def _stability_modes(args: argparse.Namespace):
+    """Tool-point modes from a modes file and --tool-point, or from the twin."""
+    from .chatter.oriented import tool_point
+    from .chatter.twin import twin_modes
+    from .modes import Modes
+
+    if args.twin == (args.modes_file is not None):
+        raise InputError("give a modes file (MODES.json --tool-point NODE) or --twin, not both or neither")
+    if args.twin:
+        if args.tool_point is not None:
+            raise InputError("--tool-point is for a modes file; the twin's tool point is the bar's tip (node 6)")
+        return twin_modes(setup=args.setup, torque=args.torque, level=args.level)
+    if any(v is not None for v in (args.setup, args.torque, args.level)):
+        raise InputError("--setup, --torque and --level are for --twin")
+    if args.tool_point is None:
+        raise InputError(f"{args.modes_file}: give the tool point's node with --tool-point NODE")
+    modes = Modes.read_json(args.modes_file)
+    try:
+        return tool_point(modes, args.tool_point)
+    except InputError as exc:
+        raise InputError(f"{args.modes_file}: {exc} (--tool-point {args.tool_point})") from None
+
+
+def _cmd_stability(args: argparse.Namespace) -> int:
+    from .chatter import CuttingProcess, sdm_stability, zoa_stability
+
+    _check_outputs([args.plot] if args.plot else [], force=args.force)
+    if args.twin:   # the twin's defaults, so that --twin alone runs setup 1 at 30 N m, level 1
+        args.setup = 1 if args.setup is None else args.setup
+        args.torque = 30.0 if args.torque is None else args.torque
+        args.level = 1.0 if args.level is None else args.level
+    modes = _stability_modes(args)
+    process = CuttingProcess(args.kt, args.kr, args.lead_angle)
+    if args.method == "sdm":
+        result = sdm_stability(modes, process, tuple(args.rpm), points=args.points)
+    else:
+        result = zoa_stability(modes, process, tuple(args.rpm), points=args.points, lobes=args.lobes)
+    if args.plot:
+        from .chatter.plot import plot_lobes
+
+        plot_lobes(result, args.plot, title=f"{modes.source}: Kt {args.kt:.3g}, Kr {args.kr:.3g} N/m², "
+                                            f"κ {args.lead_angle:g}° ({args.method.upper()})")
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+        return 0
+    print(f"{modes.source}: {len(modes)} modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz); "
+          f"Kt = {args.kt:.4g} N/m², Kr = {args.kr:.4g} N/m², lead angle {args.lead_angle:g}°; "
+          f"{args.method.upper()} over {args.rpm[0]:g}-{args.rpm[1]:g} rpm")
+    if result.min_depth_mm is None:
+        print("no chatter at any depth of cut in this speed range (no mode moves the chip: Re Phi >= 0)")
+    else:
+        chatter = "" if result.min_chatter_hz is None else f", chatter at {result.min_chatter_hz:.1f} Hz"
+        print(f"minimum stable depth of cut {result.min_depth_mm:.4g} mm at {result.min_depth_rpm:.1f} rpm{chatter}")
+    step = max(1, result.rpm.size // 12)
+    picks = sorted(set(range(0, result.rpm.size, step)) | {result.rpm.size - 1})
+    rows = [(f"{result.rpm[i]:.1f}", "none" if not np.isfinite(result.depth_mm[i]) else f"{result.depth_mm[i]:.4g}",
+             "" if not np.isfinite(result.chatter_hz[i]) else f"{result.chatter_hz[i]:.1f}",
+             "" if result.lobe_index[i] < 0 else str(result.lobe_index[i])) for i in picks]
+    print(format_table(("speed [rpm]", "critical depth [mm]", "chatter [Hz]", "lobe"), rows,
+                       title=f"envelope ({len(picks)} of {result.rpm.size} speeds)"))
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0
+
+
 # ---------------------------------------------------------------------------- campaign, demo
 def _print_campaign(rows: list[dict]) -> None:
     columns = [("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
@@ -681,6 +747,28 @@ def build_parser() -> argparse.ArgumentParser:
     rig.add_argument("--force", action="store_true", help="replace an existing output file")
     rig.add_argument("--json", action="store_true")
     rig.set_defaults(func=_cmd_rig)
+
+    stab = sub.add_parser("stability", help="chatter stability lobes of boring at the tool point")
+    stab.add_argument("modes_file", nargs="?", metavar="MODES.json",
+                      help="modes with unit-modal-mass shapes (`boringbar identify --json` output)")
+    stab.add_argument("--tool-point", type=_seed, metavar="NODE", help="the tool's node (its X and Y DOFs)")
+    stab.add_argument("--twin", action="store_true", help="the twin's modes at the bar's tip instead of a file")
+    stab.add_argument("--setup", type=int, help="twin: setup 1-6 (default 1)")
+    stab.add_argument("--torque", type=float, help="twin: screw torque in N m (default 30)")
+    stab.add_argument("--level", type=float, help="twin: excitation level 1-4 (default 1)")
+    stab.add_argument("--kt", type=float, required=True, help="tangential cutting coefficient, N/m²")
+    stab.add_argument("--kr", type=float, required=True, help="radial (edge-normal) cutting coefficient, N/m²")
+    stab.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG",
+                      help="lead (entering) angle in degrees (default 45)")
+    stab.add_argument("--rpm", type=float, nargs=2, required=True, metavar=("LO", "HI"), help="spindle speeds")
+    stab.add_argument("--points", type=_positive_int, default=400, help="speeds of the envelope (default 400)")
+    stab.add_argument("--lobes", type=_positive_int, default=40, help="lobes to list and draw (default 40)")
+    stab.add_argument("--method", choices=("zoa", "sdm"), default="zoa",
+                      help="zoa: zero-order lobes (exact for boring); sdm: semi-discretisation check, envelope only")
+    stab.add_argument("--plot", metavar="FILE.png", help="the lobes diagram with the chatter frequency")
+    stab.add_argument("--force", action="store_true", help="replace an existing plot file")
+    stab.add_argument("--json", action="store_true")
+    stab.set_defaults(func=_cmd_stability)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
     camp.add_argument("action", choices=("run", "merge"),

@@ -44,9 +44,9 @@ at every frequency (no depth chatters), e.g. a mode moving along y only (n^T phi
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 
-from ..errors import InputError
+from ..errors import ConvergenceError, InputError
 from ..modes import Modes
 from .oriented import OrientedFRF
 from .process import CuttingProcess
@@ -55,7 +55,7 @@ from .result import Lobe, StabilityResult
 TWO_PI = 2.0 * np.pi
 
 
-def frequency_grid(modes: Modes, *, points: int = 2000, per_mode: int = 241) -> np.ndarray:
+def frequency_grid(modes: Modes, *, points: int = 600, per_mode: int = 241) -> np.ndarray:
     """Angular frequencies (rad/s) from 0.1 f_min to 2 f_max: ``points`` uniform, plus
     ``per_mode`` around each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]."""
     f = modes.frequencies_hz
@@ -79,49 +79,86 @@ def _phase_and_width(phi: np.ndarray):
 
 
 class _Grid:
-    """Phi, eps and b on the frequency grid, with the contiguous pairs where Re Phi < 0."""
+    """Phi, eps and b on the frequency grid, with the band edges (Re Phi = 0) added.
+
+    At an edge eps takes its limit, 2 pi where Im Phi < 0 and 0 where Im Phi > 0, and
+    b = inf (1/b = 0), so that crossings between an edge and the first grid point inside
+    the band are bracketed too."""
 
     def __init__(self, frf: OrientedFRF, w: np.ndarray) -> None:
-        self.frf, self.w = frf, w
-        self.eps, self.b = _phase_and_width(frf(w))
-        valid = np.isfinite(self.b)
-        self.valid = valid
-        self.pairs = np.flatnonzero(valid[:-1] & valid[1:])
+        phi = frf(w)
+        inside = phi.real < 0
+        edges = []
+        for i in np.flatnonzero(inside[:-1] != inside[1:]):
+            edges.append(brentq(lambda x: frf(np.array([x]))[0].real, w[i], w[i + 1], xtol=1e-13 * w[i]))
+        edges = np.array(edges)
+        edge_eps = np.where(frf(edges).imag < 0, TWO_PI, 0.0)
+        eps, b = _phase_and_width(phi)
+        order = np.argsort(np.concatenate([w, edges]), kind="stable")
+        self.frf = frf
+        self.w = np.concatenate([w, edges])[order]
+        self.eps = np.concatenate([eps, edge_eps])[order]
+        self.b = np.concatenate([b, np.full(edges.size, np.inf)])[order]
+        self.edge = np.concatenate([np.zeros(w.size, bool), np.ones(edges.size, bool)])[order]
+        self.valid = np.isfinite(self.b)                           # inside a band, edges excluded
+        index = np.flatnonzero(self.valid | self.edge)
+        self.index = index                                         # band points and edges
+        # neighbours in one band: consecutive, and not two edges (a band narrower than a step)
+        self.pairs = np.flatnonzero((np.diff(index) == 1) & ~(self.edge[index[:-1]] & self.edge[index[1:]]))
 
     def crossings(self, tau: np.ndarray, *, prune: float = 1.5):
-        """For each delay tau_s: (w, b, k) of the phase crossings whose depth is within
-        ``prune`` of that speed's smallest; returns flat arrays and the speed index of each."""
-        i = self.pairs
-        w0, w1 = self.w[i], self.w[i + 1]
-        g0 = (w0[None, :] * tau[:, None] - self.eps[i][None, :]) / TWO_PI
-        g1 = (w1[None, :] * tau[:, None] - self.eps[i + 1][None, :]) / TWO_PI
-        f0, f1 = np.floor(g0), np.floor(g1)
-        count = np.abs(f1 - f0).astype(np.int64)
-        s_idx, p_idx = np.nonzero(count)
-        n = count[s_idx, p_idx]
-        s_rep, p_rep = np.repeat(s_idx, n), np.repeat(p_idx, n)
-        first = np.minimum(f0, f1)[s_idx, p_idx] + 1
-        offset = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
-        k = np.repeat(first, n) + offset
-        a, c = g0[s_rep, p_rep], g1[s_rep, p_rep]
+        """For each delay tau_s, the phase crossings w tau - eps(w) = 2 pi k (k >= 0) whose
+        depth is within ``prune`` of that speed's smallest: flat arrays (w, b, k, speed index)."""
+        wv, ev = self.w[self.index], self.eps[self.index]
+        ibv = 1.0 / self.b[self.index]                             # -2 Re Phi, 0 at the edges
+        g = (wv[None, :] * tau[:, None] - ev[None, :]) * (1.0 / TWO_PI)
+        f = np.floor(g)
+        j = self.pairs
+        jump = f[:, j + 1] - f[:, j]
+        s_idx, p_idx = np.nonzero(jump)
+        n = np.abs(jump[s_idx, p_idx]).astype(np.int64)         # integers crossed in the interval
+        left, right = j[p_idx], j[p_idx] + 1
+        first = np.minimum(f[s_idx, left], f[s_idx, right]) + 1
+        s_rep, left, right = np.repeat(s_idx, n), np.repeat(left, n), np.repeat(right, n)
+        k = np.repeat(first, n) + (np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n))
+        a, c = g[s_rep, left], g[s_rep, right]
         t = (k - a) / (c - a)
-        wl, wr = w0[p_rep], w1[p_rep]
-        w = wl + t * (wr - wl)
-        ib = 1.0 / self.b[i][p_rep] + t * (1.0 / self.b[i + 1][p_rep] - 1.0 / self.b[i][p_rep])   # -2 Re Phi
-        keep = k >= 0
+        ib = ibv[left] + t * (ibv[right] - ibv[left])
+        keep = (k >= 0) & (ib > 0)
         best = np.full(tau.size, np.inf)
         np.minimum.at(best, s_rep[keep], 1.0 / ib[keep])
-        keep &= (1.0 / ib) <= prune * best[s_rep]
-        s_rep, w, k, wl, wr = s_rep[keep], w[keep], k[keep], wl[keep], wr[keep]
+        keep &= ib * prune * best[s_rep] >= 1.0
+        s_rep, k, t = s_rep[keep], k[keep], t[keep]
+        wl, wr, hl = wv[left[keep]], wv[right[keep]], TWO_PI * (a[keep] - k)
+        hr = TWO_PI * (c[keep] - k)
         tau_c = tau[s_rep]
-        for _ in range(4):   # Newton on w tau - eps(w) - 2 pi k, kept inside the bracket
-            phi, dphi = self.frf(w), self.frf.derivative(w)
+
+        def residual(x, sel=slice(None)):
+            phi = self.frf(x)
             eps, _ = _phase_and_width(phi)
-            h = w * tau_c - eps - TWO_PI * k
-            dh = tau_c - 2.0 * np.imag(dphi / phi)
-            w = np.clip(w - h / dh, wl, wr)
+            return x * tau_c[sel] - eps - TWO_PI * k[sel], phi
+
+        w = wl + t * (wr - wl)
+        for _ in range(4):   # Newton on w tau - eps(w) - 2 pi k, kept inside the bracket
+            h, phi = residual(w)
+            dh = tau_c - 2.0 * np.imag(self.frf.derivative(w) / phi)
+            trial = np.clip(w - h / dh, wl, wr)
+            w = np.where(np.isfinite(trial), trial, w)
+        h, _ = residual(w)
+        bad = np.flatnonzero(~(np.abs(h) < 1e-9 * TWO_PI * np.maximum(k, 1)))
+        if bad.size:         # bisection where Newton did not settle: h changes sign over [wl, wr]
+            lo, hi, rising = wl[bad], wr[bad], hr[bad] > hl[bad]
+            for _ in range(60):
+                mid = 0.5 * (lo + hi)
+                hm = residual(mid, bad)[0]
+                below = (hm < 0) == rising
+                lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
+            w[bad] = 0.5 * (lo + hi)
         eps, b = _phase_and_width(self.frf(w))
         ok = np.isfinite(b) & (np.abs(w * tau_c - eps - TWO_PI * k) < 1e-6 * TWO_PI * np.maximum(k, 1))
+        if not ok.all():     # any of them may be the critical one: never drop it silently
+            raise ConvergenceError(f"zero-order lobes: {int((~ok).sum())} phase crossing(s) near the critical "
+                                   "depth did not converge (a band of Re Phi < 0 narrower than the frequency grid)")
         return w[ok], b[ok], k[ok].astype(np.int64), s_rep[ok]
 
     def envelope(self, rpm: np.ndarray):
