@@ -82,7 +82,7 @@ def test_envelope_matches_the_exact_single_delay_boundary(rpm):
     assert err.max() < 0.01, err.max()
 
 
-def test_one_mode_along_y_never_chatters(tmp_path):
+def test_one_mode_along_y_never_chatters():
     r = zoa_stability(one_mode(along=(0.0, 1.0)), PROCESS, (300.0, 1600.0), points=50)
     assert r.min_depth_mm is None and r.min_depth_rpm is None
     assert np.all(np.isinf(r.depth_mm)) and r.lobes == ()

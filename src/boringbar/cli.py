@@ -492,11 +492,12 @@ def _cmd_stability(args: argparse.Namespace) -> int:
         print(f"minimum stable depth of cut {result.min_depth_mm:.4g} mm at {result.min_depth_rpm:.1f} rpm{chatter}")
     step = max(1, result.rpm.size // 12)
     picks = sorted(set(range(0, result.rpm.size, step)) | {result.rpm.size - 1})
-    rows = [(f"{result.rpm[i]:.1f}", "none" if not np.isfinite(result.depth_mm[i]) else f"{result.depth_mm[i]:.4g}",
-             "" if not np.isfinite(result.chatter_hz[i]) else f"{result.chatter_hz[i]:.1f}",
-             "" if result.lobe_index[i] < 0 else str(result.lobe_index[i])) for i in picks]
-    print(format_table(("speed [rpm]", "critical depth [mm]", "chatter [Hz]", "lobe"), rows,
-                       title=f"envelope ({len(picks)} of {result.rpm.size} speeds)"))
+    heads = ("speed [rpm]", "critical depth [mm]") + (("chatter [Hz]", "lobe") if args.method == "zoa" else ())
+    rows = [(f"{result.rpm[i]:.1f}", "none" if not np.isfinite(result.depth_mm[i]) else f"{result.depth_mm[i]:.4g}")
+            + (("" if not np.isfinite(result.chatter_hz[i]) else f"{result.chatter_hz[i]:.1f}",
+                "" if result.lobe_index[i] < 0 else str(result.lobe_index[i])) if args.method == "zoa" else ())
+            for i in picks]
+    print(format_table(heads, rows, title=f"envelope ({len(picks)} of {result.rpm.size} speeds)"))
     if args.plot:
         print(f"wrote {args.plot}")
     return 0

@@ -19,14 +19,14 @@ def plot_lobes(result: StabilityResult, path: str | Path, *, title: str = "") ->
     axes = fig.subplots(2, 1, sharex=True, height_ratios=(2.2, 1)) if chatter else [fig.subplots()]
     top = axes[0]
     for k, lobe in enumerate(result.lobes):
-        top.plot(lobe.rpm, lobe.depth_mm, lw=0.7, color=f"C{k % 10}", alpha=0.8)
+        top.plot(lobe.rpm, lobe.depth_mm, lw=0.8, color=f"C{k % 10}", zorder=3)
         if chatter:
             axes[1].plot(lobe.rpm, lobe.chatter_hz, lw=0.6, color=f"C{k % 10}", alpha=0.5)
     label = "stability limit (SDM)" if result.method == "sdm" else "stability limit (envelope)"
-    top.plot(result.rpm, result.depth_mm, color="k", lw=2.2, label=label)
+    top.plot(result.rpm, result.depth_mm, color="k", lw=3.0, alpha=0.45, label=label, zorder=2)
     finite = np.isfinite(result.depth_mm)
     if result.min_depth_mm is not None:
-        top.plot([result.min_depth_rpm], [result.min_depth_mm], "v", color="crimson", ms=9,
+        top.plot([result.min_depth_rpm], [result.min_depth_mm], "v", color="crimson", ms=9, zorder=4,
                  label=f"minimum {result.min_depth_mm:.3g} mm at {result.min_depth_rpm:.0f} rpm")
         ceiling = min(4.0 * result.min_depth_mm, 1.15 * float(np.max(result.depth_mm[finite])))
         top.set_ylim(0.0, max(ceiling, 1.5 * result.min_depth_mm))
