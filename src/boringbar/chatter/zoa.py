@@ -28,9 +28,12 @@ exactly, at w^2 = w_n^2 (1 + 2 zeta), so min a_p = sin(kappa) 2 k zeta (1 + zeta
 
 Envelope at a speed n (tau = 60/n): the depths of all w with R < 0 that satisfy the phase
 condition, w tau - eps(w) = 2 pi k for some integer k >= 0; the smallest is the critical
-depth, its w the chatter frequency, its k the lobe.  The crossings are bracketed on a
-frequency grid fine around each mode (steps of a fraction of zeta_r w_r) and polished by
-Newton on the exact Phi.  Every lobe counts for the envelope (low speeds need lobes above
+depth, its w the chatter frequency, its k the lobe.  Chatter frequencies are sought from
+0.1 f_min to 2 f_max of the modes.  The crossings are bracketed on a frequency grid fine
+around each mode (steps of a twentieth of zeta_r f_r near f_r) with the band edges
+(Re Phi = 0, where eps -> 0 or 2 pi and b -> inf) added, and polished by Newton (bisection
+where Newton does not settle) on the exact Phi; a crossing that does not converge raises
+ConvergenceError rather than being dropped.  Every lobe counts for the envelope (low speeds need lobes above
 the number listed); the listed lobes are those with k below the number asked that reach the
 speed range.
 
