@@ -8,8 +8,9 @@ steel process (:data:`boringbar.chatter.STEEL_BORING`).
    Python, linear interpolation only): ratio loop / vectorised.
 2. Semi-discretisation: 100 speeds over 6000-12000 rpm (20 steps per period of the faster
    mode: 2R + m up to 115 states), bar < 10 s; the compiled monodromy against the dense step
-   matrix raised to the m-th power (numpy matrix_power) at the slowest speed: ratio dense /
-   kernel; and SDM against ZOA at ZOA's minimum (bar 2 %).
+   matrix raised to the m-th power (numpy matrix_power, one BLAS thread like the SDM) at the
+   slowest speed: ratio dense / kernel (printed; the eigenvalues of the monodromy, the same
+   for both, dominate the SDM's time); and SDM against ZOA at ZOA's minimum (bar 2 %).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import math
 import time
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from _timing import best_times, check, run
 
@@ -85,8 +87,9 @@ def main() -> None:
     g[:n, n + m - 2] += w1
     g[n + 1:, n:n + m - 1] = np.eye(m - 1)
     monodromy(p, w0, w1, model.c, m)                                          # compile
-    t_dense, t_kernel = best_times(lambda: np.linalg.matrix_power(g, m), lambda: monodromy(p, w0, w1, model.c, m),
-                                   repeats=5)
+    with threadpool_limits(1, "blas"):      # as the SDM runs it: one thread (two contend on 2 cores)
+        t_dense, t_kernel = best_times(lambda: np.linalg.matrix_power(g, m),
+                                       lambda: monodromy(p, w0, w1, model.c, m), repeats=5)
     t0 = time.perf_counter()
     s = sdm_stability(modes, process, rpm, points=100)
     t_sdm = time.perf_counter() - t0
