@@ -45,6 +45,12 @@ def test_quick_demo_json_contract_and_acceptance_bars(quick_demo):
     # the report's findings: mode 1 rises with torque and falls with level
     f = {(m["torque_nm"], m["level"]): m["modes"][0]["identified"]["frequency_hz"] for m in data["measurements"]}
     assert f[(30.0, 1)] > f[(10.0, 1)] and f[(10.0, 4)] < f[(10.0, 1)] and f[(30.0, 4)] < f[(30.0, 1)]
+    depth = data["critical_depth"]
+    assert [r["setup"] for r in depth["setups"]] == [1, 2, 3, 4, 5, 6]
+    assert {(r["torque_nm"], r["level"]) for r in depth["setup_1"]} == cells
+    for r in depth["setup_1"]:   # identified modes give their truth's answer (the check's bar: 5 %)
+        assert 0 < r["min_depth_mm"] < 5 and abs(r["identified_mm"] / r["truth_mm"] - 1) < 0.05
+    assert set(depth["levels"]) == {"1", "4"}
     names = {c["check"] for c in data["checks"] if c["passed"]}
     assert {"hydraulic tones show in the coherence", "hydraulic tones show in the FRFs"} <= names
 
@@ -65,7 +71,8 @@ def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
 def test_report_is_self_contained(quick_demo):
     out, _, _ = quick_demo
     text = (out / "report.html").read_text()
-    assert text.count("data:image/png;base64,") == 9
+    assert text.count("data:image/png;base64,") == 11
+    assert "How deep can it cut?" in text and "Minimum stable depth of cut against torque and level" in text
     assert "src=\"http" not in text and "href=" not in text
 
 
@@ -86,7 +93,8 @@ def test_report_renders_in_headless_chromium(quick_demo, tmp_path):
             "--enable-logging=stderr", "--v=0"]
     dom = subprocess.run(base + ["--dump-dom", url], capture_output=True, text=True, timeout=120)
     assert dom.returncode == 0, dom.stderr[-2000:]
-    assert 'data-figures="9"' in dom.stdout          # every embedded figure decoded
+    assert 'data-figures="11"' in dom.stdout          # every embedded figure decoded
+    assert "How deep can it cut?" in dom.stdout and "min depth [mm]" in dom.stdout   # the engineer's answer
     assert "Uncaught" not in dom.stderr and "CONSOLE" not in dom.stderr, dom.stderr[-2000:]   # no script errors
     shot = tmp_path / "report.png"
     run = subprocess.run(base + ["--window-size=1200,2400", f"--screenshot={shot}", url], capture_output=True,

@@ -590,7 +590,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(demo.as_dict(), indent=1))
         return 0 if all(ok for _, ok, _ in demo.checks) else 1
-    for name in ("3.2", "3.3", "3.7", "analytical"):
+    for name in ("3.2", "3.3", "3.7", "analytical", "critical_depth", "critical_depth_setups"):
         print(demo.tables[name])
         print()
     print(format_table(["check", "passed", "evidence"], [[c, "yes" if ok else "NO", e] for c, ok, e in demo.checks]))

@@ -21,6 +21,7 @@ from ..report.html import HtmlReport
 from ..report.text import format_table
 from ..rig.acquisition import Acquisition
 from ..rig.layout import ACCELEROMETER_STATIONS, DRIVING_NODE, DRIVING_Z
+from . import cutting
 from .config import Campaign
 from .execute import run_campaign
 from .run import Identification, MeasurementResult, Point, tidy_rows
@@ -29,7 +30,7 @@ BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipelin
 ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
 TONES_HZ = (591.0, 600.0)
 FIGURES = ("frf_per_torque", "frf_per_level", "stability", "coherence", "coherence_tones", "mac", "mode_shapes",
-           "trends", "trends_level")
+           "trends", "trends_level", "critical_depth", "lobes_levels")
 
 
 def demo_campaign(*, quick: bool = False, seed: int = 1) -> Campaign:
@@ -47,10 +48,12 @@ class DemoResult:
     checks: list[tuple[str, bool, str]]
     tables: dict[str, str]
     report: Path | None
+    critical_depth: dict
 
     def as_dict(self) -> dict:
         return {"measurements": [r.as_dict() for r in self.results],
-                "checks": [{"check": c, "passed": ok, "evidence": e} for c, ok, e in self.checks]}
+                "checks": [{"check": c, "passed": ok, "evidence": e} for c, ok, e in self.checks],
+                "critical_depth": self.critical_depth}
 
 
 @dataclass(frozen=True)
@@ -267,9 +270,11 @@ def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = Fals
     rows = tidy_rows(results)
     measured = report_tables(rows)
     models = analytical_frequencies()
-    found = checks(results, rows, models)
+    depths = CriticalDepths.of(results)
+    found = checks(results, rows, models) + [depths.check()]
     analytical = analytical_rows(results, models)
     tables = {name: t.text() for name, t in measured.items()}
+    tables.update(depths.tables())
     tables["analytical"] = format_table(ANALYTICAL_HEADERS, analytical,
                                         title="Analytical Euler-Bernoulli models beside the twin (Table 3.10, §4)")
     (out / "figures").mkdir(exist_ok=True)
@@ -293,8 +298,88 @@ def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = Fals
                              "1.31-1.46 %.", note=True)
     report.heading("Analytical models (Table 3.10, §4)")
     report.table(ANALYTICAL_HEADERS, analytical)
+    depths.render(report, out / "figures")
     report.heading("Figures")
     for png, caption in figs:
         report.figure(png, caption)
     path = report.write(out / "report.html", overwrite=True)    # listed in the run's manifest
-    return DemoResult(results, rows, found, tables, path)
+    return DemoResult(results, rows, found, tables, path, depths.as_dict())
+
+
+IDENTIFIED_DEPTH_BAR_PCT = 5.0   # identified fundamentals' minimum depth against their truth's
+
+
+@dataclass(frozen=True)
+class CriticalDepths:
+    """The engineer's answer: minimum stable depth against torque, level and setup."""
+
+    process: cutting.CuttingProcess
+    rpm: tuple[float, float]
+    by_torque: list[cutting.DepthRow]
+    by_setup: list[cutting.DepthRow]
+    lobes_torque: float
+    lobes: dict
+
+    @classmethod
+    def of(cls, results: list[MeasurementResult]) -> "CriticalDepths":
+        process, rpm = cutting.STEEL_BORING, cutting.STEEL_BORING_RPM
+        t_low = min(r.point.torque_nm for r in results)
+        return cls(process, rpm, cutting.setup_1_depths(results, process=process, rpm=rpm),
+                   cutting.setups_depths(process=process, rpm=rpm), t_low,
+                   cutting.level_lobes(t_low, process=process, rpm=rpm))
+
+    def check(self) -> tuple[str, bool, str]:
+        errors = [abs(r.identification_error_pct) for r in self.by_torque if np.isfinite(r.identified_mm)]
+        worst = max(errors) if errors else np.nan
+        return (f"identified modes give their truth's minimum depth within {IDENTIFIED_DEPTH_BAR_PCT:g} %",
+                bool(errors) and worst <= IDENTIFIED_DEPTH_BAR_PCT, f"worst {worst:.2f} % over {len(errors)} measurements")
+
+    def tables(self) -> dict[str, str]:
+        return {"critical_depth": format_table(cutting.DEPTH_HEADERS, cutting.depth_table(self.by_torque),
+                                               title="Minimum stable depth of cut, setup 1"),
+                "critical_depth_setups": format_table(cutting.SETUP_HEADERS, cutting.setup_table(self.by_setup),
+                                                      title="Minimum stable depth of cut, Table 3.10's setups")}
+
+    def as_dict(self) -> dict:
+        def row(r):
+            return {"setup": r.setup, "torque_nm": r.torque_nm, "level": r.level,
+                    "min_depth_mm": r.twin.min_depth_mm, "min_depth_rpm": r.twin.min_depth_rpm,
+                    "chatter_hz": r.twin.min_chatter_hz,
+                    "identified_mm": None if not np.isfinite(r.identified_mm) else r.identified_mm,
+                    "truth_mm": None if not np.isfinite(r.truth_mm) else r.truth_mm}
+
+        return {"process": self.process.as_dict(), "rpm": list(self.rpm), "setup_1": [row(r) for r in self.by_torque],
+                "setups": [row(r) for r in self.by_setup], "lobes_torque_nm": self.lobes_torque,
+                "levels": {str(lv): {"min_depth_mm": res.min_depth_mm, "min_depth_rpm": res.min_depth_rpm}
+                           for lv, res in self.lobes.items()}}
+
+    def render(self, report: HtmlReport, figures: Path) -> None:
+        p = self.process
+        report.heading("How deep can it cut? Chatter stability of the boring operation")
+        report.paragraph(f"Boring a carbon steel (Kt = {p.kt:.2g} N/m², Kr = {p.kr:.2g} N/m², lead angle "
+                         f"{p.lead_angle_deg:g}°; coefficients of the order Altintas gives for steels, see "
+                         f"boringbar.chatter.process) at {self.rpm[0]:g}-{self.rpm[1]:g} rpm, the tool at the bar's "
+                         f"tip (node {cutting.TOOL_NODE}): the smallest depth of cut a_p that chatters anywhere in the "
+                         "speed range, from the zero-order stability lobes of the tool point's modes. Below it every "
+                         "speed cuts stably.")
+        report.table(cutting.DEPTH_HEADERS, cutting.depth_table(self.by_torque),
+                     flagged=[[False] * 7 + [bool(np.isfinite(r.identified_mm)
+                                                  and abs(r.identification_error_pct) > IDENTIFIED_DEPTH_BAR_PCT)]
+                              for r in self.by_torque])
+        report.paragraph("The twin's columns use its best linear modes at that level (statistical linearisation, "
+                         "with the second bending pair); 'identified' uses the two fundamentals this campaign "
+                         "identified from the measurement, 'its truth' the twin's best linear fundamentals from the "
+                         "same records.", note=True)
+        report.table(cutting.SETUP_HEADERS, cutting.setup_table(self.by_setup))
+        labels = [f"{r.setup}\n{cutting.SETUPS[r.setup].bar_name}\n{cutting.SETUPS[r.setup].screws}"
+                  for r in self.by_setup]
+        report.figure(plots.plot_critical_depth(self.by_torque, self.by_setup, labels, figures / "critical_depth.png",
+                                                title="Minimum stable depth of cut"),
+                      "Minimum stable depth of cut against torque and level (setup 1) and across the six setups.")
+        text = ", ".join(f"level {lv}: {r.min_depth_mm:.4f} mm at {r.min_depth_rpm:.0f} rpm"
+                         if r.min_depth_mm is not None else f"level {lv}: no chatter" for lv, r in self.lobes.items())
+        levels = list(self.lobes)
+        report.figure(plots.plot_level_lobes(self.lobes, figures / "lobes_levels.png",
+                                             title=f"Setup 1, {self.lobes_torque:g} N m: the softening joint moves "
+                                                   "the lobes"),
+                      f"Stability envelopes at levels {levels[0]} and {levels[-1]} ({self.lobes_torque:g} N m): {text}.")

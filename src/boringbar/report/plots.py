@@ -335,3 +335,68 @@ def plot_trends(rows: Sequence[dict], path: str | Path, *, title: str = "", alon
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)
+
+
+def plot_critical_depth(torque_rows: Sequence, setup_rows: Sequence, labels: Sequence[str], path: str | Path, *,
+                        title: str = "") -> Path:
+    """Minimum stable depth of cut (mm): setup 1 against torque, one line per level, with the
+    identified measurements' answers as markers (left); per setup, ``labels`` naming them (right).
+
+    Rows are :class:`~boringbar.campaign.cutting.DepthRow`; no chatter plots at the top."""
+    fig, (left, right) = _subplots(1, 2, figsize=(11, 4.2), gridspec_kw={"width_ratios": [1.5, 1]})
+
+    def depth(r):
+        return np.nan if r.twin.min_depth_mm is None else r.twin.min_depth_mm
+
+    for k, level in enumerate(sorted({r.level for r in torque_rows})):
+        sel = sorted((r for r in torque_rows if r.level == level), key=lambda r: r.torque_nm)
+        t = [r.torque_nm for r in sel]
+        line, = left.plot(t, [depth(r) for r in sel], "o-", ms=4, lw=1.3, label=f"level {level}: twin")
+        left.plot(t, [r.identified_mm for r in sel], "x", ms=8, color=line.get_color(),
+                  label="x: from the identified modes" if k == 0 else None)
+    left.set_xlabel("screw torque [N m]")
+    left.set_ylabel("minimum stable depth of cut [mm]")
+    left.set_title("setup 1 against torque and level")
+    left.grid(True, alpha=0.4)
+    left.legend(fontsize=8)
+    values = [depth(r) for r in setup_rows]
+    bars = right.bar(range(len(values)), np.nan_to_num(values, nan=0.0), color="C0", alpha=0.8)
+    for bar, v in zip(bars, values):
+        right.text(bar.get_x() + bar.get_width() / 2, bar.get_height(), "no chatter" if np.isnan(v) else f"{v:.3f}",
+                   ha="center", va="bottom", fontsize=8)
+    right.set_xticks(range(len(values)), labels, fontsize=7)
+    right.set_ylabel("minimum stable depth of cut [mm]")
+    torque, level = setup_rows[0].torque_nm, setup_rows[0].level
+    right.set_title(f"six setups, {torque:g} N m, level {level}")
+    right.grid(True, axis="y", alpha=0.4)
+    if title:
+        fig.suptitle(title)
+    return save_figure(fig, path)
+
+
+def plot_level_lobes(results: dict, path: str | Path, *, title: str = "") -> Path:
+    """Stability envelopes (depth mm against rpm) of one clamping at several excitation levels,
+    ``results`` mapping level -> StabilityResult, with each minimum marked; beneath, the
+    chatter frequency on each envelope."""
+    fig, (top, low) = _subplots(2, 1, figsize=(8.0, 6.0), sharex=True, gridspec_kw={"height_ratios": (2.2, 1)})
+    for level, res in results.items():
+        line, = top.plot(res.rpm, res.depth_mm, lw=1.4, label=f"level {level}")
+        if res.min_depth_mm is not None:
+            top.plot([res.min_depth_rpm], [res.min_depth_mm], "v", ms=9, color=line.get_color(),
+                     label=f"level {level}: minimum {res.min_depth_mm:.4f} mm at {res.min_depth_rpm:.0f} rpm")
+        low.plot(res.rpm, res.chatter_hz, ".", ms=2.5, color=line.get_color())
+    minima = [r.min_depth_mm for r in results.values() if r.min_depth_mm is not None]
+    if minima:   # zoomed on the minima, where the levels differ
+        finite = np.concatenate([r.depth_mm[np.isfinite(r.depth_mm)] for r in results.values()])
+        top.set_ylim(0.95 * min(minima), min(1.6 * max(minima), 1.05 * float(finite.max())))
+    top.set_ylabel("critical depth of cut a_p [mm]")
+    top.grid(True, alpha=0.4)
+    top.legend(fontsize=8, loc="upper left")
+    if title:
+        top.set_title(title)
+    low.set_ylabel("chatter frequency [Hz]")
+    low.set_xlabel("spindle speed [rpm]")
+    low.grid(True, alpha=0.4)
+    first = next(iter(results.values()))
+    top.set_xlim(first.rpm[0], first.rpm[-1])
+    return save_figure(fig, path)
