@@ -357,8 +357,8 @@ class CriticalDepths:
         p = self.process
         report.heading("How deep can it cut? Chatter stability of the boring operation")
         report.paragraph(f"Boring a carbon steel (Kt = {p.kt:.2g} N/m², Kr = {p.kr:.2g} N/m², lead angle "
-                         f"{p.lead_angle_deg:g}°; coefficients of the order Altintas gives for steels, see "
-                         f"boringbar.chatter.process) at {self.rpm[0]:g}-{self.rpm[1]:g} rpm, the tool at the bar's "
+                         f"{p.lead_angle_deg:g}°; round figures of the order of a plain carbon steel's, "
+                         f"boringbar.chatter.process says why) at {self.rpm[0]:g}-{self.rpm[1]:g} rpm, the tool at the bar's "
                          f"tip (node {cutting.TOOL_NODE}): the smallest depth of cut a_p that chatters anywhere in the "
                          "speed range, from the zero-order stability lobes of the tool point's modes. Below it every "
                          "speed cuts stably.")

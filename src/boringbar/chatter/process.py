@@ -98,11 +98,15 @@ class CuttingProcess:
 
 # The demo's default process: boring a medium-carbon steel.
 #
-# Kt = 2.0e9 N/m^2 and Kr = 0.8e9 N/m^2 (Kr / Kt = 0.4) are the mechanistic turning
-# coefficients of a plain carbon steel (AISI 1045 / C45) at the order given for steels in
-# Y. Altintas, Manufacturing Automation, 2nd ed., Cambridge University Press (2012), ch. 2
-# and 3 (specific cutting pressures of 1.5-2.5 kN/mm^2 for steels; the feed force a third
-# to a half of the cutting force).  kappa = 45 degrees: a 45 degree holder (the report's
+# Kt = 2.0e9 N/m^2 and Kr = 0.8e9 N/m^2 (Kr / Kt = 0.4) stand for a plain carbon steel
+# (AISI 1045 / C45): a specific cutting force of 2 kN/mm^2, inside the 1.5-3 kN/mm^2 that
+# tool makers' cutting data give C45 at the thin chips of finish boring, and a feed force
+# 0.4 of the cutting force, typical of positive inserts.  They are round figures of the
+# right order, not a measurement: the mechanistic model behind them is that of Y. Altintas,
+# Manufacturing Automation, 2nd ed., Cambridge University Press (2012), ch. 2-3, where the
+# coefficients are identified from cutting tests; a user with such tests passes --kt and
+# --kr.  Scaling Kt and Kr together scales every depth inversely (b_lim = -1 / (2 Re Phi))
+# and keeps the ranking of the clampings; their ratio moves the ranking through the Kt G_xy term.  kappa = 45 degrees: a 45 degree holder (the report's
 # PDUNR holder has 93 degrees and cuts mostly on its nose radius at small depths, which this
 # straight-edge model does not describe).  Speeds 300-1600 rpm: carbide on steel at
 # 150-250 m/min in bores of 50-160 mm, those a 40 mm bar (S40T, 300 mm long) is made for.
