@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.special import factorial2
 
 from ..errors import InputError
 from ..modal.poles import SdofParameters, mck_from_pole, pole, synthesize
@@ -63,6 +64,20 @@ class Nonlinearity:
         for i, c in enumerate(self.coefficients):
             out += c * (x * np.abs(x) if i == 2 else x**i)
         return out
+
+    def mean_derivative(self, sigma: float) -> float:
+        """E[g'(x)] for x ~ N(0, sigma^2), N/m (sigma in m), in closed form: c_1, the signed
+        square's 2 c_2 E|x| = 2 c_2 sigma sqrt(2/pi), and for odd i >= 3 i c_i (i-2)!! sigma^(i-1)
+        (even powers i >= 4 have an odd derivative: mean 0)."""
+        total = 0.0
+        for i, c in enumerate(self.coefficients):
+            if i == 1:
+                total += c
+            elif i == 2:
+                total += 2.0 * c * sigma * np.sqrt(2.0 / np.pi)
+            elif i >= 3 and i % 2 == 1:
+                total += i * c * float(factorial2(i - 2)) * sigma ** (i - 1)
+        return float(total)
 
 
 SATURATING = 4   # the compiled kernels' kind for SaturatingSoftening
@@ -118,6 +133,14 @@ class SaturatingSoftening:
 
     def derivative(self, x: np.ndarray) -> np.ndarray:
         return self.k_loss * np.tanh(np.asarray(x, dtype=float) / self.x_sat) ** 2
+
+    def mean_derivative(self, sigma: float) -> float:
+        """E[g'(x)] for x ~ N(0, sigma^2), N/m: trapezoid over +-10 sigma with steps fine enough
+        for the dip of tanh^2 at 0 (1e-12 relative for sigma / x_sat from 0.01 to 100)."""
+        h = min(sigma, self.x_sat) / 8.0
+        eta = np.arange(0.0, 10.0 * sigma + h, h)
+        w = np.exp(-0.5 * (eta / sigma) ** 2) * self.derivative(eta)
+        return float(2.0 * h * (w.sum() - 0.5 * w[0] - 0.5 * w[-1]) / (sigma * np.sqrt(2 * np.pi)))
 
 
 @dataclass(frozen=True)

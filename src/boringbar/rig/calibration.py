@@ -19,11 +19,12 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
-from scipy.optimize import brentq, least_squares, nnls
+from scipy.optimize import least_squares, nnls
 
 from .. import reference
 from ..errors import InputError
 from ..modal.shapes import angle_difference
+from ..nonlinear.linearisation import equivalent_stiffness
 from .acquisition import Acquisition
 from .clamp import ClampModel
 from .twin import FUNDAMENTALS, ModalModel, modal_model
@@ -40,40 +41,20 @@ def report_values(*, level_index: int = 0):
     return torques, f, d, a
 
 
-def _mean_loss(law, sigma: float) -> float:
-    """E[g'(eta)] for eta ~ N(0, sigma^2): trapezoid over +-10 sigma with steps fine enough
-    for the dip of tanh^2 at 0 (1e-12 relative for sigma / x_sat from 0.01 to 100)."""
-    h = min(sigma, law.x_sat) / 8.0
-    eta = np.arange(0.0, 10.0 * sigma + h, h)
-    w = np.exp(-0.5 * (eta / sigma) ** 2) * law.derivative(eta)
-    return float(2.0 * h * (w.sum() - 0.5 * w[0] - 0.5 * w[-1]) / (sigma * np.sqrt(2 * np.pi)))
-
-
 def equivalent_frequencies(model: ModalModel, acquisition: Acquisition, level: float) -> np.ndarray:
-    """Fundamentals' frequencies (Hz) at ``level`` by Gaussian statistical linearisation:
-    k_eq = k - E[g'(eta)] for eta ~ N(0, sigma^2), sigma^2 = G_p / (4 c k_eq) (a unit-mass mode
-    under a white modal force of one-sided PSD G_p, N^2/Hz), solved for k_eq by bracketing
-    on [k - k_loss, k].  For the pure cubic E[g'] = 3 kc sigma^2."""
+    """Fundamentals' frequencies (Hz) at ``level`` by Gaussian statistical linearisation
+    (:func:`~boringbar.nonlinear.linearisation.equivalent_stiffness`): k_eq = k - E[g'(eta)] for
+    eta ~ N(0, sigma^2), sigma^2 = G_p / (4 c k_eq), a unit-mass mode under a white modal force
+    of one-sided PSD G_p (N^2/Hz, the burst-averaged :meth:`Acquisition.force_psd`)."""
     out = []
     for r in range(FUNDAMENTALS):
         w = 2 * np.pi * model.frequencies_hz[r]
-        k, c = w * w, 2 * model.damping_ratios[r] * w
         g = acquisition.force_psd(level) * float(np.sum(model.reference_shapes[:, r] ** 2))
-        law = model.restoring(r)
-        if law.k_loss == 0.0 or g == 0.0:
-            out.append(model.frequencies_hz[r])
-            continue
-        if c <= 0.0:
-            raise InputError(f"mode {r + 1}: statistical linearisation needs damping > 0")
-
-        def mismatch(k_eq):
-            return k_eq - k + _mean_loss(law, np.sqrt(g / (4 * c * k_eq)))
-
-        low = k - law.k_loss
-        at_low, at_k = mismatch(low), mismatch(k)
-        if not (np.isfinite(at_low) and np.isfinite(at_k)):
-            raise InputError(f"mode {r + 1}: statistical linearisation failed (non-finite loss)")
-        k_eq = low if at_low >= 0 else (k if at_k <= 0 else brentq(mismatch, low, k, xtol=1e-12 * k))
+        try:
+            k_eq = equivalent_stiffness(model.restoring(r), stiffness=w * w, damping=2 * model.damping_ratios[r] * w,
+                                        psd=g)
+        except InputError as exc:
+            raise InputError(f"mode {r + 1}: {exc}") from None
         out.append(np.sqrt(k_eq) / (2 * np.pi))
     return np.array(out)
 
