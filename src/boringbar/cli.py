@@ -344,6 +344,78 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- nonlinear-fit
+def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
+    from .nonlinear.fit import UNITS, confirm, fit_sweep
+
+    table_options = {"--mass": args.mass, "--damping": args.damping, "--stiffness": args.stiffness,
+                     "--reading": args.reading, "--fs": args.fs, "--samples": args.samples}
+    if Path(args.input).is_dir():
+        from .campaign.config import load_campaign
+        from .campaign.sweep import campaign_sweep
+
+        given = [name for name, value in table_options.items() if value is not None]
+        if given:
+            raise InputError(f"{', '.join(given)} describe a table's system and force; a campaign's are the twin's")
+        campaign = load_campaign(args.campaign) if args.campaign else None
+        try:
+            sweep = campaign_sweep(args.input, campaign=campaign, setup=args.setup, torque=args.torque, mode=args.mode)
+        except InputError as exc:
+            hint = " (--campaign FILE.toml)" if "campaign file" in str(exc) else (
+                " (--setup, --torque)" if "name one setup" in str(exc) else "")
+            raise InputError(f"{exc}{hint}") from None
+    else:
+        from .modal.poles import SdofParameters
+        from .nonlinear.sweeps import table_sweep
+
+        if args.campaign or args.setup is not None or args.torque is not None:
+            raise InputError("--campaign, --setup and --torque select a campaign directory's sweep; "
+                             f"{args.input} is a table")
+        system = None
+        if args.mass is not None or args.damping is not None or args.stiffness is not None:
+            if None in (args.mass, args.damping, args.stiffness):
+                raise InputError("give all of --mass, --damping and --stiffness, or none (the report's SDOF)")
+            system = SdofParameters(args.mass, args.damping, args.stiffness)
+        extra = {k: v for k, v in (("fs", args.fs), ("samples", args.samples)) if v is not None}
+        sweep = table_sweep(args.input, system=system, reading=args.reading or "std", **extra)
+    fit = fit_sweep(sweep)
+    if not args.no_confirm:
+        from dataclasses import replace
+
+        fit = replace(fit, confirmation=confirm(fit, averages=args.averages, seed=args.seed))
+    if args.json:
+        print(json.dumps(fit.as_dict(), indent=2))
+        return 0
+    s, chosen, sim = fit.sweep, fit.chosen, fit.confirmation
+    known = "" if s.stiffness is None else f", k = {s.stiffness:.5g} N/m ({float(s.frequency_of(s.stiffness)):.3f} Hz)"
+    print(f"{s.source}: levels as {s.level_name}; m = {s.mass:.5g} kg, c = {s.damping:.5g} N s/m{known}")
+    rows = [(name, f"{f.coefficient:.4g}", UNITS[name], f"{f.interval[0]:.4g} .. {f.interval[1]:.4g}",
+             f"{float(s.frequency_of(f.stiffness)):.3f}", f"{f.rms_hz:.3g}",
+             " ".join(f"{r:+.3f}" for r in f.residuals_hz)) for name, f in fit.fits.items()]
+    print(format_table(("law", "coefficient", "unit", "95 % CI", "f0 [Hz]", "rms [Hz]", "residuals [Hz]"), rows,
+                       title="both laws fitted (intercept f0 free), by Gaussian statistical linearisation"))
+    print(f"chosen: {fit.law}, k = {chosen.coefficient:.4g} {UNITS[fit.law]} (95 % CI {chosen.interval[0]:.4g} .. "
+          f"{chosen.interval[1]:.4g}); Akaike weight {fit.weight:.4f} (dAIC {fit.delta_aic:.1f}; choosing needs 0.95)")
+    heads = ["level", "f [Hz]", "law f [Hz]", "zeta [%]", "law zeta [%]"]
+    body = [[f"{lv:g}", f"{f:.3f}", f"{g:.3f}", f"{100 * z:.3f}", f"{100 * zp:.3f}"]
+            for lv, f, g, z, zp in zip(s.levels, s.frequencies_hz, chosen.fitted_hz, s.damping_ratios,
+                                       fit.damping_predicted)]
+    if sim is not None:
+        heads += ["simulated f [Hz]", "sim - f [Hz]", "simulated zeta [%]"]
+        for row, f, fsim, zsim in zip(body, s.frequencies_hz, sim.frequencies_hz, sim.damping_ratios):
+            row += [f"{fsim:.3f}", f"{fsim - f:+.3f}", f"{100 * zsim:.3f}"]
+    print(format_table(heads, body))
+    print(f"damping: {fit.damping_statement()}")
+    if sim is not None:
+        print(f"simulated: the fitted law by the filter method, {sim.averages} averages "
+              f"({sim.samples} samples per level, {sim.seconds:.1f} s)")
+    if s.truth:
+        t = s.truth
+        print(f"twin: {t['law']}; small-motion kc = {t['kc_small_motion']:.4g} N/m^3 (unit modal mass), "
+              f"sigma / x_sat {t['sigma_over_x_sat'][0]:.3f} .. {t['sigma_over_x_sat'][-1]:.3f}")
+    return 0
+
+
 # ---------------------------------------------------------------------------- rig
 def _cmd_rig(args: argparse.Namespace) -> int:
     from .modal.shapes import angle_difference
@@ -665,6 +737,31 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--force", action="store_true", help="replace existing plot files")
     sim.add_argument("--json", action="store_true")
     sim.set_defaults(func=_cmd_simulate)
+
+    nlf = sub.add_parser("nonlinear-fit", help="the nonlinear law (signed square or cubic) from a level sweep")
+    nlf.add_argument("input", metavar="INPUT",
+                     help="a campaign result directory, or a .csv/.toml table with columns level (N), frequency_hz, "
+                          "damping_pct")
+    nlf.add_argument("--campaign", metavar="FILE.toml", help="the campaign file the directory was run from "
+                                                               "(not needed for the demo's)")
+    nlf.add_argument("--setup", type=int, help="campaign: the setup of the sweep (if the directory holds several)")
+    nlf.add_argument("--torque", type=float, help="campaign: the torque in N m (if the directory holds several)")
+    nlf.add_argument("--mode", type=int, choices=(1, 2), default=1, help="campaign: the fundamental (default 1)")
+    nlf.add_argument("--mass", type=float, help="table: kg (with --damping and --stiffness; default the report's "
+                                                "SDOF of section 3.3)")
+    nlf.add_argument("--damping", type=float, help="table: N s/m")
+    nlf.add_argument("--stiffness", type=float, help="table: N/m")
+    nlf.add_argument("--reading", choices=("std", "peak"),
+                     help="table: a level is the Gaussian force's standard deviation (default) or its largest |f|")
+    nlf.add_argument("--fs", type=_frequency, help="table: the force's sampling rate in Hz (default 10000)")
+    nlf.add_argument("--samples", type=_positive_int,
+                     help="table, peak reading: samples per record (default the report's 8202240)")
+    nlf.add_argument("--no-confirm", action="store_true", help="skip the simulation of the fitted law")
+    nlf.add_argument("--averages", type=_positive_int, default=40,
+                     help="blocks of 20480 samples per level in the simulation (default 40)")
+    nlf.add_argument("--seed", type=_seed, default=1)
+    nlf.add_argument("--json", action="store_true")
+    nlf.set_defaults(func=_cmd_nonlinear_fit)
 
     rig = sub.add_parser("rig", help="the digital twin of the test rig")
     rig.add_argument("action", choices=("calibrate", "show", "setups", "measure"),

@@ -16,6 +16,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.stats import norm
 
 from ..errors import InputError
 from ..modal.poles import natural_frequency_hz
@@ -30,6 +31,13 @@ REPORT_LEVELS = (0.1, 0.2, 0.3, 0.4)   # N
 REPORT_KS = 8e12                        # N/m^2, signed square
 REPORT_KC = 4e19                        # N/m^3, cubic
 READINGS = ("std", "peak")
+REPORT_POLE = (555.675, 0.00966, -1.001e-4j)   # the report's SDOF: Hz, damping ratio, receptance residue
+REPORT_SAMPLES = 20480 + 799 * 10240           # one level's record: Table 2.7's 800 blocks, 50 % overlap
+
+
+def report_system() -> ModalSystem:
+    """The report's SDOF system of section 3.3 (m = 1.431 kg, c = 96.51 N s/m, k = 17.44 MN/m)."""
+    return ModalSystem.from_pole(*REPORT_POLE)
 
 
 @dataclass(frozen=True)
@@ -65,6 +73,21 @@ def gaussian_force(n: int, level: float, reading: str, seed: int) -> np.ndarray:
         raise InputError(f"level reading must be one of {READINGS}, got {reading!r}")
     f = np.random.default_rng(seed).standard_normal(n)
     return f * level if reading == "std" else f * (level / np.max(np.abs(f)))
+
+
+def force_std(level: float, reading: str, samples: int) -> float:
+    """Standard deviation (N) of :func:`gaussian_force`'s record of ``samples`` at ``level``:
+    the level itself ("std"), or the level over the median of the largest |z| of that many
+    standard normal samples ("peak": 5.36 for the report's 8.2 M samples; the largest |z| of
+    six such records, seeds 0-5, ranged from 5.25 to 6.06)."""
+    if reading not in READINGS:
+        raise InputError(f"level reading must be one of {READINGS}, got {reading!r}")
+    if reading == "std":
+        return float(level)
+    if int(samples) != samples or samples < 1:
+        raise InputError(f"a peak reading needs the record's length in samples (>= 1), got {samples!r}")
+    # P(max |z| <= q) = (2 Phi(q) - 1)^n = 1/2
+    return float(level / norm.isf(-0.5 * np.expm1(-np.log(2.0) / samples)))
 
 
 def level_sweep(system: ModalSystem, nonlinearity: Nonlinearity, *, levels=REPORT_LEVELS, method: str = "filter",

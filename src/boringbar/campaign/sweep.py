@@ -1,0 +1,95 @@
+"""A level sweep of one twin mode from a campaign's result directory.
+
+The directory's stored measurements (checked whole, :func:`~boringbar.campaign.store.complete`)
+at one setup and torque give the identified frequency and damping of fundamental ``mode``
+against level.  Its modal scaling is the twin's: unit modal mass, the linear mode's
+frequency and damping, and the modal force's PSD at each level, (level x level_rms)^2 over
+the burst band during the burst (the response follows the burst-on level: a burst lasts
+1.8 s, the mode's decay time 35 ms), summed over the uncorrelated shakers with the mode's
+reference shapes, times the linear hold's sinc^4(f / fs).  The directory does not record
+its excitation, so the campaign it was run from must be known: given, or the demo's, each
+matched by the fingerprint the directory holds.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..nonlinear.fit import Drive, LevelSweep
+from ..nonlinear.linearisation import equivalent_stiffness, linear_hold_gain, response_std
+from ..rig.setups import SETUPS
+from ..rig.twin import FUNDAMENTALS, modal_model
+from . import store
+from .config import Campaign
+from .execute import fingerprint
+
+
+def _campaign_of(directory: Path, manifest: store.Manifest, campaign: Campaign | None) -> Campaign:
+    if campaign is not None:
+        if fingerprint(campaign) != manifest.fingerprint:
+            raise InputError(f"{directory}: its results come from another campaign than {campaign.name!r} "
+                             f"(fingerprint {manifest.fingerprint}, not {fingerprint(campaign)})")
+        return campaign
+    from .demo import demo_campaign
+
+    for quick in (False, True):
+        demo = demo_campaign(quick=quick)
+        if fingerprint(demo) == manifest.fingerprint:
+            return demo
+    raise InputError(f"{directory}: campaign {manifest.campaign!r} is not the demo's, and its results do not record "
+                     "the force that drove them: give the campaign file it was run from")
+
+
+def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, setup: int | None = None,
+                   torque: float | None = None, mode: int = 1) -> LevelSweep:
+    """The level sweep of fundamental ``mode`` (1 or 2) at ``setup`` and ``torque`` (N m;
+    both may be omitted when the directory holds one) from the twin measurements in ``directory``."""
+    directory = Path(directory)
+    manifest = store.read_manifest(directory) if directory.is_dir() else None
+    if manifest is None:
+        raise InputError(f"{directory}: not a campaign result directory (no {store.MANIFEST})")
+    if mode not in range(1, FUNDAMENTALS + 1):
+        raise InputError(f"mode must be 1..{FUNDAMENTALS} (a fundamental), got {mode!r}")
+    acq = _campaign_of(directory, manifest, campaign).acquisition
+    records = [r["measurement"] for r in store.complete(directory, manifest)]
+    groups = sorted({(m["setup"], m["torque_nm"]) for m in records
+                     if (setup is None or m["setup"] == setup) and (torque is None or m["torque_nm"] == torque)})
+    if len(groups) != 1:
+        have = ", ".join(f"setup {s} at {t:g} N m" for s, t in sorted({(m["setup"], m["torque_nm"]) for m in records}))
+        what = "no measurements" if not groups else f"{len(groups)} sweeps"
+        raise InputError(f"{directory}: {what} match setup {setup or 'any'}, torque {torque or 'any'} "
+                         f"(the directory holds {have}); name one setup and torque")
+    s, t = groups[0]
+    chosen = sorted((m for m in records if (m["setup"], m["torque_nm"]) == (s, t)), key=lambda m: m["level"])
+    for m in chosen:
+        if m["source"] != "twin":
+            raise InputError(f"{directory}: measurement {m['index'] + 1} is a measured file ({m['source']}): its "
+                             "modal scaling is unknown; give its sweep as a table with its own linear system")
+        if m["modes"][mode - 1]["identified"] is None:
+            raise InputError(f"{directory}: measurement {m['index'] + 1} (level {m['level']}): mode {mode} was not "
+                             "identified")
+    ident = [m["modes"][mode - 1]["identified"] for m in chosen]
+    levels = np.array([m["level"] for m in chosen], dtype=float)
+    freqs = np.array([i["frequency_hz"] for i in ident])
+    r = mode - 1
+    bench = SETUPS[s]
+    model = modal_model(bench.clamp, t, bar=bench.bar)
+    w = 2 * np.pi * model.frequencies_hz[r]
+    c = 2 * model.damping_ratios[r] * w
+    on = np.array([acq.force_psd(level) / acq.burst_fraction for level in levels])      # during the burst
+    white = on * float(np.sum(model.reference_shapes[:, r] ** 2))
+    psd = white * np.array([linear_hold_gain(f, acq.fs) for f in freqs])
+    law = model.restoring(r)
+    sigma = [response_std(g, c, equivalent_stiffness(law, stiffness=w * w, damping=c, psd=g)) for g in psd]
+    truth = {"law": "saturating: k_loss (x - x_sat tanh(x / x_sat)), cubic for small motion",
+             "kc_small_motion": float(model.softening[r]), "k_loss": law.k_loss, "x_sat": law.x_sat,
+             "linear_frequency_hz": float(model.frequencies_hz[r]),
+             "sigma_over_x_sat": [float(v / law.x_sat) for v in sigma],
+             "best_linear_frequency_hz": [m["modes"][r]["truth"]["frequency_hz"] for m in chosen]}
+    return LevelSweep(levels, freqs, np.array([i["damping_ratio"] for i in ident]), psd, 1.0, c, w * w,
+                      Drive(tuple(np.sqrt(white * acq.fs / 2).tolist()), "std", acq.fs),
+                      source=f"{directory}: setup {s}, {t:g} N m, mode {mode}",
+                      level_name=f"twin level (x {acq.level_rms:g} N rms per shaker)", truth=truth)
