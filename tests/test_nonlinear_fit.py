@@ -2,6 +2,7 @@
 
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -233,9 +234,10 @@ def test_twin_campaign_softening_recovered(tmp_path, capsys):
 
 # ---------------------------------------------------------------- CLI
 def test_cli_table_with_simulated_check(tmp_path, capsys):
-    """The human table and --json on Table 3.14's cubic row, the simulation run (8 averages)."""
-    freqs, damps = REPORT_3_14["cubic"]
-    path = write_table(tmp_path / "cubic.csv", freqs, damps)
+    """The human table and --json on Table 3.14's cubic row (the README's example file), the
+    simulation run (8 averages)."""
+    freqs, _ = REPORT_3_14["cubic"]
+    path = Path(__file__).resolve().parents[1] / "examples" / "table-3-14-cubic.toml"
     code, out, _ = run(capsys, "nonlinear-fit", path, "--averages", "8")
     assert code == 0
     assert "chosen: cubic" in out and "simulated f [Hz]" in out and "does not explain it" in out
