@@ -214,7 +214,9 @@ class SweepFit:
                "frequency_hz": s.frequencies_hz.tolist(), "damping_ratio": s.damping_ratios.tolist(),
                "force_psd": s.psd.tolist(), "mass": s.mass, "damping": s.damping, "stiffness": s.stiffness,
                "law": self.law, "unit": UNITS[self.law], "coefficient": self.chosen.coefficient,
-               "ci95": list(self.chosen.interval), "delta_aic": self.delta_aic, "akaike_weight": self.weight,
+               "ci95": list(self.chosen.interval),
+               "delta_aic": self.delta_aic if np.isfinite(self.delta_aic) else None,   # None: an exact fit
+               "akaike_weight": self.weight,
                "fits": {name: f.as_dict(s) for name, f in self.fits.items()},
                "damping": {"predicted_ratio": self.damping_predicted.tolist(), "explained": self.damping_explained,
                            "statement": self.damping_statement()},
