@@ -1,0 +1,74 @@
+"""The clamp joint against torque, fitted to the report's Tables 3.2 and 3.7 (setup 1).
+
+At each torque the two fundamentals' frequencies (Table 3.2) and mode angles (Table 3.7)
+at one level are four numbers, of which the model's two angles share one (its modes are
+orthogonal to within 0.01 degrees): they determine three parameters, the rotational
+stiffness along and across the screws (both planes tied) and the screws' angle
+(:func:`~boringbar.rig.update.fit_joint`, uncertainties its defaults, errors from the stated
+uncertainties since one degree of freedom is left).  The translational stiffness kt trades
+against kr (the planes' kt resist the bar's rotation as a couple, correlation -1.000) and is
+held at the twin's calibrated value.  Beside each fit: the twin's calibrated law
+(:data:`~boringbar.rig.clamp.SETUP_1`) and the analytical screw springs of the report's
+section 2.3.5 (:func:`~boringbar.clamping.stiffness.plane_stiffness`), which do not depend on
+torque.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..clamping.preload import preload
+from ..clamping.stiffness import ScrewSpring, plane_stiffness
+from ..presets import HOUSE_4_SCREWS
+from .calibration import report_values
+from .clamp import SETUP_1, ClampModel
+from .update import Joint, UpdateResult, fit_joint, measured_from_table
+
+TABLE_FREE = ("kr_along", "kr_across", "angle")
+
+
+@dataclass(frozen=True)
+class TorqueFit:
+    """The joint fitted at one torque (N m), the twin's joint there and the screws' springs."""
+
+    torque_nm: float
+    preload_n: float
+    fit: UpdateResult
+    twin: Joint
+    analytical_kt: float      # N/m per plane
+    analytical_kr: float      # N m/rad per plane
+
+    def as_dict(self) -> dict:
+        return {"torque_nm": self.torque_nm, "preload_n": self.preload_n, **self.fit.as_dict(),
+                "twin_joint": self.twin.as_dict(),
+                "analytical_per_plane": {"kt_n_per_m": self.analytical_kt, "kr_nm_per_rad": self.analytical_kr}}
+
+
+def report_table_fits(*, clamp: ClampModel = SETUP_1, level: int = 1) -> list[TorqueFit]:
+    """:data:`TABLE_FREE` fitted to Tables 3.2 and 3.7 at ``level`` (1-4) at every torque,
+    from the twin's joint at that torque."""
+    torques, f, d, a = report_values(level_index=level - 1)
+    kt, kr = plane_stiffness(ScrewSpring(clamp.screw), screws_per_plane=HOUSE_4_SCREWS.screws_per_plane)
+    out = []
+    for t, ft, dt, at in zip(torques, f, d, a):
+        t = float(t)
+        measured = measured_from_table(ft, at, damping_ratios=dt,
+                                       source=f"Tables 3.2/3.7 (setup 1, {t:g} N m, level {level})")
+        start = Joint.from_clamp(clamp, t)
+        out.append(TorqueFit(t, float(preload(t, clamp.screw)), fit_joint(measured, start=start, free=TABLE_FREE),
+                             start, kt, kr))
+    return out
+
+
+def worst_deviations(fits: list[TorqueFit]) -> tuple[float, float]:
+    """Largest |relative frequency deviation| and |angle difference| (degrees) of the fitted
+    modes from the tables over all torques."""
+    rows = [r for fit in fits for r in fit.fit.comparison_rows()]
+    return (max(abs(r["frequency_deviation"]) for r in rows), max(abs(r["angle_difference_deg"]) for r in rows))
+
+
+def stiffness_bands(fits: list[TorqueFit], name: str) -> np.ndarray:
+    """(n_torques, 3): the fitted ``name`` and its 2-sigma band (SI units)."""
+    return np.array([[fit.fit.estimate(name).si, *fit.fit.estimate(name).band(2.0)] for fit in fits])
