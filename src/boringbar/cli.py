@@ -436,6 +436,128 @@ def _rig_measure(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- update
+def _print_update(result) -> None:
+    from .rig.update import MIN_DOF_FOR_RESIDUAL_SCALE, si_value, unit_of
+
+    rows = []
+    for e in result.estimates:
+        lo, hi = e.band(2.0)
+        if e.is_angle:
+            rows.append((e.name, f"{e.si:.3f}", f"± {e.standard_error:.3g} deg", f"{lo:.3f} .. {hi:.3f}", "deg"))
+        else:
+            rows.append((e.name, f"{e.si:.4g}", f"± {100 * np.log(10) * e.standard_error:.3g} %",
+                         f"{lo:.4g} .. {hi:.4g}", unit_of(e.name)))
+    print(format_table(("parameter", "value", "standard error", "2-sigma band", "unit"), rows))
+    if result.scale == "residuals":
+        scale = "the residuals (s^2 = chi^2/dof)"
+    elif result.dof < MIN_DOF_FOR_RESIDUAL_SCALE:
+        scale = f"the stated uncertainties (s^2 = 1: under {MIN_DOF_FOR_RESIDUAL_SCALE} degrees of freedom)"
+    else:
+        scale = "the stated uncertainties (s^2 = 1: the residuals scatter less than stated; they are the floor)"
+    print(f"standard errors from {scale}; chi^2 = {result.chi2:.4g}, dof = {result.dof}")
+    for name, why in result.not_determined:
+        print(f"not determined by the data, held at the start: {name} = "
+              f"{si_value(name, result.start.value(name)):.4g} {unit_of(name)}: {why}")
+    if result.held:
+        print("held by choice at the start: " + ", ".join(
+            f"{n} = {si_value(n, result.start.value(n)):.4g} {unit_of(n)}" for n in result.held))
+    names = [e.name for e in result.estimates]
+    print(format_table(["correlation"] + names, [[n] + [f"{c:+.3f}" for c in row]
+                                                 for n, row in zip(names, result.correlation)]))
+    body = []
+    for r in result.comparison_rows():
+        def cell(v, fmt):
+            return "-" if v is None else format(v, fmt)
+        body.append((r["mode"], "yes" if r["used"] else "no", f"{r['frequency_hz']:.2f}",
+                     cell(r["model_frequency_hz"], ".2f"),
+                     "-" if r["frequency_deviation"] is None else f"{100 * r['frequency_deviation']:+.3f}%",
+                     cell(r["angle_deg"], ".2f"), cell(r["model_angle_deg"], ".2f"),
+                     cell(r["angle_difference_deg"], "+.2f"), cell(r["mac"], ".4f")))
+    print(format_table(("mode", "used", "f [Hz]", "model [Hz]", "dev", "angle [deg]", "model", "diff", "MAC"), body,
+                       title="measured modes against the fitted model"))
+
+
+def _update_tables(args: argparse.Namespace) -> int:
+    from .rig.joint_tables import report_table_fits, worst_deviations
+
+    if args.plot:
+        _check_outputs([args.plot], force=args.force)
+    fits = report_table_fits()
+    plot = None
+    if args.plot:
+        from .report.joint_plot import plot_joint_vs_torque
+
+        plot = str(plot_joint_vs_torque(fits, args.plot))
+    if args.json:
+        print(json.dumps({"fits": [f.as_dict() for f in fits], **({"plot": plot} if plot else {})}, indent=1))
+        return 0
+    rows = []
+    for f in fits:
+        cells = [f"{f.torque_nm:g}", f"{f.preload_n / 1e3:.1f}"]
+        for name in ("kr_along", "kr_across"):
+            e = f.fit.estimate(name)
+            lo, hi = e.band(2.0)
+            cells += [f"{e.si:.3e}", f"{lo:.3e}..{hi:.3e}", f"{getattr(f.twin, name)[0]:.3e}"]
+        a = f.fit.estimate("angle")
+        cells += [f"{a.si:.2f}", f"±{2 * a.standard_error:.2f}", f"{f.fit.joint.kt_along[0]:.3e}"]
+        rows.append(cells)
+    heads = ["torque", "preload kN", "kr along", "2-sigma band", "twin", "kr across", "2-sigma band", "twin",
+             "angle", "2 sigma", "kt (held)"]
+    print(format_table(heads, rows, title="setup 1, level 1: joint per screw plane fitted to Tables 3.2 and 3.7 "
+                                          "(N m/rad, N/m, degrees)"))
+    df, da = worst_deviations(fits)
+    print(f"analytical screw springs per plane (two {fits[0].screw} screws, section 2.3.5): "
+          f"kT = {fits[0].analytical_kt:.3e} N/m, kR = {fits[0].analytical_kr:.3e} N m/rad, at every torque")
+    print(f"fitted modes against the tables: worst frequency {100 * df:.2g} %, worst angle {da:.2f} deg; "
+          "errors from the stated uncertainties (0.1 % frequency, 1 deg angle; 1 degree of freedom)")
+    print("kt is not determined by the tables (correlation -1.000 with kr along): held at the twin's calibration")
+    if plot:
+        print(f"wrote {plot}")
+    return 0
+
+
+def _cmd_update(args: argparse.Namespace) -> int:
+    from .rig.setups import SETUPS
+    from .rig.update import fit_joint, house_clamp, read_measured, start_joint
+
+    if args.report_tables:
+        if args.modes_file:
+            raise InputError("give MODES.json or --report-tables, not both")
+        return _update_tables(args)
+    if not args.modes_file:
+        raise InputError("update needs MODES.json (or --report-tables)")
+    if args.plot:
+        raise InputError("--plot goes with --report-tables")
+    if args.setup is not None and (args.house is not None or args.screw is not None):
+        raise InputError("give --setup or --house with --screw, not both")
+    if (args.house is None) != (args.screw is None):
+        raise InputError("--house and --screw go together")
+    if not 0 < args.torque <= 60:
+        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
+    setup = SETUPS[args.setup if args.setup is not None else 1]
+    clamp = setup.clamp if args.house is None else house_clamp(args.house, args.screw, base=SETUPS[1].clamp)
+    measured = read_measured(args.modes_file, frequency_sd=args.sigma_frequency / 100,
+                             angle_sd_deg=args.sigma_angle, shape_sd=args.sigma_shape)
+    free = tuple(args.free) if args.free else ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
+    start = start_joint(clamp=clamp, torque=args.torque)
+    result = fit_joint(measured, start=start, free=free, bar=setup.bar if args.house is None else SETUPS[1].bar,
+                       reduce=not args.strict)
+    where = (f"setup {args.setup if args.setup is not None else 1}" if args.house is None
+             else f"the house with {args.house} {args.screw} screws")
+    if args.json:
+        print(json.dumps({"input": args.modes_file, "start": {"clamp": where, "torque_nm": args.torque,
+                                                               "joint": start.as_dict()},
+                          **result.as_dict()}, indent=1))
+        return 0
+    data = (f"frequencies and shapes at {len(measured.modes.dofs)} DOFs" if measured.has_shapes
+            else "frequencies and angles")
+    print(f"{args.modes_file}: joint of {where} (planes at "
+          f"{', '.join(f'{1e3 * z:g}' for z in start.planes)} mm) fitted to {len(result.pairs)} modes ({data}); "
+          f"start: the twin's joint at {args.torque:g} N m")
+    _print_update(result)
+    return 0
+
 # ---------------------------------------------------------------------------- campaign, demo
 def _print_campaign(rows: list[dict]) -> None:
     columns = [("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
@@ -681,6 +803,34 @@ def build_parser() -> argparse.ArgumentParser:
     rig.add_argument("--force", action="store_true", help="replace an existing output file")
     rig.add_argument("--json", action="store_true")
     rig.set_defaults(func=_cmd_rig)
+
+    upd = sub.add_parser("update", help="the clamp joint's stiffness from measured modes (model updating)")
+    upd.add_argument("modes_file", nargs="?", metavar="MODES.json",
+                     help="`boringbar identify --json` output, or a table: {\"modes\": [{\"frequency_hz\", "
+                          "\"damping_ratio\", \"angle_deg\"}, ...]}")
+    upd.add_argument("--setup", type=int, choices=range(1, 7), metavar="1..6",
+                     help="the setup whose bar and twin joint start the fit (default 1)")
+    upd.add_argument("--house", type=int, choices=(4, 6), help="a house with 4 or 6 screws (with --screw)")
+    upd.add_argument("--screw", choices=("M8", "M10"), help="the screws' size (with --house)")
+    upd.add_argument("--torque", type=float, default=30.0, help="torque of the start joint, N m (default 30)")
+    upd.add_argument("--free", nargs="+", metavar="NAME",
+                     help="parameters to fit: kt_along kt_across kr_along kr_across angle, a stiffness @Zmm for "
+                          "one plane (default: all five, tied over the planes; those the data do not determine are "
+                          "held, see --strict)")
+    upd.add_argument("--strict", action="store_true",
+                     help="refuse when the data do not determine a parameter (default: hold it and say so)")
+    upd.add_argument("--sigma-frequency", type=lambda t: _number(t, "a positive percentage", lambda v: v > 0),
+                     default=0.1, metavar="PERCENT", help="frequency uncertainty where the file gives none (0.1)")
+    upd.add_argument("--sigma-angle", type=lambda t: _number(t, "a positive angle", lambda v: v > 0), default=1.0,
+                     metavar="DEG", help="mode-angle uncertainty where the file gives none (1)")
+    upd.add_argument("--sigma-shape", type=lambda t: _number(t, "a positive number", lambda v: v > 0),
+                     default=0.01, help="per component of the unit-length shape, where the file gives none (0.01)")
+    upd.add_argument("--report-tables", action="store_true",
+                     help="fit setup 1's joint to Tables 3.2 and 3.7 at every torque (level 1)")
+    upd.add_argument("--plot", metavar="FILE.png", help="with --report-tables: stiffness against torque")
+    upd.add_argument("--force", action="store_true", help="replace an existing plot file")
+    upd.add_argument("--json", action="store_true")
+    upd.set_defaults(func=_cmd_update)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
     camp.add_argument("action", choices=("run", "merge"),

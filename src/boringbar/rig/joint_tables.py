@@ -34,6 +34,7 @@ class TorqueFit:
     """The joint fitted at one torque (N m), the twin's joint there and the screws' springs."""
 
     torque_nm: float
+    screw: str
     preload_n: float
     fit: UpdateResult
     twin: Joint
@@ -41,7 +42,7 @@ class TorqueFit:
     analytical_kr: float      # N m/rad per plane
 
     def as_dict(self) -> dict:
-        return {"torque_nm": self.torque_nm, "preload_n": self.preload_n, **self.fit.as_dict(),
+        return {"torque_nm": self.torque_nm, "screw": self.screw, "preload_n": self.preload_n, **self.fit.as_dict(),
                 "twin_joint": self.twin.as_dict(),
                 "analytical_per_plane": {"kt_n_per_m": self.analytical_kt, "kr_nm_per_rad": self.analytical_kr}}
 
@@ -57,7 +58,7 @@ def report_table_fits(*, clamp: ClampModel = SETUP_1, level: int = 1) -> list[To
         measured = measured_from_table(ft, at, damping_ratios=dt,
                                        source=f"Tables 3.2/3.7 (setup 1, {t:g} N m, level {level})")
         start = Joint.from_clamp(clamp, t)
-        out.append(TorqueFit(t, float(preload(t, clamp.screw)), fit_joint(measured, start=start, free=TABLE_FREE),
+        out.append(TorqueFit(t, clamp.screw, float(preload(t, clamp.screw)), fit_joint(measured, start=start, free=TABLE_FREE),
                              start, kt, kr))
     return out
 

@@ -28,11 +28,14 @@ Residuals, each divided by its uncertainty
 
 Standard errors
     covariance = s^2 (J^T J)^-1 with J the Jacobian of the weighted residuals at the
-    solution.  s^2 = chi^2 / (m - n) when the fit has at least
-    :data:`MIN_DOF_FOR_RESIDUAL_SCALE` degrees of freedom ("from the residuals");
-    otherwise s^2 = 1: the errors follow from the stated uncertainties alone ("from the
-    stated uncertainties").  m counts independent data: one per frequency, one per angle,
-    n_dofs - 1 per unit-length shape.
+    solution.  s^2 = chi^2 / (m - n) ("from the residuals") when the fit has at least
+    :data:`MIN_DOF_FOR_RESIDUAL_SCALE` degrees of freedom and the residuals scatter more
+    than the stated uncertainties (chi^2 / (m - n) > 1); otherwise s^2 = 1 ("from the
+    stated uncertainties"): with few degrees of freedom s^2 is not estimated, and the
+    stated uncertainties are a floor -- residuals smaller than stated do not narrow the
+    errors, since an identified shape's errors are correlated over its DOFs (a turn of the
+    whole mode) in a way the residuals' scatter does not show.  m counts independent
+    data: one per frequency, one per angle, n_dofs - 1 per unit-length shape.
 
 What the data determine
     A parameter counts as determined when its standard error is below
@@ -358,7 +361,7 @@ class Estimate:
 
     def as_dict(self) -> dict:
         lo, hi = self.band(2.0)
-        out = {"name": self.name, "unit": UNITS[_parse(self.name)[0]], "value": self.si, "band_2sigma": [lo, hi]}
+        out = {"name": self.name, "unit": unit_of(self.name), "value": self.si, "band_2sigma": [lo, hi]}
         if self.is_angle:
             out["standard_error_deg"] = self.standard_error
         else:
@@ -415,14 +418,20 @@ class UpdateResult:
     def as_dict(self) -> dict:
         return {"parameters": [e.as_dict() for e in self.estimates],
                 "correlation": {"names": [e.name for e in self.estimates], "matrix": self.correlation.tolist()},
-                "not_determined": [{"name": n, "held_at": _si(n, self.start.value(n)), "reason": why}
+                "not_determined": [{"name": n, "held_at": si_value(n, self.start.value(n)), "reason": why}
                                    for n, why in self.not_determined],
-                "held": [{"name": n, "value": _si(n, self.start.value(n))} for n in self.held],
+                "held": [{"name": n, "value": si_value(n, self.start.value(n))} for n in self.held],
                 "chi2": self.chi2, "dof": self.dof, "standard_errors_from": self.scale,
                 "joint": self.joint.as_dict(), "comparison": self.comparison_rows()}
 
 
-def _si(name: str, value: float) -> float:
+def unit_of(name: str) -> str:
+    """The SI unit of a parameter ("N/m", "N m/rad", "deg")."""
+    return UNITS[_parse(name)[0]]
+
+
+def si_value(name: str, value: float) -> float:
+    """A parameter's value in fit units (log10, degrees) in SI units (or degrees)."""
     return value if _parse(name)[0] == "angle" else 10.0**value
 
 
@@ -476,6 +485,7 @@ class _Diagnosis:
     se: np.ndarray
     correlation: np.ndarray
     bad: list[tuple[float, str, str]]      # (how bad, parameter, why), worst first
+    full_rank: bool
 
 
 def _diagnose(jac: np.ndarray, names: tuple[str, ...], s2: float, active: np.ndarray) -> _Diagnosis:
@@ -504,7 +514,7 @@ def _diagnose(jac: np.ndarray, names: tuple[str, ...], s2: float, active: np.nda
         elif se[k] > limit:
             bad.append((se[k] / limit, name, f"standard error {se[k]:.3g} {unit} (limit {limit:g}){note}"))
     bad.sort(key=lambda b: -b[0])
-    return _Diagnosis(se, corr, bad)
+    return _Diagnosis(se, corr, bad, full)
 
 
 def fit_joint(measured: Measured, *, start: Joint, free: tuple[str, ...] = ("kr_along", "kr_across", "angle"),
@@ -552,12 +562,16 @@ def fit_joint(measured: Measured, *, start: Joint, free: tuple[str, ...] = ("kr_
             sol, joint = _solve(problem, start, names)
             dof = problem.n_data - len(names)
             chi2 = float(sol.fun @ sol.fun)
-            scale = "residuals" if dof >= MIN_DOF_FOR_RESIDUAL_SCALE else "stated uncertainties"
-            diagnosis = _diagnose(sol.jac, names, chi2 / dof if scale == "residuals" else 1.0, sol.active_mask)
+            residual = dof >= MIN_DOF_FOR_RESIDUAL_SCALE and chi2 > dof
+            scale = "residuals" if residual else "stated uncertainties"
+            diagnosis = _diagnose(sol.jac, names, chi2 / dof if residual else 1.0, sol.active_mask)
             if not diagnosis.bad:
                 if sol.status <= 0:
                     raise ConvergenceError(f"{source}: joint fit did not converge: {sol.message}")
                 break
+        if not reduce and not diagnosis.full_rank:
+            raise UnidentifiableError(f"{source}: the data ({problem.n_data} numbers) cannot separate the "
+                                      f"{len(names)} parameters {', '.join(names)}; fit fewer")
         if not reduce:
             raise UnidentifiableError(f"{source}: the data do not determine "
                                       + "; ".join(f"{n} ({why})" for _, n, why in diagnosis.bad))

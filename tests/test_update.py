@@ -1,0 +1,254 @@
+"""Model updating of the clamp joint (rig.update): the twin's own joint recovered from a
+measurement of it, the report's tables at every torque, standard errors against the
+spread over noisy repeats, unidentifiable parameters, and the `boringbar update` command."""
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from boringbar.cli import main
+from boringbar.errors import InputError
+from boringbar.modal.identify import identify
+from boringbar.rig.acquisition import Acquisition, measure
+from boringbar.rig.clamp import SETUP_1
+from boringbar.rig.joint_tables import report_table_fits, stiffness_bands, worst_deviations
+from boringbar.rig.twin import modal_model
+from boringbar.rig.update import (
+    Joint,
+    Measured,
+    UnidentifiableError,
+    fit_joint,
+    joint_modes,
+    measured_from_dict,
+    measured_from_table,
+)
+from boringbar.spectral.pipeline import frf_from_time
+
+TIED = ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
+LINEAR = replace(SETUP_1, softening_slack=0.0)    # the joint model is linear: no softening bias
+TORQUE = 30.0
+
+
+def truth_values(torque: float) -> dict:
+    joint = Joint.from_clamp(LINEAR, torque)
+    return {n: joint.value(n) for n in TIED}
+
+
+@pytest.fixture(scope="module")
+def twin_modes_json(tmp_path_factory):
+    """`boringbar identify --json`-like output of one twin measurement (setup 1 without
+    softening, 30 N m, level 1, 16 averages, the recorder's noise and tones): the two
+    fundamentals and the second bending pair, identified in two bands."""
+    acq = Acquisition(averages=16)
+    data = measure(modal_model(LINEAR, TORQUE), acq, 1, seed=11)
+    frf = frf_from_time(data.time, acq.nfft, band=(20.0, 3800.0)).frf
+    modes = []
+    for band in ((440.0, 640.0), (2900.0, 3400.0)):
+        modes += identify(frf, band=band, max_order=12).as_dict()["modes"]
+    path = tmp_path_factory.mktemp("update") / "twin_modes.json"
+    path.write_text(json.dumps({"input": "twin", "modes": modes}))
+    return path
+
+
+def test_joint_model_is_the_twins_modal_model():
+    """The fit's model of the bar on a joint is the twin's: same modes for the twin's joint."""
+    for torque in (10.0, 25.0):
+        twin = modal_model(SETUP_1, torque)
+        mine = joint_modes(Joint.from_clamp(SETUP_1, torque))
+        np.testing.assert_allclose(mine.frequencies_hz, twin.frequencies_hz, rtol=1e-12)
+        np.testing.assert_allclose(mine.angles_deg, twin.angles_deg, atol=1e-9)
+
+
+def test_twin_joint_recovered_within_its_two_sigma_bands(twin_modes_json):
+    """From a start away from the truth (the twin at 15 N m, kt 3e9 and 1.6e10 N/m), all five tied parameters are determined by four
+    modes' frequencies and shapes, and the twin's own joint at 30 N m lies within 2 SE of
+    every estimate.  The twin's identified modes are far better than the defaults assume,
+    so the uncertainties are stated for them (0.01 % frequency, 1e-3 per shape component);
+    the residuals scatter less still, so the stated ones set the errors.  The SEs are small
+    (below 2 %, 0.05 deg) and the start lies over 10 SE away, so the bands say something."""
+    measured = measured_from_dict(json.loads(twin_modes_json.read_text()), source="twin", frequency_sd=1e-4,
+                                  shape_sd=1e-3)
+    assert measured.has_shapes and len(measured.modes) == 4
+    start = Joint.from_clamp(LINEAR, 15.0).with_value("kt_along", np.log10(3e9)).with_value("kt_across", 10.2)
+    result = fit_joint(measured, start=start, free=TIED)
+    assert result.scale == "stated uncertainties" and result.dof > 40 and result.chi2 < result.dof
+    assert result.not_determined == ()
+    truth = truth_values(TORQUE)
+    for e in result.estimates:
+        assert abs(e.value - truth[e.name]) < 2 * e.standard_error, (e, truth[e.name])
+        assert e.standard_error < (0.05 if e.is_angle else 0.02 / np.log(10)), e
+        assert abs(start.value(e.name) - truth[e.name]) > 10 * e.standard_error, e
+    assert all(r["mac"] > 0.999 and abs(r["frequency_deviation"]) < 1e-4 for r in result.comparison_rows())
+
+
+def test_two_fundamentals_alone_do_not_separate_kt_from_kr(twin_modes_json):
+    """With the fundamentals' shapes only (no second pair), kt and kr trade: strict refuses,
+    reduce holds the undetermined ones and says why."""
+    data = json.loads(twin_modes_json.read_text())
+    data["modes"] = data["modes"][:2]
+    measured = measured_from_dict(data, source="fundamentals")
+    with pytest.raises(UnidentifiableError, match="kt_along"):
+        fit_joint(measured, start=Joint.from_clamp(LINEAR, TORQUE), free=TIED)
+    result = fit_joint(measured, start=Joint.from_clamp(LINEAR, TORQUE), free=TIED, reduce=True)
+    held = [n for n, _ in result.not_determined]
+    assert "kt_along" in held and "kt_across" in held
+    assert all("standard error" in why or "cannot separate" in why for _, why in result.not_determined)
+    assert {e.name for e in result.estimates} >= {"kr_across", "angle"}
+
+
+@pytest.fixture(scope="module")
+def table_fits():
+    return report_table_fits()
+
+
+def test_tables_reproduced_at_every_torque(table_fits):
+    """Frequencies within 0.5 % and angles within 2 degrees at 10..30 N m (Tables 3.2/3.7, level 1)."""
+    assert [f.torque_nm for f in table_fits] == [10.0, 15.0, 20.0, 25.0, 30.0]
+    df, da = worst_deviations(table_fits)
+    assert df < 0.005 and da < 2.0, (df, da)
+    for f in table_fits:
+        assert f.fit.scale == "stated uncertainties" and f.fit.dof == 1
+        assert {n for n in f.fit.held} == {"kt_along", "kt_across"}
+
+
+def test_fitted_stiffness_rises_with_torque(table_fits):
+    """kr along and across: 30 N m above 10 N m by more than 4 combined SE; no step down
+    between neighbouring torques beyond 2 combined SE (the tables' 25 -> 30 N m step is flat)."""
+    for name in ("kr_along", "kr_across"):
+        e = [f.fit.estimate(name) for f in table_fits]
+        rise = e[-1].value - e[0].value
+        assert rise > 4 * np.hypot(e[-1].standard_error, e[0].standard_error), name
+        for a, b in zip(e[:-1], e[1:]):
+            assert b.value - a.value > -2 * np.hypot(a.standard_error, b.standard_error), (name, a, b)
+        band = stiffness_bands(table_fits, name)
+        assert np.all((band[:, 1] < band[:, 0]) & (band[:, 0] < band[:, 2]))
+
+
+def test_tables_do_not_determine_kt():
+    """Two frequencies and two angles: kt with kr is refused, named with its correlation."""
+    measured = measured_from_table([526.72, 555.67], [-22.54, -110.92], source="30 N m")
+    with pytest.raises(UnidentifiableError, match=r"kt_along \(standard error .* correlation -1\.000 with kr_along"):
+        fit_joint(measured, start=Joint.from_clamp(SETUP_1, 30.0), free=("kt_along", "kr_along", "kr_across", "angle"))
+    with pytest.raises(InputError, match="no measured mode lies within 10%"):
+        fit_joint(measured_from_table([900.0], [-20.0]), start=Joint.from_clamp(SETUP_1, 30.0))
+
+
+@pytest.mark.slow
+def test_standard_errors_match_the_spread_over_noisy_repeats():
+    """Truth-model modes (the twin's joint at 20 N m) with Gaussian noise of the stated
+    uncertainties (0.1 % frequency, 1 degree angle) over 24 seeds: the spread of each
+    estimate matches the mean reported SE within a factor 1.5 (24 seeds give the spread
+    to about 15 %)."""
+    truth = Joint.from_clamp(SETUP_1, 20.0)
+    model = joint_modes(truth)
+    free = ("kr_along", "kr_across", "angle")
+    rng = np.random.default_rng(7)
+    values, errors = [], []
+    for _ in range(24):
+        f = model.frequencies_hz[:2] * (1 + 1e-3 * rng.standard_normal(2))
+        a = model.angles_deg[:2] + rng.standard_normal(2)
+        result = fit_joint(measured_from_table(f, a), start=truth, free=free)
+        values.append([e.value for e in result.estimates])
+        errors.append([e.standard_error for e in result.estimates])
+    spread = np.std(values, axis=0, ddof=1)
+    reported = np.mean(errors, axis=0)
+    ratio = spread / reported
+    assert np.all((ratio > 1 / 1.5) & (ratio < 1.5)), ratio
+    bias = np.abs(np.mean(values, axis=0) - [truth.value(n) for n in free])
+    assert np.all(bias < 3 * spread / np.sqrt(24)), bias
+
+
+# ---------------------------------------------------------------------------- CLI
+def _run(capsys, *argv):
+    code = main(list(map(str, argv)))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_json_on_identified_modes_and_unscaled_shapes(twin_modes_json, tmp_path, capsys):
+    """--json on identify output; the same modes with unscaled shapes (times 3 - 2j) give the
+    same fit: only the shapes' form enters."""
+    code, out, _ = _run(capsys, "update", twin_modes_json, "--torque", "15", "--json")
+    assert code == 0
+    data = json.loads(out)
+    assert [p["name"] for p in data["parameters"]] == list(TIED)
+    assert data["standard_errors_from"] == "stated uncertainties" and data["not_determined"] == []
+    assert len(data["comparison"]) == 4 and np.array(data["correlation"]["matrix"]).shape == (5, 5)
+    raw = json.loads(twin_modes_json.read_text())
+    for m in raw["modes"]:
+        shape = (np.array(m["shape"]["real"]) + 1j * np.array(m["shape"]["imag"])) * (3 - 2j)
+        m["shape"]["real"], m["shape"]["imag"], m["scaled"] = shape.real.tolist(), shape.imag.tolist(), False
+    unscaled = tmp_path / "unscaled.json"
+    unscaled.write_text(json.dumps(raw))
+    code, out, _ = _run(capsys, "update", unscaled, "--torque", "15", "--json")
+    assert code == 0
+    again = json.loads(out)
+    for p, q in zip(data["parameters"], again["parameters"]):
+        assert abs(p["value"] / q["value"] - 1) < 1e-6
+
+
+def test_cli_table_only_input(tmp_path, capsys):
+    path = tmp_path / "table.json"
+    path.write_text(json.dumps({"source": "Table 3.2/3.7 30 N m", "modes": [
+        {"frequency_hz": 526.72, "damping_ratio": 0.0086, "angle_deg": -22.54},
+        {"frequency_hz": 555.67, "damping_ratio": 0.0097, "angle_deg": -110.92, "angle_sd_deg": 2.0}]}))
+    code, out, _ = _run(capsys, "update", path)
+    assert code == 0
+    assert "from the stated uncertainties" in out
+    assert "not determined by the data, held at the start: kt_along" in out
+    assert "kr_along" in out and "526.72" in out
+    code, _, err = _run(capsys, "update", path, "--strict")
+    assert code == 2 and "cannot separate the 5 parameters" in err and len(err.strip().splitlines()) == 1
+
+
+def _unknown_dof(data):
+    for m in data["modes"]:
+        m["shape"]["dofs"][0] = "9-Y"
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (_unknown_dof, "9-Y"),
+    (lambda d: d["modes"][0].pop("frequency_hz"), "frequency_hz"),
+    (lambda d: d.update(shape_sd=-1), "shape_sd"),
+    (lambda d: d["modes"][1].update(frequency_sd_hz="wide"), "frequency_sd_hz"),
+])
+def test_cli_bad_input_is_one_line(twin_modes_json, tmp_path, capsys, mutate, message):
+    """A DOF without a transducer in the layout, a missing frequency, bad uncertainties."""
+    data = json.loads(twin_modes_json.read_text())
+    mutate(data)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data))
+    code, out, err = _run(capsys, "update", path)
+    assert code == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_cli_refuses_bad_options(tmp_path, capsys):
+    path = tmp_path / "not.json"
+    path.write_text("{")
+    code, _, err = _run(capsys, "update", path)
+    assert code == 2 and "not JSON" in err
+    code, _, err = _run(capsys, "update", path, "--setup", "2", "--house", "4", "--screw", "M8")
+    assert code == 2 and "not both" in err
+    code, _, err = _run(capsys, "update", path, "--house", "6")
+    assert code == 2 and "go together" in err
+    code, _, err = _run(capsys, "update")
+    assert code == 2 and "MODES.json" in err
+
+
+def test_measured_needs_an_angle_per_frequency():
+    with pytest.raises(InputError, match="one angle per frequency"):
+        measured_from_table([500.0, 550.0], [-20.0])
+    assert isinstance(measured_from_table([500.0], [-20.0]), Measured)
+
+
+@pytest.mark.slow
+def test_cli_report_tables_json_and_plot(tmp_path, capsys):
+    plot = tmp_path / "joint.png"
+    code, out, _ = _run(capsys, "update", "--report-tables", "--json", "--plot", plot)
+    assert code == 0 and plot.stat().st_size > 10_000
+    fits = json.loads(out)["fits"]
+    assert [f["torque_nm"] for f in fits] == [10.0, 15.0, 20.0, 25.0, 30.0]
+    assert all(abs(r["frequency_deviation"]) < 0.005 for f in fits for r in f["comparison"])
+    assert _run(capsys, "update", "--report-tables", "--plot", plot)[0] == 2     # never overwrites
