@@ -15,6 +15,8 @@ from boringbar.rig.acquisition import Acquisition, measure
 from boringbar.rig.clamp import SETUP_1
 from boringbar.rig.joint_tables import report_table_fits, stiffness_bands, worst_deviations
 from boringbar.rig.twin import modal_model
+from boringbar.presets import STANDARD_BAR
+from boringbar.rig.layout import report_layout
 from boringbar.rig.update import (
     Joint,
     Measured,
@@ -24,6 +26,7 @@ from boringbar.rig.update import (
     measured_from_dict,
     measured_from_table,
 )
+from boringbar.rig.update import _Problem
 from boringbar.spectral.pipeline import frf_from_time
 
 TIED = ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
@@ -167,26 +170,32 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-def test_cli_json_on_identified_modes_and_unscaled_shapes(twin_modes_json, tmp_path, capsys):
-    """--json on identify output; the same modes with unscaled shapes (times 3 - 2j) give the
-    same fit: only the shapes' form enters."""
+def test_cli_json_on_identified_modes(twin_modes_json, capsys):
     code, out, _ = _run(capsys, "update", twin_modes_json, "--torque", "15", "--json")
     assert code == 0
     data = json.loads(out)
     assert [p["name"] for p in data["parameters"]] == list(TIED)
     assert data["standard_errors_from"] == "stated uncertainties" and data["not_determined"] == []
     assert len(data["comparison"]) == 4 and np.array(data["correlation"]["matrix"]).shape == (5, 5)
+    assert data["start"]["torque_nm"] == 15.0 and data["held"] == []
+
+
+def test_unscaled_shapes_give_the_same_residuals(twin_modes_json):
+    """Only the shapes' form enters: the same modes with shapes times 3 - 2j and marked
+    unscaled give the same residuals (to round-off) at any joint."""
     raw = json.loads(twin_modes_json.read_text())
+    scaled = measured_from_dict(raw)
     for m in raw["modes"]:
         shape = (np.array(m["shape"]["real"]) + 1j * np.array(m["shape"]["imag"])) * (3 - 2j)
         m["shape"]["real"], m["shape"]["imag"], m["scaled"] = shape.real.tolist(), shape.imag.tolist(), False
-    unscaled = tmp_path / "unscaled.json"
-    unscaled.write_text(json.dumps(raw))
-    code, out, _ = _run(capsys, "update", unscaled, "--torque", "15", "--json")
-    assert code == 0
-    again = json.loads(out)
-    for p, q in zip(data["parameters"], again["parameters"]):
-        assert abs(p["value"] / q["value"] - 1) < 1e-6
+    unscaled = measured_from_dict(raw)
+    assert unscaled.modes.scaling == "unscaled"
+    joint = Joint.from_clamp(LINEAR, 20.0)
+    model = joint_modes(joint)
+    a, b = (_Problem.build(m, model, bar=STANDARD_BAR, layout=report_layout(), n_modes=6).residuals(joint)
+            for m in (scaled, unscaled))
+    assert np.max(np.abs(a)) > 1.0
+    np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.max(np.abs(a)))
 
 
 def test_cli_table_only_input(tmp_path, capsys):

@@ -52,6 +52,8 @@ What the data determine
 
 from __future__ import annotations
 
+import copy
+import functools
 import json
 import re
 from dataclasses import dataclass, field, replace
@@ -180,11 +182,57 @@ def house_clamp(house: int, screw: str, *, base: ClampModel) -> ClampModel:
     return replace(base, screw=screw, planes=HOUSES[house].screw_planes)
 
 
+_UNIT = 1e15   # a unit support so stiff that the bar's own entries vanish beside it in the differences
+
+
+class _JointBar:
+    """The bar's FE model (:class:`BarXY`) on screw planes at fixed stations, linear in
+    the joint: K = K_bare + sum over planes of kt_xx T_xx + kt_yy T_yy + kt_xy T_xy (and
+    the same for kr), where each unit pattern is BarXY's own stiffness with one unit
+    support component minus the bare bar's.  One eigen-solution per joint instead of an
+    assembly (the fit evaluates the model hundreds of times)."""
+
+    def __init__(self, bar: Bar, planes: tuple[float, ...], layout: Layout) -> None:
+        def built(supports):
+            return BarXY(bar, supports, list(layout.sensors), theory=THEORY, n_elements=N_ELEMENTS)
+
+        bare = [AnisotropicSupport(z, 0.0, 0.0, 0.0, 0.0, 0.0) for z in planes]
+        self.model = built(bare)
+        self.patterns = []      # per plane: translational and rotational (xx, yy, xy) index/value triples
+        for p, z in enumerate(planes):
+            for kind in ("t", "r"):
+                triple = []
+                # angle 0: xx; 90: yy; 45 with (1, -1): the symmetric xy pair
+                for angle, major, minor in ((0.0, 1.0, 0.0), (90.0, 1.0, 0.0), (45.0, 1.0, -1.0)):
+                    values = (major, minor, 0.0, 0.0) if kind == "t" else (0.0, 0.0, major, minor)
+                    one = list(bare)
+                    one[p] = AnisotropicSupport(z, *(_UNIT * v for v in values), angle)
+                    diff = built(one).stiffness - self.model.stiffness
+                    rows, cols = np.nonzero(np.abs(diff) > 1e-6 * np.abs(diff).max())
+                    triple.append((rows, cols, diff[rows, cols] / _UNIT))
+                self.patterns.append(triple)
+
+    def modes(self, joint: Joint, n_modes: int):
+        k = self.model.stiffness.copy()
+        for sup, (t, r) in zip(joint.supports(), zip(self.patterns[::2], self.patterns[1::2])):
+            for matrix, triple in zip(sup.matrices(), (t, r)):
+                for value, (rows, cols, unit) in zip((matrix[0, 0], matrix[1, 1], matrix[0, 1]), triple):
+                    k[rows, cols] += value * unit
+        model = copy.copy(self.model)
+        model.stiffness = k
+        return model.modes(n_modes)
+
+
+@functools.lru_cache(maxsize=8)
+def _joint_bar(bar: Bar, planes: tuple[float, ...], layout: Layout) -> _JointBar:
+    return _JointBar(bar, planes, layout)
+
+
 def joint_modes(joint: Joint, *, bar: Bar = STANDARD_BAR, layout: Layout | None = None, n_modes: int = 6) -> Modes:
     """Undamped modes of the bar on ``joint`` with the layout's transducer masses: shapes
     (unscaled) at the sensors' +X and +Y."""
     layout = layout or report_layout()
-    xy = BarXY(bar, joint.supports(), list(layout.sensors), theory=THEORY, n_elements=N_ELEMENTS).modes(n_modes)
+    xy = _joint_bar(bar, joint.planes, layout).modes(joint, n_modes)
     return Modes(xy.frequencies_hz, np.zeros(n_modes), xy.shapes, xy.dofs, source="joint model")
 
 
