@@ -10,6 +10,7 @@ import pytest
 
 from boringbar.cli import main
 from boringbar.errors import InputError
+from boringbar.modes import Modes
 from boringbar.modal.identify import identify
 from boringbar.rig.acquisition import Acquisition, measure
 from boringbar.rig.clamp import SETUP_1
@@ -138,29 +139,55 @@ def test_tables_do_not_determine_kt():
         fit_joint(measured_from_table([900.0], [-20.0]), start=Joint.from_clamp(SETUP_1, 30.0))
 
 
-@pytest.mark.slow
-def test_standard_errors_match_the_spread_over_noisy_repeats():
-    """Truth-model modes (the twin's joint at 20 N m) with Gaussian noise of the stated
-    uncertainties (0.1 % frequency, 1 degree angle) over 24 seeds: the spread of each
-    estimate matches the mean reported SE within a factor 1.5 (24 seeds give the spread
-    to about 15 %)."""
-    truth = Joint.from_clamp(SETUP_1, 20.0)
-    model = joint_modes(truth)
-    free = ("kr_along", "kr_across", "angle")
-    rng = np.random.default_rng(7)
+def _spread_and_errors(measurements, start, free):
+    """Sample SD of the estimates and the mean reported SE over noisy repeats."""
     values, errors = [], []
-    for _ in range(24):
-        f = model.frequencies_hz[:2] * (1 + 1e-3 * rng.standard_normal(2))
-        a = model.angles_deg[:2] + rng.standard_normal(2)
-        result = fit_joint(measured_from_table(f, a), start=truth, free=free)
+    for measured in measurements:
+        result = fit_joint(measured, start=start, free=free)
         values.append([e.value for e in result.estimates])
         errors.append([e.standard_error for e in result.estimates])
-    spread = np.std(values, axis=0, ddof=1)
-    reported = np.mean(errors, axis=0)
+    return np.mean(values, axis=0), np.std(values, axis=0, ddof=1), np.mean(errors, axis=0)
+
+
+@pytest.mark.slow
+def test_standard_errors_match_the_spread_over_noisy_tables():
+    """Truth-model fundamentals (the twin's joint at 20 N m) with Gaussian noise of the
+    stated uncertainties (0.1 % frequency, 1 degree angle) over 40 seeds: the spread of each
+    of kr along, kr across and the angle matches the mean reported SE within a factor 1.4
+    (40 seeds give the spread to 11 %), and the mean lies within 3 of its standard errors."""
+    truth = Joint.from_clamp(SETUP_1, 20.0)
+    model = joint_modes(truth)
+    rng = np.random.default_rng(7)
+    tables = []
+    for _ in range(40):
+        f = model.frequencies_hz[:2] * (1 + 1e-3 * rng.standard_normal(2))
+        tables.append(measured_from_table(f, model.angles_deg[:2] + rng.standard_normal(2)))
+    free = ("kr_along", "kr_across", "angle")
+    mean, spread, reported = _spread_and_errors(tables, truth, free)
+    ratio = spread / reported
+    assert np.all((ratio > 1 / 1.4) & (ratio < 1.4)), ratio
+    assert np.all(np.abs(mean - [truth.value(n) for n in free]) < 3 * spread / np.sqrt(40))
+
+
+@pytest.mark.slow
+def test_standard_errors_match_the_spread_over_noisy_shapes():
+    """Four truth-model modes with 0.1 % frequency noise and 0.01 per component of the
+    unit-length shapes over 24 seeds, all five tied parameters fitted: spread against the
+    mean reported SE within a factor 1.5 (24 seeds: 15 %)."""
+    truth = Joint.from_clamp(SETUP_1, 20.0)
+    model = joint_modes(truth)[[0, 1, 2, 3]]
+    unit = model.shapes.real / np.linalg.norm(model.shapes.real, axis=0)
+    rng = np.random.default_rng(5)
+    sets = []
+    for _ in range(24):
+        f = model.frequencies_hz * (1 + 1e-3 * rng.standard_normal(4))
+        shapes = unit + 0.01 * rng.standard_normal(unit.shape)
+        sets.append(Measured(Modes(f, np.full(4, 0.01), shapes, model.dofs), np.full(4, np.nan), 1e-3 * f,
+                             np.ones(4), 0.01))
+    mean, spread, reported = _spread_and_errors(sets, truth, TIED)
     ratio = spread / reported
     assert np.all((ratio > 1 / 1.5) & (ratio < 1.5)), ratio
-    bias = np.abs(np.mean(values, axis=0) - [truth.value(n) for n in free])
-    assert np.all(bias < 3 * spread / np.sqrt(24)), bias
+    assert np.all(np.abs(mean - [truth.value(n) for n in TIED]) < 3 * spread / np.sqrt(24))
 
 
 # ---------------------------------------------------------------------------- CLI

@@ -519,7 +519,7 @@ def _update_tables(args: argparse.Namespace) -> int:
 
 def _cmd_update(args: argparse.Namespace) -> int:
     from .rig.setups import SETUPS
-    from .rig.update import fit_joint, house_clamp, read_measured, start_joint
+    from .rig.update import combined, fit_joint, house_clamp, read_measured, start_joint
 
     if args.report_tables:
         if args.modes_file:
@@ -537,8 +537,8 @@ def _cmd_update(args: argparse.Namespace) -> int:
         raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
     setup = SETUPS[args.setup if args.setup is not None else 1]
     clamp = setup.clamp if args.house is None else house_clamp(args.house, args.screw, base=SETUPS[1].clamp)
-    measured = read_measured(args.modes_file, frequency_sd=args.sigma_frequency / 100,
-                             angle_sd_deg=args.sigma_angle, shape_sd=args.sigma_shape)
+    measured = combined([read_measured(path, frequency_sd=args.sigma_frequency / 100, angle_sd_deg=args.sigma_angle,
+                                       shape_sd=args.sigma_shape) for path in args.modes_file])
     free = tuple(args.free) if args.free else ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
     start = start_joint(clamp=clamp, torque=args.torque)
     result = fit_joint(measured, start=start, free=free, bar=setup.bar if args.house is None else SETUPS[1].bar,
@@ -552,7 +552,7 @@ def _cmd_update(args: argparse.Namespace) -> int:
         return 0
     data = (f"frequencies and shapes at {len(measured.modes.dofs)} DOFs" if measured.has_shapes
             else "frequencies and angles")
-    print(f"{args.modes_file}: joint of {where} (planes at "
+    print(f"{' + '.join(args.modes_file)}: joint of {where} (planes at "
           f"{', '.join(f'{1e3 * z:g}' for z in start.planes)} mm) fitted to {len(result.pairs)} modes ({data}); "
           f"start: the twin's joint at {args.torque:g} N m")
     _print_update(result)
@@ -805,9 +805,9 @@ def build_parser() -> argparse.ArgumentParser:
     rig.set_defaults(func=_cmd_rig)
 
     upd = sub.add_parser("update", help="the clamp joint's stiffness from measured modes (model updating)")
-    upd.add_argument("modes_file", nargs="?", metavar="MODES.json",
-                     help="`boringbar identify --json` output, or a table: {\"modes\": [{\"frequency_hz\", "
-                          "\"damping_ratio\", \"angle_deg\"}, ...]}")
+    upd.add_argument("modes_file", nargs="*", metavar="MODES.json",
+                     help="`boringbar identify --json` output (several: the bands of one measurement), or a "
+                          "table: {\"modes\": [{\"frequency_hz\", \"damping_ratio\", \"angle_deg\"}, ...]}")
     upd.add_argument("--setup", type=int, choices=range(1, 7), metavar="1..6",
                      help="the setup whose bar and twin joint start the fit (default 1)")
     upd.add_argument("--house", type=int, choices=(4, 6), help="a house with 4 or 6 screws (with --screw)")

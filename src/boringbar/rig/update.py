@@ -61,6 +61,7 @@ from pathlib import Path
 
 import numpy as np
 from scipy.optimize import least_squares
+from threadpoolctl import threadpool_limits
 
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
@@ -213,6 +214,10 @@ class _JointBar:
                 self.patterns.append(triple)
 
     def modes(self, joint: Joint, n_modes: int):
+        with threadpool_limits(1, "blas"):   # a small eigenproblem: threads only contend
+            return self._modes(joint, n_modes)
+
+    def _modes(self, joint: Joint, n_modes: int):
         k = self.model.stiffness.copy()
         for sup, (t, r) in zip(joint.supports(), zip(self.patterns[::2], self.patterns[1::2])):
             for matrix, triple in zip(sup.matrices(), (t, r)):
@@ -326,6 +331,25 @@ def read_measured(path: str | Path, **defaults) -> Measured:
     if not isinstance(data, dict):
         raise InputError(f"{path}: expected a JSON object with a list under 'modes'")
     return measured_from_dict(data, source=str(path), **defaults)
+
+
+def combined(parts: list[Measured]) -> Measured:
+    """Measured modes of several files (identification bands) of one measurement as one
+    set; shapes must be over the same DOFs in all, or absent in all."""
+    if not parts:
+        raise InputError("no measured modes to combine")
+    first = parts[0].modes
+    for part in parts[1:]:
+        if part.modes.dofs != first.dofs:
+            raise InputError(f"{part.modes.source}: its shapes' DOFs differ from those of {first.source}")
+    modes = Modes(np.concatenate([p.modes.frequencies_hz for p in parts]),
+                  np.concatenate([p.modes.damping_ratios for p in parts]),
+                  np.hstack([p.modes.shapes for p in parts]), first.dofs, scaling=first.scaling,
+                  source=" + ".join(p.modes.source for p in parts))
+    if len({p.shape_sd for p in parts}) > 1:
+        raise InputError(f"{modes.source}: the files state different shape_sd")
+    return Measured(modes, *(np.concatenate([getattr(p, k) for p in parts])
+                             for k in ("angles_deg", "frequency_sd_hz", "angle_sd_deg")), parts[0].shape_sd)
 
 
 # ---------------------------------------------------------------------------- residuals
