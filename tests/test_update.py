@@ -14,7 +14,7 @@ from boringbar.modes import Modes
 from boringbar.modal.identify import identify
 from boringbar.rig.acquisition import Acquisition, measure
 from boringbar.rig.clamp import SETUP_1
-from boringbar.rig.joint_tables import report_table_fits, stiffness_bands, worst_deviations
+from boringbar.rig.joint_tables import kt_at_analytical, report_table_fits, stiffness_bands, worst_deviations
 from boringbar.rig.twin import modal_model
 from boringbar.presets import STANDARD_BAR
 from boringbar.rig.layout import report_layout
@@ -128,6 +128,24 @@ def test_fitted_stiffness_rises_with_torque(table_fits):
             assert b.value - a.value > -2 * np.hypot(a.standard_error, b.standard_error), (name, a, b)
         band = stiffness_bands(table_fits, name)
         assert np.all((band[:, 1] < band[:, 0]) & (band[:, 0] < band[:, 2]))
+
+
+def test_sensitivity_to_a_held_value_matches_a_refit(table_fits):
+    """At 30 N m: kr's first-order shift for kt held 0.1 decade higher against a refit from
+    that kt (within 10 % of the shift), and the analytical-kT shift of the table a few %."""
+    fit = table_fits[-1]
+    result = fit.fit
+    shift = np.array([0.1 if n.startswith("kt_") else 0.0 for n in result.held_names])
+    predicted = result.sensitivity @ shift
+    start = result.start.with_value("kt_along", result.start.value("kt_along") + 0.1)
+    start = start.with_value("kt_across", start.value("kt_across") + 0.1)
+    refit = fit_joint(result.measured, start=start, free=tuple(e.name for e in result.estimates))
+    moved = np.array([b.value - a.value for a, b in zip(result.estimates, refit.estimates)])
+    assert np.all(np.abs(moved[:2]) > 0.005)
+    np.testing.assert_allclose(predicted[:2], moved[:2], rtol=0.1)
+    assert abs(predicted[2] - moved[2]) < 0.05
+    shifts = kt_at_analytical(fit)
+    assert -0.10 < shifts["kr_along"] < -0.01 and -0.10 < shifts["kr_across"] < -0.01, shifts
 
 
 def test_tables_do_not_determine_kt():

@@ -463,6 +463,11 @@ def _print_update(result) -> None:
         print("held by choice at the start: " + ", ".join(
             f"{n} = {si_value(n, result.start.value(n)):.4g} {unit_of(n)}" for n in result.held))
     names = [e.name for e in result.estimates]
+    if result.held_names:
+        print(format_table(["d estimate / d held"] + list(result.held_names),
+                           [[n] + [f"{v:+.3f}" for v in row] for n, row in zip(names, result.sensitivity)],
+                           title="sensitivity to the held values (log10 units and degrees): the errors above "
+                                 "hold them exact"))
     print(format_table(["correlation"] + names, [[n] + [f"{c:+.3f}" for c in row]
                                                  for n, row in zip(names, result.correlation)]))
     body = []
@@ -479,7 +484,7 @@ def _print_update(result) -> None:
 
 
 def _update_tables(args: argparse.Namespace) -> int:
-    from .rig.joint_tables import report_table_fits, worst_deviations
+    from .rig.joint_tables import kt_at_analytical, report_table_fits, worst_deviations
 
     if args.plot:
         _check_outputs([args.plot], force=args.force)
@@ -500,10 +505,12 @@ def _update_tables(args: argparse.Namespace) -> int:
             lo, hi = e.band(2.0)
             cells += [f"{e.si:.3e}", f"{lo:.3e}..{hi:.3e}", f"{getattr(f.twin, name)[0]:.3e}"]
         a = f.fit.estimate("angle")
-        cells += [f"{a.si:.2f}", f"±{2 * a.standard_error:.2f}", f"{f.fit.joint.kt_along[0]:.3e}"]
+        moved = kt_at_analytical(f)
+        cells += [f"{a.si:.2f}", f"±{2 * a.standard_error:.2f}", f"{f.fit.joint.kt_along[0]:.3e}",
+                  f"{100 * moved['kr_along']:+.1f}%", f"{100 * moved['kr_across']:+.1f}%"]
         rows.append(cells)
     heads = ["torque", "preload kN", "kr along", "2-sigma band", "twin", "kr across", "2-sigma band", "twin",
-             "angle", "2 sigma", "kt (held)"]
+             "angle", "2 sigma", "kt (held)", "kt=kT: along", "across"]
     print(format_table(heads, rows, title="setup 1, level 1: joint per screw plane fitted to Tables 3.2 and 3.7 "
                                           "(N m/rad, N/m, degrees)"))
     df, da = worst_deviations(fits)
@@ -511,7 +518,8 @@ def _update_tables(args: argparse.Namespace) -> int:
           f"kT = {fits[0].analytical_kt:.3e} N/m, kR = {fits[0].analytical_kr:.3e} N m/rad, at every torque")
     print(f"fitted modes against the tables: worst frequency {100 * df:.2g} %, worst angle {da:.2f} deg; "
           "errors from the stated uncertainties (0.1 % frequency, 1 deg angle; 1 degree of freedom)")
-    print("kt is not determined by the tables (correlation -1.000 with kr along): held at the twin's calibration")
+    print("kt is not determined by the tables (correlation -1.000 with kr along): held at the twin's calibration; "
+          "the bands hold it exact; 'kt=kT': how far kr moves (first order) with kt held at the analytical kT")
     if plot:
         print(f"wrote {plot}")
     return 0

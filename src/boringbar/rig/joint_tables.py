@@ -7,7 +7,9 @@ stiffness along and across the screws (both planes tied) and the screws' angle
 (:func:`~boringbar.rig.update.fit_joint`, uncertainties its defaults, errors from the stated
 uncertainties since one degree of freedom is left).  The translational stiffness kt trades
 against kr (the planes' kt resist the bar's rotation as a couple, correlation -1.000) and is
-held at the twin's calibrated value.  Beside each fit: the twin's calibrated law
+held at the twin's calibrated value; the bands hold it exact, and :func:`kt_at_analytical`
+says how far the fit would move were it held at the screws' analytical kT instead.  Beside
+each fit: the twin's calibrated law
 (:data:`~boringbar.rig.clamp.SETUP_1`) and the analytical screw springs of the report's
 section 2.3.5 (:func:`~boringbar.clamping.stiffness.plane_stiffness`), which do not depend on
 torque.
@@ -61,6 +63,16 @@ def report_table_fits(*, clamp: ClampModel = SETUP_1, level: int = 1) -> list[To
         out.append(TorqueFit(t, clamp.screw, float(preload(t, clamp.screw)), fit_joint(measured, start=start, free=TABLE_FREE),
                              start, kt, kr))
     return out
+
+
+def kt_at_analytical(fit: TorqueFit) -> dict[str, float]:
+    """Relative change of each fitted stiffness (and the angle's change, degrees), to first
+    order, were kt held at the screws' analytical kT instead of the twin's value."""
+    result = fit.fit
+    shift = np.array([np.log10(fit.analytical_kt) - result.start.value(n) if n.startswith("kt_") else 0.0
+                      for n in result.held_names])
+    moved = result.sensitivity @ shift
+    return {e.name: float(d) if e.is_angle else float(10.0**d - 1.0) for e, d in zip(result.estimates, moved)}
 
 
 def worst_deviations(fits: list[TorqueFit]) -> tuple[float, float]:

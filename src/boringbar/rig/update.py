@@ -446,7 +446,10 @@ class Estimate:
 class UpdateResult:
     """A fitted joint: its estimates, their correlation, what was held and why.
 
-    ``scale``: "residuals" (s^2 = chi^2 / dof) or "stated uncertainties" (s^2 = 1)."""
+    ``scale``: "residuals" (s^2 = chi^2 / dof) or "stated uncertainties" (s^2 = 1).  The
+    standard errors hold the held parameters exact; ``sensitivity[k, h]`` says how far
+    estimate k moves per unit change of held parameter h (fit units, to first order:
+    -J^+ J_held), so a held value's own uncertainty can be carried over by hand."""
 
     joint: Joint
     start: Joint
@@ -460,6 +463,12 @@ class UpdateResult:
     model: Modes
     measured: Measured
     pairs: tuple[tuple[int, int], ...]
+    sensitivity: np.ndarray = None    # (n_estimates, n_held): d estimate / d held value (fit units)
+
+    @property
+    def held_names(self) -> tuple[str, ...]:
+        """Every parameter held at its start value: not determined, then not asked for."""
+        return tuple(n for n, _ in self.not_determined) + self.held
 
     def estimate(self, name: str) -> Estimate:
         for e in self.estimates:
@@ -493,6 +502,9 @@ class UpdateResult:
                 "not_determined": [{"name": n, "held_at": si_value(n, self.start.value(n)), "reason": why}
                                    for n, why in self.not_determined],
                 "held": [{"name": n, "value": si_value(n, self.start.value(n))} for n in self.held],
+                "sensitivity_to_held": {"estimates": [e.name for e in self.estimates], "held": list(self.held_names),
+                                        "matrix": self.sensitivity.tolist(),
+                                        "units": "fit units (log10 of N/m or N m/rad; degrees) per fit unit"},
                 "chi2": self.chi2, "dof": self.dof, "standard_errors_from": self.scale,
                 "joint": self.joint.as_dict(), "comparison": self.comparison_rows()}
 
@@ -657,5 +669,8 @@ def fit_joint(measured: Measured, *, start: Joint, free: tuple[str, ...] = ("kr_
     if any(check.index_a[i] != j for i, j in problem.pairs):
         raise ConvergenceError(f"{source}: the fitted joint pairs the measured modes with other model modes than "
                                "the start did (the fit swapped modes)")
+    held_names = tuple(n for n, _ in not_determined) + held
+    jac_held = _jacobian(problem, joint, held_names) if held_names else np.zeros((sol.jac.shape[0], 0))
+    sensitivity = -np.linalg.pinv(sol.jac) @ jac_held
     return UpdateResult(joint, start, estimates, diagnosis.correlation, tuple(not_determined), held, chi2, dof,
-                        scale, model, measured, problem.pairs)
+                        scale, model, measured, problem.pairs, sensitivity)
