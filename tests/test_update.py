@@ -275,7 +275,7 @@ def test_cli_bad_input_is_one_line(twin_modes_json, tmp_path, capsys, mutate, me
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(data))
     code, out, err = _run(capsys, "update", path)
-    assert code == 2 and out == "" and message in err and len(err.strip().splitlines()) == 1, err
+    assert code == 2 and out == "" and message in err and str(path) in err and len(err.strip().splitlines()) == 1, err
 
 
 def test_cli_refuses_bad_options(tmp_path, capsys):

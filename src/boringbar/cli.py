@@ -527,7 +527,7 @@ def _update_tables(args: argparse.Namespace) -> int:
 
 def _cmd_update(args: argparse.Namespace) -> int:
     from .rig.setups import SETUPS
-    from .rig.update import combined, fit_joint, house_clamp, read_measured, start_joint
+    from .rig.update import Joint, combined, fit_joint, house_clamp, read_measured
 
     if args.report_tables:
         if args.modes_file:
@@ -548,7 +548,7 @@ def _cmd_update(args: argparse.Namespace) -> int:
     measured = combined([read_measured(path, frequency_sd=args.sigma_frequency / 100, angle_sd_deg=args.sigma_angle,
                                        shape_sd=args.sigma_shape) for path in args.modes_file])
     free = tuple(args.free) if args.free else ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
-    start = start_joint(clamp=clamp, torque=args.torque)
+    start = Joint.from_clamp(clamp, args.torque)
     result = fit_joint(measured, start=start, free=free, bar=setup.bar if args.house is None else SETUPS[1].bar,
                        reduce=not args.strict)
     where = (f"setup {args.setup if args.setup is not None else 1}" if args.house is None

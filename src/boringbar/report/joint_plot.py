@@ -9,7 +9,7 @@ import numpy as np
 from .plots import _subplots, save_figure
 
 
-def plot_joint_vs_torque(fits, path: str | Path, *, clamp=None) -> Path:
+def plot_joint_vs_torque(fits, path: str | Path) -> Path:
     """Three panels against torque (N m): rotational stiffness per plane along and across
     the screws (fitted, +-2 sigma bands; the twin's calibrated law; the analytical screws'
     kR), translational stiffness (held: the value used; the analytical kT) and the screws'

@@ -46,8 +46,12 @@ What the data determine
     rest again.  Two fundamentals' frequencies and angles (the report's tables) give four
     numbers and determine at most three parameters: kr along and across (planes tied)
     and the angle; kt trades against kr (the two planes' kt resist the bar's rotation as a
-    couple) and is held at the start joint's.  Shapes along the overhang add little about
-    the joint's inside: see the tests for what a twin measurement determines.
+    couple) and is held at the start joint's.  The fundamentals' shapes along the overhang
+    do not separate kt from kr either; the second bending pair (near 3.1 kHz) does: four
+    modes' frequencies and shapes of a twin measurement determine all five tied
+    parameters, and per plane only the front plane's (the rear plane's standard errors
+    run to thousands of decades).  The errors hold every held parameter exact; the result's
+    ``sensitivity`` says how far each estimate moves with each held value.
 """
 
 from __future__ import annotations
@@ -171,11 +175,6 @@ def _parse(name: str) -> tuple[str, float | None]:
     return quantity, None if plane is None else float(plane)
 
 
-def start_joint(*, clamp: ClampModel, torque: float = 30.0) -> Joint:
-    """The start of a fit: the twin clamp's joint at ``torque``."""
-    return Joint.from_clamp(clamp, torque)
-
-
 def house_clamp(house: int, screw: str, *, base: ClampModel) -> ClampModel:
     """``base``'s joint physics in the house with ``house`` screws (4 or 6) of size ``screw``."""
     if house not in HOUSES:
@@ -283,15 +282,20 @@ def _sd(given, default: np.ndarray, n: int, source: str, what: str) -> np.ndarra
     return sd
 
 
-def measured_from_dict(data: dict, *, source: str = "modes", frequency_sd: float = SD_FREQUENCY,
+def measured_from_dict(data: dict, *, source: str | None = None, frequency_sd: float = SD_FREQUENCY,
                        angle_sd_deg: float = SD_ANGLE_DEG, shape_sd: float = SD_SHAPE) -> Measured:
     """Measured modes from ``boringbar identify --json`` output or a table-only file.
 
     The table-only form is :meth:`Modes.as_dict`'s without "shape": ``{"modes":
     [{"frequency_hz": F, "damping_ratio": Z, "angle_deg": A}, ...]}``.  Optional per mode:
     ``"frequency_sd_hz"``, ``"angle_sd_deg"``; at the top level ``"shape_sd"``.  The
-    defaults (``frequency_sd`` relative, degrees, per shape component) apply otherwise."""
-    modes = Modes.from_dict(data, source=source)
+    defaults (``frequency_sd`` relative, degrees, per shape component) apply otherwise.
+    ``source`` (e.g. the file's name) names the modes in messages; default: the data's own
+    "source" or "input"."""
+    modes = Modes.from_dict(data, source=source or "modes")
+    if source is not None:
+        modes = replace(modes, source=source)
+    source = modes.source
     entries = data["modes"]
 
     def per_mode(key, default):
@@ -323,7 +327,7 @@ def measured_from_dict(data: dict, *, source: str = "modes", frequency_sd: float
 def read_measured(path: str | Path, **defaults) -> Measured:
     """:func:`measured_from_dict` of a JSON file."""
     try:
-        data = json.loads(Path(path).read_text())
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
@@ -376,6 +380,11 @@ class _Problem:
             raise InputError(f"{measured.modes.source}: no measured mode lies within {MATCH_TOLERANCE:.0%} of the "
                              f"start model's ({', '.join(f'{f:.1f}' for f in model.frequencies_hz)} Hz)")
         shapes = None
+        have = {(d.node, abs(d.direction)) for d in model.dofs}
+        for dof in measured.modes.dofs:
+            if (dof.node, abs(dof.direction)) not in have:
+                raise InputError(f"{measured.modes.source}: DOF {dof.label} has no transducer of the model's layout "
+                                 f"(it has {', '.join(d.label for d in model.dofs)})")
         if measured.has_shapes:
             rows = np.array([realify(measured.modes.shapes[:, i]) for i, _ in pairs]).T
             if np.any(np.linalg.norm(rows, axis=0) == 0):
@@ -586,8 +595,7 @@ def _diagnose(jac: np.ndarray, names: tuple[str, ...], s2: float, active: np.nda
     for k, name in enumerate(names):
         angle = _parse(name)[0] == "angle"
         limit = ANGLE_SE_LIMIT_DEG if angle else LOG10_SE_LIMIT
-        others = [i for i in range(n) if i != k]
-        partner = max(others, key=lambda i: abs(corr[k, i])) if others else None
+        partner = int(np.argmax(np.where(np.arange(n) == k, -1.0, np.abs(corr[k])))) if n > 1 else None
         note = f", correlation {corr[k, partner]:+.3f} with {names[partner]}" if partner is not None else ""
         unit = "deg" if angle else "decades"
         if not full:
