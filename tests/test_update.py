@@ -26,6 +26,7 @@ from boringbar.rig.update import (
     joint_modes,
     measured_from_dict,
     measured_from_table,
+    si_value,
 )
 from boringbar.rig.update import _Problem
 from boringbar.spectral.pipeline import frf_from_time
@@ -85,6 +86,24 @@ def test_twin_joint_recovered_within_its_two_sigma_bands(twin_modes_json):
         assert e.standard_error < (0.05 if e.is_angle else 0.02 / np.log(10)), e
         assert abs(start.value(e.name) - truth[e.name]) > 10 * e.standard_error, e
     assert all(r["mac"] > 0.999 and abs(r["frequency_deviation"]) < 1e-4 for r in result.comparison_rows())
+
+
+@pytest.mark.slow
+def test_softening_twin_joint_recovered_with_default_uncertainties():
+    """The twin as it is (its joint softens: at level 1 and 20 N m the fundamentals sit
+    0.03 % and 0.006 % below the linear modes), 16 averages, four modes, the default
+    uncertainties: its joint at 20 N m lies within every 2-sigma band."""
+    acq = Acquisition(averages=16)
+    data = measure(modal_model(SETUP_1, 20.0), acq, 1, seed=3)
+    frf = frf_from_time(data.time, acq.nfft, band=(20.0, 3800.0)).frf
+    modes = [m for band in ((440.0, 640.0), (2900.0, 3400.0))
+             for m in identify(frf, band=band, max_order=12).as_dict()["modes"]]
+    result = fit_joint(measured_from_dict({"modes": modes}), start=Joint.from_clamp(SETUP_1, 10.0), free=TIED)
+    truth = Joint.from_clamp(SETUP_1, 20.0)
+    assert len(result.pairs) == 4 and result.not_determined == ()
+    for e in result.estimates:
+        lo, hi = e.band(2.0)
+        assert lo < si_value(e.name, truth.value(e.name)) < hi, (e, truth.value(e.name))
 
 
 def test_two_fundamentals_alone_do_not_separate_kt_from_kr(twin_modes_json):
