@@ -189,21 +189,22 @@ def _spread_and_errors(measurements, start, free):
 @pytest.mark.slow
 def test_standard_errors_match_the_spread_over_noisy_tables():
     """Truth-model fundamentals (the twin's joint at 20 N m) with Gaussian noise of the
-    stated uncertainties (0.1 % frequency, 1 degree angle) over 40 seeds: the spread of each
-    of kr along, kr across and the angle matches the mean reported SE within a factor 1.4
-    (40 seeds give the spread to 11 %), and the mean lies within 3 of its standard errors."""
+    stated uncertainties (0.1 % frequency, 1 degree angle) over 100 seeds: the spread of each
+    of kr along, kr across and the angle matches the mean reported SE within a factor 1.3
+    (100 seeds give the spread to 7 %; these draws' own SDs are 0.85-1.0, and the spreads
+    follow them), and the mean lies within 3 of its standard errors."""
     truth = Joint.from_clamp(SETUP_1, 20.0)
     model = joint_modes(truth)
     rng = np.random.default_rng(7)
     tables = []
-    for _ in range(40):
+    for _ in range(100):
         f = model.frequencies_hz[:2] * (1 + 1e-3 * rng.standard_normal(2))
         tables.append(measured_from_table(f, model.angles_deg[:2] + rng.standard_normal(2)))
     free = ("kr_along", "kr_across", "angle")
     mean, spread, reported = _spread_and_errors(tables, truth, free)
     ratio = spread / reported
-    assert np.all((ratio > 1 / 1.4) & (ratio < 1.4)), ratio
-    assert np.all(np.abs(mean - [truth.value(n) for n in free]) < 3 * spread / np.sqrt(40))
+    assert np.all((ratio > 1 / 1.3) & (ratio < 1.3)), ratio
+    assert np.all(np.abs(mean - [truth.value(n) for n in free]) < 3 * spread / np.sqrt(100))
 
 
 @pytest.mark.slow
