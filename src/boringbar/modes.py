@@ -210,13 +210,37 @@ class Modes:
     @classmethod
     def read_json(cls, path: str | Path) -> "Modes":
         """Modes from a JSON file (``boringbar identify --json`` output or :meth:`as_dict`)."""
-        try:
-            data = json.loads(Path(path).read_text())
-        except OSError as exc:
-            raise InputError(f"{path}: cannot read ({exc.strerror})") from None
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise InputError(f"{path}: not JSON ({exc})") from None
-        return cls.from_dict(data, source=str(path))
+        return cls.from_dict(read_json_object(path), source=str(path))
+
+    @classmethod
+    def concatenate(cls, parts: "list[Modes]") -> "Modes":
+        """One set from several (say the identification bands of one measurement): shapes
+        over the same DOFs with one scaling in all, or none in all."""
+        if not parts:
+            raise InputError("no modes to join")
+        first = parts[0]
+        for part in parts[1:]:
+            if part.dofs != first.dofs or part.scaling != first.scaling:
+                raise InputError(f"{part.source or 'modes'}: other DOFs or scaling than {first.source or 'the first'}")
+        angles = None if first.angles is None else np.concatenate([p.angles_deg for p in parts])
+        positions = first.positions if all(p.positions is not None and np.array_equal(p.positions, first.positions)
+                                           for p in parts) else None
+        return cls(np.concatenate([p.frequencies_hz for p in parts]), np.concatenate([p.damping_ratios for p in parts]),
+                   np.hstack([p.shapes for p in parts]), first.dofs, scaling=first.scaling,
+                   source=" + ".join(p.source for p in parts), positions=positions, angles=angles)
+
+
+def read_json_object(path: str | Path) -> dict:
+    """The JSON object in ``path``; one-line InputError naming the file otherwise."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: not JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise InputError(f"{path}: expected a JSON object with a list under 'modes'")
+    return data
 
 
 @dataclass(frozen=True)

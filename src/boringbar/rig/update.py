@@ -58,7 +58,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import json
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -70,7 +69,7 @@ from threadpoolctl import threadpool_limits
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
 from ..modal.shapes import angle_difference, realify
-from ..modes import Modes, compare
+from ..modes import Modes, compare, read_json_object
 from ..presets import HOUSES, STANDARD_BAR
 from .bar_xy import AnisotropicSupport, BarXY
 from .clamp import ClampModel
@@ -326,15 +325,7 @@ def measured_from_dict(data: dict, *, source: str | None = None, frequency_sd: f
 
 def read_measured(path: str | Path, **defaults) -> Measured:
     """:func:`measured_from_dict` of a JSON file."""
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: not JSON ({exc})") from None
-    if not isinstance(data, dict):
-        raise InputError(f"{path}: expected a JSON object with a list under 'modes'")
-    return measured_from_dict(data, source=str(path), **defaults)
+    return measured_from_dict(read_json_object(path), source=str(path), **defaults)
 
 
 def combined(parts: list[Measured]) -> Measured:
@@ -342,14 +333,7 @@ def combined(parts: list[Measured]) -> Measured:
     set; shapes must be over the same DOFs in all, or absent in all."""
     if not parts:
         raise InputError("no measured modes to combine")
-    first = parts[0].modes
-    for part in parts[1:]:
-        if part.modes.dofs != first.dofs:
-            raise InputError(f"{part.modes.source}: its shapes' DOFs differ from those of {first.source}")
-    modes = Modes(np.concatenate([p.modes.frequencies_hz for p in parts]),
-                  np.concatenate([p.modes.damping_ratios for p in parts]),
-                  np.hstack([p.modes.shapes for p in parts]), first.dofs, scaling=first.scaling,
-                  source=" + ".join(p.modes.source for p in parts))
+    modes = Modes.concatenate([p.modes for p in parts])
     if len({p.shape_sd for p in parts}) > 1:
         raise InputError(f"{modes.source}: the files state different shape_sd")
     return Measured(modes, *(np.concatenate([getattr(p, k) for p in parts])
