@@ -47,6 +47,25 @@ def test_one_mode_along_x_minimum_is_the_closed_form():
         assert rpm[0] <= r.min_depth_rpm <= rpm[1]
 
 
+@pytest.mark.parametrize("theta", [-110.0, 110.0, -20.0, 30.0, 80.0])
+def test_one_inclined_mode_follows_the_cutting_physics(theta):
+    """The report's axes (seed section 2.1: x the cutting depth, y the reversed cutting speed):
+    a tool motion u changes the chip by cos(k) u_x, and the chip pushes the tool by
+    -b h (Kr cos k, Kt).  One mode along theta then has the directional factor
+    c = cos k cos(theta) (Kr cos k cos(theta) + Kt sin(theta)); it chatters above its resonance
+    (Re G < 0) when c > 0, below it when c < 0, so min a_p = sin k 2 k_m zeta (1 +- zeta) / |c|.
+    This pins the sign of Kt's cross term physically: a mode at -110 deg and one at +110 deg
+    differ."""
+    f0, zeta, mass = 525.0, 0.01, 2.0
+    t, kap = np.radians(theta), np.radians(PROCESS.lead_angle_deg)
+    c = np.cos(kap) * np.cos(t) * (PROCESS.kr * np.cos(kap) * np.cos(t) + PROCESS.kt * np.sin(t))
+    k_m = mass * (2 * np.pi * f0) ** 2
+    exact = np.sin(kap) * 2 * k_m * zeta * (1 + np.sign(c) * zeta) / abs(c) * 1e3
+    r = zoa_stability(one_mode(f0, zeta, mass, along=(np.cos(t), np.sin(t))), PROCESS, (300.0, 1600.0), points=200)
+    assert r.min_depth_mm == pytest.approx(exact, rel=1e-6)
+    assert (r.min_chatter_hz > f0) == (c > 0)
+
+
 def exact_boundary(f0, zeta, mass, tau, process):
     """Depth a_p (mm) where a root of s^2 + c s + k + K (1 - e^{-s tau}) = 0 (the mode in modal units:
     unit modal mass, shape 1/sqrt(mass), so K = b Kr cos^2(kappa) / mass) crosses the imaginary

@@ -66,13 +66,17 @@ def test_json_round_trip_and_identify_format(tmp_path):
      "2 values for 1 DOFs"),
     ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 0.01, "shape": {"dofs": ["1+Q"], "real": [1]}}]},
      "cannot read DOF"),
+    ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 0.01, "shape": {"dofs": "1+X", "real": [1]}}]},
+     "'dofs' must be a list"),
+    ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 0.01, "shape": {"dofs": ["1+X"], "real": [1]}}],
+      "positions_m": ["a"]}, "'positions_m' must be numbers"),
 ])
 def test_bad_modes_files_name_what_is_wrong(tmp_path, data, message):
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(data))
     with pytest.raises(InputError, match=message) as err:
         Modes.read_json(path)
-    assert str(path) in str(err.value) or "DOF" in str(err.value)
+    assert str(err.value).startswith(str(path)) and "\n" not in str(err.value)
 
 
 def test_compare_matches_by_frequency_and_shape():

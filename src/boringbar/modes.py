@@ -20,6 +20,7 @@ from scipy.optimize import linear_sum_assignment
 
 from .errors import InputError
 from .modal.mac import mac
+from .modal.poles import pole
 from .modal.shapes import angle_difference, mode_angle, mpc, node_angles
 from .types import Dof
 
@@ -104,8 +105,7 @@ class Modes:
     @property
     def poles(self) -> np.ndarray:
         """Complex poles lambda_r = -zeta w + j w sqrt(1 - zeta^2), rad/s."""
-        w = 2 * np.pi * self.frequencies_hz
-        return -self.damping_ratios * w + 1j * w * np.sqrt(1 - self.damping_ratios**2)
+        return pole(self.frequencies_hz, self.damping_ratios)
 
     @property
     def angles_deg(self) -> np.ndarray:
@@ -177,6 +177,8 @@ class Modes:
             if shape is None:
                 continue
             try:
+                if not isinstance(shape["dofs"], list):
+                    raise TypeError("'dofs' must be a list of labels")
                 these = tuple(shape["dofs"])
                 column = np.asarray(shape["real"], dtype=float) + 1j * np.asarray(shape.get("imag", 0.0), dtype=float)
             except (KeyError, TypeError, ValueError) as exc:
@@ -193,8 +195,17 @@ class Modes:
         if scaling is None:
             scaled = {bool(e.get("scaled", False)) for e in entries}
             scaling = "unit modal mass" if scaled == {True} else "unscaled"
-        dofs = tuple(Dof.parse(label) for label in labels) if labels else ()
+        try:
+            dofs = tuple(Dof.parse(label) for label in labels) if labels else ()
+        except InputError as exc:
+            raise InputError(f"{source}: {exc}") from None
         shapes = np.array(columns).T if columns else None
+        positions = data.get("positions_m")
+        if positions is not None:
+            try:
+                positions = np.asarray(positions, dtype=float)
+            except (TypeError, ValueError) as exc:
+                raise InputError(f"{source}: 'positions_m' must be numbers, one z (m) per DOF ({exc})") from None
         angles = None
         if not columns and any(e.get("angle_deg") is not None for e in entries):
             try:
@@ -203,7 +214,7 @@ class Modes:
                 raise InputError(f"{source}: a mode's 'angle_deg' is no number ({exc})") from None
         try:
             return cls(f, zeta, shapes, dofs, scaling=scaling, source=str(data.get("source") or data.get("input") or source),
-                       positions=data.get("positions_m"), angles=angles)
+                       positions=positions, angles=angles)
         except InputError as exc:
             raise InputError(f"{source}: {exc}") from None
 
@@ -294,7 +305,8 @@ def compare(a: Modes, b: Modes, *, tolerance: float = 0.02) -> ModeComparison:
 
     Pairs are the assignment that minimises the summed relative frequency distance plus
     (1 - MAC) where the two share DOFs, each mode used once; a pair further apart in
-    frequency than ``tolerance`` (relative) is no match.
+    frequency than ``tolerance`` (relative) is no match.  A reference mode at 0 Hz (rigid
+    body) is matched by absolute distance: within ``tolerance`` Hz.
 
     Examples
     --------

@@ -169,4 +169,5 @@ class FiniteElementModel:
         full = np.zeros((2 * len(self.z), n_modes))
         full[self._free] = vec
         shapes = np.array([_normalise(full[0::2, j]) for j in range(n_modes)])
-        return beam_modes(self.model, self.direction, self.theory, freqs, self.z * self.model.bar.length, shapes)
+        return beam_modes(self.model, self.direction, self.theory, freqs, z=self.z * self.model.bar.length,
+                          shapes=shapes)

@@ -33,7 +33,7 @@ MAX_MODES = 100      # per bending plane; beyond, the wavelength is far below th
 CERTIFY = 1e-6       # relative distance in w2 (5e-7 in frequency) within which the count must step
 
 
-def beam_modes(model: BeamModel, direction: Direction, theory: Theory, frequencies_hz: np.ndarray,
+def beam_modes(model: BeamModel, direction: Direction, theory: Theory, frequencies_hz: np.ndarray, *,
                z: np.ndarray | None = None, shapes: np.ndarray | None = None) -> Modes:
     """Modes of one bending plane: undamped, shapes (if sampled) as deflection along +y
     (``direction`` "y") or +x at stations z (m), one DOF per station (nodes 1, 2, ...),
@@ -397,7 +397,8 @@ class DynamicStiffnessSolver:
             for vec in vectors:
                 shapes[k] = _normalise(self.sample_shape(w2[k], vec, z))
                 k += 1
-        return beam_modes(self.model, self.direction, self.theory, freqs, z * self.model.bar.length, shapes)
+        return beam_modes(self.model, self.direction, self.theory, freqs, z=z * self.model.bar.length,
+                          shapes=shapes)
 
 
 def _jacobi(k: np.ndarray) -> np.ndarray:

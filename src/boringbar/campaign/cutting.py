@@ -48,7 +48,7 @@ class DepthRow:
         return 100 * (self.identified_mm / self.truth_mm - 1)
 
 
-def stability(modes, process: CuttingProcess = STEEL_BORING, rpm: tuple[float, float] = STEEL_BORING_RPM
+def stability(modes, *, process: CuttingProcess = STEEL_BORING, rpm: tuple[float, float] = STEEL_BORING_RPM
               ) -> StabilityResult:
     """ZOA stability of ``modes`` (at the layout's DOFs, unit modal mass) at the tool node."""
     return zoa_stability(tool_point(modes, TOOL_NODE), process, rpm, points=POINTS, lobes=LOBES)
@@ -70,8 +70,8 @@ def setup_1_depths(results: list[MeasurementResult], *, process: CuttingProcess 
         if res.truth is not None:
             c = compare(res.modal.modes, res.truth)
             if c.matched.all():
-                identified = _depth(stability(res.modal.modes[c.index_a], process, rpm))
-                truth = _depth(stability(res.truth, process, rpm))
+                identified = _depth(stability(res.modal.modes[c.index_a], process=process, rpm=rpm))
+                truth = _depth(stability(res.truth, process=process, rpm=rpm))
         rows.append(DepthRow(1, res.point.torque_nm, res.point.level, twin, identified, truth))
     return rows
 
@@ -85,7 +85,7 @@ def setups_depths(*, process: CuttingProcess = STEEL_BORING, rpm: tuple[float, f
             for n in sorted(SETUPS)]
 
 
-def level_lobes(torque: float, levels: tuple[int, ...] = (1, 4), *, process: CuttingProcess = STEEL_BORING,
+def level_lobes(torque: float, *, levels: tuple[int, ...] = (1, 4), process: CuttingProcess = STEEL_BORING,
                 rpm: tuple[float, float] = STEEL_BORING_RPM) -> dict[int, StabilityResult]:
     """Setup 1's lobes at ``torque`` (N m) for each level: the softening joint's effect."""
     return {lv: zoa_stability(twin_modes(setup=1, torque=torque, level=lv), process, rpm, points=POINTS,

@@ -25,6 +25,12 @@ With the tool-point receptance G(jw) in +x, +y, the regenerative loop is scalar,
 A mode moving along y only has n^T phi = 0 and cannot regenerate the chip; the Kt term
 enters through the cross receptance G_xy, which changes sign when a mode pair is mirrored
 about x (the orientation effect of boring bars).
+
+The axes are the report's (its section 2.1: "y in the reversed cutting speed direction");
+the wording "y the cutting-speed direction" of the issue that asked for this code names the
+same axis by its line, and the signs here follow the report.  The test
+``test_one_inclined_mode_follows_the_cutting_physics`` pins them: a mode at -110 degrees and
+one at +110 degrees give different depths.
 """
 
 from __future__ import annotations
@@ -110,6 +116,7 @@ class CuttingProcess:
 # PDUNR holder has 93 degrees and cuts mostly on its nose radius at small depths, which this
 # straight-edge model does not describe).  Speeds 300-1600 rpm: carbide on steel at
 # 150-250 m/min in bores of 50-160 mm, those a 40 mm bar (S40T, 300 mm long) is made for.
-# At ~525 Hz these speeds put 20 to 105 chatter waves on one revolution (lobes k = 20-105).
+# At the 550-558 Hz the twin chatters at, these speeds put 20 to 111 chatter waves on one revolution
+# (lobes k = 20-111).
 STEEL_BORING = CuttingProcess(kt=2.0e9, kr=0.8e9, lead_angle_deg=45.0)
 STEEL_BORING_RPM = (300.0, 1600.0)

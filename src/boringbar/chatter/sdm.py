@@ -117,7 +117,7 @@ def sdm_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float,
     No lobes (the SDM gives the boundary, not its parametrisation); the chatter frequency is
     not given (NaN).  ``steps_per_period``: steps per period of the fastest mode.
     """
-    rpm = speed_grid(rpm_range, points)
+    rpm = speed_grid(rpm_range, points=points)
     frf = OrientedFRF.from_modes(modes, process)
     width = np.full(rpm.size, np.inf)
     nan = np.full(rpm.size, np.nan)

@@ -9,7 +9,7 @@ pair), so the twin answers as an identification of its measurement would.
 The level enters through the joint's softening.  The twin's modes are uncoupled (each has
 its own softening law), so at a level each fundamental keeps its shape and modal damping
 coefficient c_r = 2 zeta_r w_r and its stiffness falls to the Gaussian statistical
-linearisation k_eq = k - E[g'(eta)] (:func:`boringbar.rig.calibration.equivalent_frequencies`,
+linearisation k_eq = k - E[g'(eta)] (:func:`boringbar.rig.calibration.linearised_modes`,
 the calibration's own prediction): w_eq = sqrt(k_eq), zeta_eq = c_r / (2 w_eq).  This is the
 best linear approximation that a linear FRF measurement estimates (the twin's truth,
 :func:`boringbar.rig.twin.best_linear_truth`), without simulating 4 M samples per call: it takes
@@ -20,15 +20,17 @@ do not soften in the twin.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..modes import Modes
 from ..rig.acquisition import Acquisition
-from ..rig.calibration import equivalent_frequencies
+from ..rig.calibration import linearised_modes
 from ..rig.layout import ACCELEROMETER_STATIONS
 from ..rig.setups import SETUPS
-from ..rig.twin import FUNDAMENTALS, modal_model
+from ..rig.twin import modal_model
 from .oriented import tool_point
 
 TOOL_NODE = max(ACCELEROMETER_STATIONS, key=ACCELEROMETER_STATIONS.get)   # node 6, at z = 0.300 m
@@ -58,11 +60,5 @@ def twin_modes(*, setup: int, torque: float, level: float, acquisition: Acquisit
     s = SETUPS[setup]
     with threadpool_limits(1, "blas"):   # a small eigenproblem: threads only contend
         model = modal_model(s.clamp, float(torque), bar=s.bar).below(0.5 * acq.fs)
-    f = model.frequencies_hz.copy()
-    zeta = model.damping_ratios.copy()
-    f_eq = equivalent_frequencies(model, acq, level)
-    zeta[:FUNDAMENTALS] *= f[:FUNDAMENTALS] / f_eq
-    f[:FUNDAMENTALS] = f_eq
-    modes = Modes(f, zeta, model.shapes, model.layout.responses, scaling="unit modal mass",
-                  source=f"twin setup {setup}, {torque:g} N m, level {level:g}")
-    return tool_point(modes, TOOL_NODE)
+    modes = linearised_modes(model, acq, level)
+    return tool_point(replace(modes, source=f"twin setup {setup}, {torque:g} N m, level {level:g}"), TOOL_NODE)

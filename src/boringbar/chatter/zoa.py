@@ -222,7 +222,7 @@ def _lobes(grid: _Grid, process: CuttingProcess, n_lobes: int, lo: float, hi: fl
     return tuple(out)
 
 
-def speed_grid(rpm_range: tuple[float, float], points: int) -> np.ndarray:
+def speed_grid(rpm_range: tuple[float, float], *, points: int) -> np.ndarray:
     """``points`` speeds from lo to hi (rpm), both included; refuses a bad range."""
     lo, hi = (float(v) for v in rpm_range)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
@@ -251,7 +251,7 @@ def zoa_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float,
     """
     if lobes < 1:
         raise InputError(f"at least one lobe is needed, got {lobes}")
-    rpm = speed_grid(rpm_range, points)
+    rpm = speed_grid(rpm_range, points=points)
     lo, hi = rpm[0], rpm[-1]
     frf = OrientedFRF.from_modes(modes, process)
     grid = _Grid(frf, frequency_grid(modes))

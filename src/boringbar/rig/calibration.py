@@ -154,10 +154,17 @@ def report_modes(torque: float, level: int) -> Modes:
 
 
 def linearised_modes(model: ModalModel, acquisition: Acquisition, level: float) -> Modes:
-    """The twin's fundamentals at ``level``: frequencies by :func:`equivalent_frequencies`,
-    the linear damping and shapes."""
-    linear = model.modes(count=FUNDAMENTALS)
-    return replace(linear, frequencies_hz=equivalent_frequencies(model, acquisition, level),
+    """The twin's modes at ``level``, its best linear approximation without simulating: each
+    fundamental keeps its shape and modal damping c_r = 2 zeta_r w_r (the joint softens in
+    stiffness only) while its stiffness falls to the statistical linearisation's k_eq
+    (:func:`equivalent_frequencies`), so w_eq = sqrt(k_eq) and zeta_eq = c_r / (2 w_eq);
+    the higher modes do not soften."""
+    f = model.frequencies_hz.copy()
+    zeta = model.damping_ratios.copy()
+    f_eq = equivalent_frequencies(model, acquisition, level)
+    zeta[:FUNDAMENTALS] *= f[:FUNDAMENTALS] / f_eq
+    f[:FUNDAMENTALS] = f_eq
+    return replace(model.modes(), frequencies_hz=f, damping_ratios=zeta,
                    source=f"twin at level {level:g}: equivalent linearisation")
 
 
@@ -168,7 +175,7 @@ def comparison(clamp: ClampModel, *, acquisition: Acquisition | None = None) -> 
     rows = []
     for level in LEVELS:
         for t, m in models.items():
-            twin, table = linearised_modes(m, acq, level), report_modes(t, level)
+            twin, table = linearised_modes(m, acq, level)[:FUNDAMENTALS], report_modes(t, level)
             rows.append(TableComparison(t, level, twin, table, compare(twin, table, tolerance=MATCH)))
     return rows
 
@@ -230,5 +237,5 @@ def setup_comparison(setup, *, acquisition: Acquisition | None = None, torque: f
     m = modal_model(setup.clamp, torque, bar=setup.bar)
     f, d, a = np.array(reference.TABLE_3_10[setup.number]).T
     table = Modes(f, d / 100, angles=a, source=f"report Table 3.10, setup {setup.number}")
-    twin = linearised_modes(m, acq, level)
+    twin = linearised_modes(m, acq, level)[:FUNDAMENTALS]
     return TableComparison(torque, level, twin, table, compare(twin, table, tolerance=MATCH), setup=setup.number)

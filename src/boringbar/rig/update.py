@@ -150,12 +150,15 @@ class Joint:
         return float(np.mean(np.log10(values)))
 
     def with_value(self, name: str, value: float) -> "Joint":
+        """The joint with parameter ``name`` at ``value`` (fit units); a tied stiffness scales
+        every plane by one factor, so planes that differ keep their ratios."""
         quantity, plane = _parse(name)
         if quantity == "angle":
             return replace(self, angle_deg=float(value))
         values = list(getattr(self, quantity))
+        factor = 10.0 ** (value - self.value(name))
         for i in ([self.plane_index(plane)] if plane is not None else range(len(values))):
-            values[i] = 10.0 ** value
+            values[i] *= factor
         return replace(self, **{quantity: tuple(values)})
 
     def as_dict(self) -> dict:
@@ -419,7 +422,7 @@ class Estimate:
         """The value in SI units (N/m, N m/rad) or degrees."""
         return self.value if self.is_angle else 10.0**self.value
 
-    def band(self, k: float = 2.0) -> tuple[float, float]:
+    def band(self, k: float) -> tuple[float, float]:
         """value -+ k standard errors, in SI units (a stiffness: a factor 10^(k se) either way)."""
         lo, hi = self.value - k * self.standard_error, self.value + k * self.standard_error
         return (lo, hi) if self.is_angle else (10.0**lo, 10.0**hi)
