@@ -113,6 +113,18 @@ def welch_effective_averages(n_segments: int, window: Window, hop: int) -> float
     return n_segments / (1.0 + 2.0 * float(np.sum((1.0 - k / n_segments) * rho[: k.size] ** 2)))
 
 
+@dataclass(frozen=True)
+class SpectralSums:
+    """Unscaled sums of block cross-spectra over some blocks: one part of an estimate split
+    across processes or machines (parts add, see :meth:`SpectralEstimator.add_sums`).
+
+    ``runs`` counts the blocks of each contiguous run (for Welch's effective averages)."""
+
+    sums: np.ndarray
+    n_blocks: int
+    runs: tuple[int, ...]
+
+
 class SpectralEstimator:
     """Accumulates spectral matrices block by block.
 
@@ -271,6 +283,27 @@ class SpectralEstimator:
         self._transform(frames, "record")
         self._runs.append(frames.shape[0])
 
+    def sums(self) -> SpectralSums:
+        """What has been added so far, unscaled, to be added into another estimator."""
+        self._settle()
+        return SpectralSums(self._sums.copy(), self._n_blocks, tuple(self._runs))
+
+    def add_sums(self, part: SpectralSums, *, continues: bool = False) -> None:
+        """Add ``part`` (from an estimator with the same settings).  ``continues``: its first
+        run carries on this estimator's last one (the next blocks of one stream, split at a
+        block boundary), so the overlapped blocks on either side count as one run."""
+        if part.sums.shape != self._sums.shape:
+            raise InputError(f"spectral sums of shape {part.sums.shape} cannot be added to an estimator of "
+                             f"{self._sums.shape} (other channels or block length)")
+        self._settle()
+        self.end_stream()
+        self._sums += part.sums
+        self._n_blocks += part.n_blocks
+        runs = list(part.runs)
+        if continues and self._runs and runs:
+            self._runs[-1] += runs.pop(0)
+        self._runs.extend(runs)
+
     def effective_averages(self) -> float:
         """Welch's equivalent number of independent averages over all runs so far."""
         return float(sum(welch_effective_averages(n, self.window, self.hop) for n in self._runs))
@@ -338,6 +371,48 @@ def _channel_order(source: TimeSource, references: Sequence[Dof] | None) -> tupl
     return ref_idx, resp_idx
 
 
+class _Plan:
+    """How a source is estimated: its channel order (references first) and the estimator's settings."""
+
+    def __init__(self, first: TimeSource, nfft: int, references, window, response_window, overlap, workers):
+        self.ref_idx, self.resp_idx = _channel_order(first, references)
+        self.order = self.ref_idx + self.resp_idx
+        self.identity = self.order == list(range(len(self.order)))
+        if not (first.dt > 0 and np.isfinite(first.dt)):
+            raise InputError(f"{getattr(first, 'path', '') or 'time data'}: sampling interval must be positive, "
+                             f"got {first.dt!r} s")
+        self.first = first
+        self.settings = dict(fs=1.0 / first.dt, nfft=nfft, n_references=len(self.ref_idx),
+                             n_responses=len(self.resp_idx), window=window, response_window=response_window,
+                             overlap=overlap, workers=workers)
+
+    def estimator(self) -> SpectralEstimator:
+        s = self.settings
+        return SpectralEstimator(s["fs"], s["nfft"], s["n_references"], s["n_responses"], window=s["window"],
+                                 response_window=s["response_window"], overlap=s["overlap"], workers=s["workers"])
+
+    def take(self, block: np.ndarray) -> np.ndarray:
+        return block if self.identity else block[self.order]
+
+    def feed(self, est: SpectralEstimator, rec: TimeSource, start: int, stop: int, chunk_blocks: int,
+             progress=None, done: int = 0, total: int = 0) -> None:
+        """Samples [start, stop) of ``rec`` into ``est`` as one stream, ``chunk_blocks`` blocks a read."""
+        step = chunk_blocks * est.hop
+        for a in range(start, stop, step):
+            b = min(a + step, stop)
+            est.feed(self.take(rec.read(a, b)))
+            if progress:
+                progress(done + b - start, total)
+        est.end_stream()
+
+    def result(self, est: SpectralEstimator) -> SpectralMatrices:
+        dofs, quantities = list(self.first.dofs), list(self.first.quantities)
+        return est.result(
+            references=[dofs[i] for i in self.ref_idx], responses=[dofs[i] for i in self.resp_idx],
+            reference_quantities=[quantities[i] for i in self.ref_idx],
+            response_quantities=[quantities[i] for i in self.resp_idx])
+
+
 def estimate(
     source: TimeSource | Iterable[TimeSource],
     nfft: int,
@@ -359,18 +434,8 @@ def estimate(
     first = records[0] if records else None
     if first is None:
         raise InputError("no time data given")
-    ref_idx, resp_idx = _channel_order(first, references)
-    order = ref_idx + resp_idx
-    identity = order == list(range(len(order)))
-
-    def take(block: np.ndarray) -> np.ndarray:
-        return block if identity else block[order]
-    if not (first.dt > 0 and np.isfinite(first.dt)):
-        raise InputError(f"{getattr(first, 'path', '') or 'time data'}: sampling interval must be positive, "
-                         f"got {first.dt!r} s")
-    fs = 1.0 / first.dt
-    est = SpectralEstimator(fs, nfft, len(ref_idx), len(resp_idx), window=window, response_window=response_window,
-                            overlap=overlap, workers=workers)
+    plan = _Plan(first, nfft, references, window, response_window, overlap, workers)
+    est = plan.estimator()
     continuous = len(records) == 1
     total = sum(r.n_samples for r in records)
     done = 0
@@ -378,20 +443,10 @@ def estimate(
         if list(rec.dofs) != list(first.dofs) or abs(rec.dt - first.dt) > 1e-9 * first.dt:
             raise InputError("all records must have the same channels and sampling interval")
         if continuous:
-            step = chunk_blocks * est.hop
-            for start in range(0, rec.n_samples, step):
-                est.feed(take(rec.read(start, min(start + step, rec.n_samples))))
-                done = min(start + step, rec.n_samples)
-                if progress:
-                    progress(done, total)
-            est.end_stream()
+            plan.feed(est, rec, 0, rec.n_samples, chunk_blocks, progress, done, total)
         else:
-            est.add_record(take(rec.read(0, rec.n_samples)))
+            est.add_record(plan.take(rec.read(0, rec.n_samples)))
             done += rec.n_samples
             if progress:
                 progress(done, total)
-    dofs, quantities = list(first.dofs), list(first.quantities)
-    return est.result(
-        references=[dofs[i] for i in ref_idx], responses=[dofs[i] for i in resp_idx],
-        reference_quantities=[quantities[i] for i in ref_idx], response_quantities=[quantities[i] for i in resp_idx],
-    )
+    return plan.result(est)
