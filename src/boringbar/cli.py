@@ -721,6 +721,28 @@ def _print_campaign(rows: list[dict]) -> None:
     print(format_table([head for head, _, _ in columns], body))
 
 
+def _print_study(records: list[dict]) -> None:
+    """Mean and spread over seeds per point (campaign.summary)."""
+    import pandas as pd
+
+    from .campaign.load import results_frame
+    from .campaign.summary import seed_summary
+
+    table = seed_summary(results_frame(records))
+    columns = [(head, key, fmt) for head, key, fmt in (
+        ("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
+        ("overhang [m]", "overhang_m", "{:g}"), ("screw", "screw_size", "{}"), ("screws", "screws", "{}"),
+        ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz_mean", "{:.3f}"), ("std", "frequency_hz_std", "{:.3f}"),
+        ("zeta [%]", "damping_pct_mean", "{:.4f}"), ("std", "damping_pct_std", "{:.4f}"),
+        ("angle", "angle_deg_mean", "{:.2f}"), ("std", "angle_deg_std", "{:.2f}"),
+        ("f dev %", "frequency_error_pct_mean", "{:+.4f}"), ("std", "frequency_error_pct_std", "{:.4f}"))
+        if key in table.columns]
+    body = [["-" if pd.isna(r[key]) else fmt.format(r[key]) for _, key, fmt in columns] + [f"{r['n']}/{r['seeds']}"]
+            for r in table.to_dict("records")]
+    print(format_table([head for head, _, _ in columns] + ["seeds"], body,
+                       title="mean and standard deviation over seeds (identified/measured)"))
+
+
 _RUN_HINTS = {"unfinished": "add --resume to finish it, or --force to start over",
               "finished": "add --force to replace it", "other": "add --force to replace it, or choose another directory"}
 
@@ -768,7 +790,11 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"measurements": [r["measurement"] for r in records]}, indent=1))
         return 0
-    _print_campaign([row for r in records for row in r["rows"]])
+    rows = [row for r in records for row in r["rows"]]
+    if any("seed" in row for row in rows):
+        _print_study(records)
+    else:
+        _print_campaign(rows)
     print(f"{len(records)} measurements in {args.output} ({len(measured)} measured now, "
           f"{len(records) - len(measured)} from an earlier run)")
     return 0

@@ -17,15 +17,31 @@
     torques = [10, 15, 20, 25, 30]
     levels = [1, 2, 3, 4]
 
+    [[setup]]                # a parameter study: every combination of the lists
+    number = 1
+    torques = [30]
+    levels = [1, 4]
+    overhangs = [0.19, 0.2, 0.21]   # m beyond the house (the bar's length changes)
+    screw_sizes = ["M8", "M10"]     # the preload a torque gives
+    screw_counts = [4, 6]           # the house's two or three screw planes
+    seeds = 5                       # five repeats (seeds 1..5), or a list: [1, 2, 7]
+
     [[measurement]]          # or a measured UFF file of time records
     file = "s1_30Nm_l1.uff"  # relative to the campaign file
     setup = 1
     torque_nm = 30
     level = 1
+
+``seeds`` may also stand at the top, for every ``[[setup]]`` that names none.  A parameter
+that one ``[[setup]]`` sweeps is listed for every twin measurement of the campaign (the
+setup's own value where its table names none): it becomes a column of the results and a
+dimension of :func:`~boringbar.campaign.load`'s Dataset.  A study's points are checked
+before anything runs: the twin's linear fundamentals must lie in the identification band.
 """
 
 from __future__ import annotations
 
+import itertools
 import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
@@ -33,7 +49,11 @@ from pathlib import Path
 from ..errors import InputError
 from ..rig.acquisition import Acquisition
 from ..rig.setups import SETUPS
-from .run import Identification, Point
+from ..rig.twin import FUNDAMENTALS, modal_model
+from .run import STUDY, Identification, Point
+
+# [[setup]] key -> Point field of a parameter study
+SWEEPS = {"overhangs": "overhang_m", "screw_sizes": "screw_size", "screw_counts": "screws", "seeds": "seed"}
 
 
 @dataclass(frozen=True)
@@ -82,6 +102,73 @@ def _level(value, where: str) -> int:
     return int(value)
 
 
+def _seeds(value, where: str) -> list[int]:
+    """``seeds = N`` (seeds 1..N) or a list of distinct integers >= 0."""
+    if isinstance(value, int) and not isinstance(value, bool):
+        if value < 1:
+            raise InputError(f"{where}: seeds must be a count >= 1 or a list of integers, got {value!r}")
+        return list(range(1, value + 1))
+    seeds = _list({"seeds": value}, "seeds", [], where)
+    if not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in seeds) or len(set(seeds)) < len(seeds):
+        raise InputError(f"{where}: seeds must be distinct integers >= 0, got {value!r}")
+    return seeds
+
+
+def _study(table: dict, where: str, seeds) -> dict[str, list]:
+    """The [[setup]] table's sweeps: Point field -> its values (checked on the setup)."""
+    out = {}
+    for key, field in SWEEPS.items():
+        if key == "seeds":
+            value = table.get(key, seeds)
+            if value is not None:
+                out[field] = _seeds(value, f"{where} (seeds)" if key not in table else where)
+            continue
+        if key not in table:
+            continue
+        values = _list(table, key, [], where)
+        if len(set(map(repr, values))) < len(values):
+            raise InputError(f"{where}: {key} lists a value twice: {values!r}")
+        setup = SETUPS[table["number"]]
+        for v in values:
+            try:
+                Point(setup.number, 30.0, 1, **{field: v}).bench(setup)
+            except InputError as exc:
+                raise InputError(f"{where}: {key}: {exc}") from None
+        out[field] = [float(v) if field == "overhang_m" else v for v in values]
+    return out
+
+
+def _own(point: Point, field: str):
+    """The setup's own value of a study field (None for a measured file)."""
+    if point.source != "twin":
+        return None
+    setup = SETUPS[point.setup]
+    return {"overhang_m": round(setup.overhang, 12), "screw_size": setup.screw_size, "screws": setup.screw_count,
+            "seed": None}[field]
+
+
+def _check_bands(points: list[Point], acq: Acquisition, ident: Identification, source: str) -> None:
+    """The twin's linear fundamentals of each study point lie in the identification band and
+    the excitation band: a study cannot move the modes out of what is measured."""
+    seen = set()
+    for p in points:
+        key = (p.setup, p.torque_nm, p.overhang_m, p.screw_size, p.screws)
+        if p.source != "twin" or not any(v is not None for v in key[2:]) or key in seen:
+            continue
+        seen.add(key)
+        bench = p.bench(SETUPS[p.setup])
+        freqs = modal_model(bench.clamp, p.torque_nm, bar=bench.bar, layout=bench.layout).frequencies_hz[:FUNDAMENTALS]
+        lo, hi = max(ident.band[0], acq.band[0]), min(ident.band[1], acq.band[1])
+        if not (lo < freqs.min() and freqs.max() < hi):
+            what = ", ".join(text for text, value in ((f"overhang {p.overhang_m} m", p.overhang_m),
+                                                      (f"screw size {p.screw_size}", p.screw_size),
+                                                      (f"{p.screws} screws", p.screws)) if value is not None)
+            raise InputError(f"{source}: setup {p.setup} at {p.torque_nm:g} N m, {what}: the twin's fundamentals "
+                             f"({', '.join(f'{f:.1f}' for f in freqs)} Hz) lie outside the identification band "
+                             f"[{ident.band[0]:g}, {ident.band[1]:g}] Hz (excitation [{acq.band[0]:g}, "
+                             f"{acq.band[1]:g}] Hz); set [identification] band to cover them")
+
+
 def _tables(data: dict, key: str, source: str) -> list[dict]:
     value = data.get(key, [])
     if not isinstance(value, list) or not all(isinstance(t, dict) for t in value):
@@ -91,7 +178,7 @@ def _tables(data: dict, key: str, source: str) -> list[dict]:
 
 def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Campaign:
     """Validate a parsed campaign file (``source`` names it in errors)."""
-    allowed = {"name", "seed", "acquisition", "identification", "setup", "measurement"}
+    allowed = {"name", "seed", "seeds", "acquisition", "identification", "setup", "measurement"}
     unknown = set(data) - allowed
     if unknown:
         raise InputError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
@@ -104,18 +191,24 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
     acq = _overrides(Acquisition, Acquisition(), data.get("acquisition", {}), f"{source}: [acquisition]")
     ident = _overrides(Identification, Identification(), data.get("identification", {}),
                        f"{source}: [identification]")
+    seeds = data.get("seeds")
+    if seeds is not None:
+        _seeds(seeds, source)
     points = []
     for i, s in enumerate(_tables(data, "setup", source)):
         where = f"{source}: [[setup]] #{i + 1}"
-        extra = set(s) - {"number", "torques", "levels"}
+        extra = set(s) - {"number", "torques", "levels", *SWEEPS}
         if extra:
             raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
         number = s.get("number")
         if not isinstance(number, int) or isinstance(number, bool) or number not in SETUPS:
             raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
+        study = _study(s, where, seeds)
         for torque in _list(s, "torques", [30.0], where):
             for level in _list(s, "levels", [1, 2, 3, 4], where):
-                points.append(Point(int(number), _torque(torque, where), _level(level, where)))
+                for values in itertools.product(*study.values()):
+                    points.append(Point(int(number), _torque(torque, where), _level(level, where),
+                                        **dict(zip(study, values))))
     for i, m in enumerate(_tables(data, "measurement", source)):
         where = f"{source}: [[measurement]] #{i + 1}"
         extra = set(m) - {"file", "setup", "torque_nm", "level"}
@@ -134,6 +227,9 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
         points.append(Point(setup, torque, level, str(path)))
     if not points:
         raise InputError(f"{source}: no [[setup]] or [[measurement]]: nothing to run")
+    swept = [name for name in STUDY if any(getattr(p, name) is not None for p in points)]
+    points = [replace(p, **{name: _own(p, name) for name in swept if getattr(p, name) is None}) for p in points]
+    _check_bands(points, acq, ident, source)
     return Campaign(str(data.get("name", Path(source).stem)), tuple(points), acq, ident, seed)
 
 

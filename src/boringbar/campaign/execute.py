@@ -57,8 +57,8 @@ def fingerprint(campaign: Campaign) -> str:
     """A short hash of everything that decides a campaign's numbers: the boringbar version, the
     campaign's name, seed, acquisition and identification settings and points, a measured file
     by its content (so that shards on machines with other paths share it)."""
-    points = [(p.setup, p.torque_nm, p.level, p.source if p.source == "twin" else _file_digest(p.source))
-              for p in campaign.points]
+    points = [(p.setup, p.torque_nm, p.level, p.source if p.source == "twin" else _file_digest(p.source),
+               *p.study.items()) for p in campaign.points]
     text = repr((__version__, campaign.name, campaign.seed, points, campaign.acquisition, campaign.identification))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -75,7 +75,7 @@ def measure(campaign: Campaign, index: int) -> MeasurementResult:
     try:
         if point.source == "twin":
             result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
-                              seed=(campaign.seed, index))
+                              seed=point.noise_seed(campaign.seed, index))
         else:
             result = run_file(point, campaign.acquisition.nfft, campaign.identification)
     except (InputError, ConvergenceError) as exc:

@@ -94,8 +94,9 @@ class CampaignData:
         return not self.missing
 
 
-def _frame(records: list[dict]) -> pd.DataFrame:
-    """The stored rows as a table: the CSV's columns in its order, "" -> NaN, then ``frf``."""
+def results_frame(records: list[dict]) -> pd.DataFrame:
+    """Stored result files (``points/NNNNN.json`` as read) as a tidy table: their rows with the
+    CSV's columns in its order, "" -> NaN, then ``frf``."""
     rows = [{**row, "frf": r["frf"]["file"]} for r in records for row in r["rows"]]
     columns = list(dict.fromkeys(k for row in rows for k in row if k != "frf")) + ["frf"]
     frame = pd.DataFrame(rows, columns=columns)
@@ -180,7 +181,7 @@ def load(directory: str | Path, *, squeeze: bool = True) -> CampaignData:
         shown = ", ".join(map(str, missing[:10])) + (", ..." if len(missing) > 10 else "")
         warnings.warn(f"{directory}: {len(missing)} of {len(manifest.indices)} measurements missing or damaged "
                       f"(measurement {shown}); loaded the {len(found)} stored", stacklevel=2)
-    frame = _frame([found[i] for i in sorted(found)])
+    frame = results_frame([found[i] for i in sorted(found)])
     ds = _dataset(frame, squeeze=squeeze)
     ds.attrs.update(campaign=manifest.campaign, fingerprint=manifest.fingerprint, directory=str(directory),
                     measurements=len(manifest.indices), stored=len(found), missing=len(missing))

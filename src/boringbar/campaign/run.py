@@ -18,11 +18,12 @@ from ..io.uff import read_time
 from ..modal.identify import METHODS, ModalResult, identify
 from ..modes import ModeComparison, Modes, compare
 from ..rig.acquisition import Acquisition, measure
-from ..rig.setups import Setup
+from ..rig.setups import Setup, variant
 from ..rig.twin import FUNDAMENTALS, best_linear_truth, modal_model
 from ..spectral.pipeline import FrfResult, frf_from_time
 
 MATCH_TOLERANCE = 0.02  # relative frequency window for matching an identified mode to the truth
+STUDY = ("overhang_m", "screw_size", "screws", "seed")   # a parameter study's fields of a Point
 
 
 @dataclass(frozen=True)
@@ -50,12 +51,35 @@ class Identification:
 
 @dataclass(frozen=True)
 class Point:
-    """One cell of the experiment matrix."""
+    """One cell of the experiment matrix.
+
+    A parameter study sets ``overhang_m`` (m beyond the house), ``screw_size``, ``screws``
+    (their number) and ``seed`` (a repeat's number, which seeds its noise); None: the
+    setup's own (the campaign's seed alone), and the point's results do not list it.
+    """
 
     setup: int
     torque_nm: float
     level: int
     source: str = "twin"     # "twin" or the path of a UFF file with time records
+    overhang_m: float | None = None
+    screw_size: str | None = None
+    screws: int | None = None
+    seed: int | None = None
+
+    @property
+    def study(self) -> dict:
+        """The study parameters this point sets, by name (the results' column)."""
+        return {name: getattr(self, name) for name in STUDY if getattr(self, name) is not None}
+
+    def bench(self, setup: Setup) -> Setup:
+        """``setup`` as this point measures it: with its overhang and screws."""
+        return variant(setup, overhang=self.overhang_m, screw_size=self.screw_size, screws=self.screws)
+
+    def noise_seed(self, campaign_seed: int, index: int) -> tuple[int, ...]:
+        """The seed of the measurement's noise at ``index`` of the matrix: (campaign seed,
+        index), and the point's seed after them when it has one."""
+        return (campaign_seed, index) if self.seed is None else (campaign_seed, index, self.seed)
 
 
 @dataclass
@@ -95,7 +119,7 @@ class MeasurementResult:
                 entry["linear"] = _summary(self.linear, k)
             modes.append(entry)
         return {"index": self.index, "setup": self.point.setup, "torque_nm": self.point.torque_nm,
-                "level": self.point.level, "source": self.point.source, "seconds": self.seconds, "modes": modes,
+                "level": self.point.level, **self.point.study, "source": self.point.source, "seconds": self.seconds, "modes": modes,
                 "all_modes": [{"frequency_hz": float(f), "damping_ratio": float(z), "angle_deg": _number(a)}
                               for f, z, a in zip(found.frequencies_hz, found.damping_ratios, angles)]}
 
@@ -119,9 +143,11 @@ def strongest(result: ModalResult, *, count: int = FUNDAMENTALS) -> np.ndarray:
 
 def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identification: Identification, *,
              seed: int | tuple[int, ...] = 0) -> MeasurementResult:
-    """Measure ``point`` on the twin in ``setup``, estimate FRFs (H1, rectangular window), identify."""
+    """Measure ``point`` on the twin in ``setup`` (with the point's overhang and screws),
+    estimate FRFs (H1, rectangular window), identify."""
     t0 = time.perf_counter()
-    model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar)
+    setup = point.bench(setup)
+    model = modal_model(setup.clamp, point.torque_nm, bar=setup.bar, layout=setup.layout)
     data = measure(model, acquisition, point.level, seed=seed)
     truth = best_linear_truth(model, data.modal, acquisition.nfft, acquisition.fs, skip=data.skip)
     frf = frf_from_time(data.time, acquisition.nfft)
@@ -157,7 +183,7 @@ def tidy_rows(results: list[MeasurementResult]) -> list[dict]:
         for k, i in enumerate(res.fundamentals):
             have = i >= 0
             row = {"index": res.index, "setup": res.point.setup, "torque_nm": res.point.torque_nm,
-                   "level": res.point.level, "mode": k + 1, "source": res.point.source,
+                   "level": res.point.level, **res.point.study, "mode": k + 1, "source": res.point.source,
                    "frequency_hz": float(found.frequencies_hz[i]) if have else "",
                    "damping_pct": 100 * float(found.damping_ratios[i]) if have else "",
                    "angle_deg": float(angles[i]) if have else "", "mpc": float(mpcs[i]) if have else ""}

@@ -25,6 +25,7 @@ from ..rig.twin import FUNDAMENTALS, modal_model
 from . import store
 from .config import Campaign
 from .execute import fingerprint
+from .run import STUDY
 
 
 def _campaign_of(directory: Path, manifest: store.Manifest, campaign: Campaign | None) -> Campaign:
@@ -55,6 +56,10 @@ def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, s
         raise InputError(f"mode must be 1..{FUNDAMENTALS} (a fundamental), got {mode!r}")
     acq = _campaign_of(directory, manifest, campaign).acquisition
     records = [r["measurement"] for r in store.complete(directory, manifest)]
+    studied = sorted({name for m in records for name in STUDY if name in m})
+    if studied:
+        raise InputError(f"{directory}: a parameter study (over {', '.join(studied)}): a level sweep here is not "
+                         "chosen by setup and torque alone, nor scaled by the standard setups' modes")
     groups = sorted({(m["setup"], m["torque_nm"]) for m in records
                      if (setup is None or m["setup"] == setup) and (torque is None or m["torque_nm"] == torque)})
     if len(groups) != 1:

@@ -6,6 +6,10 @@ one behind it, measuring along x) and two impedance heads at the driving point, 
 shakers push in -y and -x.  Directions carry the UFF sign: every transducer points along
 the shaker's push, -Y and -X.  Masses are typical of small ICP accelerometers (5 g) and
 impedance heads with their stingers' moving parts (25 g each).
+
+On a bar of another overhang (:func:`report_layout` with ``overhang``) the stations keep
+their places relative to the overhang: each distance from the house mouth scales with it,
+so the last accelerometer stays at the tool end and the driving point near it.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..presets import HOUSE_LENGTH, STANDARD_BAR
 from ..types import Dof
 from .bar_xy import Sensor
 
@@ -21,6 +26,7 @@ ACCELEROMETER_STATIONS = {1: 0.125, 2: 0.160, 3: 0.195, 4: 0.230, 5: 0.265, 6: 0
 DRIVING_NODE, DRIVING_Z = 7, 0.280
 ACCELEROMETER_MASS = 0.005   # kg, per accelerometer
 IMPEDANCE_HEAD_MASS = 0.025  # kg, per impedance head
+OVERHANG = STANDARD_BAR.length - HOUSE_LENGTH   # m: the stations above are on this overhang
 
 
 @dataclass(frozen=True)
@@ -37,12 +43,21 @@ class Layout:
         return np.array([z[d.node] for d in dofs])
 
 
-def report_layout(*, mass_loading: bool = True) -> Layout:
-    """Fig. 2.4's transducers; ``mass_loading=False`` gives them no mass."""
+def on_overhang(z: float, overhang: float) -> float:
+    """Where a station at ``z`` (m) on the standard overhang sits on one of ``overhang`` m:
+    its distance from the house mouth scaled (z itself on the standard overhang, to 1 pm; the
+    bar's end, z = its length, goes to the new bar's end)."""
+    return z if abs(overhang - OVERHANG) <= 1e-12 else HOUSE_LENGTH + (z - HOUSE_LENGTH) * (overhang / OVERHANG)
+
+
+def report_layout(*, mass_loading: bool = True, overhang: float = OVERHANG) -> Layout:
+    """Fig. 2.4's transducers; ``mass_loading=False`` gives them no mass.  On a bar of
+    another ``overhang`` (m, beyond the house of length ``HOUSE_LENGTH``) the stations'
+    distances from the house mouth scale with the overhang."""
     acc = 2 * ACCELEROMETER_MASS if mass_loading else 0.0
     head = 2 * IMPEDANCE_HEAD_MASS if mass_loading else 0.0
-    sensors = tuple(Sensor(z, acc, node) for node, z in ACCELEROMETER_STATIONS.items())
-    sensors += (Sensor(DRIVING_Z, head, DRIVING_NODE),)
+    sensors = tuple(Sensor(on_overhang(z, overhang), acc, node) for node, z in ACCELEROMETER_STATIONS.items())
+    sensors += (Sensor(on_overhang(DRIVING_Z, overhang), head, DRIVING_NODE),)
     references = (Dof(DRIVING_NODE, -2), Dof(DRIVING_NODE, -1))
     responses = references + tuple(Dof(node, d) for node in ACCELEROMETER_STATIONS for d in (-2, -1))
     return Layout(sensors, references, responses)

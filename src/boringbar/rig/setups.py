@@ -17,6 +17,11 @@ setup 1's joint physics and fits only what its change of configuration alters
 
 Damping follows the row directly.  ``boringbar rig setups`` prints the comparison
 (``--fit`` refits from the starts).
+
+:func:`variant` changes a setup's overhang, screw size or screw count for a parameter study
+and keeps its fitted joint: the screw planes stay where the house has them, the bar's
+length changes with the overhang (and the transducers keep their places along it), the
+screw size changes the preload a torque gives (:func:`~boringbar.clamping.preload.preload`).
 """
 
 from __future__ import annotations
@@ -24,8 +29,11 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from ..beam.model import Bar
-from ..presets import HOUSE_6_SCREWS, STANDARD_BAR
+from ..clamping.threads import thread
+from ..errors import InputError
+from ..presets import HOUSE_6_SCREWS, HOUSE_LENGTH, HOUSES, STANDARD_BAR
 from .clamp import SETUP_1, ClampModel
+from .layout import Layout, on_overhang, report_layout
 
 
 @dataclass(frozen=True)
@@ -36,6 +44,22 @@ class Setup:
     tightened_first_from: str
     clamp: ClampModel
     bar: Bar = STANDARD_BAR
+    layout: Layout | None = None     # the transducers (None: Fig. 2.4's, report_layout())
+
+    @property
+    def overhang(self) -> float:
+        """The bar's length beyond the house (m)."""
+        return self.bar.length - HOUSE_LENGTH
+
+    @property
+    def screw_size(self) -> str:
+        """The clamp screws' size ("epoxy" for the glued setup)."""
+        return "epoxy" if self.screws == "epoxy" else self.clamp.screw
+
+    @property
+    def screw_count(self) -> int:
+        """The number of clamp screws, two per plane (0 for the glued setup)."""
+        return 0 if self.screws == "epoxy" else 2 * len(self.clamp.planes)
 
 
 SIX_M10 = replace(SETUP_1, screw="M10", planes=HOUSE_6_SCREWS.screw_planes)
@@ -75,3 +99,37 @@ SETUPS = {
     6: _fitted(6, kt=7.7085e7, kr_major=5.3613e6, kr_minor=2.3468e6, angle_deg=-99.161,
                zeta_locked=(0.021600, 0.007400)),
 }
+
+
+def variant(setup: Setup, *, overhang: float | None = None, screw_size: str | None = None,
+            screws: int | None = None) -> Setup:
+    """``setup`` with another ``overhang`` (m beyond the house), ``screw_size`` ("M8", "M10",
+    ...) or number of ``screws`` (4 or 6: the house's planes); None, or the setup's own
+    value, keeps the setup's own.
+
+    The joint's fitted stiffness, damping and softening per plane stay; the planes stay in the
+    house.  The bar's length becomes the house's plus the overhang, and its transducers keep
+    their places relative to the overhang (:func:`~boringbar.rig.layout.report_layout`).
+    The glued setup (6) has no screws to change.
+    """
+    clamp, bar, layout = setup.clamp, setup.bar, setup.layout
+    screw_size = None if screw_size == setup.screw_size else screw_size
+    screws = None if screws == setup.screw_count else screws
+    if (screw_size is not None or screws is not None) and setup.screws == "epoxy":
+        raise InputError(f"setup {setup.number} is glued (epoxy): it has no screws to change")
+    if screw_size is not None:
+        thread(screw_size)                               # an unknown size raises, naming the known ones
+        clamp = replace(clamp, screw=screw_size)
+    if screws is not None:
+        if screws not in HOUSES:
+            raise InputError(f"screws must be one of {sorted(HOUSES)} (the house's screw planes), got {screws!r}")
+        clamp = replace(clamp, planes=HOUSES[screws].screw_planes)
+    if overhang is not None:
+        if isinstance(overhang, bool) or not isinstance(overhang, (int, float)) or not 0.05 <= overhang <= 0.5:
+            raise InputError(f"overhang must be a number in [0.05, 0.5] m, got {overhang!r}")
+        if abs(overhang - setup.overhang) > 1e-12:       # else the setup's own, to 1 pm
+            if setup.layout is not None:
+                raise InputError(f"setup {setup.number}: its own transducer layout cannot follow another overhang")
+            bar = replace(bar, length=on_overhang(STANDARD_BAR.length, float(overhang)))
+            layout = report_layout(overhang=float(overhang))
+    return replace(setup, clamp=clamp, bar=bar, layout=layout)
