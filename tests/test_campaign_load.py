@@ -121,3 +121,94 @@ def test_not_a_campaign_directory_is_refused_by_name(tmp_path, twin_run):
     shutil.rmtree(empty / "points")
     with pytest.raises(InputError, match=r"none of the 4 measurements .* is stored yet"):
         load(empty)
+
+
+STUDY = """name = "load study"
+seed = 2
+[acquisition]
+averages = 4
+[[setup]]
+number = 1
+torques = [30]
+levels = [1]
+overhangs = [0.19, 0.2]
+seeds = 3
+"""
+
+
+@pytest.fixture(scope="module")
+def study_run(tmp_path_factory):
+    """A study over two overhangs and three seeds, run by the CLI: (directory, its output)."""
+    import contextlib
+    import io
+
+    from boringbar.cli import main
+
+    tmp = tmp_path_factory.mktemp("study")
+    (tmp / "s.toml").write_text(STUDY)
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main(["campaign", "run", str(tmp / "s.toml"), "-o", str(tmp / "out"), "--workers", "1"]) == 0
+    return tmp / "out", buf.getvalue()
+
+
+def test_a_study_lands_on_its_own_dimensions_equal_to_its_csv(study_run):
+    out, _ = study_run
+    rows = csv_rows(out)
+    assert list(rows[0])[:7] == ["index", "setup", "torque_nm", "level", "overhang_m", "seed", "mode"]
+    ds, df = load(out)
+    assert dict(ds.sizes) == {"overhang": 2, "seed": 3, "mode": 2}
+    assert ds.overhang.values.tolist() == [0.19, 0.2] and ds.seed.values.tolist() == [1, 2, 3]
+    assert ds.overhang.attrs["units"] == "m" and df["seed"].dtype == np.int64
+    assert_dataset_equals_csv(out, ds, rows)
+    for row, (_, got) in zip(rows, df.iterrows()):
+        assert all(same(cell, got[column]) for column, cell in row.items())
+    f = ds.frequency.sel(mode=1)
+    assert float(f.sel(overhang=0.19).min()) > float(f.sel(overhang=0.2).max()) + 40     # shorter: stiffer
+    assert f.sel(overhang=0.2).std("seed").item() > 0                                   # the seeds differ
+
+
+def test_the_summary_holds_mean_and_spread_over_seeds(study_run):
+    from boringbar.campaign.summary import seed_summary
+
+    out, printed = study_run
+    ds, df = load(out)
+    table = seed_summary(df)
+    assert len(table) == 4 and table["seeds"].tolist() == [3] * 4 and table["n"].tolist() == [3] * 4
+    for row in table.to_dict("records"):
+        at = ds.sel(overhang=row["overhang_m"], mode=row["mode"])
+        for name, column in (("frequency", "frequency_hz"), ("damping", "damping_pct"),
+                             ("frequency_deviation", "frequency_error_pct")):
+            values = at[name].values                     # over the seeds: numpy's, independently
+            assert row[f"{column}_mean"] == pytest.approx(np.mean(values), rel=1e-14)
+            assert row[f"{column}_std"] == pytest.approx(np.std(values, ddof=1), rel=1e-12)
+    assert "mean and standard deviation over seeds" in printed
+    first = table.iloc[0]
+    line = next(ln for ln in printed.splitlines() if ln.split()[:5] == ["1", "30", "1", "0.19", "1"])
+    assert f"{first['frequency_hz_mean']:.3f}" in line and f"{first['frequency_hz_std']:.3f}" in line
+    assert line.endswith("3/3")
+
+
+def test_a_level_sweep_refuses_a_study_directory(study_run):
+    from boringbar.campaign.config import campaign_from_dict
+    from boringbar.campaign.sweep import campaign_sweep
+    import tomllib
+
+    out, _ = study_run
+    campaign = campaign_from_dict(tomllib.loads(STUDY), "s.toml")
+    with pytest.raises(InputError, match=r"a parameter study \(over overhang_m, seed\)"):
+        campaign_sweep(out, campaign=campaign)
+
+
+def test_measurements_the_parameters_do_not_tell_apart_keep_a_measurement_dimension(tmp_path):
+    (tmp_path / "d.toml").write_text('seed = 1\n[acquisition]\naverages = 4\n'
+                                     '[[setup]]\nnumber = 1\ntorques = [30, 30]\nlevels = [1]\n')
+    run_campaign(load_campaign(tmp_path / "d.toml"), tmp_path / "out", workers=1)
+    rows = csv_rows(tmp_path / "out")
+    ds = load(tmp_path / "out").dataset
+    assert dict(ds.sizes) == {"measurement": 2, "mode": 2} and ds.measurement.values.tolist() == [1, 2]
+    assert ds.torque.values.tolist() == [30.0, 30.0] and ds.index.values.tolist() == [0, 1]
+    for row in rows:
+        cell = ds.sel(measurement=int(row["index"]) + 1, mode=int(row["mode"]))
+        assert all(same(row[c], float(cell[name])) for name, (c, _, _) in VARIABLES.items())
+    assert ds.frequency.sel(mode=1, measurement=1).item() != ds.frequency.sel(mode=1, measurement=2).item()
