@@ -212,3 +212,22 @@ def test_measurements_the_parameters_do_not_tell_apart_keep_a_measurement_dimens
         cell = ds.sel(measurement=int(row["index"]) + 1, mode=int(row["mode"]))
         assert all(same(row[c], float(cell[name])) for name, (c, _, _) in VARIABLES.items())
     assert ds.frequency.sel(mode=1, measurement=1).item() != ds.frequency.sel(mode=1, measurement=2).item()
+
+
+def test_a_parameter_some_measurements_lack_keeps_a_measurement_dimension(tmp_path):
+    """A [[setup]] with seeds beside one without: the seedless measurement has no seed to sit
+    at on a grid, so none is made (never a made-up place)."""
+    (tmp_path / "m.toml").write_text('[acquisition]\naverages = 4\n'
+                                     '[[setup]]\nnumber = 1\ntorques = [30]\nlevels = [1]\nseeds = 2\n'
+                                     '[[setup]]\nnumber = 1\ntorques = [30]\nlevels = [4]\n')
+    run_campaign(load_campaign(tmp_path / "m.toml"), tmp_path / "out", workers=1)
+    rows = csv_rows(tmp_path / "out")
+    assert [r["seed"] for r in rows] == ["1", "1", "2", "2", "", ""]
+    ds, df = load(tmp_path / "out")
+    assert dict(ds.sizes) == {"measurement": 3, "mode": 2}
+    assert np.isnan(ds.seed.values[2]) and ds.seed.values[:2].tolist() == [1.0, 2.0]
+    assert ds.level.values.tolist() == [1, 1, 4]
+    for row in rows:
+        cell = ds.sel(measurement=int(row["index"]) + 1, mode=int(row["mode"]))
+        assert all(same(row[c], float(cell[name])) for name, (c, _, _) in VARIABLES.items())
+    assert all(same(cell, df.iloc[i][c]) for i, row in enumerate(rows) for c, cell in row.items())

@@ -18,8 +18,9 @@ NaN marks a mode that was not identified (``identified`` is False) or a cell of 
 that was not measured (its coordinate ``frf`` is ""); ``frf`` names each measurement's UFF
 58b file relative to the directory, ``index`` its 0-based place in the matrix.  When the
 parameters do not tell the measurements apart (two measured files at one setup, torque and
-level), the dataset keeps a ``measurement`` dimension (the 1-based number) instead, with
-the parameters as coordinates along it.
+level), or some measurements lack one (a measured file has no overhang; a ``[[setup]]``
+without seeds beside one with them), the dataset keeps a ``measurement`` dimension (the
+1-based number) instead, with the parameters as coordinates along it.
 
 ``res.frame`` is the tidy table: one row per measurement and mode, the CSV's columns (and
 ``frf``), NaN where the CSV holds "".  Both come from the per-measurement result files
@@ -130,7 +131,8 @@ def _dataset(frame: pd.DataFrame, *, squeeze: bool) -> xr.Dataset:
     values = {name: column for name, (column, _, _) in VARIABLES.items() if column in frame.columns}
     table = frame.rename(columns={**rename, **{c: n for n, c in values.items()}})
     per_point = table.drop_duplicates("index")
-    if not per_point.duplicated(dims).any():
+    unset = per_point[dims].isna() | (per_point[dims] == "")     # a measured file's overhang, say
+    if not per_point.duplicated(dims).any() and not unset.any().any():
         data = table.set_index(dims + ["mode"])[list(values)].to_xarray()
         coords = per_point.set_index(dims)[["frf", "index", "source"]].to_xarray()
         data = data.assign_coords(frf=coords["frf"].fillna(""), source=coords["source"].fillna(""),
