@@ -395,8 +395,11 @@ def _ends_with_marker(fh: BinaryIO, end: int) -> bool:
     return fh.read(96).rstrip().endswith(b"-1")
 
 
-def read_uff(path: str | Path) -> list[Function58]:
+def read_uff(path: str | Path, *, others: list[RawDataset] | None = None) -> list[Function58]:
     """All dataset-58 records of a UFF file (ASCII and binary), in file order.
+
+    ``others``: a list that receives every other dataset (geometry, units, shapes, ...) as a
+    :class:`RawDataset`, in file order; without it they are skipped.
 
     Misstatements that leave no doubt about the data (a 58b byte count that disagrees with
     the data type and point count while the end marker is where these put it; doubles under
@@ -429,7 +432,10 @@ def read_uff(path: str | Path) -> list[Function58]:
             if not ident:
                 break
             if ident[:6].strip() != b"58":
-                _skip_to_end(fh)
+                if others is None:
+                    _skip_to_end(fh)
+                else:
+                    others.append(_raw_dataset(fh, ident, path, start))
                 continue
             ids = {"record": len(functions) + 1, "offset": start}
             where = f"{path}: record {ids['record']} (dataset 58 at byte {start})"
@@ -447,6 +453,42 @@ def _text(line: bytes) -> str:
         return line.decode("utf-8")
     except UnicodeDecodeError:
         return line.decode("latin-1")
+
+
+@dataclass(frozen=True)
+class RawDataset:
+    """A dataset other than 58, as its text lines (line breaks removed).
+
+    Attributes
+    ----------
+    number : str
+        The dataset number as written, e.g. ``"15"`` or ``"2411"``.
+    lines : tuple of str
+        The lines after the dataset-number line, up to the end marker (excluded).
+    source : str
+        The file.
+    offset : int
+        Byte offset of the dataset-number line.
+    ended : bool
+        Whether the end marker was there (False: the file ends inside the dataset).
+    """
+
+    number: str
+    lines: tuple[str, ...]
+    source: str
+    offset: int
+    ended: bool = True
+
+    @property
+    def first_line(self) -> int:
+        """1-based file line number of ``lines[0]``."""
+        return _line_number(Path(self.source), self.offset) + 1
+
+
+def _raw_dataset(fh: BinaryIO, ident: bytes, path: Path, start: int) -> RawDataset:
+    body, ended = read_ascii_block(fh)
+    lines = tuple(_text(line).rstrip("\r\n") for line in body.splitlines(keepends=True))
+    return RawDataset(ident.strip().decode("latin-1"), lines, str(path), start, ended)
 
 
 def _skip_to_end(fh: BinaryIO) -> None:
