@@ -252,7 +252,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .spectral.pipeline import recorded_exponential_tau
 
     plots = [f"{args.plot}_{name}.png" for name in ("stability", "synthesis", "mac", "shapes")] if args.plot else []
-    _check_outputs(plots, force=args.force)
+    _check_outputs(plots + ([args.export_modes] if args.export_modes else []), force=args.force)
     records = read_uff(args.frf_file)
     frf = read_frf(args.frf_file, records=records)
     recorded, tau = recorded_exponential_tau(records)
@@ -272,6 +272,8 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     except InputError as exc:
         raise InputError(f"{args.frf_file}: {exc}") from None
     summary = {"input": args.frf_file, **result.as_dict()}
+    if args.export_modes:
+        summary["modes_file"] = str(_export_modes(args.export_modes, result.modes, force=args.force))
     if args.plot:
         from .modal.mac import mac
         from .report.plots import plot_mac, plot_mode_shapes, plot_stability, plot_synthesis
@@ -300,7 +302,18 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     print(format_table(("mode", "frequency [Hz]", "damping [%]", "angle [deg]", "MPC"), rows))
     for plot in summary.get("plots", []):
         print(f"wrote {plot}")
+    if args.export_modes:
+        print(f"wrote {summary['modes_file']}: UFF 164, 15, 82 and {len(found)} datasets 55")
     return 0
+
+
+def _export_modes(path: str, modes, *, force: bool) -> Path:
+    """UFF 55 with the geometry; positions from the modes, else the rig layout's stations."""
+    from .io.uff_modes import write_modes
+    from .rig.layout import report_layout
+
+    positions = modes.positions if modes.positions is not None else report_layout().stations(modes.dofs)
+    return write_modes(path, modes, positions=positions, overwrite=force)
 
 
 # ---------------------------------------------------------------------------- simulate
@@ -424,6 +437,8 @@ def _cmd_rig(args: argparse.Namespace) -> int:
         return _rig_measure(args)
     if args.action == "setups":
         return _rig_setups(args)
+    if args.action == "modes":
+        return _rig_modes(args)
     from .rig.calibration import calibrate, comparison
     from .rig.clamp import SETUP_1, as_dict
 
@@ -485,6 +500,27 @@ def _rig_setups(args: argparse.Namespace) -> int:
     fitted = "fitted now" if args.fit else "stored"
     print(format_table(["setup", "bar", "screws", "first", *_COMPARISON_HEADS], body,
                        title=f"Table 3.10 (30 N m, level 4): twin ({fitted}) against the report"))
+    return 0
+
+
+def _rig_modes(args: argparse.Namespace) -> int:
+    from .io.uff_modes import write_modes
+    from .rig.setups import SETUPS
+    from .rig.twin import modal_model
+
+    if args.output is None:
+        raise InputError("rig modes needs -o FILE.uff")
+    if args.setup not in SETUPS:
+        raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
+    if not 0 < args.torque <= 60:
+        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
+    _check_outputs([args.output], force=args.force)
+    setup = SETUPS[args.setup]
+    modes = modal_model(setup.clamp, args.torque, bar=setup.bar).modes()
+    path = write_modes(args.output, modes, overwrite=args.force,
+                       description=f"boringbar twin setup {args.setup} {args.torque:g} Nm")
+    print(f"wrote {path}: {len(modes)} twin modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz) at "
+          f"{len(set(d.node for d in modes.dofs))} nodes, setup {args.setup}, {args.torque:g} N m")
     return 0
 
 
@@ -908,8 +944,11 @@ def build_parser() -> argparse.ArgumentParser:
                             "exponential:END over N samples at fs, tau = -(N-1) / (fs ln END)")
     ident.add_argument("--plot", metavar="PREFIX",
                        help="write PREFIX_stability.png, _synthesis.png, _mac.png, _shapes.png")
+    ident.add_argument("--export-modes", metavar="FILE.uff",
+                       help="write the modes as UFF 55 with the bar's nodes (15), centreline (82) and units (164); "
+                            "the FRFs' DOFs must be the rig layout's")
     ident.add_argument("--json", action="store_true")
-    ident.add_argument("--force", action="store_true", help="replace existing plot files")
+    ident.add_argument("--force", action="store_true", help="replace existing plot and modes files")
     ident.set_defaults(func=_cmd_identify)
 
     sim = sub.add_parser("simulate", help="nonlinear clamp: level sweep by the filter or ODE method")
@@ -964,17 +1003,18 @@ def build_parser() -> argparse.ArgumentParser:
     nlf.set_defaults(func=_cmd_nonlinear_fit)
 
     rig = sub.add_parser("rig", help="the digital twin of the test rig")
-    rig.add_argument("action", choices=("calibrate", "show", "setups", "measure"),
+    rig.add_argument("action", choices=("calibrate", "show", "setups", "measure", "modes"),
                      help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration; "
                           "setups: the six setups against Table 3.10; "
-                          "measure: one measurement written as UFF 58b time records")
+                          "measure: one measurement written as UFF 58b time records; "
+                      "modes: the twin's linear modes written as UFF 55 with the bar's geometry")
     rig.add_argument("--fit", action="store_true", help="setups: refit setups 2-6 now")
     rig.add_argument("--setup", type=int, default=1)
-    rig.add_argument("--torque", type=float, default=30.0, help="N m (measure)")
+    rig.add_argument("--torque", type=float, default=30.0, help="N m (measure, modes)")
     rig.add_argument("--level", type=int, choices=(1, 2, 3, 4), default=1, help="excitation level (measure)")
     rig.add_argument("--averages", type=_positive_int, default=200, help="blocks of 20480 samples (measure)")
     rig.add_argument("--seed", type=_seed, default=1)
-    rig.add_argument("-o", "--output", help="UFF file to write (measure)")
+    rig.add_argument("-o", "--output", help="UFF file to write (measure, modes)")
     rig.add_argument("--force", action="store_true", help="replace an existing output file")
     rig.add_argument("--json", action="store_true")
     rig.set_defaults(func=_cmd_rig)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
 from ..types import Dof
 from .bar_xy import Sensor
 
@@ -35,6 +36,15 @@ class Layout:
         """Station z (m) of each DOF's transducer."""
         z = {s.node: s.z for s in self.sensors}
         return np.array([z[d.node] for d in dofs])
+
+    def stations(self, dofs: tuple[Dof, ...]) -> np.ndarray:
+        """Station z (m) of each DOF, which must be one of the layout's response DOFs (node
+        and signed direction): DOFs that are not the layout's have no known position."""
+        foreign = [d.label for d in dofs if d not in self.responses]
+        if foreign:
+            raise InputError(f"DOF {', '.join(foreign)} is not one of the rig layout's "
+                             f"({', '.join(d.label for d in self.responses)}): its node has no coordinate")
+        return self.positions(dofs)
 
 
 def report_layout(*, mass_loading: bool = True) -> Layout:
