@@ -22,6 +22,9 @@
     setup = 1
     torque_nm = 30
     level = 1
+
+    [[measurement]]          # or FRFs measured elsewhere (UFF 58, function type 4)
+    frf = "impact_test.uff"  # straight to identification
 """
 
 from __future__ import annotations
@@ -118,12 +121,14 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
                 points.append(Point(int(number), _torque(torque, where), _level(level, where)))
     for i, m in enumerate(_tables(data, "measurement", source)):
         where = f"{source}: [[measurement]] #{i + 1}"
-        extra = set(m) - {"file", "setup", "torque_nm", "level"}
+        extra = set(m) - {"file", "frf", "setup", "torque_nm", "level"}
         if extra:
             raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
-        if not isinstance(m.get("file"), str):
-            raise InputError(f"{where}: 'file' (a path) is required")
-        path = (base / m["file"]).resolve()
+        given = [key for key in ("file", "frf") if key in m]
+        if len(given) != 1 or not isinstance(m[given[0]], str):
+            raise InputError(f"{where}: 'file' (a path) is required (time records), or 'frf' (FRF records); "
+                             "give one of them")
+        path = (base / m[given[0]]).resolve()
         if not path.is_file():
             raise InputError(f"{where}: file {path} does not exist")
         setup = m.get("setup", 0)
@@ -131,7 +136,7 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
             raise InputError(f"{where}: setup must be an integer, got {setup!r}")
         torque = _torque(m["torque_nm"], where) if "torque_nm" in m else 0.0
         level = _level(m["level"], where) if "level" in m else 0
-        points.append(Point(setup, torque, level, str(path)))
+        points.append(Point(setup, torque, level, str(path), "frf" if given[0] == "frf" else "time"))
     if not points:
         raise InputError(f"{source}: no [[setup]] or [[measurement]]: nothing to run")
     return Campaign(str(data.get("name", Path(source).stem)), tuple(points), acq, ident, seed)

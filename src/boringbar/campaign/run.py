@@ -1,5 +1,8 @@
 """One measurement through the whole chain: twin (or UFF file) -> FRFs -> identification.
 
+A UFF file of FRF records measured elsewhere (``Point.kind == "frf"``) goes straight to
+identification (:class:`ImportedFrf`).
+
 Per measurement the result holds the FRFs and multiple coherence, the identified modes and,
 on the twin, its truth (the best linear approximation of each fundamental, see
 :mod:`~boringbar.rig.twin`) and its linear modes.  Identified modes are matched to the
@@ -20,7 +23,7 @@ from ..modes import ModeComparison, Modes, compare
 from ..rig.acquisition import Acquisition, measure
 from ..rig.setups import Setup
 from ..rig.twin import FUNDAMENTALS, best_linear_truth, modal_model
-from ..spectral.pipeline import FrfResult, frf_from_time
+from ..spectral.pipeline import FrfResult, ImportedFrf, frf_from_time, read_imported_frf
 
 MATCH_TOLERANCE = 0.02  # relative frequency window for matching an identified mode to the truth
 
@@ -43,7 +46,7 @@ class Identification:
         if self.method not in METHODS:
             raise InputError(f"identification method must be one of {', '.join(METHODS)}, got {self.method!r}")
 
-    def run(self, frf: FrfResult) -> ModalResult:
+    def run(self, frf: "FrfResult | ImportedFrf") -> ModalResult:
         """Identify the modes of one measurement's FRFs."""
         return identify(frf.frf, band=self.band, max_order=self.max_order, method=self.method)
 
@@ -56,6 +59,7 @@ class Point:
     torque_nm: float
     level: int
     source: str = "twin"     # "twin" or the path of a UFF file with time records
+    kind: str = "time"       # a file's records: "time" (to FRFs here) or "frf" (measured elsewhere)
 
 
 @dataclass
@@ -68,7 +72,7 @@ class MeasurementResult:
     """
 
     point: Point
-    frf: FrfResult
+    frf: FrfResult | ImportedFrf
     modal: ModalResult
     fundamentals: np.ndarray
     truth: Modes | None = None              # the twin's best linear modes at the level
@@ -132,9 +136,17 @@ def run_twin(point: Point, setup: Setup, acquisition: Acquisition, identificatio
 
 
 def run_file(point: Point, nfft: int, identification: Identification) -> MeasurementResult:
-    """A measured UFF file of time records (forces as references) through the same chain;
-    its fundamentals are the two strongest modes."""
+    """A measured UFF file of time records (forces as references) through the same chain, or
+    of FRF records (``point.kind == "frf"``) straight to identification; its fundamentals are
+    the two strongest modes."""
     t0 = time.perf_counter()
+    if point.kind == "frf":
+        frf = read_imported_frf(point.source)
+        try:
+            modal = identification.run(frf)
+        except InputError as exc:
+            raise InputError(f"{point.source}: {exc}") from None
+        return MeasurementResult(point, frf, modal, strongest(modal), seconds=time.perf_counter() - t0)
     source = read_time(point.source)
     if source.n_samples < nfft:
         raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")

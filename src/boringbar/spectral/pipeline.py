@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..io.uff import coherence_functions, frf_functions, write_uff
+from ..io.uff import Function58, coherence_functions, frf_functions, read_frf, read_uff, write_uff
 from ..types import FRF, Dof, TimeSource
 from .coherence import multiple_coherence
 from .frf import estimate_frf
@@ -112,12 +112,41 @@ def recorded_exponential_tau(functions) -> tuple[bool, float | None]:
     return True, None if tau is None else float(tau)
 
 
-def write_frf_file(result: FrfResult, path: str | Path, *, binary: bool = True, overwrite: bool = False) -> Path:
+@dataclass(frozen=True)
+class ImportedFrf:
+    """FRFs read from a UFF file (dataset 58, function type 4), measured elsewhere: no spectral
+    matrices behind them.  ``multiple_coherence`` (F, P) if the file holds it (function type 26,
+    one record per response), else None; ``records``: the FRF and coherence records as read."""
+
+    frf: FRF
+    path: str
+    records: tuple[Function58, ...]
+    multiple_coherence: np.ndarray | None = None
+    estimator: str = "imported"
+
+
+def read_imported_frf(path: str | Path) -> ImportedFrf:
+    """The FRF records of a UFF file, with its multiple coherence where it gives it for every response."""
+    records = read_uff(path)
+    frf = read_frf(path, records=records)
+    coherence = {f.response: f for f in records if f.func_type == 26}
+    columns = None
+    if coherence and all(d in coherence and coherence[d].n_points == frf.frequencies.size for d in frf.responses):
+        columns = np.column_stack([coherence[d].values for d in frf.responses])
+    kept = tuple(f for f in records if f.func_type == 4 or (columns is not None and f.func_type == 26))
+    return ImportedFrf(frf, str(path), kept, columns)
+
+
+def write_frf_file(result: FrfResult | ImportedFrf, path: str | Path, *, binary: bool = True,
+                   overwrite: bool = False) -> Path:
     """One FRF record per (response, reference) pair and one multiple-coherence record per response.
 
     ID line 4 of each FRF record notes the response window (:func:`window_note`), so that
-    identification can compensate an exponential window.
+    identification can compensate an exponential window.  Imported FRFs are written as the
+    records they were read from (values unchanged, in double precision).
     """
+    if isinstance(result, ImportedFrf):
+        return write_uff(path, result.records, binary=binary, overwrite=overwrite)
     s = result.spectra
     response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
