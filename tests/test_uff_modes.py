@@ -4,7 +4,6 @@ pyuff, and bad files refused with one line naming file, dataset and line."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -198,7 +197,8 @@ def test_bad_files_name_file_dataset_and_line(tmp_path, twin):
             assert f"line {_line_of(path, '1.25.00E-01')}:" in message
     cut = tmp_path / "cut.uff"
     cut.write_bytes(good.read_bytes()[:-200])
-    with pytest.raises(InputError, match=r"cut\.uff: dataset 55 at byte \d+, line \d+"):
+    with pytest.warns(UserWarning, match="no end marker"), \
+            pytest.raises(InputError, match=r"cut\.uff: dataset 55 at byte \d+, line \d+"):
         read_model(cut)
 
 
@@ -221,6 +221,21 @@ def test_cli_identify_export(tmp_path, capsys):
     z = dict(zip(np.array(_sets(out)[1]["node_nums"]).astype(int), _sets(out)[1]["z"]))
     assert z == {1: 0.125, 2: 0.16, 3: 0.195, 4: 0.23, 5: 0.265, 6: 0.3, 7: 0.28}
     assert "exists" in refused(capsys, "identify", frf, "--export-modes", out)
+
+
+def test_cli_export_refuses_dofs_off_the_layout(tmp_path, capsys):
+    """FRFs at nodes the rig layout does not have: no coordinate, no file."""
+    from dataclasses import replace
+
+    from boringbar.io.uff import frf_functions, read_frf, write_uff
+
+    frf = read_frf(Path(__file__).parent / "data" / "repro" / "identify_frf_400_700Hz.uff")
+    moved = replace(frf, responses=tuple(Dof(d.node + 10, d.direction) if d.node == 3 else d for d in frf.responses))
+    source = write_uff(tmp_path / "moved.uff", frf_functions(moved))
+    out = tmp_path / "modes.uff"
+    line = refused(capsys, "identify", source, "--export-modes", out)
+    assert "13-Y, 13-X is not one of the rig layout's" in line and "has no coordinate" in line
+    assert not out.exists()
 
 
 def test_cli_rig_modes(tmp_path, capsys, twin):

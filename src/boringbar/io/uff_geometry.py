@@ -28,30 +28,30 @@ SI_UNITS_CODE = 1
 _TOUCHING = re.compile(r"(?<=[0-9.])(?=[-+])")   # "4.1E+03-3.1E+03": two fields
 
 
-def _where(raw: RawDataset, k: int) -> str:
+def where_in(raw: RawDataset, k: int) -> str:
     return f"{raw.source}: dataset {raw.number} at byte {raw.offset}, line {raw.first_line + k}"
 
 
-def _numbers(raw: RawDataset, k: int, kinds: str, *, what: str = "record") -> list:
+def line_values(raw: RawDataset, k: int, kinds: str, *, what: str = "record") -> list:
     """The numbers on line ``k`` of ``raw``: ``kinds`` is one letter per field, "i" an
     integer, "f" a real; ``"i*"`` any number of integers."""
     if k >= len(raw.lines):
-        raise InputError(f"{_where(raw, k)}: the dataset ends before its {what}")
+        raise InputError(f"{where_in(raw, k)}: the dataset ends before its {what}")
     line = raw.lines[k]
     tokens = (_TOUCHING.sub(" ", line) if "f" in kinds else line).split()   # E13.6 fields may touch
     if kinds == "i*":
         kinds = "i" * len(tokens)
     if len(tokens) < len(kinds):
-        raise InputError(f"{_where(raw, k)}: the {what} has {len(tokens)} fields, {len(kinds)} expected")
+        raise InputError(f"{where_in(raw, k)}: the {what} has {len(tokens)} fields, {len(kinds)} expected")
     out: list = []
     for token, kind in zip(tokens, kinds):
         try:
             out.append(int(token) if kind == "i" else float(token.upper().replace("D", "E")))
         except ValueError:
-            raise InputError(f"{_where(raw, k)}: {token[:40]!r} in the {what} is not "
+            raise InputError(f"{where_in(raw, k)}: {token[:40]!r} in the {what} is not "
                              f"{'an integer' if kind == 'i' else 'a number'}") from None
         if kind == "f" and not np.isfinite(out[-1]):
-            raise InputError(f"{_where(raw, k)}: {token[:40]!r} in the {what} is not finite")
+            raise InputError(f"{where_in(raw, k)}: {token[:40]!r} in the {what} is not finite")
     return out
 
 
@@ -160,13 +160,13 @@ def parse_nodes(raw: RawDataset) -> Nodes:
     if raw.number == "15":
         for k, line in enumerate(raw.lines):
             if line.strip():
-                rows.append(_numbers(raw, k, "iiiifff", what="node record"))
+                rows.append(line_values(raw, k, "iiiifff", what="node record"))
     elif raw.number == "2411":
         lines = [k for k, line in enumerate(raw.lines) if line.strip()]
         if len(lines) % 2:
-            raise InputError(f"{_where(raw, lines[-1])}: node record without its coordinates")
+            raise InputError(f"{where_in(raw, lines[-1])}: node record without its coordinates")
         for a, b in zip(lines[::2], lines[1::2]):
-            rows.append(_numbers(raw, a, "iiii", what="node record") + _numbers(raw, b, "fff", what="coordinates"))
+            rows.append(line_values(raw, a, "iiii", what="node record") + line_values(raw, b, "fff", what="coordinates"))
     else:
         raise InputError(f"{raw.source}: dataset {raw.number} holds no nodes")
     table = np.array([r[:4] for r in rows], dtype=int).reshape(-1, 4)
@@ -184,24 +184,24 @@ def parse_coordinate_systems(raw: RawDataset) -> list[CoordinateSystem]:
     while lines and not lines[-1].strip():
         lines.pop()
     if len(lines) % 4:
-        raise InputError(f"{_where(raw, len(lines) - 1)}: coordinate system records come in fours, "
+        raise InputError(f"{where_in(raw, len(lines) - 1)}: coordinate system records come in fours, "
                          f"{len(lines)} lines")
     for k in range(0, len(lines), 4):
-        head = _numbers(raw, k, "iiiii", what="coordinate-system record")
-        points = _numbers(raw, k + 2, "ffffff", what="origin and x-axis point")
-        xz = _numbers(raw, k + 3, "fff", what="xz-plane point")
+        head = line_values(raw, k, "iiiii", what="coordinate-system record")
+        points = line_values(raw, k + 2, "ffffff", what="origin and x-axis point")
+        xz = line_values(raw, k + 3, "fff", what="xz-plane point")
         out.append(CoordinateSystem(*head, _text_line(raw, k + 1), tuple(points[:3]), tuple(points[3:]), tuple(xz)))
     return out
 
 
 def parse_trace_line(raw: RawDataset) -> TraceLine:
     """Dataset 82: number, node count, color; name; the nodes, 8 per line."""
-    number, count, color = _numbers(raw, 0, "iii", what="trace-line record")
+    number, count, color = line_values(raw, 0, "iii", what="trace-line record")
     nodes: list[int] = []
     for k in range(2, len(raw.lines)):
-        nodes += _numbers(raw, k, "i*", what="node list")
+        nodes += line_values(raw, k, "i*", what="node list")
     if len(nodes) < count:
-        raise InputError(f"{_where(raw, len(raw.lines) - 1)}: trace line {number} declares {count} nodes, "
+        raise InputError(f"{where_in(raw, len(raw.lines) - 1)}: trace line {number} declares {count} nodes, "
                          f"holds {len(nodes)}")
     if any(n < 0 for n in nodes):
         raise InputError(f"{raw.source}: dataset 82 at byte {raw.offset}: trace line {number} has a negative node")
@@ -216,11 +216,11 @@ def parse_units(raw: RawDataset) -> Units:
         code = int(line[:10])
         mode = int(line[30:40]) if line[30:40].strip() else 0
     except ValueError:
-        raise InputError(f"{_where(raw, 0)}: malformed units record {line.strip()!r}") from None
-    factors = _numbers(raw, 1, "fff", what="unit factors")
-    offset = _numbers(raw, 2, "f", what="temperature offset")[0]
+        raise InputError(f"{where_in(raw, 0)}: malformed units record {line.strip()!r}") from None
+    factors = line_values(raw, 1, "fff", what="unit factors")
+    offset = line_values(raw, 2, "f", what="temperature offset")[0]
     if min(factors) <= 0:
-        raise InputError(f"{_where(raw, 1)}: unit factors must be positive, got {factors}")
+        raise InputError(f"{where_in(raw, 1)}: unit factors must be positive, got {factors}")
     return Units(code, line[10:30].strip(), mode, *factors, offset)
 
 
@@ -236,20 +236,20 @@ def parse_elements(raw: RawDataset) -> list[Element]:
         if not raw.lines[k].strip():
             k += 1
             continue
-        number, desc, phys, mat, color, count = _numbers(raw, k, "iiiiii", what="element record")
+        number, desc, phys, mat, color, count = line_values(raw, k, "iiiiii", what="element record")
         k += 1
         beam = None
         if desc in _BEAMS:
-            beam = tuple(_numbers(raw, k, "iii", what="beam orientation record"))
+            beam = tuple(line_values(raw, k, "iii", what="beam orientation record"))
             k += 1
         nodes: list[int] = []
         while len(nodes) < count:
             if k >= n:
-                raise InputError(f"{_where(raw, n - 1)}: element {number} declares {count} nodes, holds {len(nodes)}")
-            nodes += _numbers(raw, k, "i*", what="element nodes")
+                raise InputError(f"{where_in(raw, n - 1)}: element {number} declares {count} nodes, holds {len(nodes)}")
+            nodes += line_values(raw, k, "i*", what="element nodes")
             k += 1
         if len(nodes) != count:
-            raise InputError(f"{_where(raw, k - 1)}: element {number} declares {count} nodes, lists {len(nodes)}")
+            raise InputError(f"{where_in(raw, k - 1)}: element {number} declares {count} nodes, lists {len(nodes)}")
         out.append(Element(number, desc, phys, mat, color, tuple(nodes), beam))
     return out
 

@@ -19,6 +19,7 @@ and 55 parsed, 58 records as :func:`read_uff` reads them, every other dataset ke
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import BinaryIO
@@ -30,9 +31,9 @@ from ..modes import Modes
 from ..types import Dof
 from .atomic import write_atomic
 from .uff import Function58, RawDataset, _stamp, read_uff
-from .uff_geometry import (CoordinateSystem, Element, Nodes, TraceLine, Units, _numbers, _where, format_nodes,
-                           format_trace_line, format_units, parse_coordinate_systems, parse_elements, parse_header,
-                           parse_nodes, parse_trace_line, parse_units)
+from .uff_geometry import (CoordinateSystem, Element, Nodes, TraceLine, Units, format_nodes, format_trace_line,
+                           format_units, line_values, parse_coordinate_systems, parse_elements, parse_header,
+                           parse_nodes, parse_trace_line, parse_units, where_in)
 
 ANALYSIS_TYPES = {0: "unknown", 1: "static", 2: "normal mode", 3: "complex eigenvalue first order", 4: "transient",
                   5: "frequency response", 6: "buckling", 7: "complex eigenvalue second order"}
@@ -113,24 +114,24 @@ class ModeShape:
 def parse_shape(raw: RawDataset) -> ModeShape:
     """Dataset 55 from its lines."""
     if len(raw.lines) < 8:
-        raise InputError(f"{_where(raw, len(raw.lines))}: dataset 55 ends after {len(raw.lines)} lines "
+        raise InputError(f"{where_in(raw, len(raw.lines))}: dataset 55 ends after {len(raw.lines)} lines "
                          "(8 header lines needed)")
     ids = tuple(line.rstrip() or "NONE" for line in raw.lines[:5])
-    model, analysis, character, specific, data_type, per = _numbers(raw, 5, "iiiiii", what="record 6")
+    model, analysis, character, specific, data_type, per = line_values(raw, 5, "iiiiii", what="record 6")
     if data_type not in (2, 5):
-        raise InputError(f"{_where(raw, 5)}: data type {data_type} unknown (2 real, 5 complex)")
+        raise InputError(f"{where_in(raw, 5)}: data type {data_type} unknown (2 real, 5 complex)")
     if _VALUES_PER_NODE.get(character, per) != per:
-        raise InputError(f"{_where(raw, 5)}: data characteristic {character} has "
+        raise InputError(f"{where_in(raw, 5)}: data characteristic {character} has "
                          f"{_VALUES_PER_NODE[character]} values per node, record 6 says {per}")
-    head = _numbers(raw, 6, "ii", what="record 7")
+    head = line_values(raw, 6, "ii", what="record 7")
     n_int, n_real = head
-    ints = _numbers(raw, 6, "i" * (2 + n_int), what="record 7")[2:]
+    ints = line_values(raw, 6, "i" * (2 + n_int), what="record 7")[2:]
     k, reals = 7, []
     while len(reals) < n_real:
-        reals += _numbers(raw, k, "f" * min(6, n_real - len(reals)), what="record 8")
+        reals += line_values(raw, k, "f" * min(6, n_real - len(reals)), what="record 8")
         k += 1
     if analysis in _EIGEN + (2,) and len(reals) < (6 if analysis in _EIGEN else 4):
-        raise InputError(f"{_where(raw, 6)}: analysis type {analysis} needs {6 if analysis in _EIGEN else 4} reals "
+        raise InputError(f"{where_in(raw, 6)}: analysis type {analysis} needs {6 if analysis in _EIGEN else 4} reals "
                          f"in record 8, record 7 declares {n_real}")
     count = per * (2 if data_type == 5 else 1)
     nodes, rows = [], []
@@ -138,11 +139,11 @@ def parse_shape(raw: RawDataset) -> ModeShape:
         if not raw.lines[k].strip():
             k += 1
             continue
-        node = _numbers(raw, k, "i", what="node number")[0]
+        node = line_values(raw, k, "i", what="node number")[0]
         k += 1
         row: list[float] = []
         while len(row) < count:
-            row += _numbers(raw, k, "f" * min(6, count - len(row)), what=f"values of node {node}")
+            row += line_values(raw, k, "f" * min(6, count - len(row)), what=f"values of node {node}")
             k += 1
         nodes.append(node)
         rows.append(row)
@@ -196,6 +197,10 @@ def read_model(path: str | Path) -> UffModel:
     functions = read_uff(path, others=raws)
     node_sets, systems, traces, elements, shapes, other = [], [], [], [], [], []
     units, header = None, ()
+    cut = [raw for raw in raws if not raw.ended]
+    if cut:
+        warnings.warn(f"{path}: dataset {cut[0].number} at byte {cut[0].offset} has no end marker: the file may "
+                      "be cut inside it", stacklevel=2)
     for raw in raws:
         if raw.number in ("15", "2411"):
             node_sets.append(parse_nodes(raw))
@@ -264,9 +269,9 @@ def modes_of(model: UffModel) -> Modes:
             for n in first.nodes:
                 cs = int(model.nodes.displacement_cs[index[int(n)]])
                 if cs != 0 and (cs not in systems or _rotated(systems[cs])):
-                    raise InputError(f"{path}: node {n} displaces in coordinate system {cs}, "
-                                     f"{'which the file does not define' if cs not in systems else 'rotated from the global axes'}"
-                                     "; its shape values are not along the global axes")
+                    how = "which the file does not define" if cs not in systems else "rotated from the global axes"
+                    raise InputError(f"{path}: node {n} displaces in coordinate system {cs}, {how}; its shape "
+                                     "values are not along the global axes")
             factor = model.units.length if model.units is not None else 1.0
             z = np.array([model.nodes.coordinates[index[int(n)], 2] / factor for n in first.nodes])
             positions = np.repeat(z, len(directions))
