@@ -243,3 +243,29 @@ def test_cli_rig_modes(tmp_path, capsys, twin):
     code, text, _ = run(capsys, "rig", "modes", "-o", out)
     assert code == 0 and "6 twin modes" in text
     np.testing.assert_allclose(read_modes(out).frequencies_hz, twin.frequencies_hz, rtol=E135)
+
+
+def test_pyuff_written_geometry_and_shapes(tmp_path):
+    """A file pyuff writes (2411 nodes in mm, 164 mm units, normal-mode 55): our reader gives its
+    values, and positions in m through 164's length factor."""
+    path = tmp_path / "pyuff.uff"
+    rng = np.random.default_rng(3)
+    xyz = rng.uniform(-500, 500, (4, 3))
+    values = rng.standard_normal((4, 3))
+    sets = [pyuff.prepare_164(units_code=5, units_description="mm (milli newton)", temp_mode=1, length=1000.0,
+                              force=1000.0, temp=1.0, temp_offset=273.15),
+            pyuff.prepare_2411(node_nums=[11, 12, 13, 14], def_cs=[0] * 4, disp_cs=[0] * 4, color=[1] * 4,
+                               x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2]),
+            pyuff.prepare_55(model_type=1, analysis_type=2, data_ch=2, spec_data_type=8, load_case=1, mode_n=1,
+                             freq=123.456, modal_m=1.0, modal_damp_vis=0.0125, modal_damp_his=0.0,
+                             node_nums=np.array([11, 12, 13, 14]), r1=values[:, 0], r2=values[:, 1], r3=values[:, 2])]
+    pyuff.UFF(str(path)).write_sets(sets, mode="add")
+    model = read_model(path)
+    assert model.nodes.dataset == "2411" and model.units.length == 1000.0
+    np.testing.assert_array_equal(model.nodes.coordinates, xyz)   # D25.16 keeps every bit
+    modes = read_modes(path)
+    assert modes.frequencies_hz.tolist() == [123.456] and modes.damping_ratios.tolist() == [0.0125]
+    assert modes.scaling == "unit modal mass"
+    back = _sets(path)[2]
+    np.testing.assert_array_equal(modes.shapes[:, 0], np.column_stack([back["r1"], back["r2"], back["r3"]]).ravel())
+    np.testing.assert_allclose(modes.positions, np.repeat(xyz[:, 2] / 1000.0, 3), rtol=1e-15)
