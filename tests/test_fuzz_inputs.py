@@ -21,6 +21,7 @@ from boringbar.beam.config import load_model, model_from_dict
 from boringbar.campaign.config import load_campaign
 from boringbar.errors import InputError
 from boringbar.io.uff import read_frf, read_time, read_time_records, read_uff
+from boringbar.io.uff_modes import modes_of, read_model
 
 CORPUS = Path(__file__).parent / "data" / "fuzz"
 UFF_SEEDS = sorted(CORPUS.glob("*.uff")) + [Path(__file__).parent / "data" / "pyuff" / "MPSTD_short.uff"]
@@ -83,6 +84,21 @@ def test_uff_reader_raises_only_input_errors(tmp_path, data):
     if source is not None:
         _only_input_errors(source.load)
     _only_input_errors(read_time_records, path)
+
+
+PEER = Path(__file__).parent / "data" / "pyuff"
+MODEL_SEEDS = [CORPUS / "ours_modes.uff", PEER / "TestLab 161 164 18 15 82.uff", PEER / "uff55_translation.uff",
+               PEER / "uff55 sample_test record10.uff", PEER / "mesh_Oros-modal_uff15_uff2412.uff"]
+
+
+@fuzz(300)
+@given(data=mutated(MODEL_SEEDS))
+def test_geometry_and_shape_readers_raise_only_input_errors(tmp_path, data):
+    path = tmp_path / "fuzz.uff"
+    path.write_bytes(data)
+    model = _only_input_errors(read_model, path)
+    if model is not None and model.shapes:
+        _only_input_errors(modes_of, model)
 
 
 TOML_SEEDS = sorted(CORPUS.glob("*.toml"))

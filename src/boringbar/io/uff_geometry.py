@@ -25,6 +25,7 @@ from .uff import RawDataset
 # FE descriptor ids of beam-like elements: their node list follows an orientation record
 _BEAMS = (11, 21, 22, 23, 24)
 SI_UNITS_CODE = 1
+_INT_MIN, _INT_MAX = -(2**31), 2**31 - 1   # what an I10 field holds
 _TOUCHING = re.compile(r"(?<=[0-9.])(?=[-+])")   # "4.1E+03-3.1E+03": two fields
 
 
@@ -52,6 +53,9 @@ def line_values(raw: RawDataset, k: int, kinds: str, *, what: str = "record") ->
                              f"{'an integer' if kind == 'i' else 'a number'}") from None
         if kind == "f" and not np.isfinite(out[-1]):
             raise InputError(f"{where_in(raw, k)}: {token[:40]!r} in the {what} is not finite")
+        if kind == "i" and not _INT_MIN <= out[-1] <= _INT_MAX:
+            raise InputError(f"{where_in(raw, k)}: {token[:40]!r} in the {what} is out of range (I10 holds "
+                             f"{_INT_MIN}..{_INT_MAX})")
     return out
 
 

@@ -257,7 +257,6 @@ def modes_of(model: UffModel) -> Modes:
             raise InputError(f"{where}: other nodes or values per node than the dataset 55 at byte {first.offset}")
     per = first.values.shape[1]
     directions = [0] if first.data_characteristic == 1 else list(range(1, per + 1))
-    dofs = tuple(Dof(int(n), d) for n in first.nodes for d in directions)
     shapes = np.array([s.values.reshape(-1) for s in model.shapes], dtype=complex).T
     scaled = all(s.unit_modal_mass for s in model.shapes)
     positions = None
@@ -276,6 +275,7 @@ def modes_of(model: UffModel) -> Modes:
             z = np.array([model.nodes.coordinates[index[int(n)], 2] / factor for n in first.nodes])
             positions = np.repeat(z, len(directions))
     try:
+        dofs = tuple(Dof(int(n), d) for n in first.nodes for d in directions)
         return Modes([s.frequency_hz for s in model.shapes], [s.damping_ratio for s in model.shapes], shapes, dofs,
                      scaling="unit modal mass" if scaled else "unscaled", source=f"UFF 55 {path}", positions=positions)
     except InputError as exc:
