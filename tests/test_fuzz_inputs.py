@@ -87,8 +87,14 @@ def test_uff_reader_raises_only_input_errors(tmp_path, data):
 
 
 PEER = Path(__file__).parent / "data" / "pyuff"
-MODEL_SEEDS = [CORPUS / "ours_modes.uff", PEER / "TestLab 161 164 18 15 82.uff", PEER / "uff55_translation.uff",
+MODEL_SEEDS = [CORPUS / "ours_modes.unv", PEER / "TestLab 161 164 18 15 82.uff", PEER / "uff55_translation.uff",
                PEER / "uff55 sample_test record10.uff", PEER / "mesh_Oros-modal_uff15_uff2412.uff"]
+
+
+@pytest.mark.parametrize("seed", MODEL_SEEDS, ids=lambda p: p.name)
+def test_model_seeds_are_valid(seed):
+    model = read_model(seed)
+    assert model.nodes is not None or model.shapes
 
 
 @fuzz(300)
