@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from boringbar.campaign.config import campaign_from_dict, load_campaign
-from boringbar.campaign.execute import run_campaign
+from boringbar.campaign.execute import FailedMeasurements, run_campaign
 from boringbar.campaign.run import tidy_rows
 from boringbar.cli import main
 from boringbar.errors import InputError
@@ -145,31 +145,6 @@ def test_campaign_file_errors_name_the_field(data, message, tmp_path):
         campaign_from_dict(data, "c.toml", base=tmp_path)
 
 
-def test_shards_on_two_machines_merge_to_the_whole_campaign(tmp_path):
-    """Seeds follow the matrix index: shards 1/2 and 2/2 (one of them in two worker processes)
-    merge into exactly what one run of the whole matrix gives."""
-    config = tmp_path / "c.toml"
-    config.write_text('name = "s"\nseed = 3\n[acquisition]\naverages = 6\n'
-                      '[[setup]]\nnumber = 1\ntorques = [10, 30]\nlevels = [1, 4]\n')
-    whole = load_campaign(config)
-    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "all"), "--json"]) == 0
-    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "a"), "--shard", "1/2"]) == 0
-    assert main(["campaign", "run", str(config), "-o", str(tmp_path / "b"), "--shard", "2/2",
-                 "--workers", "2"]) == 0
-    assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "b"), "-o", str(tmp_path / "m")]) == 0
-    merged = json.loads((tmp_path / "m" / "results.json").read_text())["measurements"]
-    single = json.loads((tmp_path / "all" / "results.json").read_text())["measurements"]
-    assert [m["index"] for m in merged] == list(range(len(whole.points)))
-    for a, b in zip(merged, single):
-        assert [x["identified"] for x in a["modes"]] == [x["identified"] for x in b["modes"]]
-    assert (tmp_path / "m" / "measurements.csv").read_bytes() == (tmp_path / "all" / "measurements.csv").read_bytes()
-    assert (tmp_path / "m" / "measurements.csv").read_text().count("\n") == 1 + 2 * len(whole.points)
-    assert len(list((tmp_path / "m" / "frf").glob("*.uff"))) == len(whole.points)
-    assert main(["campaign", "merge", str(tmp_path / "a"), str(tmp_path / "a"), "-o", str(tmp_path / "x")]) == 2
-    assert main(["campaign", "run", str(config), "--shard", "3/2", "-o", str(tmp_path / "y")]) == 2
-    assert main(["campaign", "merge", str(tmp_path / "a"), "-o", str(tmp_path / "z")]) == 2    # incomplete
-
-
 @pytest.mark.parametrize("data, message", [
     ({"seed": "abc", "setup": [{"number": 1}]}, "seed must be an integer"),
     ({"setup": [{"number": 1, "torques": 30}]}, "torques must be a non-empty list"),
@@ -196,5 +171,10 @@ def test_a_measured_file_without_force_channels_is_refused_by_name(data_dir, tmp
     shutil.copy(data_dir / "pyuff" / name, tmp_path / name)
     config = tmp_path / "c.toml"
     config.write_text(f'[[measurement]]\nfile = "{name}"\n[acquisition]\nnfft = 1024\n')
-    with pytest.raises(InputError, match=r"MPSTD_short.*no force channel"):
+    with pytest.raises(FailedMeasurements, match=r"^1 of 1 measurements failed \(0 stored in .*\): measurement 1 "
+                       r"\(setup 0, 0 N m, level 0, file\): .*MPSTD_short.*no force channel") as caught:
         run_campaign(load_campaign(config), tmp_path / "out", workers=1)
+    assert list(caught.value.failed) == [0]
+    summary = json.loads((tmp_path / "out" / "results.json").read_text())       # recorded, not dropped
+    assert summary["measurements"] == [] and [f["index"] for f in summary["failed"]] == [0]
+    assert "no force channel" in summary["failed"][0]["error"]

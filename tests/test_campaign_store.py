@@ -1,5 +1,5 @@
 """Campaigns keep their work: one stored result per measurement, kill and resume, --force that
-removes only its own files, merge that checks every file (issue 10, repro 17, 18, 19)."""
+removes only its own files, resume that checks every file (issue 10, repro 17, 18, 19)."""
 
 import contextlib
 import io
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from boringbar.campaign import execute
+from boringbar.campaign import cluster, execute
 from boringbar.campaign.store import MANIFEST, read_manifest, stored
 from boringbar.cli import main
 
@@ -115,7 +115,7 @@ def reference(tmp_path_factory) -> Path:
 
 def test_layout_one_result_file_per_measurement_beside_its_frf(reference):
     manifest = read_manifest(reference)
-    assert manifest.indices == list(range(6)) and manifest.shard == (1, 1)
+    assert manifest.indices == list(range(6))
     names = sorted(str(p.relative_to(reference)) for p in reference.rglob("*") if p.is_file())
     assert names == sorted(manifest.files() + [MANIFEST])
     assert [p.name for p in points(reference)] == [f"{i:05d}.json" for i in range(1, 7)]
@@ -146,8 +146,6 @@ def test_killed_campaign_resumes_to_identical_results_recomputing_nothing(tmp_pa
     code, _, err = run("campaign", "run", config, "-o", out)
     assert code == 2 and err.count("\n") == 1
     assert f"unfinished run of campaign 'kill test': {len(done)} of 6 measurements done" in err and "--resume" in err
-    code, _, err = run("campaign", "merge", out, "-o", tmp_path / "merged")
-    assert code == 2 and str(out) in err and "incomplete" in err and not (tmp_path / "merged").exists()
 
     ran = counting(monkeypatch)
     code, printed, err = run("campaign", "run", config, "-o", out, "--resume", "--workers", 1)
@@ -209,7 +207,7 @@ def test_workers_end_when_their_campaign_is_killed(tmp_path, reference):
     assert_same_results(out, reference)
 
 
-def test_resume_refuses_another_campaign_or_shard(tmp_path, reference, monkeypatch):
+def test_resume_refuses_another_campaign(tmp_path, reference, monkeypatch):
     copy = tmp_path / "copy"
     shutil.copytree(reference, copy)
     before = {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}
@@ -217,8 +215,6 @@ def test_resume_refuses_another_campaign_or_shard(tmp_path, reference, monkeypat
     other = small(tmp_path, "campaign_20.toml")
     code, _, err = run("campaign", "run", other, "-o", copy, "--resume")
     assert code == 2 and "holds a run of another campaign ('kill test', fingerprint" in err and "--force" in err
-    code, _, err = run("campaign", "run", small(tmp_path), "-o", copy, "--resume", "--shard", "2/2")
-    assert code == 2 and "holds shard 1/1 of this campaign, not 2/2" in err
     code, _, err = run("campaign", "run", small(tmp_path), "-o", copy)
     assert code == 2 and "holds the finished results of campaign 'kill test'; add --force to replace it" in err
     with pytest.raises(SystemExit, match="2"):                                                   # exclusive
@@ -227,7 +223,7 @@ def test_resume_refuses_another_campaign_or_shard(tmp_path, reference, monkeypat
 
 
 def test_resume_remeasures_a_damaged_measurement_and_caps_the_workers(tmp_path, reference, monkeypatch):
-    """A result whose FRF file was changed is not kept; 8 workers for 1 measurement: no pool."""
+    """A result whose FRF file was changed is not kept; 8 workers for 1 measurement: no cluster."""
     copy = tmp_path / "copy"
     shutil.copytree(reference, copy)
     frf = copy / "frf" / "00005_setup1_30Nm_level1_twin.uff"
@@ -235,7 +231,7 @@ def test_resume_remeasures_a_damaged_measurement_and_caps_the_workers(tmp_path, 
     data[-100] ^= 0xFF
     frf.write_bytes(bytes(data))
     ran = counting(monkeypatch)
-    monkeypatch.setattr(execute, "_pool", lambda workers: pytest.fail(f"a pool of {workers} for one measurement"))
+    monkeypatch.setattr(cluster, "connect", lambda **kw: pytest.fail(f"a cluster ({kw}) for one measurement"))
     assert run("campaign", "run", small(tmp_path), "-o", copy, "--resume", "--workers", 8)[0] == 0
     assert ran == [4]
     assert_same_results(copy, reference)
@@ -251,10 +247,10 @@ def test_workers_default_to_the_cpus_available(tmp_path, monkeypatch):
         run("campaign", "run", REPRO / "campaign_6.toml", "--workers", 0)
 
 
-def test_repro_17_results_json_means_every_frf_is_there_and_merge_checks_them(tmp_path, reference):
+def test_repro_17_results_json_means_every_frf_is_there_and_resume_checks_them(tmp_path, reference, monkeypatch):
     """kill -9 as soon as results.json appears (repro 17): it is written last, from the stored
-    results, so every FRF is there and merge accepts it; a shard missing or with a changed FRF
-    file is refused by name."""
+    results, so every FRF is there and --resume has nothing to do; in a copy with a missing FRF
+    file, a changed one and a missing result file, --resume measures exactly those again."""
     config = small(tmp_path)
     out = tmp_path / "K"
     proc = subprocess.Popen(BORINGBAR + ["campaign", "run", str(config), "-o", str(out), "--workers", "2"],
@@ -267,30 +263,21 @@ def test_repro_17_results_json_means_every_frf_is_there_and_merge_checks_them(tm
     proc.wait()
     assert len(json.loads((out / "results.json").read_text())["measurements"]) == 6
     assert len(list((out / "frf").glob("*.uff"))) == 6
-    assert run("campaign", "merge", out, "-o", tmp_path / "KM")[0] == 0
-    code, _, err = run("campaign", "merge", out, "-o", out, "--force")
-    assert code == 2 and "is one of the shards to merge" in err
-    (tmp_path / "F").write_text("keep")
-    assert run("campaign", "merge", out, "-o", tmp_path / "F")[2].endswith(" exists and is not a directory\n")
-    assert_same_results(tmp_path / "KM", reference)
+    ran = counting(monkeypatch)
+    assert run("campaign", "run", config, "-o", out, "--resume")[0] == 0
+    assert ran == []
+    assert_same_results(out, reference)
 
     damaged = tmp_path / "damaged"
     shutil.copytree(reference, damaged)
     (damaged / "frf" / "00003_setup1_20Nm_level1_twin.uff").unlink()
-    code, _, err = run("campaign", "merge", damaged, "-o", tmp_path / "m1")
-    assert code == 2 and err.count("\n") == 1
-    assert (f"{damaged}: shard 1/1 of campaign 'kill test' is incomplete: 1 of 6 measurements missing or damaged "
-            "(measurement 3: its FRF file frf/00003_setup1_20Nm_level1_twin.uff is missing)") in err
-    shutil.copy(reference / "frf" / "00003_setup1_20Nm_level1_twin.uff", damaged / "frf")
     (damaged / "frf" / "00006_setup1_30Nm_level4_twin.uff").write_bytes(b"not the FRF")
-    code, _, err = run("campaign", "merge", damaged, "-o", tmp_path / "m2")
-    assert code == 2 and "measurement 6: its FRF file frf/00006_setup1_30Nm_level4_twin.uff does not match" in err
     (damaged / "points" / "00002.json").unlink()
-    code, _, err = run("campaign", "merge", damaged, "-o", tmp_path / "m3")
-    assert code == 2 and "2 of 6 measurements missing or damaged (measurement 2: no result file" in err
-    assert not any((tmp_path / m).exists() for m in ("m1", "m2", "m3"))
-    code, _, err = run("campaign", "merge", tmp_path, "-o", tmp_path / "m4")
-    assert code == 2 and f"{tmp_path}: not a campaign result directory (no campaign.json)" in err
+    code, _, err = run("campaign", "run", config, "-o", damaged)
+    assert code == 2 and "unfinished run of campaign 'kill test': 3 of 6 measurements done" in err
+    assert run("campaign", "run", config, "-o", damaged, "--resume", "--workers", 1)[0] == 0
+    assert sorted(ran) == [1, 2, 5]
+    assert_same_results(damaged, reference)
 
 
 def test_repro_18_force_replaces_the_earlier_runs_files_and_only_those(tmp_path, reference):

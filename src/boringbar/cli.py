@@ -727,37 +727,28 @@ _RUN_HINTS = {"unfinished": "add --resume to finish it, or --force to start over
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
     from .campaign.config import load_campaign
-    from .campaign.execute import merge_results, parse_shard, run_campaign
+    from .campaign.execute import FailedMeasurements, run_campaign
     from .cores import available_cores
     from .campaign.store import ExistingRun, read_manifest, stored
     from .progress import Progress
 
-    if args.action == "merge":
-        if args.resume:
-            raise InputError("campaign merge cannot --resume; it checks the shards and copies them anew")
-        try:
-            written = merge_results(args.inputs, args.output, overwrite=args.force)
-        except ExistingRun as exc:
-            raise InputError(f"{exc}; add --force to replace it") from None
-        print(f"merged {len(args.inputs)} result directories into {args.output} ({len(written)} files)")
-        return 0
-    if len(args.inputs) != 1:
-        raise InputError("campaign run takes one campaign file")
-    campaign = load_campaign(args.inputs[0])
-    shard = parse_shard(args.shard)
+    campaign = load_campaign(args.campaign)
     bar = Progress(f"campaign {campaign.name}")
-    measured = []
+    counts = []
 
-    def progress(done: int, total: int) -> None:
-        measured.append(done)
-        bar(done, total)
+    def progress(done: int, total: int, failed: int = 0) -> None:
+        counts.append(done)
+        bar(done, total, failed)
 
-    workers = args.workers or available_cores()
+    workers = None if args.scheduler else args.workers or available_cores()
     try:
-        records = run_campaign(campaign, args.output, shard=shard, workers=workers, resume=args.resume,
-                               overwrite=args.force, progress=progress)
+        records = run_campaign(campaign, args.output, workers=workers, scheduler=args.scheduler,
+                               resume=args.resume, overwrite=args.force, progress=progress)
     except ExistingRun as exc:
         raise InputError(f"{exc}; {_RUN_HINTS[exc.state]}") from None
+    except FailedMeasurements as exc:
+        bar.close()
+        raise InputError(f"{exc}; run the same command with --resume to measure them again") from None
     except KeyboardInterrupt:
         bar.close()
         found = read_manifest(args.output)
@@ -769,8 +760,9 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         print(json.dumps({"measurements": [r["measurement"] for r in records]}, indent=1))
         return 0
     _print_campaign([row for r in records for row in r["rows"]])
-    print(f"{len(records)} measurements in {args.output} ({len(measured)} measured now, "
-          f"{len(records) - len(measured)} from an earlier run)")
+    now = counts[-1] - counts[0] if counts else 0
+    print(f"{len(records)} measurements in {args.output} ({now} measured now, "
+          f"{len(records) - now} from an earlier run)")
     return 0
 
 
@@ -1029,17 +1021,18 @@ def build_parser() -> argparse.ArgumentParser:
     upd.set_defaults(func=_cmd_update)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
-    camp.add_argument("action", choices=("run", "merge"),
-                      help="run: a campaign file; merge: the result directories of its shards")
-    camp.add_argument("inputs", nargs="+", help="run: CAMPAIGN.toml; merge: DIR [DIR ...]")
+    camp.add_argument("action", choices=("run",), help="run: measure the campaign's matrix")
+    camp.add_argument("campaign", metavar="CAMPAIGN.toml")
     camp.add_argument("-o", "--output", default="campaign-output", help="directory for CSV, JSON and FRF files")
-    camp.add_argument("--shard", default="1/1", metavar="K/N",
-                      help="run every N-th measurement from the K-th (machine K of N); merge joins them")
-    camp.add_argument("--workers", type=_positive_int,
-                      help="processes measuring in parallel (default: the CPUs available; 1: in this process)")
+    where = camp.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=_positive_int,
+                       help="processes of a local dask cluster measuring in parallel (default: the CPUs "
+                            "available; 1: in this process, no cluster)")
+    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="measure on an existing dask.distributed cluster (its workers need this boringbar)")
     again = camp.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true",
-                       help="finish an interrupted run in the output directory (same campaign and shard)")
+                       help="finish an interrupted run in the output directory (same campaign)")
     again.add_argument("--force", action="store_true",
                        help="start over: remove the files an earlier run wrote there (only those), then run")
     camp.add_argument("--json", action="store_true")

@@ -2,18 +2,18 @@
 
 ::
 
-    DIR/campaign.json           the manifest: campaign fingerprint, shard, every file this run writes
+    DIR/campaign.json           the manifest: campaign fingerprint, every file this run writes
     DIR/points/00017.json       measurement 17 of the matrix: its results and rows, and the name,
                                 size and SHA-256 of its FRF file
     DIR/frf/00017_setup1_10Nm_level1_twin.uff
     DIR/measurements.csv        the summary, written at the end from points/
-    DIR/results.json
+    DIR/results.json            ... with the measurements that failed, by index and message
 
 The manifest is written once, before the first measurement.  Each measurement is then stored
 on its own as it finishes, FRF file first and the result file that names it second, each by
 temporary file and rename: a result file never exists without its FRF, and a run stopped at
 any moment keeps every measurement it finished.  Storing a measurement touches nothing but its
-own two files, so any process that reaches ``DIR`` can store one (a task per measurement).
+own two files, so measurements can be stored in any order, as they finish.
 Only the files the manifest names are ever replaced or removed.
 """
 
@@ -52,7 +52,7 @@ def frf_file(index: int, point: Point) -> str:
 
 class ExistingRun(InputError):
     """The output directory already holds a run: ``state`` is "unfinished" (this run, part
-    done), "finished" (this run, all done) or "other" (another campaign or shard)."""
+    done), "finished" (this run, all done) or "other" (another campaign)."""
 
     def __init__(self, message: str, state: str) -> None:
         super().__init__(message, state)
@@ -68,9 +68,8 @@ class Manifest:
 
     fingerprint: str                 # of the campaign's parameters (see ``execute.fingerprint``)
     campaign: str                    # its name
-    points: int                      # measurements in the whole matrix
-    shard: tuple[int, int]           # (K, N): this run measures shard K of N
-    frf: dict[int, str]              # matrix index -> FRF file, for this run's measurements
+    points: int                      # measurements in the matrix
+    frf: dict[int, str]              # matrix index -> FRF file
     extra: tuple[str, ...] = ()      # other files the job writes (the demo's report and figures)
 
     @property
@@ -84,7 +83,7 @@ class Manifest:
 
     def as_dict(self) -> dict:
         return {"format": FORMAT, "fingerprint": self.fingerprint, "campaign": self.campaign, "points": self.points,
-                "shard": list(self.shard), "measurements": [{"index": i, "frf": self.frf[i]} for i in self.indices],
+                "measurements": [{"index": i, "frf": self.frf[i]} for i in self.indices],
                 "extra": list(self.extra), "files": self.files()}
 
     @classmethod
@@ -93,8 +92,8 @@ class Manifest:
             if doc["format"] != FORMAT:
                 raise ValueError(f"format {doc['format']!r}, this boringbar writes {FORMAT}")
             frf = {int(m["index"]): str(m["frf"]) for m in doc["measurements"]}
-            k, n = (int(v) for v in doc["shard"])
-            out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), (k, n), frf,
+            # an older boringbar's "shard" [K, N] needs nothing: its measurements say which points it has
+            out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), frf,
                       tuple(str(e) for e in doc["extra"]))
             for name in out.files():
                 _check_name(name)
@@ -174,13 +173,6 @@ def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: 
     return json.loads(_write_json(out / point_file(result.index), record))
 
 
-def copy_measurement(source: Path, out: Path, record: dict) -> None:
-    """Copy a stored measurement (checked by :func:`stored`) from ``source`` to ``out``: FRF first."""
-    name = record["frf"]["file"]
-    write_atomic(out / name, lambda fh: fh.write((source / name).read_bytes()), overwrite=True)
-    _write_json(out / point_file(record["index"]), record)
-
-
 def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str]:
     """The result file of measurement ``index`` if it and its FRF file are whole and belong to
     ``manifest``'s run; otherwise None and why not."""
@@ -218,26 +210,10 @@ def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
     return {i: r for i, r in found.items() if r is not None}
 
 
-def complete(out: str | Path, manifest: Manifest) -> list[dict]:
-    """Every result of ``manifest``'s run in matrix order; raises naming the directory and the
-    first missing or damaged measurement unless all are stored whole."""
-    out = Path(out)
-    checked = {i: _stored(out, manifest, i) for i in manifest.indices}
-    bad = [(i, why) for i, (record, why) in checked.items() if record is None]
-    if bad:
-        i, why = bad[0]
-        k, n = manifest.shard
-        raise InputError(f"{out}: shard {k}/{n} of campaign {manifest.campaign!r} is incomplete: {len(bad)} of "
-                         f"{len(checked)} measurements missing or damaged (measurement {i + 1}: {why})")
-    return [checked[i][0] for i in manifest.indices]
-
-
 def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | None) -> ExistingRun:
     """Why ``out`` is refused; ``found``: the results stored there when ``old`` is this run."""
     if found is None:
-        if old.fingerprint == new.fingerprint and old.shard != new.shard:
-            what = f"shard {old.shard[0]}/{old.shard[1]} of this campaign, not {new.shard[0]}/{new.shard[1]}"
-        elif old.fingerprint == new.fingerprint:
+        if old.fingerprint == new.fingerprint:
             what = f"another job on campaign {old.campaign!r}"
         else:
             what = (f"a run of another campaign ({old.campaign!r}, fingerprint {old.fingerprint}; this one is "
@@ -276,7 +252,7 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
     already stored there (only with ``resume``).
 
     A directory holding a run is refused (:class:`ExistingRun`) unless ``resume`` (the same
-    run: campaign fingerprint, shard and files) or ``overwrite`` (its files, as its manifest
+    run: campaign fingerprint and files) or ``overwrite`` (its files, as its manifest
     lists them, are removed first).  A file there that no manifest names is never touched: one
     that the run would write is refused.
     """
@@ -305,9 +281,11 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
     return {}
 
 
-def write_summary(out: str | Path, manifest: Manifest, records: list[dict]) -> list[Path]:
+def write_summary(out: str | Path, manifest: Manifest, records: list[dict], *,
+                  failed: dict[int, str] | None = None) -> list[Path]:
     """measurements.csv (one row per measurement and fundamental) and results.json, in
-    matrix order, from the stored results."""
+    matrix order, from the stored results; ``failed`` (matrix index -> message) is listed in
+    results.json."""
     out = Path(out)
     records = sorted(records, key=lambda r: r["index"])
     rows = [row for r in records for row in r["rows"]]
@@ -317,7 +295,8 @@ def write_summary(out: str | Path, manifest: Manifest, records: list[dict]) -> l
         writer.writeheader()
         writer.writerows(rows)
     doc = {"campaign": manifest.campaign, "fingerprint": manifest.fingerprint, "points": manifest.points,
-           "shard": list(manifest.shard), "measurements": [r["measurement"] for r in records]}
+           "measurements": [r["measurement"] for r in records],
+           "failed": [{"index": i, "error": why} for i, why in sorted((failed or {}).items())]}
     write_atomic(out / SUMMARY[0], lambda fh: fh.write(buf.getvalue().encode()), overwrite=True)
     _write_json(out / SUMMARY[1], doc)
     return [out / name for name in SUMMARY]

@@ -1,0 +1,109 @@
+"""Campaigns on a real dask.distributed cluster: a scheduler and two workers started on
+localhost with the `dask` CLI, as another machine's would be (issue 12).  The results equal a
+run in this process byte for byte, also when one worker is killed mid-run."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from test_campaign_store import BORINGBAR, assert_same_results, points, run, small, wait_for
+
+DASK = str(Path(sys.executable).with_name("dask"))
+
+
+def start(argv: list[str]) -> subprocess.Popen:
+    return subprocess.Popen([DASK, *argv], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    """(scheduler address, the two worker processes); every process ended after the test.
+
+    The workers run without a nanny: a nanny would set one BLAS thread (this process has the
+    default) and would restart a killed worker, which is what the test must do without."""
+    info = tmp_path / "scheduler.json"
+    procs = [start(["scheduler", "--scheduler-file", str(info), "--port", "0", "--no-dashboard"])]
+    try:
+        t0 = time.monotonic()
+        while not info.exists():
+            assert procs[0].poll() is None and time.monotonic() - t0 < 60, "the scheduler did not start"
+            time.sleep(0.05)
+        address = json.loads(info.read_text())["address"]
+        procs += [start(["worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]) for _ in range(2)]
+        from distributed import Client
+
+        with Client(address, timeout=30) as client:
+            client.wait_for_workers(2, timeout=60)
+        yield address, procs[1:]
+    finally:
+        for proc in procs:
+            if proc.poll() is None:
+                proc.kill()
+            proc.wait()
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    """campaign_6 (4 averages) run in this process (--workers 1: no cluster)."""
+    tmp = tmp_path_factory.mktemp("serial")
+    out = tmp / "serial"
+    code, _, err = run("campaign", "run", small(tmp), "-o", out, "--workers", 1)
+    assert code == 0, err
+    return out
+
+
+def test_a_campaign_on_a_scheduler_and_two_workers_equals_the_serial_run(cluster, reference, tmp_path):
+    address, _ = cluster
+    out = tmp_path / "dask"
+    code, printed, err = run("campaign", "run", small(tmp_path), "-o", out, "--scheduler", address)
+    assert code == 0, err
+    assert printed.endswith(f"6 measurements in {out} (6 measured now, 0 from an earlier run)\n")
+    assert_same_results(out, reference)        # CSV byte for byte, FRF files byte for byte but the date
+
+
+def test_a_worker_killed_mid_run_its_task_reruns_and_the_results_are_identical(cluster, reference, tmp_path):
+    address, workers = cluster
+    out = tmp_path / "killed"
+    proc = subprocess.Popen(BORINGBAR + ["campaign", "run", str(small(tmp_path)), "-o", str(out),
+                                         "--scheduler", address], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    try:
+        wait_for(lambda: len(points(out)) >= 1, proc)
+        workers[0].send_signal(signal.SIGKILL)
+        workers[0].wait()
+        kept = len(points(out))
+        assert kept < 6, "the campaign finished before a worker could be killed"
+        printed, err = proc.communicate(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == 0, err
+    assert err == "" and printed.endswith("(6 measured now, 0 from an earlier run)\n")
+    assert_same_results(out, reference)
+
+
+def test_a_failed_measurement_on_the_cluster_is_recorded_and_named(cluster, tmp_path):
+    """A twin point and a damaged UFF file: the first is stored, the second listed in
+    results.json and named in the one-line error; --resume tries it again."""
+    address, _ = cluster
+    (tmp_path / "bad.uff").write_text("    -1\n    58\nnot a record\n")
+    config = tmp_path / "c.toml"
+    config.write_text('seed = 3\n[acquisition]\naverages = 4\n'
+                      '[[setup]]\nnumber = 1\ntorques = [30]\nlevels = [1]\n[[measurement]]\nfile = "bad.uff"\n')
+    out = tmp_path / "out"
+    for again in ([], ["--resume"]):
+        code, _, err = run("campaign", "run", config, "-o", out, "--scheduler", address, *again)
+        assert code == 2 and err.count("\n") == 1, err
+        assert err.startswith(f"boringbar: error: 1 of 2 measurements failed (1 stored in {out}): measurement 2 "
+                              f"(setup 0, 0 N m, level 0, file): {tmp_path / 'bad.uff'}"), err
+        assert err.endswith("; run the same command with --resume to measure them again\n")
+        summary = json.loads((out / "results.json").read_text())
+        assert [m["index"] for m in summary["measurements"]] == [0]
+        assert [f["index"] for f in summary["failed"]] == [1] and "bad.uff" in summary["failed"][0]["error"]
+        assert [p.name for p in points(out)] == ["00001.json"]
