@@ -107,3 +107,21 @@ def test_a_failed_measurement_on_the_cluster_is_recorded_and_named(cluster, tmp_
         assert [m["index"] for m in summary["measurements"]] == [0]
         assert [f["index"] for f in summary["failed"]] == [1] and "bad.uff" in summary["failed"][0]["error"]
         assert [p.name for p in points(out)] == ["00001.json"]
+
+
+def test_the_progress_bar_shows_done_failed_and_the_eta(monkeypatch):
+    """The ETA extrapolates this run's pace from its first call (2 kept from an earlier run):
+    2 measured in 10 s, 2 left -> 10 s."""
+    import io
+
+    from boringbar import progress
+
+    clock = iter([0.0, 100.0, 100.0, 110.0, 120.0])
+    monkeypatch.setattr(progress.time, "perf_counter", lambda: next(clock))
+    stream = io.StringIO()
+    bar = progress.Progress("campaign c", stream=stream, width=6, enabled=True)
+    bar(2, 6)
+    bar(3, 6, failed=1)
+    assert stream.getvalue().endswith("\rcampaign c [####..]  50 %  3/6 done  1 failed   10.0 s  ETA    10 s")
+    bar(5, 6, failed=1)
+    assert stream.getvalue().endswith("\rcampaign c [######]  83 %  5/6 done  1 failed   20.0 s\n")
