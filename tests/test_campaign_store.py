@@ -16,8 +16,9 @@ from pathlib import Path
 import pytest
 
 from boringbar.campaign import cluster, execute
-from boringbar.campaign.store import MANIFEST, read_manifest, stored
+from boringbar.campaign.store import MANIFEST, complete, read_manifest, stored
 from boringbar.cli import main
+from boringbar.errors import InputError
 
 REPRO = Path(__file__).parent / "data" / "repro"
 BORINGBAR = [sys.executable, "-m", "boringbar"]
@@ -273,6 +274,10 @@ def test_repro_17_results_json_means_every_frf_is_there_and_resume_checks_them(t
     (damaged / "frf" / "00003_setup1_20Nm_level1_twin.uff").unlink()
     (damaged / "frf" / "00006_setup1_30Nm_level4_twin.uff").write_bytes(b"not the FRF")
     (damaged / "points" / "00002.json").unlink()
+    with pytest.raises(InputError, match=re.escape(          # what a reader of the directory (nonlinear-fit) says
+            f"{damaged}: campaign 'kill test' is incomplete: 3 of 6 measurements missing or damaged (measurement 2: "
+            "no result file points/00002.json)")):
+        complete(damaged, read_manifest(damaged))
     code, _, err = run("campaign", "run", config, "-o", damaged)
     assert code == 2 and "unfinished run of campaign 'kill test': 3 of 6 measurements done" in err
     assert run("campaign", "run", config, "-o", damaged, "--resume", "--workers", 1)[0] == 0

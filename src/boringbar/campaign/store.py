@@ -210,6 +210,19 @@ def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
     return {i: r for i, r in found.items() if r is not None}
 
 
+def complete(out: str | Path, manifest: Manifest) -> list[dict]:
+    """Every result of ``manifest``'s run in matrix order; raises naming the directory and the
+    first missing or damaged measurement unless all are stored whole."""
+    out = Path(out)
+    checked = {i: _stored(out, manifest, i) for i in manifest.indices}
+    bad = [(i, why) for i, (record, why) in checked.items() if record is None]
+    if bad:
+        i, why = bad[0]
+        raise InputError(f"{out}: campaign {manifest.campaign!r} is incomplete: {len(bad)} of {len(checked)} "
+                         f"measurements missing or damaged (measurement {i + 1}: {why})")
+    return [checked[i][0] for i in manifest.indices]
+
+
 def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | None) -> ExistingRun:
     """Why ``out`` is refused; ``found``: the results stored there when ``old`` is this run."""
     if found is None:
