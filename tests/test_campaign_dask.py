@@ -125,3 +125,14 @@ def test_the_progress_bar_shows_done_failed_and_the_eta(monkeypatch):
     assert stream.getvalue().endswith("\rcampaign c [####..]  50 %  3/6 done  1 failed   10.0 s  ETA    10 s")
     bar(5, 6, failed=1)
     assert stream.getvalue().endswith("\rcampaign c [######]  83 %  5/6 done  1 failed   20.0 s\n")
+
+
+def test_a_workers_warnings_reach_the_client_as_one_line(cluster, tmp_path):
+    """2 averages: the FRF estimate warns on the worker; the CLI shows it once, in one line."""
+    address, _ = cluster
+    config = tmp_path / "c.toml"
+    config.write_text('seed = 3\n[acquisition]\naverages = 2\n[[setup]]\nnumber = 1\ntorques = [10, 30]\nlevels = [1]\n')
+    code, _, err = run("campaign", "run", config, "-o", tmp_path / "out", "--scheduler", address)
+    assert code == 0
+    assert err == ("boringbar: warning: 2 average(s) for 2 reference(s): coherence is 1 and the random errors are "
+                   "zero by construction, not by measurement; use shorter blocks or more data\n")

@@ -21,6 +21,7 @@ path to one scheduler; run such parts as campaigns of their own.
 from __future__ import annotations
 
 import hashlib
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -89,14 +90,18 @@ def measure(campaign: Campaign, index: int) -> MeasurementResult:
     return result
 
 
-def task(campaign: Campaign, index: int) -> tuple[str, MeasurementResult | None, str]:
+def task(campaign: Campaign, index: int) -> tuple[str, MeasurementResult | None, str, list]:
     """One task on a worker: (the worker's boringbar version, the measurement or None, why it
-    failed or "").  A measurement's own error is returned, not raised, so that the cluster
-    does not retry what would fail again."""
-    try:
-        return __version__, measure(campaign, index), ""
-    except (InputError, ConvergenceError) as exc:
-        return __version__, None, str(exc)
+    failed or "", the warnings it gave as (category, message)).  A measurement's own error is
+    returned, not raised, so that the cluster does not retry what would fail again; its
+    warnings go to the client, which shows them as a run in its own process would."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            result, error = measure(campaign, index), ""
+        except (InputError, ConvergenceError) as exc:
+            result, error = None, str(exc)
+    return __version__, result, error, [(w.category, str(w.message)) for w in caught]
 
 
 def _distributed(campaign: Campaign, pending: list[int], client, done: Callable) -> None:
@@ -113,10 +118,13 @@ def _distributed(campaign: Campaign, pending: list[int], client, done: Callable)
     for future in running:
         index = index_of.pop(future.key)
         try:
-            version, result, error = future.result()
+            version, result, error, caught = future.result()
         except Exception as exc:            # the task raised RETRIES + 1 times, or its workers kept dying
-            version, result, error = __version__, None, f"{where(campaign, index)}: {type(exc).__name__}: {exc}"
+            error = f"{where(campaign, index)}: {type(exc).__name__}: {exc}"
+            version, result, caught = __version__, None, []
         future.release()
+        for category, message in caught:
+            warnings.warn(message, category, stacklevel=1)
         if version != __version__:
             result, error = None, (f"{where(campaign, index)}: the worker runs boringbar {version}, this "
                                    f"process {__version__}")
