@@ -84,7 +84,8 @@ def test_a_worker_killed_mid_run_its_task_reruns_and_the_results_are_identical(c
             proc.kill()
             proc.wait()
     assert proc.returncode == 0, err
-    assert err == "" and printed.endswith("(6 measured now, 0 from an earlier run)\n")
+    assert err == "", err
+    assert printed.endswith("(6 measured now, 0 from an earlier run)\n"), printed
     assert_same_results(out, reference)
 
 

@@ -27,6 +27,14 @@ CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
 THREAD_SETTINGS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
+def _quiet() -> None:
+    """dask's and tornado's log lines off (their loggers set levels of their own): the run's
+    progress, warnings and errors speak for it."""
+    names = [n for n in logging.root.manager.loggerDict if n.split(".")[0] in ("distributed", "tornado")]
+    for name in ["distributed", "tornado", *names]:
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
 @contextlib.contextmanager
 def _ignoring_ctrl_c() -> Iterator[None]:
     """Ctrl-C ignored while the workers start: they inherit that, leaving Ctrl-C to this
@@ -51,8 +59,7 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
 
     if (workers is None) == (scheduler is None):
         raise InputError("a cluster needs either a number of local workers or a scheduler's address")
-    for name in ("distributed", "tornado"):     # the run's own progress and errors speak for it
-        logging.getLogger(name).setLevel(logging.CRITICAL)
+    _quiet()
     if scheduler is not None:
         try:
             client = Client(scheduler, timeout=CONNECT_TIMEOUT)
