@@ -229,7 +229,7 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
             raise InputError(f"{where}: setup must be an integer, got {setup!r}")
         torque = _torque(m["torque_nm"], where) if "torque_nm" in m else 0.0
         level = _level(m["level"], where) if "level" in m else 0
-        points.append(Point(setup, torque, level, str(path), "frf" if given[0] == "frf" else "time"))
+        points.append(Point(setup, torque, level, str(path), kind="frf" if given[0] == "frf" else "time"))
     if not points:
         raise InputError(f"{source}: no [[setup]] or [[measurement]]: nothing to run")
     swept = [name for name in STUDY if any(getattr(p, name) is not None for p in points)]
