@@ -1000,6 +1000,7 @@ def build_parser() -> argparse.ArgumentParser:
     stab.add_argument("--force", action="store_true", help="replace an existing plot file")
     stab.add_argument("--json", action="store_true")
     stab.set_defaults(func=_cmd_stability)
+
     upd = sub.add_parser("update", help="the clamp joint's stiffness from measured modes (model updating)")
     upd.add_argument("modes_file", nargs="*", metavar="MODES.json",
                      help="`boringbar identify --json` output (several: the bands of one measurement), or a "
