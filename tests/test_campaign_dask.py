@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from test_campaign_store import BORINGBAR, assert_same_results, points, run, small, wait_for
+from test_campaign_store import BORINGBAR, assert_same_results, points, reference, run, small, wait_for  # noqa: F401 (reference: a fixture)
 
 DASK = str(Path(sys.executable).with_name("dask"))
 
@@ -45,16 +45,6 @@ def cluster(tmp_path):
             if proc.poll() is None:
                 proc.kill()
             proc.wait()
-
-
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory) -> Path:
-    """campaign_6 (4 averages) run in this process (--workers 1: no cluster)."""
-    tmp = tmp_path_factory.mktemp("serial")
-    out = tmp / "serial"
-    code, _, err = run("campaign", "run", small(tmp), "-o", out, "--workers", 1)
-    assert code == 0, err
-    return out
 
 
 def test_a_campaign_on_a_scheduler_and_two_workers_equals_the_serial_run(cluster, reference, tmp_path):

@@ -503,19 +503,26 @@ def _rig_setups(args: argparse.Namespace) -> int:
     return 0
 
 
-def _rig_modes(args: argparse.Namespace) -> int:
-    from .io.uff_modes import write_modes
+def _twin_setup(args: argparse.Namespace, no_output: str):
+    """The setup a ``rig`` action writes a file from, after checking -o, --setup, --torque and
+    that the output may be written."""
     from .rig.setups import SETUPS
-    from .rig.twin import modal_model
 
     if args.output is None:
-        raise InputError("rig modes needs -o FILE.uff")
+        raise InputError(no_output)
     if args.setup not in SETUPS:
         raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
     if not 0 < args.torque <= 60:
         raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
     _check_outputs([args.output], force=args.force)
-    setup = SETUPS[args.setup]
+    return SETUPS[args.setup]
+
+
+def _rig_modes(args: argparse.Namespace) -> int:
+    from .io.uff_modes import write_modes
+    from .rig.twin import modal_model
+
+    setup = _twin_setup(args, "rig modes needs -o FILE.uff")
     modes = modal_model(setup.clamp, args.torque, bar=setup.bar).modes()
     path = write_modes(args.output, modes, overwrite=args.force,
                        description=f"boringbar twin setup {args.setup} {args.torque:g} Nm")
@@ -527,18 +534,10 @@ def _rig_modes(args: argparse.Namespace) -> int:
 def _rig_measure(args: argparse.Namespace) -> int:
     from .io.uff import time_functions, write_uff
     from .rig.acquisition import Acquisition, measure
-    from .rig.setups import SETUPS
     from .rig.twin import modal_model
 
-    if args.output is None:
-        raise InputError("rig measure needs -o FILE.uff for the time records")
-    if args.setup not in SETUPS:
-        raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
-    _check_outputs([args.output], force=args.force)
-    if not 0 < args.torque <= 60:
-        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
+    setup = _twin_setup(args, "rig measure needs -o FILE.uff for the time records")
     acq = Acquisition(averages=args.averages)
-    setup = SETUPS[args.setup]
     data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, seed=args.seed)
     description = f"boringbar twin setup {args.setup} {args.torque:g} Nm level {args.level}"
     path = write_uff(args.output, time_functions(data.time, description=description), overwrite=args.force)
