@@ -3,6 +3,7 @@ localhost with the `dask` CLI, as another machine's would be (issue 12).  The re
 run in this process byte for byte, also when one worker is killed mid-run."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -16,16 +17,18 @@ from test_campaign_store import BORINGBAR, assert_same_results, points, referenc
 DASK = str(Path(sys.executable).with_name("dask"))
 
 
-def start(argv: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([DASK, *argv], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def start(argv: list[str], **environ: str) -> subprocess.Popen:
+    return subprocess.Popen([DASK, *argv], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            env={**os.environ, **environ})
 
 
 @pytest.fixture
 def cluster(tmp_path):
     """(scheduler address, the two worker processes); every process ended after the test.
 
-    The workers run without a nanny: a nanny would set one BLAS thread (this process has the
-    default) and would restart a killed worker, which is what the test must do without."""
+    The workers run without a nanny, which would restart a killed worker: the test must do
+    without.  One has one core and one BLAS thread, the other the defaults (this process's
+    settings): a measurement's numbers do not depend on them."""
     info = tmp_path / "scheduler.json"
     procs = [start(["scheduler", "--scheduler-file", str(info), "--port", "0", "--no-dashboard"])]
     try:
@@ -34,7 +37,8 @@ def cluster(tmp_path):
             assert procs[0].poll() is None and time.monotonic() - t0 < 60, "the scheduler did not start"
             time.sleep(0.05)
         address = json.loads(info.read_text())["address"]
-        procs += [start(["worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]) for _ in range(2)]
+        worker = ["worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
+        procs += [start(worker, BORINGBAR_CORES="1", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1"), start(worker)]
         from distributed import Client
 
         with Client(address, timeout=30) as client:

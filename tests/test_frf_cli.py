@@ -71,3 +71,26 @@ def test_human_output(tmp_path, capsys, measurement):
     out = capsys.readouterr().out
     assert "2 references (6-Y, 6-X), 4 responses, accelerance H1" in out
     assert "min multiple coherence" in out
+
+
+def test_frf_split_over_two_dask_workers_equals_one_pass(tmp_path, capsys, measurement, monkeypatch):
+    """--workers 2 --parts 3: the record's blocks in three parts on a local dask cluster; the
+    FRFs and coherences equal the single pass's to 1e-12 of each record's peak."""
+    from boringbar.spectral import pipeline
+
+    path, _ = measurement
+    calls = []
+    split_pass = pipeline.estimate_split
+    monkeypatch.setattr(pipeline, "estimate_split", lambda *a, **kw: calls.append(kw["parts"]) or split_pass(*a, **kw))
+    single, split = tmp_path / "single.uff", tmp_path / "split.uff"
+    assert main(["frf", str(path), "-o", str(single), "--nfft", "4096"]) == 0
+    assert main(["frf", str(path), "-o", str(split), "--nfft", "4096", "--workers", "2", "--parts", "3"]) == 0
+    assert calls == [3]
+    a, b = read_uff(single), read_uff(split)
+    assert [(f.func_type, f.response, f.reference) for f in a] == [(f.func_type, f.response, f.reference) for f in b]
+    assert a[0].values.dtype == np.complex128
+    for fa, fb in zip(a, b):
+        np.testing.assert_allclose(fb.values, fa.values, rtol=0, atol=1e-12 * np.abs(fa.values).max())
+    capsys.readouterr()
+    assert main(["frf", str(path), "-o", str(tmp_path / "x.uff"), "--parts", "3"]) == 2
+    assert "--parts splits the record over a cluster" in capsys.readouterr().err

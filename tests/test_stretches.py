@@ -68,9 +68,10 @@ def test_stretches_equal_the_general_loop(model, k):
                                atol=1e-12 * np.max(np.abs(reference)))
 
 
-def test_one_stretch_group_per_core(monkeypatch):
-    """LANES stretches on each core this process may use, one call each: on one core or on
-    two, the same answer."""
+def test_the_same_stretches_on_one_core_or_two(monkeypatch):
+    """CHAINS stretches in groups of LANES, one call each, whatever the cores: on one core or
+    on two, the same samples bit for bit (a measurement's numbers do not depend on the
+    machine's cores)."""
     f = np.random.default_rng(13).standard_normal(1_500_000) * 0.4
     nl = Nonlinearity.named("squared", 8e12)
     calls = []
@@ -87,5 +88,5 @@ def test_one_stretch_group_per_core(monkeypatch):
         calls.clear()
         results.append(simulate_filter(SYSTEM, nl, f, DT))
         lanes = _stretches.LANES
-        assert sorted(calls) == [(k * lanes, lanes, cores * lanes) for k in range(cores)]
-    np.testing.assert_allclose(results[0], results[1], rtol=0, atol=1e-12 * np.max(np.abs(results[1])))
+        assert sorted(calls) == [(k, lanes, sim.CHAINS) for k in range(0, sim.CHAINS, lanes)]
+    np.testing.assert_array_equal(results[0], results[1])

@@ -206,12 +206,23 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     source = records[0] if len(records) == 1 else records
     nfft = args.nfft or min(8192, records[0].n_samples)
     references = [Dof.parse(r) for r in args.references] if args.references else None
+    if args.parts and args.workers is None and args.scheduler is None:
+        raise InputError("--parts splits the record over a cluster: give --workers N or --scheduler tcp://HOST:PORT")
+    options = dict(references=references, window=args.window, response_window=args.response_window,
+                   overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None)
     try:
-        result = frf_from_time(
-            source, nfft, references=references, window=args.window, response_window=args.response_window,
-            overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None,
-            progress=Progress("spectral estimation"),
-        )
+        if args.workers is None and args.scheduler is None:
+            result = frf_from_time(source, nfft, progress=Progress("spectral estimation"), **options)
+        else:
+            if len(records) > 1:
+                raise InputError(f"{args.time_file}: {len(records)} separate records; --workers and --scheduler "
+                                 "split one continuous record")
+            from .campaign.cluster import connect, mapper
+
+            with connect(workers=args.workers, scheduler=args.scheduler) as client:
+                parts = args.parts or sum(client.nthreads().values())
+                split = mapper(client, progress=Progress(f"spectral estimation in {parts} parts"))
+                result = frf_from_time(source, nfft, parts=parts, map=split, **options)
     except NoReferenceError as exc:
         raise NoReferenceError(f"{args.time_file}: {exc} (--references NODE±DIR, e.g. 6-Y)") from None
     zoom = tuple(args.plot_band) if args.plot_band else None
@@ -931,6 +942,15 @@ def build_parser() -> argparse.ArgumentParser:
     frf.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
     frf.add_argument("--plot", metavar="PREFIX", help="write PREFIX_driving_points.png and PREFIX_multiple_coherence.png")
     frf.add_argument("--plot-band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency range of the plots")
+    split = frf.add_mutually_exclusive_group()
+    split.add_argument("--workers", type=_positive_int,
+                       help="split the record's blocks over N local dask workers (the spectral sums add: the "
+                            "single pass's result to rounding); default: one pass in this process")
+    split.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                       help="split the record's blocks over an existing dask cluster (its workers read the file "
+                            "at the same path)")
+    frf.add_argument("--parts", type=_positive_int,
+                     help="parts of the split (default: the cluster's worker threads)")
     frf.add_argument("--ascii", action="store_true", help="write ASCII 58 instead of binary 58b")
     frf.add_argument("--force", action="store_true", help="replace the output file if it exists")
     frf.add_argument("--json", action="store_true")

@@ -1,16 +1,17 @@
-"""Where a campaign's measurements run in parallel: a ``dask.distributed`` cluster.
+"""Where a campaign's measurements, or one long measurement's parts, run in parallel: a
+``dask.distributed`` cluster.
 
 Either a :class:`~distributed.LocalCluster` started for the run (``workers`` processes of one
 thread each: the work is numpy and numba, which hold the GIL in places, and every worker
 compiles and caches its own numba code) and closed after it, or an existing cluster reached
 through its scheduler's address (``tcp://HOST:PORT``), left running.
 
-The local workers keep this process's BLAS and OpenMP thread settings (dask would set them to
-one thread): the eigenvalue and least-squares routines round differently with another thread
-count, and a measurement must give the same numbers wherever it runs.  Workers of an existing
-cluster are started by their owner; they give the same numbers when they run on the same
-kind of machine with the same settings (``dask worker`` sets one thread unless
-``DASK_DISTRIBUTED__NANNY__PRE_SPAWN_ENVIRON='{}'``).
+Each local worker may use its share of this process's cores (``$BORINGBAR_CORES``, see
+:mod:`boringbar.cores`): a measurement's own threads (its FFTs, the filter method's stretches,
+the stability diagram's orders) then do not contend with the other workers'.  A measurement
+gives the same numbers on any number of cores and BLAS threads (it runs BLAS on one thread,
+see :func:`~boringbar.campaign.execute.measure`), so workers of an existing cluster, started by
+their owner, give the serial run's numbers when they run on the same kind of machine.
 """
 
 from __future__ import annotations
@@ -21,10 +22,10 @@ import signal
 import threading
 from collections.abc import Iterator
 
+from ..cores import LIMIT, available_cores
 from ..errors import InputError
 
 CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
-THREAD_SETTINGS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
 
 
 def _quiet() -> None:
@@ -54,7 +55,6 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
     """A :class:`distributed.Client` on a new local cluster of ``workers`` processes, or on
     the cluster of ``scheduler``; the local cluster is closed on leaving (also on an error or
     an interruption)."""
-    import dask
     from distributed import Client, LocalCluster
 
     if (workers is None) == (scheduler is None):
@@ -68,10 +68,24 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
         with client:
             yield client
         return
-    key = "distributed.nanny.pre-spawn-environ"
-    environ = {k: v for k, v in dask.config.get(key).items() if k not in THREAD_SETTINGS}
-    with dask.config.set({key: environ}), _ignoring_ctrl_c():
+    with _ignoring_ctrl_c():      # env: set in each worker (dask's pre-spawn settings would also set it here)
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.CRITICAL)
+                               silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
         yield client
+
+
+def mapper(client, *, progress=None):
+    """A ``map(f, *iterables)`` that runs each call as a task on ``client``'s cluster and
+    returns the results in order, calling ``progress(done, total)`` as tasks finish (for
+    :func:`~boringbar.spectral.split.estimate_split`'s parts)."""
+    from distributed import as_completed
+
+    def run(f, *iterables):
+        futures = client.map(f, *iterables, pure=False)
+        for done, _ in enumerate(as_completed(futures), start=1):
+            if progress:
+                progress(done, len(futures))
+        return client.gather(futures)
+
+    return run

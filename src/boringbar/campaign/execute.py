@@ -26,13 +26,15 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
+from threadpoolctl import threadpool_limits
+
 from .. import __version__
 from ..errors import BoringBarError, ConvergenceError, InputError
 from ..cores import available_cores
 from ..rig.setups import SETUPS
 from . import store
 from .config import Campaign
-from .run import MeasurementResult, run_file, run_twin
+from .run import MeasurementResult, Point, run_file, run_twin
 
 RETRIES = 2     # reruns of a task that raised something unexpected (a worker lost mid-task reruns anyway)
 
@@ -77,18 +79,26 @@ def where(campaign: Campaign, index: int) -> str:
 
 
 def measure(campaign: Campaign, index: int) -> MeasurementResult:
-    """The measurement at ``index`` (0-based) of the campaign's matrix."""
+    """The measurement at ``index`` (0-based) of the campaign's matrix.
+
+    BLAS runs on one thread: its results round differently with another thread count (the
+    identification then moves by more than rounding), and on two cores its threads made the
+    16-measurement bench campaign slower, not faster (21.2 s against 19.5 s)."""
     point = campaign.points[index]
     try:
-        if point.source == "twin":
-            result = run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
-                              seed=point.noise_seed(campaign.seed, index))
-        else:
-            result = run_file(point, campaign.acquisition.nfft, campaign.identification)
+        with threadpool_limits(1, "blas"):
+            result = _measure(campaign, point, index)
     except (InputError, ConvergenceError) as exc:
         raise type(exc)(f"{where(campaign, index)}: {exc}") from None
     result.index = index
     return result
+
+
+def _measure(campaign: Campaign, point: Point, index: int) -> MeasurementResult:
+    if point.source == "twin":
+        return run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
+                        seed=point.noise_seed(campaign.seed, index))
+    return run_file(point, campaign.acquisition.nfft, campaign.identification)
 
 
 def task(campaign: Campaign, index: int) -> tuple[str, MeasurementResult | None, str, list]:

@@ -20,7 +20,7 @@ from .discretize import modal_sections, quadratic_hold_weights
 from .models import SATURATING, ModalSystem, Nonlinearity, SaturatingSoftening
 
 
-CHAINS = None         # stretches of the record computed side by side (None: LANES on each core)
+CHAINS = 16           # stretches of the record, at most: a constant, so that every machine gives the same samples
 FORGET_DECADES = 30.0 # warm-up per stretch: the linear free response decays by 10^-30 (margin for the nonlinear)
 
 
@@ -37,27 +37,29 @@ def _chained(force, section, kind, k_nl, aux, warm, x) -> int:
     """The SDOF filter loop on parallel stretches, verified: each stretch's warm-up must end
     on the previous stretch's output (to 1e-12 of the peak), else the warm-up doubles.
 
-    Stretches of at least four warm-ups, at most CHAINS of them (LANES a core), in as many
-    threads as this process has cores (:func:`~boringbar.cores.available_cores`)."""
-    cores = available_cores()
-    check = _stretches.CHECK
+    Stretches of at least four warm-ups, at most CHAINS of them, whatever the machine: a
+    stretch's samples depend on where it starts, not on the core that computes it.  Groups
+    of LANES stretches, one kernel call each, in as many threads as this process has cores
+    (:func:`~boringbar.cores.available_cores`)."""
+    check, lanes = _stretches.CHECK, _stretches.LANES
     while True:
-        chains = max(1, min(CHAINS or _stretches.LANES * cores, force.size // (4 * warm)))
+        chains = max(1, min(CHAINS, force.size // (4 * warm)))
         if chains == 1:
             warm = min(warm, force.size)     # one stretch: its warm-up is output from the true start
         span = (force.size - warm) // chains
         tail = np.zeros((chains, check))
-        per = -(-chains // min(cores, chains))
+        groups = range(0, chains, lanes)
 
         def run(first):
-            return _stretches.filter_chains(force, section, kind, k_nl, aux, first, min(per, chains - first), span,
+            return _stretches.filter_chains(force, section, kind, k_nl, aux, first, min(lanes, chains - first), span,
                                             warm, x, tail)
 
-        if per == chains:
-            results = [run(0)]
+        threads = min(available_cores(), len(groups))
+        if threads == 1:
+            results = [run(first) for first in groups]
         else:
-            with ThreadPoolExecutor(max_workers=-(-chains // per)) as pool:
-                results = list(pool.map(run, range(0, chains, per)))
+            with ThreadPoolExecutor(max_workers=threads) as pool:
+                results = list(pool.map(run, groups))
         failed = [status for status, _ in results if status >= 0]
         status = min(failed) if failed else -1
         if status >= 0 or chains == 1:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -15,6 +15,7 @@ from ..io.uff import Function58, coherence_functions, frf_functions, read_frf, r
 from ..types import FRF, Dof, TimeSource
 from .coherence import multiple_coherence
 from .frf import estimate_frf
+from .split import estimate_split
 from .welch import SpectralMatrices, estimate
 from .windows import exponential_decay_time
 
@@ -77,11 +78,23 @@ def frf_from_time(
     estimator: str = "H1",
     band: tuple[float, float] | None = None,
     progress=None,
+    parts: int = 1,
+    map: Callable = map,
 ) -> FrfResult:
     """Spectral estimation, FRF estimator and multiple coherence in ``band`` (default: the
-    excited band, see :func:`excited`)."""
-    spec = estimate(source, nfft, references=references, window=window, response_window=response_window,
-                    overlap=overlap, progress=progress)
+    excited band, see :func:`excited`).
+
+    ``parts`` > 1: a continuous ``source``'s blocks in that many parts computed by ``map``
+    (say, a Dask client's), whose sums add to the single pass's
+    (:func:`~boringbar.spectral.split.estimate_split`); ``progress`` is the single pass's (a
+    split's ``map`` shows its own)."""
+    options = dict(references=references, window=window, response_window=response_window, overlap=overlap)
+    if parts == 1:
+        spec = estimate(source, nfft, progress=progress, **options)
+    elif not hasattr(source, "read"):
+        raise InputError(f"{len(source)} separate records: only one continuous record is split into parts")
+    else:
+        spec = estimate_split(source, nfft, parts=parts, map=map, **options)
     if spec.n_averages <= spec.n_references:
         warnings.warn(f"{spec.n_averages} average(s) for {spec.n_references} reference(s): coherence is 1 and "
                       "the random errors are zero by construction, not by measurement; use shorter blocks "
