@@ -68,8 +68,8 @@ def wait_for(condition, proc, timeout=120.0):
 
 def assert_same_results(a: Path, b: Path) -> None:
     """Two campaign directories hold the same results: summary CSV byte for byte, JSON and
-    result files but for the seconds each measurement took, FRF files byte for byte but for
-    the date in their headers."""
+    result files but for the seconds each measurement took, FRF and modes files byte for byte
+    but for the date in their headers."""
     assert (a / "measurements.csv").read_bytes() == (b / "measurements.csv").read_bytes()
 
     def timeless(doc):
@@ -84,11 +84,13 @@ def assert_same_results(a: Path, b: Path) -> None:
         for r in (ra, rb):
             r["measurement"].pop("seconds")
             r["frf"].pop("sha256")
+            r["modes"].pop("sha256")
         assert ra == rb
-    frfs = sorted(p.name for p in (a / "frf").glob("*.uff"))
-    assert frfs == sorted(p.name for p in (b / "frf").glob("*.uff")) and frfs
-    for name in frfs:
-        assert STAMP.sub(b"", (a / "frf" / name).read_bytes()) == STAMP.sub(b"", (b / "frf" / name).read_bytes())
+    for sub in ("frf", "modes"):
+        files = sorted(p.name for p in (a / sub).glob("*.uff"))
+        assert files == sorted(p.name for p in (b / sub).glob("*.uff")) and files
+        for name in files:
+            assert STAMP.sub(b"", (a / sub / name).read_bytes()) == STAMP.sub(b"", (b / sub / name).read_bytes())
 
 
 def counting(monkeypatch) -> list[int]:

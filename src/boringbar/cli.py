@@ -310,10 +310,9 @@ def _cmd_identify(args: argparse.Namespace) -> int:
 def _export_modes(path: str, modes, *, force: bool) -> Path:
     """UFF 55 with the geometry; positions from the modes, else the rig layout's stations."""
     from .io.uff_modes import write_modes
-    from .rig.layout import report_layout
+    from .rig.layout import mode_positions
 
-    positions = modes.positions if modes.positions is not None else report_layout().stations(modes.dofs)
-    return write_modes(path, modes, positions=positions, overwrite=force)
+    return write_modes(path, modes, positions=mode_positions(modes), overwrite=force)
 
 
 # ---------------------------------------------------------------------------- simulate
@@ -821,6 +820,10 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         _print_study(records)
     else:
         _print_campaign(rows)
+    bare = [r for r in records if r["modes"]["file"] is None]
+    if bare:
+        print(f"{len(bare)} measurements without a modes file (measurement {bare[0]['index'] + 1}: "
+              f"{bare[0]['modes']['skipped']})")
     now = counts[-1] - counts[0] if counts else 0
     print(f"{len(records)} measurements in {args.output} ({now} measured now, "
           f"{len(records) - now} from an earlier run)")

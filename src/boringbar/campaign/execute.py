@@ -66,7 +66,8 @@ def fingerprint(campaign: Campaign) -> str:
 def manifest(campaign: Campaign, *, extra: tuple[str, ...] = ()) -> store.Manifest:
     """What a run of ``campaign`` writes (``extra``: further files of the job)."""
     frf = {i: store.frf_file(i, p) for i, p in enumerate(campaign.points)}
-    return store.Manifest(fingerprint(campaign), campaign.name, len(campaign.points), frf, tuple(extra))
+    modes = {i: store.modes_file(i, p) for i, p in enumerate(campaign.points)}
+    return store.Manifest(fingerprint(campaign), campaign.name, len(campaign.points), frf, modes, tuple(extra))
 
 
 def where(campaign: Campaign, index: int) -> str:
@@ -173,7 +174,8 @@ def run_campaign(campaign: Campaign, out_dir: str | Path, *, workers: int | None
         if result is None:
             failed[index] = error
         else:
-            records[index] = store.store(out_dir, result, fingerprint=plan.fingerprint, frf=plan.frf[index])
+            records[index] = store.store(out_dir, result, fingerprint=plan.fingerprint, frf=plan.frf[index],
+                                         modes=plan.modes[index])
             if on_result:
                 on_result(result)
         report()

@@ -16,15 +16,17 @@ truth_damping, truth_angle and linear_frequency (the twin's truth and linear mod
 the deviations from the truth, frequency_deviation, damping_deviation and angle_deviation.
 NaN marks a mode that was not identified (``identified`` is False) or a cell of the grid
 that was not measured (its coordinate ``frf`` is ""); ``frf`` names each measurement's UFF
-58b file relative to the directory, ``index`` its 0-based place in the matrix.  When the
+58b file relative to the directory, ``modes`` its modes file (UFF 55 with the geometry; ""
+where it has none: the result file says why), ``index`` its 0-based place in the matrix.  When the
 parameters do not tell the measurements apart (two measured files at one setup, torque and
 level), or some measurements lack one (a measured file has no overhang; a ``[[setup]]``
 without seeds beside one with them), the dataset keeps a ``measurement`` dimension (the
 1-based number) instead, with the parameters as coordinates along it.
 
 ``res.frame`` is the tidy table: one row per measurement and mode, the CSV's columns (and
-``frf``), NaN where the CSV holds "".  Both come from the per-measurement result files
-``points/NNNNN.json``, each checked against the run's manifest and its FRF file's SHA-256;
+``frf``, ``modes``), NaN where the CSV holds "".  Both come from the per-measurement result
+files ``points/NNNNN.json``, each checked against the run's manifest and its FRF and modes
+files' SHA-256;
 an unfinished run loads what it holds and says how many are missing.
 """
 
@@ -59,7 +61,8 @@ VARIABLES = {
     "damping_deviation": ("damping_error_pct", "%", "identified damping - truth, in % of the truth"),
     "angle_deviation": ("angle_error_deg", "deg", "identified angle - truth"),
 }
-TEXT_COLUMNS = ("source", "screw_size", "frf")
+FILES = ("frf", "modes")     # the measurement's files, relative to the directory ("": none)
+TEXT_COLUMNS = ("source", "screw_size") + FILES
 INTEGER_COLUMNS = ("index", "setup", "level", "mode", "screws", "seed")
 
 
@@ -72,7 +75,7 @@ class CampaignData:
     dataset : xarray.Dataset
         The results on the matrix's grid (see the module's description).
     frame : pandas.DataFrame
-        One row per measurement and mode: the columns of measurements.csv, and ``frf``.
+        One row per measurement and mode: the columns of measurements.csv, ``frf`` and ``modes``.
     directory : Path
     expected : int
         Measurements the run's manifest names.
@@ -97,9 +100,9 @@ class CampaignData:
 
 def results_frame(records: list[dict]) -> pd.DataFrame:
     """Stored result files (``points/NNNNN.json`` as read) as a tidy table: their rows with the
-    CSV's columns in its order, "" -> NaN, then ``frf``."""
-    rows = [{**row, "frf": r["frf"]["file"]} for r in records for row in r["rows"]]
-    columns = list(dict.fromkeys(k for row in rows for k in row if k != "frf")) + ["frf"]
+    CSV's columns in its order, "" -> NaN, then ``frf`` and ``modes`` (the files)."""
+    rows = [{**row, **{name: r[name]["file"] or "" for name in FILES}} for r in records for row in r["rows"]]
+    columns = list(dict.fromkeys(k for row in rows for k in row if k not in FILES)) + list(FILES)
     frame = pd.DataFrame(rows, columns=columns)
     for name in columns:
         if name in TEXT_COLUMNS:
@@ -134,9 +137,9 @@ def _dataset(frame: pd.DataFrame, *, squeeze: bool) -> xr.Dataset:
     unset = per_point[dims].isna() | (per_point[dims] == "")     # a measured file's overhang, say
     if not per_point.duplicated(dims).any() and not unset.any().any():
         data = table.set_index(dims + ["mode"])[list(values)].to_xarray()
-        coords = per_point.set_index(dims)[["frf", "index", "source"]].to_xarray()
-        data = data.assign_coords(frf=coords["frf"].fillna(""), source=coords["source"].fillna(""),
-                                  index=coords["index"].fillna(-1).astype(np.int64))
+        coords = per_point.set_index(dims)[[*FILES, "index", "source"]].to_xarray()
+        data = data.assign_coords({name: coords[name].fillna("") for name in (*FILES, "source")})
+        data = data.assign_coords(index=coords["index"].fillna(-1).astype(np.int64))
         if squeeze:
             data = data.squeeze([d for d in dims if data.sizes[d] == 1])
     else:
@@ -144,7 +147,7 @@ def _dataset(frame: pd.DataFrame, *, squeeze: bool) -> xr.Dataset:
         data = table.set_index(["measurement", "mode"])[list(values)].to_xarray()
         along = per_point.assign(measurement=per_point["index"] + 1).set_index("measurement")
         data = data.assign_coords({name: ("measurement", along[name].to_numpy())
-                                   for name in dims + ["frf", "index", "source"]})
+                                   for name in dims + [*FILES, "index", "source"]})
     return _annotate(data)
 
 
@@ -154,7 +157,8 @@ def load(directory: str | Path, *, squeeze: bool = True) -> CampaignData:
     Parameters
     ----------
     directory : str or Path
-        A campaign's output directory (its manifest ``campaign.json``, ``points/``, ``frf/``).
+        A campaign's output directory (its manifest ``campaign.json``, ``points/``, ``frf/``,
+        ``modes/``).
     squeeze : bool, keyword-only
         Keep a parameter that takes a single value as a scalar coordinate (default) or, with
         False, as a dimension of length 1.
@@ -174,6 +178,9 @@ def load(directory: str | Path, *, squeeze: bool = True) -> CampaignData:
     manifest = store.read_manifest(directory) if directory.is_dir() else None
     if manifest is None:
         raise InputError(f"{directory}: not a campaign result directory (no {store.MANIFEST})")
+    if manifest.format != store.FORMAT:
+        raise InputError(f"{directory}: campaign {manifest.campaign!r} was written by another boringbar (format "
+                         f"{manifest.format}; this one reads {store.FORMAT}): run the campaign into it again")
     found = store.stored(directory, manifest)
     missing = tuple(i + 1 for i in manifest.indices if i not in found)
     if not found:

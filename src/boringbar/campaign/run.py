@@ -21,7 +21,8 @@ from ..io.uff import read_time
 from ..modal.identify import METHODS, ModalResult, identify
 from ..modes import ModeComparison, Modes, compare
 from ..rig.acquisition import Acquisition, measure
-from ..rig.setups import Setup, variant
+from ..rig.layout import Layout, report_layout
+from ..rig.setups import SETUPS, Setup, variant
 from ..rig.twin import FUNDAMENTALS, best_linear_truth, modal_model
 from ..spectral.pipeline import FrfResult, ImportedFrf, frf_from_time, read_imported_frf
 
@@ -79,6 +80,11 @@ class Point:
     def bench(self, setup: Setup) -> Setup:
         """``setup`` as this point measures it: with its overhang and screws."""
         return variant(setup, overhang=self.overhang_m, screw_size=self.screw_size, screws=self.screws)
+
+    def transducers(self) -> Layout:
+        """Where this point's transducers sit: its setup's layout on its overhang (Fig. 2.4's,
+        :func:`~boringbar.rig.layout.report_layout`, unless the setup has its own)."""
+        return self.bench(SETUPS[self.setup]).layout or report_layout()
 
     def noise_seed(self, campaign_seed: int, index: int) -> tuple[int, ...]:
         """The seed of the measurement's noise at ``index`` of the matrix: (campaign seed,

@@ -1,20 +1,29 @@
-"""A campaign's output directory: one small result file per measurement, beside its FRF file.
+"""A campaign's output directory: one small result file per measurement, beside its FRF and
+modes files.
 
 ::
 
     DIR/campaign.json           the manifest: campaign fingerprint, every file this run writes
     DIR/points/00017.json       measurement 17 of the matrix: its results and rows, and the name,
-                                size and SHA-256 of its FRF file
-    DIR/frf/00017_setup1_10Nm_level1_twin.uff
+                                size and SHA-256 of its FRF and modes files
+    DIR/frf/00017_setup1_10Nm_level1_twin.uff     its FRFs (UFF 58b)
+    DIR/modes/00017_setup1_10Nm_level1_twin.uff   its identified modes (UFF 164, 15, 82, 55)
     DIR/measurements.csv        the summary, written at the end from points/
     DIR/results.json            ... with the measurements that failed, by index and message
 
+The modes file holds the identified modes with the bar's geometry: the nodes at the stations
+of the point's transducers (:meth:`~boringbar.campaign.run.Point.transducers`), so another
+modal program draws and animates them.  A measurement whose DOFs are not the layout's (a
+measured file of other nodes) has no known geometry: it gets no modes file, and its result
+file says why (``"modes": {"file": null, "skipped": ...}``).
+
 The manifest is written once, before the first measurement.  Each measurement is then stored
-on its own as it finishes, FRF file first and the result file that names it second, each by
-temporary file and rename: a result file never exists without its FRF, and a run stopped at
-any moment keeps every measurement it finished.  Storing a measurement touches nothing but its
-own two files, so measurements can be stored in any order, as they finish.
-Only the files the manifest names are ever replaced or removed.
+on its own as it finishes, FRF and modes files first and the result file that names them
+last, each by temporary file and rename: a result file never exists without its files, and a
+run stopped at any moment keeps every measurement it finished.  Storing a measurement touches
+nothing but its own files, so measurements can be stored in any order, as they finish.
+Only the files the manifest names are ever replaced or removed.  A directory of an older
+format (1: no modes files) is another run's: refused, or replaced with ``overwrite``.
 """
 
 from __future__ import annotations
@@ -30,13 +39,15 @@ import numpy as np
 
 from ..errors import InputError
 from ..io.atomic import leftovers, write_atomic
+from ..io.uff_modes import write_modes
+from ..rig.layout import mode_positions
 from ..spectral.pipeline import write_frf_file
 from .run import MeasurementResult, Point, tidy_rows
 
 MANIFEST = "campaign.json"
 SUMMARY = ("measurements.csv", "results.json")
-FORMAT = 1        # of the manifest and the result files
-SUBDIRS = ("points", "frf")
+FORMAT = 2        # of the manifest and the result files (1: without modes files)
+SUBDIRS = ("points", "frf", "modes")
 
 
 def point_file(index: int) -> str:
@@ -46,8 +57,17 @@ def point_file(index: int) -> str:
 
 def frf_file(index: int, point: Point) -> str:
     """The FRF file of the measurement at ``index`` (0-based) of the matrix."""
+    return f"frf/{_stem(index, point)}.uff"
+
+
+def modes_file(index: int, point: Point) -> str:
+    """The modes file (UFF 55 with the geometry) of the measurement at ``index`` (0-based)."""
+    return f"modes/{_stem(index, point)}.uff"
+
+
+def _stem(index: int, point: Point) -> str:
     origin = "twin" if point.source == "twin" else Path(point.source).stem
-    return f"frf/{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}.uff"
+    return f"{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}"
 
 
 class ExistingRun(InputError):
@@ -70,7 +90,9 @@ class Manifest:
     campaign: str                    # its name
     points: int                      # measurements in the matrix
     frf: dict[int, str]              # matrix index -> FRF file
+    modes: dict[int, str]            # matrix index -> modes file (none in format 1)
     extra: tuple[str, ...] = ()      # other files the job writes (the demo's report and figures)
+    format: int = FORMAT             # of the directory: an older one is another run's
 
     @property
     def indices(self) -> list[int]:
@@ -78,23 +100,33 @@ class Manifest:
 
     def files(self) -> list[str]:
         """Every file of the run, relative to its directory (the manifest itself aside)."""
-        own = [name for i in self.indices for name in (self.frf[i], point_file(i))]
+        own = [name for i in self.indices for name in (self.frf[i], *self._modes(i), point_file(i))]
         return own + list(SUMMARY) + list(self.extra)
 
+    def _modes(self, index: int) -> list[str]:
+        return [self.modes[index]] if index in self.modes else []
+
     def as_dict(self) -> dict:
-        return {"format": FORMAT, "fingerprint": self.fingerprint, "campaign": self.campaign, "points": self.points,
-                "measurements": [{"index": i, "frf": self.frf[i]} for i in self.indices],
+        return {"format": self.format, "fingerprint": self.fingerprint, "campaign": self.campaign,
+                "points": self.points,
+                "measurements": [{"index": i, "frf": self.frf[i], **{"modes": m for m in self._modes(i)}}
+                                 for i in self.indices],
                 "extra": list(self.extra), "files": self.files()}
 
     @classmethod
     def from_dict(cls, doc: dict, where: str) -> Manifest:
+        """A manifest as read; format 1 (an older boringbar's, without modes files) is read so
+        that its files can be named and replaced, as another run's."""
         try:
-            if doc["format"] != FORMAT:
+            if doc["format"] not in (1, FORMAT):
                 raise ValueError(f"format {doc['format']!r}, this boringbar writes {FORMAT}")
             frf = {int(m["index"]): str(m["frf"]) for m in doc["measurements"]}
+            modes = {} if doc["format"] == 1 else {int(m["index"]): str(m["modes"]) for m in doc["measurements"]}
+            if set(modes) != set(frf) and doc["format"] != 1:
+                raise ValueError("its measurements do not all name a modes file")
             # an older boringbar's "shard" [K, N] needs nothing: its measurements say which points it has
-            out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), frf,
-                      tuple(str(e) for e in doc["extra"]))
+            out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), frf, modes,
+                      tuple(str(e) for e in doc["extra"]), int(doc["format"]))
             for name in out.files():
                 _check_name(name)
             if doc["files"] != out.files():
@@ -161,16 +193,47 @@ def _digest(path: Path) -> tuple[int, str]:
     return path.stat().st_size, file_sha256(path)
 
 
-def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str) -> dict:
-    """Write one finished measurement: its FRF file ``frf`` (relative to ``out``), then its
-    result file naming that FRF file's size and SHA-256.  Returns the result file's content."""
+def _write_modes(out: Path, name: str, result: MeasurementResult) -> dict:
+    """Write the measurement's identified modes with the geometry of its transducers to
+    ``name``; returns the result file's entry for it: name, size and SHA-256, or no file and
+    why (DOFs the layout does not place, shapes the format cannot hold)."""
+    try:
+        found = result.modal.modes
+        write_modes(out / name, found, positions=mode_positions(found, result.point.transducers()), overwrite=True,
+                    description=f"boringbar campaign {PurePosixPath(name).stem}")
+    except InputError as exc:
+        (out / name).unlink(missing_ok=True)      # an earlier attempt's: the result says there is none
+        return {"file": None, "skipped": str(exc).replace(f"{out / name}: ", "")}
+    size, sha = _digest(out / name)
+    return {"file": name, "bytes": size, "sha256": sha}
+
+
+def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str, modes: str) -> dict:
+    """Write one finished measurement: its FRF file ``frf`` and modes file ``modes`` (relative
+    to ``out``), then its result file naming their sizes and SHA-256 (or why there is no modes
+    file).  Returns the result file's content."""
     out = Path(out)
     write_frf_file(result.frf, out / frf, overwrite=True)
     size, sha = _digest(out / frf)
     record = {"format": FORMAT, "fingerprint": fingerprint, "index": result.index,
-              "frf": {"file": frf, "bytes": size, "sha256": sha},
+              "frf": {"file": frf, "bytes": size, "sha256": sha}, "modes": _write_modes(out, modes, result),
               "measurement": result.as_dict(), "rows": tidy_rows([result])}
     return json.loads(_write_json(out / point_file(result.index), record))
+
+
+def _check_file(out: Path, entry: dict, what: str) -> str:
+    """Why the file a result file names (``entry``: file, bytes, sha256) is not whole, or ""."""
+    name = entry["file"]
+    path = out / name
+    if not path.is_file():
+        return f"its {what} file {name} is missing"
+    try:
+        found = _digest(path)
+    except OSError as exc:
+        return f"its {what} file {name} is unreadable ({exc.strerror})"
+    if found != (int(entry["bytes"]), str(entry["sha256"])):
+        return f"its {what} file {name} does not match its result (size or SHA-256)"
+    return ""
 
 
 def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str]:
@@ -184,24 +247,18 @@ def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         return None, f"{name} unreadable ({exc})"
     try:
-        ok = (record["format"] == FORMAT and record["fingerprint"] == manifest.fingerprint
-              and record["index"] == index and record["frf"]["file"] == manifest.frf[index])
-        frf = record["frf"]
-        expected = (int(frf["bytes"]), str(frf["sha256"]))
+        modes = record["modes"]
+        ok = (record["format"] == FORMAT == manifest.format and record["fingerprint"] == manifest.fingerprint
+              and record["index"] == index and record["frf"]["file"] == manifest.frf[index]
+              and (modes["file"] == manifest.modes[index] or (modes["file"] is None
+                                                               and isinstance(modes["skipped"], str))))
+        why = _check_file(out, record["frf"], "FRF") if ok else ""
+        why = why or (_check_file(out, modes, "modes") if ok and modes["file"] is not None else "")
     except (KeyError, TypeError, ValueError):
         ok = False
     if not ok:
         return None, f"{name} belongs to another run or is damaged"
-    path = out / manifest.frf[index]
-    if not path.is_file():
-        return None, f"its FRF file {manifest.frf[index]} is missing"
-    try:
-        found = _digest(path)
-    except OSError as exc:
-        return None, f"its FRF file {manifest.frf[index]} is unreadable ({exc.strerror})"
-    if found != expected:
-        return None, f"its FRF file {manifest.frf[index]} does not match its result (size or SHA-256)"
-    return record, ""
+    return (None, why) if why else (record, "")
 
 
 def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
@@ -226,7 +283,9 @@ def complete(out: str | Path, manifest: Manifest) -> list[dict]:
 def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | None) -> ExistingRun:
     """Why ``out`` is refused; ``found``: the results stored there when ``old`` is this run."""
     if found is None:
-        if old.fingerprint == new.fingerprint:
+        if old.format != new.format:
+            what = f"a run of another boringbar's format ({old.format}; this one writes {new.format})"
+        elif old.fingerprint == new.fingerprint:
             what = f"another job on campaign {old.campaign!r}"
         else:
             what = (f"a run of another campaign ({old.campaign!r}, fingerprint {old.fingerprint}; this one is "

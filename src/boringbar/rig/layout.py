@@ -15,6 +15,7 @@ so the last accelerometer stays at the tool end and the driving point near it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from ..errors import InputError
 from ..presets import HOUSE_LENGTH, STANDARD_BAR
 from ..types import Dof
 from .bar_xy import Sensor
+
+if TYPE_CHECKING:
+    from ..modes import Modes
 
 ACCELEROMETER_STATIONS = {1: 0.125, 2: 0.160, 3: 0.195, 4: 0.230, 5: 0.265, 6: 0.300}  # node -> z (m)
 DRIVING_NODE, DRIVING_Z = 7, 0.280
@@ -71,3 +75,13 @@ def report_layout(*, mass_loading: bool = True, overhang: float = OVERHANG) -> L
     references = (Dof(DRIVING_NODE, -2), Dof(DRIVING_NODE, -1))
     responses = references + tuple(Dof(node, d) for node in ACCELEROMETER_STATIONS for d in (-2, -1))
     return Layout(sensors, references, responses)
+
+
+def mode_positions(modes: Modes, layout: Layout | None = None) -> np.ndarray:
+    """z (m) along the bar of each DOF of ``modes``, for writing them with the bar's geometry:
+    the modes' own positions, else the stations of ``layout`` (default Fig. 2.4's,
+    :func:`report_layout`).  A DOF that is not one of the layout's raises InputError: its
+    node has no known coordinate."""
+    if modes.positions is not None:
+        return modes.positions
+    return (layout or report_layout()).stations(modes.dofs)
