@@ -58,7 +58,7 @@ def assert_dataset_equals_csv(directory, ds, rows) -> None:
         for k, v in at.items():              # squeezed parameters: scalar coordinates
             assert cell[k].item() == v
         assert int(cell["index"]) == int(row["index"]) and cell["source"].item() == row["source"]
-        assert (directory / cell["frf"].item()).is_file()
+        assert (directory / cell["frf"].item()).is_file() and (directory / cell["modes"].item()).is_file()
         for name, (column, _, _) in VARIABLES.items():
             if column in row:
                 assert same(row[column], float(cell[name])), (name, row[column], float(cell[name]))
@@ -70,7 +70,7 @@ def assert_dataset_equals_csv(directory, ds, rows) -> None:
 def test_every_csv_value_equals_the_dataset_and_the_frame(twin_run):
     rows = csv_rows(twin_run)
     ds, df = load(twin_run)
-    assert len(rows) == len(df) == 8 and list(df.columns) == list(rows[0]) + ["frf"]
+    assert len(rows) == len(df) == 8 and list(df.columns) == list(rows[0]) + ["frf", "modes"]
     for row, (_, got) in zip(rows, df.iterrows()):
         for column, cell in row.items():
             assert same(cell, got[column]), (column, cell, got[column])
