@@ -198,3 +198,23 @@ def test_an_older_formats_directory_is_another_run(reference, tmp_path, monkeypa
     assert (copy / "notes.txt").read_text() == "mine"
     (copy / "notes.txt").unlink()
     assert_same_results(copy, reference)
+
+
+def test_a_study_points_modes_file_has_its_overhangs_stations(tmp_path):
+    """A point of an overhang study (0.21 m against the standard 0.20): its modes file puts
+    each transducer where the bar of that overhang carries it, the distance from the house
+    mouth scaled by 0.21 / 0.20 (README, parameter studies), the tip sensor at the new tip."""
+    from boringbar.presets import HOUSE_LENGTH, STANDARD_BAR
+
+    result = execute.measure(load_campaign(small(tmp_path)), 0)
+    result.point = replace(result.point, overhang_m=0.21)
+    for folder in store.SUBDIRS:
+        (tmp_path / folder).mkdir()
+    store.store(tmp_path, result, fingerprint="f", frf="frf/a.uff", modes="modes/a.uff")
+    nodes = sets(tmp_path / "modes" / "a.uff")[1]
+    z = dict(zip(np.asarray(nodes["node_nums"]).astype(int).tolist(), nodes["z"]))
+    standard = {s.node: s.z for s in report_layout().sensors}
+    scale = 0.21 / (STANDARD_BAR.length - HOUSE_LENGTH)
+    for node, z0 in standard.items():
+        assert abs(z[node] - (HOUSE_LENGTH + (z0 - HOUSE_LENGTH) * scale)) <= E135 * z0, node
+    assert abs(z[6] - (HOUSE_LENGTH + 0.21)) <= E135 * z[6]      # node 6 sits at the bar's end (z = 0.300 m on the standard bar)
