@@ -10,7 +10,7 @@ import pytest
 from boringbar.campaign import load
 from boringbar.campaign.config import load_campaign
 from boringbar.campaign.execute import run_campaign
-from boringbar.campaign.load import PARAMETERS, VARIABLES
+from boringbar.campaign.results import PARAMETERS, VARIABLES
 from boringbar.errors import InputError
 
 CAMPAIGN = """name = "load twin"

@@ -770,7 +770,7 @@ def _print_study(records: list[dict]) -> None:
     """Mean and spread over seeds per point (campaign.summary)."""
     import pandas as pd
 
-    from .campaign.load import results_frame
+    from .campaign.results import results_frame
     from .campaign.summary import seed_summary
 
     table = seed_summary(results_frame(records))

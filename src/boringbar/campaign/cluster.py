@@ -55,6 +55,7 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
     """A :class:`distributed.Client` on a new local cluster of ``workers`` processes, or on
     the cluster of ``scheduler``; the local cluster is closed on leaving (also on an error or
     an interruption)."""
+    import dask
     from distributed import Client, LocalCluster
 
     if (workers is None) == (scheduler is None):
@@ -68,24 +69,11 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
         with client:
             yield client
         return
-    with _ignoring_ctrl_c():      # env: set in each worker (dask's pre-spawn settings would also set it here)
+    # dask's pre-spawn settings (one BLAS thread, MALLOC_TRIM_THRESHOLD_) would be set in this
+    # process too; the trim threshold also stops glibc reusing freed memory, and a
+    # measurement's large arrays then page-fault afresh: 1.30 against 1.53 s a measurement
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": {}}), _ignoring_ctrl_c():
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
         yield client
-
-
-def mapper(client, *, progress=None):
-    """A ``map(f, *iterables)`` that runs each call as a task on ``client``'s cluster and
-    returns the results in order, calling ``progress(done, total)`` as tasks finish (for
-    :func:`~boringbar.spectral.split.estimate_split`'s parts)."""
-    from distributed import as_completed
-
-    def run(f, *iterables):
-        futures = client.map(f, *iterables, pure=False)
-        for done, _ in enumerate(as_completed(futures), start=1):
-            if progress:
-                progress(done, len(futures))
-        return client.gather(futures)
-
-    return run

@@ -12,7 +12,7 @@ from __future__ import annotations
 import pandas as pd
 
 from ..errors import InputError
-from .load import PARAMETERS
+from .results import PARAMETERS
 
 QUANTITIES = ("frequency_hz", "damping_pct", "angle_deg", "frequency_error_pct", "damping_error_pct",
               "angle_error_deg")
@@ -25,7 +25,7 @@ def seed_summary(frame: pd.DataFrame) -> pd.DataFrame:
     ----------
     frame : pandas.DataFrame
         One row per measurement and mode, as :func:`~boringbar.campaign.load` gives it
-        (``.frame``) or :func:`~boringbar.campaign.load.results_frame` builds it.
+        (``.frame``) or :func:`~boringbar.campaign.results.results_frame` builds it.
 
     Returns
     -------
