@@ -359,8 +359,8 @@ def test_a_manifest_naming_files_outside_its_directory_is_refused(tmp_path, refe
 
 
 def test_an_interrupted_demo_says_so_in_one_line(tmp_path, monkeypatch):
-    """Ctrl-C after the demo's first measurement: exit 130, its files kept, the directory then
-    refused without --force and taken over with it."""
+    """Ctrl-C after the demo's first measurement (measured in this process, where the test
+    can raise it): exit 130, its files kept, the directory then refused without --force."""
     real = execute.measure
 
     def measure(campaign, index):
@@ -370,7 +370,7 @@ def test_an_interrupted_demo_says_so_in_one_line(tmp_path, monkeypatch):
 
     monkeypatch.setattr(execute, "measure", measure)
     out = tmp_path / "demo"
-    code, _, err = run("demo", "--quick", "-o", out)
+    code, _, err = run("demo", "--quick", "-o", out, "--workers", 1)
     assert code == 130
     assert err == f"boringbar: interrupted: the demo in {out} is unfinished; run it again with --force\n"
     assert len(points(out)) == 1 and not (out / "report.html").exists()

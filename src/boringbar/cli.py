@@ -848,7 +848,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
     progress = Progress("demo")
     try:
-        demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=progress)
+        demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=progress, workers=args.workers)
     except ExistingRun as exc:
         raise InputError(f"{exc}; add --force to start over") from None
     except KeyboardInterrupt:
@@ -1129,6 +1129,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     demo = sub.add_parser("demo", help="the report's setup-1 campaign on the twin, with report.html")
     demo.add_argument("--quick", action="store_true", help="10 and 30 N m x levels 1 and 4, 40 averages")
+    demo.add_argument("--workers", type=_positive_int,
+                      help="local dask workers measuring side by side (default: the CPUs available; 1: in this "
+                           "process); the numbers do not depend on it")
     demo.add_argument("-o", "--output", default="boringbar-demo", help="output directory (default boringbar-demo)")
     demo.add_argument("--force", action="store_true",
                       help="start over: remove the files an earlier demo wrote there (only those), then run")
@@ -1147,9 +1150,15 @@ def _warning_line(message, category, filename, lineno, file=None, line=None) -> 
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """The command line.  BLAS runs on one thread: its results round differently with another
+    thread count, a command's numbers must not depend on the machine's cores (a campaign's
+    measurement gives the same bits as `rig measure` and `frf` on its records), and the
+    products here are small or vectorised over many small ones, which threads only slow."""
+    from threadpoolctl import threadpool_limits
+
     parser = build_parser()
     args = parser.parse_args(argv)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), threadpool_limits(1, "blas"):
         warnings.showwarning = _warning_line   # a warning is one line, like an error
         try:
             return args.func(args)

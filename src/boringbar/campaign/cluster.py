@@ -77,3 +77,19 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
                                silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
         yield client
+
+
+def mapper(client, *, progress=None):
+    """A ``map(f, *iterables)`` that runs each call as a task on ``client``'s cluster and
+    returns the results in order, calling ``progress(done, total)`` as tasks finish (for
+    :func:`~boringbar.spectral.split.estimate_split`'s parts)."""
+    from distributed import as_completed
+
+    def run(f, *iterables):
+        futures = client.map(f, *iterables, pure=False)
+        for done, _ in enumerate(as_completed(futures), start=1):
+            if progress:
+                progress(done, len(futures))
+        return client.gather(futures)
+
+    return run

@@ -256,17 +256,19 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
 
 
 def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = False, progress=None,
-             seed: int = 1) -> DemoResult:
+             seed: int = 1, workers: int | None = None) -> DemoResult:
     """The demo campaign into ``out_dir`` (laid out as any campaign's, see
-    :mod:`~boringbar.campaign.store`, with report.html and figures/), measured in this process:
-    the report needs every full result.  An earlier run there is refused unless ``overwrite``
-    (its files are removed first)."""
+    :mod:`~boringbar.campaign.store`, with report.html and figures/), on ``workers`` local
+    dask workers (default: the cores available; 1: in this process), every full result
+    coming back to this process for the report.  An earlier run there is refused unless
+    ``overwrite`` (its files are removed first)."""
     campaign = demo_campaign(quick=quick, seed=seed)
     out = Path(out_dir)
     results: list[MeasurementResult] = []
     extra = ("report.html",) + tuple(f"figures/{f}.png" for f in FIGURES)
-    run_campaign(campaign, out, workers=1, overwrite=overwrite, progress=progress, extra=extra,
+    run_campaign(campaign, out, workers=workers, overwrite=overwrite, progress=progress, extra=extra,
                  on_result=results.append)
+    results.sort(key=lambda result: result.index)       # in the order they finished
     rows = tidy_rows(results)
     measured = report_tables(rows)
     models = analytical_frequencies()
