@@ -121,13 +121,18 @@ def _foreign(tmp_path: Path) -> Path:
     return write_uff(tmp_path / "foreign.uff", frf_functions(moved))
 
 
+def _imported(tmp_path: Path, name: str, files: list[str]) -> Path:
+    """A campaign file importing the FRF ``files`` (in ``tmp_path``) at setup 1, 30 N m."""
+    config = tmp_path / "c.toml"
+    config.write_text(f'name = "{name}"\n[identification]\nband = [440.0, 640.0]\nmax_order = 12\n'
+                      + "".join(f'[[measurement]]\nfrf = "{f}"\nsetup = 1\ntorque_nm = 30\n' for f in files))
+    return config
+
+
 def test_imported_frfs_get_modes_at_the_layouts_stations_or_none_and_say_why(tmp_path):
     shutil.copy(FRF_FILE, tmp_path / "measured.uff")
     _foreign(tmp_path)
-    config = tmp_path / "c.toml"
-    config.write_text('name = "imported"\n[identification]\nband = [440.0, 640.0]\nmax_order = 12\n'
-                      '[[measurement]]\nfrf = "measured.uff"\nsetup = 1\ntorque_nm = 30\n'
-                      '[[measurement]]\nfrf = "foreign.uff"\nsetup = 1\ntorque_nm = 30\n')
+    config = _imported(tmp_path, "imported", ["measured.uff", "foreign.uff"])
     out = tmp_path / "out"
     code, printed, err = run("campaign", "run", config, "-o", out, "--workers", 1)
     assert code == 0, err
@@ -156,10 +161,7 @@ def test_a_measurement_without_modes_fails_and_writes_no_modes_file(tmp_path):
     in results.json, and leaves no files; the other one is stored with its modes."""
     shutil.copy(FRF_FILE, tmp_path / "measured.uff")
     shutil.copy(NOISE_FILE, tmp_path / "noise.uff")
-    config = tmp_path / "c.toml"
-    config.write_text('name = "noise"\n[identification]\nband = [440.0, 640.0]\nmax_order = 12\n'
-                      '[[measurement]]\nfrf = "noise.uff"\nsetup = 1\ntorque_nm = 30\n'
-                      '[[measurement]]\nfrf = "measured.uff"\nsetup = 1\ntorque_nm = 30\n')
+    config = _imported(tmp_path, "noise", ["noise.uff", "measured.uff"])
     out = tmp_path / "out"
     code, _, err = run("campaign", "run", config, "-o", out, "--workers", 1)
     assert code == 2 and "1 of 2 measurements failed" in err and "no physical mode" in err
