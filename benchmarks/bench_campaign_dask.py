@@ -61,6 +61,8 @@ def _two_halves(tmp: Path) -> float:
     for proc in procs:
         out, _ = proc.communicate()
         if proc.returncode != 0:
+            for other in procs:
+                other.kill()
             sys.exit(f"a half campaign failed (exit {proc.returncode})")
         times.append(float(out.split()[-1]))
     return max(times)

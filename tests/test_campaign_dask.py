@@ -58,6 +58,11 @@ def test_a_campaign_on_a_scheduler_and_two_workers_equals_the_serial_run(cluster
     assert code == 0, err
     assert printed.endswith(f"6 measurements in {out} (6 measured now, 0 from an earlier run)\n")
     assert_same_results(out, reference)        # CSV byte for byte, FRF files byte for byte but the date
+    from distributed import Client
+
+    with Client(address, timeout=30) as client:   # both workers measured: the one-core, one-BLAS-thread one too
+        ran = client.run(lambda dask_worker: dask_worker.state.executed_count)
+    assert len(ran) == 2 and all(count >= 1 for count in ran.values()), ran
 
 
 def test_a_worker_killed_mid_run_its_task_reruns_and_the_results_are_identical(cluster, reference, tmp_path):

@@ -146,7 +146,7 @@ def test_imported_frfs_get_modes_at_the_layouts_stations_or_none_and_say_why(tmp
     assert foreign["modes"]["file"] is None and not (out / "modes" / "00002_setup1_30Nm_level0_foreign.uff").exists()
     assert foreign["modes"]["skipped"].startswith("DOF 17-Y, 17-X, 11-Y") and "has no coordinate" in foreign["modes"][
         "skipped"]
-    assert "1 measurements without a modes file (measurement 2: DOF 17-Y, 17-X" in printed
+    assert "1 measurement without a modes file (measurement 2: DOF 17-Y, 17-X" in printed
     # both are stored whole: a resume has nothing to do, load gives "" for the missing file
     assert run("campaign", "run", config, "-o", out, "--resume")[0] == 0
     ds, df = load(out)

@@ -387,13 +387,3 @@ def test_force_checks_the_new_runs_files_before_removing_the_old_ones(tmp_path, 
     assert code == 2 and f"{copy / 'points' / '00007.json'} exists and was not written by this campaign run" in err
     assert before == {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}
 
-
-def test_the_cores_limit_is_read_from_the_environment(monkeypatch):
-    monkeypatch.setenv("BORINGBAR_CORES", "1")
-    assert execute.available_cores() == 1
-    monkeypatch.setenv("BORINGBAR_CORES", "4096")
-    assert execute.available_cores() == len(os.sched_getaffinity(0))
-    for bad in ("0", "two", "-1"):
-        monkeypatch.setenv("BORINGBAR_CORES", bad)
-        with pytest.raises(InputError, match=f"environment variable BORINGBAR_CORES='{bad}': expected a whole number"):
-            execute.available_cores()

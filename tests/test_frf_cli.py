@@ -81,11 +81,12 @@ def test_frf_split_over_two_dask_workers_equals_one_pass(tmp_path, capsys, measu
     path, _ = measurement
     calls = []
     split_pass = pipeline.estimate_split
-    monkeypatch.setattr(pipeline, "estimate_split", lambda *a, **kw: calls.append(kw["parts"]) or split_pass(*a, **kw))
+    monkeypatch.setattr(pipeline, "estimate_split",
+                        lambda *a, **kw: calls.append((kw["parts"], kw["map"] is map)) or split_pass(*a, **kw))
     single, split = tmp_path / "single.uff", tmp_path / "split.uff"
     assert main(["frf", str(path), "-o", str(single), "--nfft", "4096"]) == 0
     assert main(["frf", str(path), "-o", str(split), "--nfft", "4096", "--workers", "2", "--parts", "3"]) == 0
-    assert calls == [3]
+    assert calls == [(3, False)]           # three parts, mapped onto the cluster, not by the builtin
     a, b = read_uff(single), read_uff(split)
     assert [(f.func_type, f.response, f.reference) for f in a] == [(f.func_type, f.response, f.reference) for f in b]
     assert a[0].values.dtype == np.complex128

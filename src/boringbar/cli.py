@@ -202,7 +202,9 @@ def _cmd_frf(args: argparse.Namespace) -> int:
 
     plots = [f"{args.plot}_driving_points.png", f"{args.plot}_multiple_coherence.png"] if args.plot else []
     _check_outputs([args.output, *plots], force=args.force)
-    records = read_time_records(args.time_file)
+    split = args.workers is not None or args.scheduler is not None
+    # a split's workers read the file again: by its absolute path, not one relative to their own directory
+    records = read_time_records(Path(args.time_file).resolve() if split else args.time_file)
     source = records[0] if len(records) == 1 else records
     nfft = args.nfft or min(8192, records[0].n_samples)
     references = [Dof.parse(r) for r in args.references] if args.references else None
@@ -211,18 +213,22 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     options = dict(references=references, window=args.window, response_window=args.response_window,
                    overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None)
     try:
-        if args.workers is None and args.scheduler is None:
+        if not split:
             result = frf_from_time(source, nfft, progress=Progress("spectral estimation"), **options)
         else:
             if len(records) > 1:
                 raise InputError(f"{args.time_file}: {len(records)} separate records; --workers and --scheduler "
                                  "split one continuous record")
-            from .campaign.cluster import connect, mapper
+            from .campaign.cluster import CONNECT_TIMEOUT, connect, mapper
 
             with connect(workers=args.workers, scheduler=args.scheduler) as client:
+                try:
+                    client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+                except TimeoutError:
+                    raise InputError(f"scheduler {args.scheduler}: no worker joined in {CONNECT_TIMEOUT:g} s") from None
                 parts = args.parts or sum(client.nthreads().values())
-                split = mapper(client, progress=Progress(f"spectral estimation in {parts} parts"))
-                result = frf_from_time(source, nfft, parts=parts, map=split, **options)
+                on_cluster = mapper(client, progress=Progress(f"spectral estimation in {parts} parts"))
+                result = frf_from_time(source, nfft, parts=parts, map=on_cluster, **options)
     except NoReferenceError as exc:
         raise NoReferenceError(f"{args.time_file}: {exc} (--references NODE±DIR, e.g. 6-Y)") from None
     zoom = tuple(args.plot_band) if args.plot_band else None
@@ -833,7 +839,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         _print_campaign(rows)
     bare = [r for r in records if r["modes"]["file"] is None]
     if bare:
-        print(f"{len(bare)} measurements without a modes file (measurement {bare[0]['index'] + 1}: "
+        print(f"{len(bare)} measurement{'s' * (len(bare) > 1)} without a modes file (measurement {bare[0]['index'] + 1}: "
               f"{bare[0]['modes']['skipped']})")
     now = counts[-1] - counts[0] if counts else 0
     print(f"{len(records)} measurements in {args.output} ({now} measured now, "
@@ -843,12 +849,14 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
 
 def _cmd_demo(args: argparse.Namespace) -> int:
     from .campaign.demo import run_demo
+    from .cores import available_cores
     from .campaign.store import ExistingRun
     from .progress import Progress
 
     progress = Progress("demo")
     try:
-        demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=progress, workers=args.workers)
+        demo = run_demo(args.output, quick=args.quick, overwrite=args.force, progress=progress,
+                        workers=args.workers or available_cores())
     except ExistingRun as exc:
         raise InputError(f"{exc}; add --force to start over") from None
     except KeyboardInterrupt:
@@ -1154,11 +1162,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     thread count, a command's numbers must not depend on the machine's cores (a campaign's
     measurement gives the same bits as `rig measure` and `frf` on its records), and the
     products here are small or vectorised over many small ones, which threads only slow."""
-    from threadpoolctl import threadpool_limits
+    from .cores import one_blas_thread
 
     parser = build_parser()
     args = parser.parse_args(argv)
-    with warnings.catch_warnings(), threadpool_limits(1, "blas"):
+    with warnings.catch_warnings(), one_blas_thread():
         warnings.showwarning = _warning_line   # a warning is one line, like an error
         try:
             return args.func(args)

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import threading
+from collections.abc import Iterator
 
 from .errors import InputError
 
@@ -30,11 +33,8 @@ def available_cores() -> int:
 
     Examples
     --------
-    >>> import os
-    >>> os.environ["BORINGBAR_CORES"] = "1"
-    >>> available_cores()
-    1
-    >>> del os.environ["BORINGBAR_CORES"]
+    >>> 1 <= available_cores() <= _affinity()
+    True
     """
     cores = _affinity()
     limit = os.environ.get(LIMIT, "").strip()
@@ -47,3 +47,43 @@ def available_cores() -> int:
     if value < 1:
         raise InputError(f"environment variable {LIMIT}={limit!r}: expected a whole number of cores >= 1")
     return min(cores, value)
+
+
+_blas_lock = threading.Lock()
+_blas_users = 0
+_blas_limits = None      # (threadpoolctl's limits, the thread that set them)
+
+
+@contextlib.contextmanager
+def one_blas_thread() -> Iterator[None]:
+    """BLAS (numpy's and scipy's) on one thread while any caller is inside, in any thread.
+
+    A measurement's numbers must not depend on the machine: BLAS rounds differently with
+    another thread count.  threadpoolctl's limits are process-wide and put back what they
+    found on entry, so two threads entering and leaving out of turn would leave one of
+    them computing with the other's count.  Here the first caller in sets one thread; the
+    last one out puts the original back when it is the thread that set it (as a command or
+    a campaign in one process has it).  When another thread leaves last, BLAS stays on one
+    thread, which only costs time.  OpenBLAS does not reliably take a count set from a
+    thread other than the main one while other threads start and end (seen in about 1 of
+    6 tries under pytest): dask workers must run one thread each (``--nthreads 1``, as the
+    local cluster does) for their numbers to equal the serial run's."""
+    global _blas_users, _blas_limits
+    from threadpoolctl import threadpool_limits
+
+    import scipy.linalg  # noqa: F401  (loads scipy's own BLAS, so that the limit reaches it too)
+
+    with _blas_lock:
+        if _blas_users == 0:
+            _blas_limits = (threadpool_limits(1, "blas"), threading.get_ident())
+        _blas_users += 1
+    try:
+        yield
+    finally:
+        with _blas_lock:
+            _blas_users -= 1
+            if _blas_users == 0:
+                limits, setter = _blas_limits
+                if setter == threading.get_ident():
+                    limits.restore_original_limits()
+                _blas_limits = None

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import signal
 import threading
 from collections.abc import Iterator
@@ -51,6 +52,19 @@ def _ignoring_ctrl_c() -> Iterator[None]:
 
 
 @contextlib.contextmanager
+def _environ_kept() -> Iterator[None]:
+    """This process's environment as it was after the workers start (dask's nanny sets the
+    workers' hash seed and its own id in it, for the processes it spawns)."""
+    kept = dict(os.environ)
+    try:
+        yield
+    finally:
+        for name in set(os.environ) - set(kept):
+            del os.environ[name]
+        os.environ.update(kept)
+
+
+@contextlib.contextmanager
 def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iterator:
     """A :class:`distributed.Client` on a new local cluster of ``workers`` processes, or on
     the cluster of ``scheduler``; the local cluster is closed on leaving (also on an error or
@@ -72,7 +86,7 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
     # dask's pre-spawn settings (one BLAS thread, MALLOC_TRIM_THRESHOLD_) would be set in this
     # process too; the trim threshold also stops glibc reusing freed memory, and a
     # measurement's large arrays then page-fault afresh: 1.30 against 1.53 s a measurement
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": {}}), _ignoring_ctrl_c():
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": {}}), _ignoring_ctrl_c(), _environ_kept():
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:

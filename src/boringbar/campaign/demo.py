@@ -256,11 +256,11 @@ def _figures(results: list[MeasurementResult], rows: list[dict], out: Path) -> l
 
 
 def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = False, progress=None,
-             seed: int = 1, workers: int | None = None) -> DemoResult:
+             seed: int = 1, workers: int = 1) -> DemoResult:
     """The demo campaign into ``out_dir`` (laid out as any campaign's, see
-    :mod:`~boringbar.campaign.store`, with report.html and figures/), on ``workers`` local
-    dask workers (default: the cores available; 1: in this process), every full result
-    coming back to this process for the report.  An earlier run there is refused unless
+    :mod:`~boringbar.campaign.store`, with report.html and figures/), in this process or on
+    ``workers`` > 1 local dask workers (a script doing so needs ``if __name__ ==
+    "__main__":``), every full result coming back to this process for the report.  An earlier run there is refused unless
     ``overwrite`` (its files are removed first)."""
     campaign = demo_campaign(quick=quick, seed=seed)
     out = Path(out_dir)

@@ -26,11 +26,9 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
-from threadpoolctl import threadpool_limits
-
 from .. import __version__
 from ..errors import BoringBarError, ConvergenceError, InputError
-from ..cores import available_cores
+from ..cores import available_cores, one_blas_thread
 from ..rig.setups import SETUPS
 from . import store
 from .config import Campaign
@@ -87,7 +85,7 @@ def measure(campaign: Campaign, index: int) -> MeasurementResult:
     16-measurement bench campaign slower, not faster (21.2 s against 19.5 s)."""
     point = campaign.points[index]
     try:
-        with threadpool_limits(1, "blas"):
+        with one_blas_thread():
             result = _measure(campaign, point, index)
     except (InputError, ConvergenceError) as exc:
         raise type(exc)(f"{where(campaign, index)}: {exc}") from None

@@ -180,7 +180,7 @@ def load(directory: str | Path, *, squeeze: bool = True) -> CampaignData:
         raise InputError(f"{directory}: not a campaign result directory (no {store.MANIFEST})")
     if manifest.format != store.FORMAT:
         raise InputError(f"{directory}: campaign {manifest.campaign!r} was written by another boringbar (format "
-                         f"{manifest.format}; this one reads {store.FORMAT}): run the campaign into it again")
+                         f"{manifest.format}; this one reads {store.FORMAT}): run the campaign again, replacing it")
     found = store.stored(directory, manifest)
     missing = tuple(i + 1 for i in manifest.indices if i not in found)
     if not found:

@@ -81,9 +81,12 @@ class Point:
         """``setup`` as this point measures it: with its overhang and screws."""
         return variant(setup, overhang=self.overhang_m, screw_size=self.screw_size, screws=self.screws)
 
-    def transducers(self) -> Layout:
+    def transducers(self) -> Layout | None:
         """Where this point's transducers sit: its setup's layout on its overhang (Fig. 2.4's,
-        :func:`~boringbar.rig.layout.report_layout`, unless the setup has its own)."""
+        :func:`~boringbar.rig.layout.report_layout`, unless the setup has its own); None for
+        a measured file of no known setup."""
+        if self.setup not in SETUPS:
+            return None
         return self.bench(SETUPS[self.setup]).layout or report_layout()
 
     def noise_seed(self, campaign_seed: int, index: int) -> tuple[int, ...]:

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..io.atomic import leftovers, write_atomic
-from ..io.uff_modes import write_modes
+from ..io.uff_modes import format_modes
 from ..rig.layout import mode_positions
 from ..spectral.pipeline import write_frf_file
 from .run import MeasurementResult, Point, tidy_rows
@@ -196,14 +196,20 @@ def _digest(path: Path) -> tuple[int, str]:
 def _write_modes(out: Path, name: str, result: MeasurementResult) -> dict:
     """Write the measurement's identified modes with the geometry of its transducers to
     ``name``; returns the result file's entry for it: name, size and SHA-256, or no file and
-    why (DOFs the layout does not place, shapes the format cannot hold)."""
+    why (no setup, DOFs the layout does not place, shapes the format cannot hold).  A failure
+    to write the file is raised, never recorded as a skip."""
+    found = result.modal.modes
     try:
-        found = result.modal.modes
-        write_modes(out / name, found, positions=mode_positions(found, result.point.transducers()), overwrite=True,
-                    description=f"boringbar campaign {PurePosixPath(name).stem}")
+        layout = result.point.transducers()
+        if layout is None:
+            raise InputError(f"setup {result.point.setup} is not one of Table 3.10's: where its transducers sit is "
+                             "unknown")
+        text = format_modes(found, positions=mode_positions(found, layout),
+                            description=f"boringbar campaign {PurePosixPath(name).stem}")
     except InputError as exc:
         (out / name).unlink(missing_ok=True)      # an earlier attempt's: the result says there is none
-        return {"file": None, "skipped": str(exc).replace(f"{out / name}: ", "")}
+        return {"file": None, "skipped": str(exc)}
+    write_atomic(out / name, lambda fh: fh.write(text.encode("ascii", errors="replace")), overwrite=True)
     size, sha = _digest(out / name)
     return {"file": name, "bytes": size, "sha256": sha}
 
@@ -237,7 +243,7 @@ def _check_file(out: Path, entry: dict, what: str) -> str:
 
 
 def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str]:
-    """The result file of measurement ``index`` if it and its FRF file are whole and belong to
+    """The result file of measurement ``index`` if it, its FRF file and its modes file are whole and belong to
     ``manifest``'s run; otherwise None and why not."""
     name = point_file(index)
     try:
@@ -338,6 +344,8 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
         found = stored(out, old) if old == manifest else None    # the same run (hashes its FRFs once)
         if resume and found is not None:
             remove_leftovers(out, old)
+            for sub in SUBDIRS:                                  # one removed since: made again, not skipped
+                (out / sub).mkdir(exist_ok=True)
             return found
         raise _describe(out, old, manifest, found)
     ours = set(old.files()) | {MANIFEST} if old is not None else set()

@@ -327,6 +327,29 @@ def _shape_record(r: int, modes: Modes, nodes: list[int], vectors: np.ndarray, d
     return text + "%6i\n" % -1
 
 
+def format_modes(modes: Modes, *, positions: np.ndarray | None = None,
+                 description: str = "boringbar modes") -> str:
+    """The text of :func:`write_modes`'s file; raises InputError (no file named) for modes it
+    cannot hold: no positions, no shapes, values that are not finite, DOFs off the axes."""
+    if positions is None:
+        positions = modes.positions
+    if positions is None:
+        raise InputError(f"the modes{f' from {modes.source}' if modes.source else ''} give no node positions; "
+                         "give them")
+    positions = np.asarray(positions, dtype=float)
+    if positions.shape != (len(modes.dofs),):
+        raise InputError(f"{positions.size} positions for {len(modes.dofs)} DOFs")
+    if not modes.dofs or not len(modes):
+        raise InputError("the modes hold no shapes to write")
+    if not np.all(np.isfinite(modes.shapes)):
+        raise InputError("the mode shapes hold NaN or infinite values")
+    nodes, z, vectors = _node_vectors(modes, positions)
+    order = [nodes[i] for i in np.argsort(z, kind="stable")]
+    text = format_units(Units.si()) + format_nodes(nodes, np.column_stack([np.zeros_like(z), np.zeros_like(z), z]))
+    text += format_trace_line(1, "bar centreline", order)
+    return text + "".join(_shape_record(r, modes, nodes, vectors, description) for r in range(len(modes)))
+
+
 def write_modes(path: str | Path, modes: Modes, *, positions: np.ndarray | None = None, overwrite: bool = False,
                 description: str = "boringbar modes") -> Path:
     """Write modes with the bar's geometry: datasets 164 (SI), 15, 82 and one 55 per mode.
@@ -349,26 +372,10 @@ def write_modes(path: str | Path, modes: Modes, *, positions: np.ndarray | None 
     Path
         The file written.
     """
-    if positions is None:
-        positions = modes.positions
-    if positions is None:
-        raise InputError(f"{path}: the modes{f' from {modes.source}' if modes.source else ''} give no node "
-                         "positions; give them")
-    positions = np.asarray(positions, dtype=float)
-    if positions.shape != (len(modes.dofs),):
-        raise InputError(f"{path}: {positions.size} positions for {len(modes.dofs)} DOFs")
-    if not modes.dofs or not len(modes):
-        raise InputError(f"{path}: the modes hold no shapes to write")
-    if not np.all(np.isfinite(modes.shapes)):
-        raise InputError(f"{path}: the mode shapes hold NaN or infinite values")
     try:
-        nodes, z, vectors = _node_vectors(modes, positions)
+        text = format_modes(modes, positions=positions, description=description)
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
-    order = [nodes[i] for i in np.argsort(z, kind="stable")]
-    text = format_units(Units.si()) + format_nodes(nodes, np.column_stack([np.zeros_like(z), np.zeros_like(z), z]))
-    text += format_trace_line(1, "bar centreline", order)
-    text += "".join(_shape_record(r, modes, nodes, vectors, description) for r in range(len(modes)))
 
     def write(fh: BinaryIO) -> None:
         fh.write(text.encode("ascii", errors="replace"))
