@@ -103,6 +103,32 @@ def test_resume_redoes_a_measurement_whose_modes_file_is_missing_or_damaged(refe
     assert_same_results(copy, reference)
 
 
+def test_resume_after_the_modes_folder_was_removed_writes_the_modes_again(reference, tmp_path):
+    """Without modes/ every measurement lacks its modes file: --resume makes the folder again
+    and measures them all, to the reference's results (a missing folder is never recorded
+    as a measurement without modes)."""
+    copy = tmp_path / "copy"
+    shutil.copytree(reference, copy)
+    shutil.rmtree(copy / "modes")
+    assert run("campaign", "run", small(tmp_path), "-o", copy, "--resume", "--workers", 1)[0] == 0
+    assert all(r["modes"]["file"] for r in records(copy))
+    assert_same_results(copy, reference)
+
+
+def test_a_measured_file_of_no_known_setup_gets_no_modes_file_and_says_why(tmp_path):
+    shutil.copy(FRF_FILE, tmp_path / "measured.uff")
+    config = tmp_path / "c.toml"
+    config.write_text('name = "no setup"\n[identification]\nband = [440.0, 640.0]\nmax_order = 12\n'
+                      '[[measurement]]\nfrf = "measured.uff"\ntorque_nm = 30\n')
+    out = tmp_path / "out"
+    code, printed, err = run("campaign", "run", config, "-o", out, "--workers", 1)
+    assert code == 0, err
+    [record] = records(out)
+    assert record["modes"] == {"file": None, "skipped": "setup 0 is not one of Table 3.10's: where its transducers "
+                                                        "sit is unknown"}
+    assert "1 measurement without a modes file (measurement 1: setup 0 is not one of Table 3.10's" in printed
+
+
 def test_load_gives_the_modes_files_beside_the_frf_files(reference):
     ds, df = load(reference)
     manifest = read_manifest(reference)
