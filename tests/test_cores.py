@@ -83,13 +83,15 @@ def test_one_blas_thread_puts_the_count_back_in_the_thread_that_set_it():
 
 
 def test_local_workers_each_get_their_share_of_the_cores():
-    """Two local workers on this machine's cores: each may use cores // 2, with neither
-    dask's malloc trim nor its one-thread settings; this process's environment is left as
-    it was for them."""
+    """Two local workers on this machine's cores: each may use cores // 2, BLAS on one thread
+    from their start, without dask's malloc trim; this process's environment is left as it
+    was for them."""
     before = dict(os.environ)
     with connect(workers=2) as client:
         cores = client.run(available_cores)
         environ = client.run(lambda: {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")})
+        blas = client.run(blas_threads)
     assert sorted(cores.values()) == [max(1, available_cores() // 2)] * 2
-    assert all(e == {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": None} for e in environ.values())
+    assert all(e == {"MALLOC_TRIM_THRESHOLD_": None, "OMP_NUM_THREADS": "1"} for e in environ.values())
+    assert all(counts and set(counts) == {1} for counts in blas.values()), blas
     assert dict(os.environ) == before

@@ -27,6 +27,7 @@ from ..cores import LIMIT, available_cores
 from ..errors import InputError
 
 CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
+BLAS_ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")}
 
 
 def _quiet() -> None:
@@ -83,10 +84,12 @@ def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iter
         with client:
             yield client
         return
-    # dask's pre-spawn settings (one BLAS thread, MALLOC_TRIM_THRESHOLD_) would be set in this
-    # process too; the trim threshold also stops glibc reusing freed memory, and a
-    # measurement's large arrays then page-fault afresh: 1.30 against 1.53 s a measurement
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": {}}), _ignoring_ctrl_c(), _environ_kept():
+    # dask's pre-spawn settings without MALLOC_TRIM_THRESHOLD_, which stops glibc reusing freed
+    # memory, so that a measurement's large arrays page-fault afresh (1.30 against 1.53 s a
+    # measurement); its one BLAS thread from the start, which the task's own limit then keeps
+    # (OpenBLAS takes a count set from a worker's task thread unreliably, see cores.py)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD}), _ignoring_ctrl_c(), \
+            _environ_kept():
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
                                silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
