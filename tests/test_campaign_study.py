@@ -1,6 +1,8 @@
 """Parameter studies in the campaign TOML: overhang, screw size and count, seeds."""
 
 import hashlib
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -108,3 +110,18 @@ def test_the_overhang_lengthens_the_bar_with_the_planes_in_the_house():
     assert np.all((1.5 < exponent) & (exponent < 2.0)), exponent
     with pytest.raises(InputError, match="overhang must be"):
         variant(SETUPS[1], overhang=0.6)
+
+
+def test_a_study_points_files_name_its_parameters():
+    """The FRF and modes files of a study's point say which point it is; a plain matrix
+    point's names are as before."""
+    from boringbar.campaign import store
+    from boringbar.campaign.config import load_campaign
+
+    points = load_campaign(Path(__file__).parents[1] / "examples" / "study-overhang-screws.toml").points
+    names = [store.frf_file(i, p) for i, p in enumerate(points)]
+    assert names[4] == "frf/00005_setup1_30Nm_level1_overhang190mm_M10_seed2_twin.uff"
+    assert store.modes_file(11, points[11]) == "modes/00012_setup1_30Nm_level1_overhang210mm_M10_seed3_twin.uff"
+    assert len(set(names)) == len(names) == 12
+    plain = replace(points[0], overhang_m=None, screw_size=None, seed=None)
+    assert store.frf_file(16, plain) == "frf/00017_setup1_30Nm_level1_twin.uff"

@@ -66,8 +66,15 @@ def modes_file(index: int, point: Point) -> str:
 
 
 def _stem(index: int, point: Point) -> str:
+    """``00017_setup1_30Nm_level1[_overhang190mm][_M10][_6screws][_seed2]_twin``: the study's
+    parameters where the point sets them, so that a file says which point it is."""
     origin = "twin" if point.source == "twin" else Path(point.source).stem
-    return f"{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}_{origin}"
+    study = "".join(part for part, given in (
+        (f"_overhang{1e3 * (point.overhang_m or 0):.4g}mm", point.overhang_m is not None),
+        (f"_{point.screw_size}", point.screw_size is not None),
+        (f"_{point.screws}screws", point.screws is not None),
+        (f"_seed{point.seed}", point.seed is not None)) if given)
+    return f"{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}{study}_{origin}"
 
 
 class ExistingRun(InputError):
