@@ -16,6 +16,7 @@ run in threads) are printed too.
 
 from __future__ import annotations
 
+import json
 import os
 import resource
 import subprocess
@@ -33,12 +34,10 @@ from boringbar.cores import LIMIT, available_cores
 CAMPAIGN = {"name": "bench", "seed": 5, "acquisition": {"averages": 48},
             "setup": [{"number": 1, "torques": [10, 20, 30, 40], "levels": [1, 2, 3, 4]}]}
 HALF = """
-import sys, time
+import json, sys, time
 from boringbar.campaign.config import campaign_from_dict
 from boringbar.campaign.execute import run_campaign
-doc = {"name": "half", "seed": 5, "acquisition": {"averages": 48},
-       "setup": [{"number": 1, "torques": [float(t) for t in sys.argv[2:]], "levels": [1, 2, 3, 4]}]}
-campaign = campaign_from_dict(doc, "half")
+campaign = campaign_from_dict(json.loads(sys.argv[2]), "half")
 t0 = time.perf_counter()
 run_campaign(campaign, sys.argv[1], workers=1)
 print(time.perf_counter() - t0)
@@ -54,9 +53,12 @@ def _cpu_seconds() -> float:
 def _two_halves(tmp: Path) -> float:
     """Wall time (s) of the slower of two one-core processes measuring half the campaign each."""
     env = {**os.environ, LIMIT: "1"}
-    procs = [subprocess.Popen([sys.executable, "-c", HALF, str(tmp / f"half{k}"), *torques], env=env,
+    torques = CAMPAIGN["setup"][0]["torques"]
+    halves = [{**CAMPAIGN, "setup": [{**CAMPAIGN["setup"][0], "torques": part}]}
+              for part in (torques[: len(torques) // 2], torques[len(torques) // 2 :])]
+    procs = [subprocess.Popen([sys.executable, "-c", HALF, str(tmp / f"half{k}"), json.dumps(half)], env=env,
                               stdout=subprocess.PIPE, text=True)
-             for k, torques in enumerate((("10", "20"), ("30", "40")))]
+             for k, half in enumerate(halves)]
     times = []
     for proc in procs:
         out, _ = proc.communicate()

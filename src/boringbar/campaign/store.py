@@ -38,8 +38,8 @@ from pathlib import Path, PurePosixPath
 import numpy as np
 
 from ..errors import InputError
-from ..io.atomic import leftovers, write_atomic
-from ..io.uff_modes import format_modes
+from ..io.atomic import leftovers, write_text
+from ..io.uff_modes import format_modes, write_formatted
 from ..rig.layout import mode_positions
 from ..spectral.pipeline import write_frf_file
 from .run import MeasurementResult, Point, tidy_rows
@@ -182,7 +182,7 @@ def _clean(value):
 def _write_json(path: Path, doc: dict) -> str:
     """Write ``doc`` as standard JSON (atomically); returns the text written."""
     text = json.dumps(_clean(doc), indent=1, allow_nan=False)
-    write_atomic(path, lambda fh: fh.write(text.encode()), overwrite=True)
+    write_text(path, text, overwrite=True)
     return text
 
 
@@ -216,7 +216,7 @@ def _write_modes(out: Path, name: str, result: MeasurementResult) -> dict:
     except InputError as exc:
         (out / name).unlink(missing_ok=True)      # an earlier attempt's: the result says there is none
         return {"file": None, "skipped": str(exc)}
-    write_atomic(out / name, lambda fh: fh.write(text.encode("ascii", errors="replace")), overwrite=True)
+    write_formatted(out / name, text, overwrite=True)
     size, sha = _digest(out / name)
     return {"file": name, "bytes": size, "sha256": sha}
 
@@ -384,7 +384,7 @@ def write_summary(out: str | Path, manifest: Manifest, records: list[dict], *,
     doc = {"campaign": manifest.campaign, "fingerprint": manifest.fingerprint, "points": manifest.points,
            "measurements": [r["measurement"] for r in records],
            "failed": [{"index": i, "error": why} for i, why in sorted((failed or {}).items())]}
-    write_atomic(out / SUMMARY[0], lambda fh: fh.write(buf.getvalue().encode()), overwrite=True)
+    write_text(out / SUMMARY[0], buf.getvalue(), overwrite=True)
     _write_json(out / SUMMARY[1], doc)
     return [out / name for name in SUMMARY]
 

@@ -57,6 +57,13 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwri
     return path
 
 
+def write_text(path: str | Path, text: str, *, overwrite: bool = False, encoding: str = "utf-8",
+               errors: str = "strict") -> Path:
+    """:func:`write_atomic` of ``text`` encoded with ``encoding`` (``errors`` as str.encode)."""
+    data = text.encode(encoding, errors=errors)
+    return write_atomic(path, lambda fh: fh.write(data), overwrite=overwrite)
+
+
 def leftovers(path: str | Path) -> list[Path]:
     """The temporary files that :func:`write_atomic` calls for ``path`` left behind: only a
     process killed outright (SIGKILL, power loss) leaves one."""

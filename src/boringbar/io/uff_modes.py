@@ -22,14 +22,13 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import BinaryIO
 
 import numpy as np
 
 from ..errors import InputError
 from ..modes import Modes
 from ..types import Dof
-from .atomic import write_atomic
+from .atomic import write_text
 from .uff import Function58, RawDataset, _stamp, read_uff
 from .uff_geometry import (CoordinateSystem, Element, Nodes, TraceLine, Units, format_nodes, format_trace_line,
                            format_units, line_values, parse_coordinate_systems, parse_elements, parse_header,
@@ -376,8 +375,10 @@ def write_modes(path: str | Path, modes: Modes, *, positions: np.ndarray | None 
         text = format_modes(modes, positions=positions, description=description)
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
+    return write_formatted(path, text, overwrite=overwrite)
 
-    def write(fh: BinaryIO) -> None:
-        fh.write(text.encode("ascii", errors="replace"))
 
-    return write_atomic(path, write, overwrite=overwrite)
+def write_formatted(path: str | Path, text: str, *, overwrite: bool = False) -> Path:
+    """Write :func:`format_modes`' ``text`` (UFF is ASCII: a character it cannot hold, as
+    in a description, becomes ``?``)."""
+    return write_text(path, text, overwrite=overwrite, encoding="ascii", errors="replace")
