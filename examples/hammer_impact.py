@@ -1,10 +1,11 @@
 """Impact test: five hammer hits (peer data from pyFRF) to H1 and coherence, two ways.
 
-Each hit is one record (one block of 1 s at 25.6 kHz).  With rectangular windows the
-result equals pyFRF's H1; a force window on the hammer and an exponential window on the
-accelerometer suppress the noise after the hit and separate the close pair near 3.7 kHz.
+Each hit is one record (one block of 1 s at 25.6 kHz, the hit 0.9 ms in).  With rectangular
+windows the result equals pyFRF's H1; a force window on the hammer and an exponential window,
+both from the hit (the exponential on the force too), suppress the noise after the hit and
+separate the close pair near 3.7 kHz.  The hits are vendored in tests/data/pyfrf.
 
-    python examples/hammer_impact.py ../shared/peer-data/pyfrf hammer.png
+    python examples/hammer_impact.py [tests/data/pyfrf [hammer.png]]
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from boringbar.report.plots import plt, save_figure
+from matplotlib.figure import Figure
+
+from boringbar.report.plots import save_figure
 from boringbar.spectral import estimate, h1, ordinary_coherence
 from boringbar.types import Dof, TimeData
 
@@ -33,7 +36,8 @@ def hits(folder: Path) -> list[TimeData]:
 
 def main(folder: str, output: str) -> None:
     records = hits(Path(folder))
-    fig, axes = plt.subplots(3, 1, figsize=(8, 9))
+    fig = Figure(figsize=(8, 9))
+    axes = fig.subplots(3, 1)
     for label, (force_window, response_window) in WINDOWS.items():
         spec = estimate(records, records[0].n_samples, references=None, window=force_window,
                         response_window=response_window)
@@ -54,4 +58,6 @@ def main(folder: str, output: str) -> None:
 
 
 if __name__ == "__main__":
-    main(*(sys.argv[1:3] if len(sys.argv) >= 3 else ("../shared/peer-data/pyfrf", "hammer.png")))
+    defaults = [str(Path(__file__).resolve().parents[1] / "tests" / "data" / "pyfrf"), "hammer.png"]
+    args = sys.argv[1:3]
+    main(*(args + defaults[len(args):]))

@@ -27,9 +27,12 @@ PEAKS = [52, 142, 279, 460, 687, 959]   # the six peak lines (Hz)
 
 
 def measured() -> FRF:
+    """The response's point is not given with the data; it is none of the hit points 1-3: as a
+    driving point of point 1 its residues would alternate in sign from mode to mode (modes 2, 4 and 6
+    a negative mass), which identify refuses.  So it is labelled node 4."""
     h = np.array([[complex(line) for line in open(DATA / f"meas_point_{k}.txt")] for k in (1, 2, 3)]).T
     f = np.arange(h.shape[0], dtype=float)
-    return FRF(f, h[:, None, :], (Dof(1, 3),), (Dof(1, 3), Dof(2, 3), Dof(3, 3)), "accelerance")
+    return FRF(f, h[:, None, :], (Dof(4, 3),), (Dof(1, 3), Dof(2, 3), Dof(3, 3)), "accelerance")
 
 
 @pytest.fixture(scope="module")

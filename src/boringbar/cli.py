@@ -206,12 +206,13 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     # a split's workers read the file again: by its absolute path, not one relative to their own directory
     records = read_time_records(Path(args.time_file).resolve() if split else args.time_file)
     source = records[0] if len(records) == 1 else records
-    nfft = args.nfft or min(8192, records[0].n_samples)
+    nfft = args.nfft
     references = [Dof.parse(r) for r in args.references] if args.references else None
     if args.parts and args.workers is None and args.scheduler is None:
         raise InputError("--parts splits the record over a cluster: give --workers N or --scheduler tcp://HOST:PORT")
     options = dict(references=references, window=args.window, response_window=args.response_window,
-                   overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None)
+                   overlap=args.overlap, estimator=args.estimator, band=tuple(args.band) if args.band else None,
+                   hit_at=args.hit_at)
     try:
         if not split:
             result = frf_from_time(source, nfft, progress=Progress("spectral estimation"), **options)
@@ -254,6 +255,10 @@ def _cmd_frf(args: argparse.Namespace) -> int:
           f"{summary['window']}, overlap {summary['overlap']:.0%}, {summary['averages']} averages "
           f"({summary['effective_averages']:.1f} effective), band {summary['band_hz'][0]:g}-"
           f"{summary['band_hz'][1]:g} Hz")
+    if summary["hit_starts_s"]:
+        starts = summary["hit_starts_s"]
+        at = f"{min(starts):.6g} s" if min(starts) == max(starts) else f"{min(starts):.6g}-{max(starts):.6g} s"
+        print(f"hammer test: {len(starts)} hit record(s), one block each; windows from the hit at {at}")
     rows = [(label, f"{v['min']:.4f}", f"{v['at_hz']:g}") for label, v in summary["min_multiple_coherence"].items()]
     print(format_table(("response", "min multiple coherence", "at [Hz]"), rows))
     for plot in summary.get("plots", []):
@@ -901,6 +906,10 @@ def _seconds(text: str) -> float:
     return _number(text, "a positive time in seconds", lambda v: v > 0.0)
 
 
+def _nonnegative_seconds(text: str) -> float:
+    return _number(text, "a time in seconds, 0 or more", lambda v: v >= 0.0)
+
+
 def _fraction(text: str) -> float:
     return _number(text, "a fraction in [0, 1)", lambda v: 0.0 <= v < 1.0)
 
@@ -942,10 +951,17 @@ def build_parser() -> argparse.ArgumentParser:
     frf = sub.add_parser("frf", help="FRFs and multiple coherence from UFF time data")
     frf.add_argument("time_file", metavar="TIME.uff", help="UFF 58/58b time records (function type 1)")
     frf.add_argument("-o", "--output", required=True, metavar="FRF.uff")
-    frf.add_argument("--nfft", type=_positive_int, help="block length in samples (default min(8192, record))")
+    frf.add_argument("--nfft", type=_positive_int,
+                     help="block length in samples (default: a hit record's own length; a stream's min(8192, record))")
     frf.add_argument("--window", default="rectangular",
-                     help="rectangular, hann, flattop, force:WIDTH, exponential:END (default rectangular)")
-    frf.add_argument("--response-window", help="a different window for the responses (impact testing)")
+                     help="rectangular, hann, flattop, force:WIDTH, exponential:END (default rectangular); on hit "
+                          "records force:WIDTH windows the references from the hit")
+    frf.add_argument("--response-window",
+                     help="a different window for the responses (impact testing: exponential:END from the hit, "
+                          "applied to the force too)")
+    frf.add_argument("--hit-at", type=_nonnegative_seconds, metavar="SECONDS",
+                     help="hit records: the windows begin this long after each record's start (default: at each "
+                          "record's detected hit)")
     frf.add_argument("--overlap", type=_fraction, default=0.0, help="block overlap fraction (default 0)")
     frf.add_argument("--estimator", choices=("H1", "H2", "Hv"), default="H1")
     frf.add_argument("--references", nargs="+", metavar="NODE±DIR",

@@ -732,13 +732,39 @@ def write_uff(path: str | Path, functions: Iterable[Function58], *, binary: bool
     return write_atomic(path, write, overwrite=overwrite)
 
 
+def _common_lines(path, funcs: Sequence[Function58]) -> np.ndarray:
+    """The frequency lines every FRF record holds: one line spacing and aligned lines, the
+    common range of records that cover different bands (FRF files of several measurements
+    joined, e.g. one per hammer direction, each with its own excited band)."""
+    first = funcs[0]
+    x = first.x
+    if all(f.n_points == first.n_points and np.allclose(f.x, x, rtol=1e-9, atol=1e-9) for f in funcs):
+        return x
+    for f in funcs:
+        steps = (f.x0 - first.x0) / first.dx if first.dx else np.nan
+        if not (f.even and first.even and np.isclose(f.dx, first.dx, rtol=1e-9, atol=0.0)
+                and np.isclose(steps, round(steps), rtol=0.0, atol=1e-6)):
+            raise InputError(f"{path}: record {f.record} (FRF {f.response.label}/{f.reference.label}) has another "
+                             f"frequency axis than record {first.record} (not the same lines)")
+    lo = max(f.x0 for f in funcs)
+    hi = min(f.x0 + (f.n_points - 1) * f.dx for f in funcs)
+    if hi < lo + first.dx / 2:
+        raise InputError(f"{path}: the FRF records share no frequency line")
+    common = x[(x >= lo - 1e-9 * abs(first.dx)) & (x <= hi + 1e-9 * abs(first.dx))]
+    warnings.warn(f"{path}: the FRF records cover different bands; read on the lines all of them hold, "
+                  f"{common[0]:g}-{common[-1]:g} Hz", stacklevel=3)
+    return common
+
+
 def read_frf(path: str | Path, *, records: Sequence[Function58] | None = None) -> FRF:
     """The FRF records (function type 4) of a UFF file as one (F, P, Q) set.
 
-    Every (response, reference) pair must be present once, on one frequency axis, with
-    the same response and reference quantities and finite values; anything else is an
-    :class:`InputError` naming the file and the records.  ``records``: the file's records
-    already read by :func:`read_uff` (the file is then not read again).
+    Every (response, reference) pair must be present once, with the same response and
+    reference quantities and finite values, on one line spacing; anything else is an
+    :class:`InputError` naming the file and the records.  Records that cover different
+    bands on the same lines (files of several measurements joined) are read on the lines all
+    of them hold, with a warning.  ``records``: the file's records already read by
+    :func:`read_uff` (the file is then not read again).
     """
     funcs = [f for f in (read_uff(path) if records is None else records) if f.func_type == 4]
     if not funcs:
@@ -746,7 +772,7 @@ def read_frf(path: str | Path, *, records: Sequence[Function58] | None = None) -
     responses = list(dict.fromkeys(f.response for f in funcs))
     references = list(dict.fromkeys(f.reference for f in funcs))
     first = funcs[0]
-    x = first.x
+    x = _common_lines(path, funcs)
     quantities = (first.ordinate.quantity, first.denominator.quantity)
     h = np.empty((x.size, len(responses), len(references)), dtype=complex)
     seen: dict[tuple[Dof, Dof], Function58] = {}
@@ -759,9 +785,8 @@ def read_frf(path: str | Path, *, records: Sequence[Function58] | None = None) -
         if (f.ordinate.quantity, f.denominator.quantity) != quantities:
             raise InputError(f"{path}: {name} is {f.ordinate.quantity}/{f.denominator.quantity}, record "
                              f"{first.record} {quantities[0]}/{quantities[1]}")
-        if f.n_points != first.n_points or not np.allclose(f.x, x, rtol=1e-9, atol=1e-9):
-            raise InputError(f"{path}: {name} has another frequency axis than record {first.record}")
-        values = f.values
+        skip = int(round((x[0] - f.x0) / f.dx)) if f.dx else 0
+        values = f.values[skip: skip + x.size]
         finite = np.isfinite(values)
         if not finite.all():
             k = int(np.argmin(finite))

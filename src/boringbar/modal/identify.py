@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..modes import Modes
-from ..types import FRF
+from ..types import FRF, jw_power
 from .lsce import polylsce
 from .lscf import plscf
 from .lsfd import LsfdResult, lsfd, refine_poles
@@ -89,6 +89,27 @@ def compensate_exponential_window(poles: np.ndarray, tau: float) -> np.ndarray:
                          f"the {-lam.real:.4g} 1/s measured at {natural_frequency_hz(lam):.2f} Hz: it cannot be "
                          "the window these FRFs were measured with")
     return true
+
+
+def compensate_window_residues(residues: np.ndarray, measured: np.ndarray, structural: np.ndarray,
+                               kind: str) -> np.ndarray:
+    """Receptance residues (P, Q, R) of the structure from those fitted to FRFs measured through an
+    exponential window (``measured`` poles) whose poles are ``structural``.
+
+    The window multiplies the measured signal, the n-th derivative of the displacement (n = 0,
+    1, 2 for receptance, mobility, accelerance): sum lambda^n A exp(lambda t) becomes
+    sum lambda^n A exp(lambda_w t), which a fit of (jw)^n sum A_w / (jw - lambda_w) reads as
+    A_w = A (lambda / lambda_w)^n.  So A = A_w (lambda_w / lambda)^n (no change for receptance).
+
+    Examples
+    --------
+    >>> lam = np.array([-5.0 + 3000j]); lam_w = lam - 3.0
+    >>> a = compensate_window_residues(np.ones((1, 1, 1)), lam_w, lam, "accelerance")
+    >>> bool(np.isclose(a[0, 0, 0], (lam_w[0] / lam[0]) ** 2))
+    True
+    """
+    factor = (np.asarray(measured, dtype=complex) / np.asarray(structural, dtype=complex)) ** jw_power(kind)
+    return np.asarray(residues) * factor[None, None, :]
 
 
 def _picked(poles: np.ndarray, modes: Sequence[float]) -> np.ndarray:
@@ -193,14 +214,15 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
             break
         poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
-    scaled = [scale_to_unit_modal_mass(fit.residues[:, :, r], lam, data.responses, data.references)
+    residues = compensate_window_residues(fit.residues, poles, structural, data.kind)
+    scaled = [scale_to_unit_modal_mass(residues[:, :, r], lam, data.responses, data.references)
               for r, lam in enumerate(structural)]
     if all(s is not None for s in scaled):
         shapes, scaling = np.array([s[0] for s in scaled]).T, "unit modal mass"
     else:   # no driving point (or a mode without one): each shape from its strongest reference, peak one
         shapes, scaling = np.empty((len(data.responses), poles.size), complex), "peak one"
         for r in range(poles.size):
-            res = fit.residues[:, :, r]
+            res = residues[:, :, r]
             column = res[:, int(np.argmax(np.linalg.norm(res, axis=0)))]
             shapes[:, r] = column / column[np.argmax(np.abs(column))]
     out = Modes(natural_frequency_hz(structural), damping_ratio(structural), shapes, data.responses,

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import InputError
+
 from ..types import Dof
 
 
@@ -90,7 +92,12 @@ def scale_to_unit_modal_mass(residues: np.ndarray, pole: complex, responses: tup
     if best is None or best[0] == 0:
         return None
     _, q, d = best
-    psi_q = np.sqrt(2j * wd * residues[d, q])
+    mass_term = 2j * wd * residues[d, q]      # psi_q^2 = 1 / m_r: real and positive for a true driving point
+    if mass_term.real <= 0:
+        raise InputError(f"the driving point {references[q].label}/{responses[d].label} has the residue of a negative "
+                         f"mass at {abs(pole) / (2 * np.pi):.2f} Hz: the force and the response measured there point "
+                         "opposite ways (check the sign of the sensor or of the hammer's direction label)")
+    psi_q = np.sqrt(mass_term)
     if psi_q.real < 0:
         psi_q = -psi_q
     return 2j * wd * residues[:, q] / psi_q, q

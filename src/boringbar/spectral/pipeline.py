@@ -16,7 +16,8 @@ from ..types import FRF, Dof, TimeSource
 from .coherence import multiple_coherence
 from .frf import estimate_frf
 from .split import estimate_split
-from .welch import SpectralMatrices, estimate
+from .impact import hit_records
+from .welch import SpectralMatrices, _channel_order, estimate
 from .windows import exponential_decay_time
 
 
@@ -43,6 +44,7 @@ class FrfResult:
             "estimator": self.estimator, "averages": s.n_averages, "effective_averages": s.effective_averages,
             "band_hz": [float(s.frequencies[0]), float(s.frequencies[-1])], "lines": int(s.frequencies.size),
             "kind": self.frf.kind, "min_multiple_coherence": worst,
+            "hit_starts_s": list(s.hit_starts),
         }
 
 
@@ -67,9 +69,19 @@ def excited(spec: SpectralMatrices) -> SpectralMatrices:
     return spec.band(f[idx[0]], f[idx[-1]]) if (idx[0] > 0 or idx[-1] < f.size - 1) else spec
 
 
+STREAM_BLOCK = 8192   # default block of a stream (samples); a hit record is one block of its own length
+
+
+def default_block(records: Sequence[TimeSource], *, hits: bool) -> int:
+    """The default block length: a hit record's own length (the shortest record's), else
+    ``STREAM_BLOCK`` samples or the record if shorter."""
+    shortest = min(r.n_samples for r in records)
+    return shortest if hits else min(STREAM_BLOCK, shortest)
+
+
 def frf_from_time(
     source: TimeSource | Sequence[TimeSource],
-    nfft: int,
+    nfft: int | None = None,
     *,
     references: Sequence[Dof] | None = None,
     window: str = "rectangular",
@@ -80,17 +92,33 @@ def frf_from_time(
     progress=None,
     parts: int = 1,
     map: Callable = map,
+    hit_at: float | None = None,
 ) -> FrfResult:
     """Spectral estimation, FRF estimator and multiple coherence in ``band`` (default: the
     excited band, see :func:`excited`).
+
+    ``nfft`` (samples) defaults to :func:`default_block`.  Hit records (a hammer test, see
+    :mod:`~boringbar.spectral.impact`) are one block each with the windows at each record's
+    hit, or at ``hit_at`` s from the record's start when given.
 
     ``parts`` > 1: a continuous ``source``'s blocks in that many parts computed by ``map``
     (say, a Dask client's), whose sums add to the single pass's
     (:func:`~boringbar.spectral.split.estimate_split`); ``progress`` is the single pass's (a
     split's ``map`` shows its own)."""
     options = dict(references=references, window=window, response_window=response_window, overlap=overlap)
+    records = [source] if hasattr(source, "read") else list(source)
+    if not records:
+        raise InputError("no time data given")
+    ref_idx, _ = _channel_order(records[0], references)
+    order = ref_idx + [i for i in range(len(records[0].dofs)) if i not in ref_idx]
+    hits = hit_records(records, range(len(ref_idx)), window=window, response_window=response_window,
+                       take=lambda block: block[order])
+    if nfft is None:
+        nfft = default_block(records, hits=hits)
+    if hits and parts != 1:
+        raise InputError(f"{len(records)} hit record(s): each is one block, nothing to split into parts")
     if parts == 1:
-        spec = estimate(source, nfft, progress=progress, **options)
+        spec = estimate(source, nfft, progress=progress, hits=hits, hit_at=hit_at, **options)
     elif not hasattr(source, "read"):
         raise InputError(f"{len(source)} separate records: only one continuous record is split into parts")
     else:
@@ -111,6 +139,15 @@ def window_note(spec: SpectralMatrices) -> str:
     name = spec.window.split("/")[-1]
     tau = exponential_decay_time(name, spec.nfft, spec.fs)
     return f"response window {name}" + ("" if tau is None else f", exponential tau {tau:.9g} s")
+
+
+def hits_note(spec: SpectralMatrices) -> str:
+    """ID line 5 of an FRF record: for hit records, where the windows began ("NONE" for streams)."""
+    if not spec.hit_starts:
+        return "NONE"
+    lo, hi = min(spec.hit_starts), max(spec.hit_starts)
+    at = f"{lo:.6g} s" if lo == hi else f"{lo:.6g}-{hi:.6g} s"
+    return f"{len(spec.hit_starts)} hit record(s), windows from the hit at {at}"[:80]
 
 
 def recorded_exponential_tau(functions) -> tuple[bool, float | None]:
@@ -163,8 +200,8 @@ def write_frf_file(result: FrfResult | ImportedFrf, path: str | Path, *, binary:
     s = result.spectra
     response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
-    note = window_note(s)
-    funcs = [replace(f, ids=(*f.ids[:3], note, f.ids[4]))
+    note, hits = window_note(s), hits_note(s)
+    funcs = [replace(f, ids=(*f.ids[:3], note, hits))
              for f in frf_functions(result.frf, response_quantity=response_q, reference_quantity=reference_q,
                                     description=f"boringbar {result.estimator}")]
     funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)

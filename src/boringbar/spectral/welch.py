@@ -16,6 +16,7 @@ are those of the windowed signals.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
@@ -25,6 +26,7 @@ import scipy.fft
 from ..errors import InputError
 from ..types import Dof, TimeSource
 from ._kernels import accumulate_pairs
+from .impact import check_force_window, find_hit, force_window, hit_records, hit_windows, is_force_window
 from .windows import Window, get_window
 
 # one worker accumulates the spectra of a batch while the caller transforms the next
@@ -49,6 +51,9 @@ class SpectralMatrices:
         Number of blocks averaged.
     effective_averages : float
         Welch's equivalent number of independent averages (overlap reduces it).
+    hit_starts : tuple of float
+        Hit records (impact testing, :mod:`~boringbar.spectral.impact`): the time (s from each
+        record's start) at which its windows begin, one per record; empty for streams.
     """
 
     frequencies: np.ndarray
@@ -65,6 +70,7 @@ class SpectralMatrices:
     response_quantities: tuple[str, ...]
     window: str = "rectangular"
     overlap: float = 0.0
+    hit_starts: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         f, q, p = self.frequencies.size, len(self.references), len(self.responses)
@@ -222,11 +228,13 @@ class SpectralEstimator:
             self._pending_sum.result()
             self._pending_sum = None
 
-    def _transform(self, frames: np.ndarray, where: str = "data") -> None:
-        """frames (b, channels, nfft) -> window, rfft, accumulate."""
+    def _transform(self, frames: np.ndarray, where: str = "data", weights: np.ndarray | None = None) -> None:
+        """frames (b, channels, nfft) -> window (``weights``, default the estimator's), rfft, accumulate."""
         for start in range(0, frames.shape[0], self.batch_blocks):
             batch = frames[start : start + self.batch_blocks]
-            if not self._rectangular:
+            if weights is not None:
+                batch = batch * weights
+            elif not self._rectangular:
                 batch = batch * self._weights
             z = scipy.fft.rfft(batch, axis=-1, workers=self.workers)
             if not np.all(np.isfinite(z[:, :, 0])):  # a NaN or inf sample spoils its whole spectrum
@@ -282,6 +290,21 @@ class SpectralEstimator:
         frames, _ = self._segments(record)
         self._transform(frames, "record")
         self._runs.append(frames.shape[0])
+
+    def add_hit(self, block: np.ndarray, reference_weights: np.ndarray, response_weights: np.ndarray) -> None:
+        """One hit record as one block (channels, nfft), references windowed by
+        ``reference_weights`` (nfft,) and responses by ``response_weights``: windows placed at
+        the record's hit (:func:`~boringbar.spectral.impact.hit_windows`).  The densities keep
+        the scale of the estimator's nominal reference window."""
+        block = self._check(block, "hit record")
+        if block.shape[1] != self.nfft:
+            raise InputError(f"hit record block has {block.shape[1]} samples, the block length is {self.nfft}")
+        q = self.n_references
+        weights = np.concatenate([np.tile(reference_weights, (q, 1)),
+                                  np.tile(response_weights, (self.n_responses, 1))])
+        self.end_stream()
+        self._transform(block[None], "hit record", weights)
+        self._runs.append(1)
 
     def sums(self) -> SpectralSums:
         """What has been added so far, unscaled, to be added into another estimator."""
@@ -424,24 +447,42 @@ def estimate(
     chunk_blocks: int = 8,
     workers: int = 1,
     progress: Callable[[int, int], None] | None = None,
+    hits: bool | None = None,
+    hit_at: float | None = None,
 ) -> SpectralMatrices:
     """Spectral matrices of a continuous source, or of separate records (an iterable).
 
     The source is read ``chunk_blocks`` blocks at a time, so memory stays small however
     long it is.  References are the named DOFs, or the force channels.
+
+    Hit records (a hammer test, :mod:`~boringbar.spectral.impact`) are one block each, the
+    record's first ``nfft`` samples, with the windows starting at the record's hit.
+    ``hits``: True treats the records as hit records, False as streams, None (default)
+    decides (impact windows, or a force pulse in every record).  ``hit_at``: the time in s
+    from each record's start at which the windows begin (default: each record's detected
+    hit).
     """
     records = [source] if hasattr(source, "read") else list(source)
     first = records[0] if records else None
     if first is None:
         raise InputError("no time data given")
     plan = _Plan(first, nfft, references, window, response_window, overlap, workers)
+    for rec in records:
+        if list(rec.dofs) != list(first.dofs) or abs(rec.dt - first.dt) > 1e-9 * first.dt:
+            raise InputError("all records must have the same channels and sampling interval")
+    if hits is None:
+        hits = hit_records(records, range(len(plan.ref_idx)), window=window, response_window=response_window,
+                           take=plan.take)
+    if hits:
+        return _estimate_hits(plan, records, nfft, window=window, response_window=response_window, overlap=overlap,
+                              hit_at=hit_at, progress=progress)
+    if hit_at is not None:
+        raise InputError("hit_at places the windows of hit records; these records are no hammer test")
     est = plan.estimator()
     continuous = len(records) == 1
     total = sum(r.n_samples for r in records)
     done = 0
     for rec in records:
-        if list(rec.dofs) != list(first.dofs) or abs(rec.dt - first.dt) > 1e-9 * first.dt:
-            raise InputError("all records must have the same channels and sampling interval")
         if continuous:
             plan.feed(est, rec, 0, rec.n_samples, chunk_blocks, progress, done, total)
         else:
@@ -450,3 +491,47 @@ def estimate(
             if progress:
                 progress(done, total)
     return plan.result(est)
+
+
+def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, window: str,
+                   response_window: str | None, overlap: float, hit_at: float | None,
+                   progress: Callable[[int, int], None] | None) -> SpectralMatrices:
+    """Hit records: one block each, windows from each record's hit (:mod:`~boringbar.spectral.impact`)."""
+    where = getattr(records[0], "path", "") or "time data"
+    if overlap:
+        raise InputError(f"overlap {overlap:g}: hit records are one block each, nothing overlaps")
+    fs = float(plan.settings["fs"])
+    longest = max(rec.n_samples for rec in records)
+    for k, rec in enumerate(records):
+        if rec.n_samples < nfft:
+            raise InputError(f"{where}: hit record {k + 1} has {rec.n_samples} samples, fewer than the block "
+                             f"length {nfft}")
+    if nfft < longest:
+        warnings.warn(f"{where}: hit records of {longest} samples cut to blocks of {nfft}: the response after "
+                      f"{nfft / fs:.4g} s is dropped, which leaks; the default block is the whole record",
+                      stacklevel=3)
+    start = None
+    if hit_at is not None:
+        if not (np.isfinite(hit_at) and 0 <= hit_at < nfft / fs):
+            raise InputError(f"hit at {hit_at!r} s lies outside the block of {nfft / fs:.4g} s")
+        start = int(round(hit_at * fs))
+    resolved = response_window or ("rectangular" if is_force_window(window) else window)
+    est = SpectralEstimator(fs, nfft, len(plan.ref_idx), len(plan.resp_idx), window=window,
+                            response_window=resolved, workers=int(plan.settings["workers"]))
+    q = len(plan.ref_idx)
+    starts = []
+    for k, rec in enumerate(records):
+        block = plan.take(np.asarray(rec.read(0, nfft), dtype=float))
+        label = f"{where}: hit record {k + 1}" if len(records) > 1 else where
+        force = block[:q]
+        if not np.all(np.isfinite(force)):
+            raise InputError(f"{label}: a reference channel has a non-finite sample")
+        hit = find_hit(force, start=start)
+        reference_weights, response_weights = hit_windows(nfft, fs, hit.start, window, response_window)
+        if is_force_window(window):
+            check_force_window(force, force_window(nfft, hit.start, window), fs, hit, window=window, where=label)
+        est.add_hit(block, reference_weights, response_weights)
+        starts.append(hit.start / fs)
+        if progress:
+            progress(k + 1, len(records))
+    return replace(plan.result(est), hit_starts=tuple(starts))

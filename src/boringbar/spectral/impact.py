@@ -1,0 +1,204 @@
+"""Impact (hammer) testing: hit records, the hit in each, and the windows that start at it.
+
+A hammer test records one hit per record: a short force pulse, some samples into the
+record (the pre-trigger), and the structure's free decay after it.  Each record is one block
+(the whole record; a block cut shorter drops the decay's tail and leaks), transformed once.
+
+Windows begin at the hit, not at the record's start.  With the hit at sample s (time t0),
+the force window is 1 from s over ``force:W``'s width (W of the block) and 0 elsewhere,
+the pre-trigger's noise included; the exponential window ``exponential:END`` is
+
+    w(t) = 1 for t < t0,    w(t) = exp(-(t - t0) / tau) for t >= t0,    tau = -(N - 1) / (fs ln END),
+
+the same tau in every record whatever its pre-trigger, so that every pole of every record
+moves by the same 1 / tau.  Started at the record's start instead, it would also scale the
+response at the hit by exp(-t0 / tau) (0.86 for a hit 50 ms into a 1 s record through
+``exponential:0.05``): residues, and the modal mass from them, wrong by that factor while
+the decay is compensated.
+
+The exponential is applied to the force as well (analysers' force-exponential window):
+for the response y = h * f, multiplying both signals by exp(-(t - t0)/tau) gives exactly
+
+    y w = (h exp(-t/tau)) * (f w),
+
+the convolution of the windowed force with the impulse response of the structure whose
+every pole lambda is moved to lambda - 1/tau, residues unchanged.  So the FRF of the
+windowed signals is that structure's FRF for any t0 and any pulse length, and
+identification recovers the structure by moving the poles back (and, for mobility and
+accelerance, scaling each residue by ((lambda - 1/tau) / lambda)^n, n = 1, 2, since the
+window multiplies the response's derivative, not the derivative of the windowed
+displacement: :func:`boringbar.modal.identify.compensate_exponential_window`).
+
+The hit is found in the references: the sample of the largest |f - median(f)| over the
+reference channels, and the start of its pulse, the last sample before the peak where the
+force is below 1 % of the peak.  A force window that does not hold the pulse, or that
+leaves out force above 5 % of the peak and ten times the noise (a double hit, a hit the
+window misses), is refused: the FRF would be that of another force.
+
+A measurement is a hammer test when its windows are impact windows (``force:W`` on the
+references, or an exponential window), or when, in every record, nine tenths of the
+reference's energy lies within 2 % of the record (a pulse; burst random spreads its energy
+over the burst).  Hann and flat top weight a hit by where it lies in the record and are
+refused for hit records.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from .windows import exponential_decay_time, get_window
+
+PULSE_LEVEL = 0.01         # the pulse starts where the force falls below this share of the peak
+MISSED_SHARE = 0.05        # force outside the force window above this share of the peak is refused ...
+MISSED_NOISE = 10.0        # ... when it is also this many noise deviations (MAD) above zero
+IMPULSIVE_ENERGY = 0.9     # a record is a hit when this share of its force energy lies ...
+IMPULSIVE_SPAN = 0.02      # ... within this share of the record
+DETECT_MAX_SAMPLES = 2**18  # a single record longer than this is a stream, never looked at as a hit
+
+
+def _base(name: str | None) -> str:
+    return str(name or "").strip().lower().partition(":")[0]
+
+
+def is_impact_window(name: str | None) -> bool:
+    """Whether ``name`` is a force or an exponential window."""
+    return _base(name) in ("force", "exponential")
+
+
+def is_force_window(name: str | None) -> bool:
+    """Whether ``name`` is a force window (``force:WIDTH``)."""
+    return _base(name) == "force"
+
+
+def impulsive(force: np.ndarray) -> bool:
+    """Whether ``IMPULSIVE_ENERGY`` of the energy of ``force`` (channels, n), about each
+    channel's median, lies within ``IMPULSIVE_SPAN`` of the record.
+
+    Examples
+    --------
+    >>> n = np.arange(4096)
+    >>> bool(impulsive(np.exp(-0.5 * ((n - 40) / 2.0) ** 2)[None]))
+    True
+    >>> bool(impulsive(np.sin(0.3 * n)[None]))
+    False
+    """
+    x = np.asarray(force, dtype=float)
+    x = x - np.median(x, axis=-1, keepdims=True)
+    energy = np.sum(x * x, axis=0)
+    total = float(energy.sum())
+    if not total > 0 or not np.isfinite(total):
+        return False
+    cum = np.concatenate([[0.0], np.cumsum(energy)])
+    starts = np.flatnonzero(cum[:-1] + IMPULSIVE_ENERGY * total <= cum[-1])   # spans that can hold the share
+    ends = np.searchsorted(cum, cum[starts] + IMPULSIVE_ENERGY * total)      # the first end that does
+    return int(np.min(ends - starts)) <= IMPULSIVE_SPAN * energy.size
+
+
+@dataclass(frozen=True)
+class Hit:
+    """Where a record's hit is: samples from the record's start.
+
+    Attributes
+    ----------
+    start : int
+        First sample of the windows (the pulse's start, or the sample given).
+    peak : int
+        Sample of the largest force.
+    """
+
+    start: int
+    peak: int
+
+
+def find_hit(force: np.ndarray, *, start: int | None = None) -> Hit:
+    """The hit in ``force`` (reference channels, n): its peak and the start of its pulse
+    (the last sample before the peak below ``PULSE_LEVEL`` of it), or ``start`` if given."""
+    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
+    peak = int(np.argmax(x))
+    if start is None:
+        below = np.flatnonzero(x[: peak + 1] < PULSE_LEVEL * x[peak])
+        start = int(below[-1]) if below.size else 0
+    return Hit(int(start), peak)
+
+
+def hit_windows(nfft: int, fs: float, start: int, window: str, response_window: str | None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """The reference and response windows (nfft,) of a hit record whose hit starts at sample ``start``.
+
+    ``window`` is the references' (rectangular, force:W or exponential:END),
+    ``response_window`` the responses' (rectangular or exponential:END; None: rectangular
+    when ``window`` is a force window, else ``window``).  An exponential window, on either,
+    multiplies both (see the module docstring).
+    """
+    if not 0 <= start < nfft:
+        raise InputError(f"the hit at sample {start} lies outside the block of {nfft} samples")
+    ref_base = _base(window)
+    if response_window is None:
+        response_window = "rectangular" if ref_base == "force" else window
+    resp_base = _base(response_window)
+    for name, base, allowed in ((window, ref_base, ("rectangular", "boxcar", "none", "rect", "force", "exponential")),
+                                (response_window, resp_base, ("rectangular", "boxcar", "none", "rect", "exponential"))):
+        if base not in allowed:
+            raise InputError(f"window {name!r} on hit records: it would weight the hit by where it lies in the "
+                             "record; use rectangular, force:WIDTH (references) or exponential:END")
+    taus = {tau for tau in (exponential_decay_time(n, nfft, fs) for n in (window, response_window)) if tau}
+    if len(taus) > 1:
+        raise InputError(f"windows {window!r} and {response_window!r} are two exponentials: give the "
+                         "exponential once (it is applied to the force and the responses alike)")
+    decay = np.ones(nfft)
+    if taus:
+        tau = taus.pop()
+        decay[start:] = np.exp(-np.arange(nfft - start) / (fs * tau))
+    reference = decay * force_window(nfft, start, window) if ref_base == "force" else decay.copy()
+    return reference, decay
+
+
+def force_window(nfft: int, start: int, window: str) -> np.ndarray:
+    """The force window ``force:W`` (nfft,) started at sample ``start``: 0 before, 1 over the
+    width, the taper, then 0."""
+    nominal = get_window(window, nfft).values
+    shifted = np.zeros(nfft)
+    shifted[start:] = nominal[: nfft - start]
+    return shifted
+
+
+def check_force_window(force: np.ndarray, weights: np.ndarray, fs: float, hit: Hit, *, window: str,
+                       where: str) -> None:
+    """Refuse a force window that misses the hit's pulse or leaves out other force.
+
+    ``force`` (channels, n) the record's references, ``weights`` (n,) the force window
+    (:func:`force_window`, without the exponential).
+    """
+    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
+    peak = x[hit.peak]
+    noise = 1.4826 * float(np.median(x))
+    if weights[hit.peak] < 1.0:
+        raise InputError(f"{where}: the force window {window} ({hit.start / fs:.4g} s on) misses the hit at "
+                         f"{hit.peak / fs:.4g} s: let the windows start at the hit (no --hit-at) or widen it")
+    after = np.flatnonzero(x[hit.peak:] < PULSE_LEVEL * peak)
+    pulse_end = hit.peak + int(after[0]) if after.size else x.size
+    if weights[pulse_end - 1] < 1.0:
+        raise InputError(f"{where}: the force window {window} ends inside the hit's pulse ({hit.start / fs:.4g}-"
+                         f"{pulse_end / fs:.4g} s): widen it")
+    outside = x * (weights == 0)
+    k = int(np.argmax(outside))
+    if outside[k] > max(MISSED_SHARE * peak, MISSED_NOISE * noise):
+        raise InputError(f"{where}: the force window {window} leaves out force of {outside[k] / peak:.0%} of the "
+                         f"hit's peak at {k / fs:.4g} s (a double hit?): discard the record or widen the window")
+
+
+def hit_records(records: Sequence, references: Sequence[int], *, window: str, response_window: str | None,
+                take=lambda block: block) -> bool:
+    """Whether ``records`` (sources with ``read`` and ``n_samples``) are a hammer test: impact
+    windows, or a pulse in the references of every record (see the module docstring).
+    ``take`` puts a record's channels in order, ``references`` are the rows it gives the references."""
+    if is_impact_window(window) or is_impact_window(response_window):
+        return True
+    if len(records) == 1 and records[0].n_samples > DETECT_MAX_SAMPLES:
+        return False
+    rows = list(references)
+    return all(impulsive(take(np.asarray(rec.read(0, rec.n_samples), dtype=float))[rows]) for rec in records)

@@ -1,0 +1,33 @@
+"""Every script in examples/ runs, as a new user runs it, on data inside the repository."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
+
+# script -> (arguments, files it must write in its working directory, text its output must hold)
+RUNS = {
+    "hammer_impact.py": ((), ("hammer.png",), "wrote"),
+    "hammer_test.py": (("hits_x.uff", "hits_y.uff"), ("hits_x.uff", "hits_y.uff"), "true minimum stable depth"),
+    "synthetic_measurement.py": (("time.uff",), ("time.uff",), ""),
+    "table_3_15_ode45.py": (("1",), (), "report 3.14"),     # one average: the method, not the statistics
+}
+
+
+def test_every_example_script_is_run_here():
+    assert sorted(p.name for p in EXAMPLES.glob("*.py")) == sorted(RUNS)
+
+
+@pytest.mark.parametrize("script", sorted(RUNS))
+def test_example_runs(script, tmp_path):
+    args, outputs, said = RUNS[script]
+    done = subprocess.run([sys.executable, str(EXAMPLES / script), *args], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr
+    for name in outputs:
+        assert (tmp_path / name).stat().st_size > 0
+    assert said in done.stdout

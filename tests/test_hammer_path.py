@@ -1,0 +1,123 @@
+"""The hammer path, as a user runs it: hit records with a pre-trigger -> frf -> identify -> stability.
+
+The hits are generated with numpy alone (examples/hammer_test.py: the exact receptance of a
+two-mode tool point, a half-sine pulse, noise), one file per hammer direction, joined with
+`cat`.  The truth is the closed-form minimum stable depth of the true tool point,
+sin(kappa) min_w -1 / (2 Re Phi(w)), on a 0.001 Hz grid.  The chain's depth must lie within
+3 % of it wherever the hit lies in the record and through either window pair.  Before the
+windows started at the hit, the force + exponential pair with the hit 50 ms in gave a depth
+17 % too deep.
+"""
+
+import importlib.util
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from boringbar.types import Dof
+from cli_run import refused, run
+
+EXAMPLE = Path(__file__).parents[1] / "examples" / "hammer_test.py"
+_spec = importlib.util.spec_from_file_location("hammer_test", EXAMPLE)
+hammer = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(hammer)
+
+CUT = ("--kt", "2e9", "--kr", "0.8e9", "--rpm", "300", "1600")
+IMPACT = ("--window", "force:0.1", "--response-window", "exponential:0.05")
+
+
+@pytest.fixture(scope="module")
+def truth_mm():
+    return hammer.true_min_depth_mm()
+
+
+def chain(capsys, folder: Path, hit_at: float, windows: tuple, *, flip_y_sensor: bool = False) -> dict:
+    """Both hammer directions through frf, joined, identify --json and stability --json."""
+    frf_files = []
+    for k, force_dof in enumerate((Dof(6, -1), Dof(6, -2))):
+        records = hammer.hits(force_dof, hit_at=hit_at, seed=k + 1)
+        if flip_y_sensor:     # the y accelerometer mounted the other way round, and labelled so
+            records = [type(r)(r.data * np.array([[1.0], [1.0], [-1.0]]), r.dt,
+                               (r.dofs[0], r.dofs[1], Dof(6, 2)), r.quantities) for r in records]
+        hammer.write_hits(folder / f"hits_{k}.uff", records)
+        code, out, _ = run(capsys, "frf", folder / f"hits_{k}.uff", "-o", folder / f"frf_{k}.uff", *windows)
+        assert code == 0 and "hammer test: 5 hit record(s)" in out
+        frf_files.append(folder / f"frf_{k}.uff")
+    joined = folder / "frf.uff"
+    joined.write_bytes(b"".join(p.read_bytes() for p in frf_files))
+    code, out, _ = run(capsys, "identify", joined, "--band", "450", "650", "--json")
+    assert code == 0
+    (folder / "modes.json").write_text(out)
+    code, out, _ = run(capsys, "stability", folder / "modes.json", "--tool-point", "6", *CUT, "--json")
+    assert code == 0
+    return json.loads(out)
+
+
+@pytest.mark.parametrize("windows", [(), IMPACT], ids=["rectangular", "force+exponential"])
+@pytest.mark.parametrize("hit_at", [0.0005, 0.005, 0.05])
+def test_stable_depth_within_3_percent_wherever_the_hit_lies(capsys, tmp_path, truth_mm, hit_at, windows):
+    depth = chain(capsys, tmp_path, hit_at, windows)["min_depth_mm"]
+    assert depth == pytest.approx(truth_mm, rel=0.03)
+
+
+def test_a_sensor_mounted_the_other_way_and_labelled_so_gives_the_same_depth(capsys, tmp_path, truth_mm):
+    depth = chain(capsys, tmp_path, 0.05, IMPACT, flip_y_sensor=True)["min_depth_mm"]
+    assert depth == pytest.approx(truth_mm, rel=0.03)
+
+
+def test_a_reversed_sensor_left_unlabelled_is_refused_at_its_driving_point(capsys, tmp_path):
+    """The y accelerometer's signal reversed, its label not: the driving point 6-Y/6-Y then has a
+    negative modal mass, which identify refuses rather than scaling shapes with it."""
+    files = []
+    for k, force_dof in enumerate((Dof(6, -1), Dof(6, -2))):
+        records = [type(r)(r.data * np.array([[1.0], [1.0], [-1.0]]), r.dt, r.dofs, r.quantities)
+                   for r in hammer.hits(force_dof, seed=k + 1)]
+        hammer.write_hits(tmp_path / f"hits_{k}.uff", records)
+        assert run(capsys, "frf", tmp_path / f"hits_{k}.uff", "-o", tmp_path / f"frf_{k}.uff", *IMPACT)[0] == 0
+        files.append(tmp_path / f"frf_{k}.uff")
+    (tmp_path / "frf.uff").write_bytes(b"".join(p.read_bytes() for p in files))
+    code, _, err = run(capsys, "identify", tmp_path / "frf.uff", "--band", "450", "650")
+    line = err.strip().splitlines()[-1]       # after the note that the two files' bands differ
+    assert code == 2 and "driving point 6-Y/6-Y" in line and "negative mass" in line
+
+
+def test_a_force_window_that_misses_the_hit_is_refused(capsys, tmp_path):
+    hammer.write_hits(tmp_path / "hits.uff", hammer.hits(Dof(6, -1)))
+    line = refused(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "frf.uff", "--window", "force:0.02",
+                   "--hit-at", "0")
+    assert "hits.uff" in line and "misses the hit" in line
+    assert not (tmp_path / "frf.uff").exists()
+
+
+def test_a_double_hit_outside_the_force_window_is_refused(capsys, tmp_path):
+    records = hammer.hits(Dof(6, -1))
+    second = records[2].data.copy()
+    second[0] += np.roll(second[0], int(0.4 * hammer.FS)) * 0.5    # a rebound 0.4 s later, half as hard
+    records[2] = type(records[2])(second, records[2].dt, records[2].dofs, records[2].quantities)
+    hammer.write_hits(tmp_path / "hits.uff", records)
+    line = refused(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "frf.uff", *IMPACT)
+    assert "hit record 3" in line and "leaves out force of 50%" in line and "double hit" in line
+
+
+def test_a_hit_record_is_one_block_and_a_shorter_block_is_warned(capsys, tmp_path):
+    hammer.write_hits(tmp_path / "hits.uff", hammer.hits(Dof(6, -1)))
+    code, out, _ = run(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "a.uff", "--json")
+    summary = json.loads(out)
+    assert code == 0 and summary["nfft"] == hammer.SAMPLES and summary["averages"] == 5
+    assert summary["hit_starts_s"] == pytest.approx([0.05] * 5, abs=2e-4)
+    code, out, err = run(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "b.uff", "--nfft", "8192", "--json")
+    assert code == 0 and json.loads(out)["averages"] == 5          # still one block a hit, not cut into more
+    assert "cut to blocks of 8192" in err
+    line = refused(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "c.uff", "--window", "hann")
+    assert "hit records" in line
+
+
+def test_the_frf_file_records_where_the_windows_began(capsys, tmp_path):
+    from boringbar.io.uff import read_uff
+
+    hammer.write_hits(tmp_path / "hits.uff", hammer.hits(Dof(6, -1)))
+    assert run(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "frf.uff", *IMPACT)[0] == 0
+    ids = {f.ids[4] for f in read_uff(tmp_path / "frf.uff") if f.func_type == 4}
+    assert len(ids) == 1 and ids.pop().startswith("5 hit record(s), windows from the hit at 0.0499")
