@@ -30,7 +30,7 @@ def hits(folder: Path) -> list[TimeData]:
     out = []
     for k in range(1, 6):
         t, force, acc = np.load(folder / f"measurements_{k}.npy")
-        out.append(TimeData(np.vstack([force, acc]), 1.0 / FS, (Dof(1, 3), Dof(1, 3)), ("force", "acceleration")))
+        out.append(TimeData(np.vstack([force, acc]), 1.0 / FS, (Dof(1, 3), Dof(2, 3)), ("force", "acceleration")))
     return out
 
 

@@ -125,7 +125,8 @@ def test_real_hammer_hits_two_decays_agree_after_compensation():
     records = []
     for k in range(1, 6):
         _, force, acc = np.load(HITS / f"measurements_{k}.npy")
-        records.append(TimeData(np.vstack([force, acc]), 1 / 25600, (Dof(1, 3), Dof(1, 3)), ("force", "acceleration")))
+        # not a driving point: the residues' signs alternate from mode to mode (tests/data/README.md)
+        records.append(TimeData(np.vstack([force, acc]), 1 / 25600, (Dof(1, 3), Dof(2, 3)), ("force", "acceleration")))
     raw, comp = {}, {}
     for window in ("exponential:0.1", "exponential:0.01"):
         tau = exponential_decay_time(window, 25600, 25600.0)

@@ -121,3 +121,30 @@ def test_the_frf_file_records_where_the_windows_began(capsys, tmp_path):
     assert run(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "frf.uff", *IMPACT)[0] == 0
     ids = {f.ids[4] for f in read_uff(tmp_path / "frf.uff") if f.func_type == 4}
     assert len(ids) == 1 and ids.pop().startswith("5 hit record(s), windows from the hit at 0.0499")
+
+
+def test_a_record_without_a_hit_or_with_a_cut_pulse_is_refused(capsys, tmp_path):
+    records = hammer.hits(Dof(6, -1))
+    quiet = records[1].data.copy()
+    quiet[0] = 0.02 * np.random.default_rng(3).standard_normal(quiet.shape[1])     # the hammer missed
+    early = records[3].data.copy()
+    early = early[:, int(0.0501 * hammer.FS):]                                       # trigger too late
+    for k, data, said in ((1, quiet, "no hit"), (3, early, "began before the record")):
+        bad = list(records)
+        bad[k] = type(records[k])(data, records[k].dt, records[k].dofs, records[k].quantities)
+        if data.shape[1] != hammer.SAMPLES:
+            bad = [type(r)(r.data[:, : data.shape[1]], r.dt, r.dofs, r.quantities) for r in bad]
+            bad[k] = type(records[k])(data, records[k].dt, records[k].dofs, records[k].quantities)
+        hammer.write_hits(tmp_path / f"hits{k}.uff", bad)
+        line = refused(capsys, "frf", tmp_path / f"hits{k}.uff", "-o", tmp_path / "frf.uff")
+        assert f"hit record {k + 1}" in line and said in line
+
+
+def test_a_response_that_has_not_died_out_is_warned(capsys, tmp_path):
+    """The hit 0.97 s into a 1 s record: the record keeps 30 ms of a 33 ms decay time."""
+    hammer.write_hits(tmp_path / "hits.uff", hammer.hits(Dof(6, -1), hit_at=0.97))
+    code, _, err = run(capsys, "frf", tmp_path / "hits.uff", "-o", tmp_path / "frf.uff")
+    assert code == 0 and "has not died out by the block's end" in err
+    hammer.write_hits(tmp_path / "early.uff", hammer.hits(Dof(6, -1)))
+    code, _, err = run(capsys, "frf", tmp_path / "early.uff", "-o", tmp_path / "frf2.uff")
+    assert code == 0 and "died out" not in err      # 50 ms in: 0.95 s of decay

@@ -23,7 +23,8 @@ def hits():
 
 
 def records(hits):
-    return [TimeData(h[1:], 1 / FS, (Dof(1, 3), Dof(1, 3)), ("force", "acceleration")) for h in hits]
+    # the accelerometer is not at the hit: its residues alternate in sign from mode to mode
+    return [TimeData(h[1:], 1 / FS, (Dof(1, 3), Dof(2, 3)), ("force", "acceleration")) for h in hits]
 
 
 def test_h1_and_coherence_equal_pyfrf(hits):

@@ -36,7 +36,7 @@ leaves out force above 5 % of the peak and ten times the noise (a double hit, a 
 window misses), is refused: the FRF would be that of another force.
 
 A measurement is a hammer test when its windows are impact windows (``force:W`` on the
-references, or an exponential window), or when, in every record, nine tenths of the
+references, or an exponential window), or when, in any record, nine tenths of the
 reference's energy lies within 2 % of the record (a pulse; burst random spreads its energy
 over the burst).  Hann and flat top weight a hit by where it lies in the record and are
 refused for hit records.
@@ -58,6 +58,9 @@ MISSED_NOISE = 10.0        # ... when it is also this many noise deviations (MAD
 IMPULSIVE_ENERGY = 0.9     # a record is a hit when this share of its force energy lies ...
 IMPULSIVE_SPAN = 0.02      # ... within this share of the record
 DETECT_MAX_SAMPLES = 2**18  # a single record longer than this is a stream, never looked at as a hit
+HIT_OVER_NOISE = 30.0      # a hit's peak stands this many noise deviations (MAD) above the force's median
+DECAY_SPAN = 0.02          # the response's last share of the block ...
+DECAY_LEFT = 0.02          # ... above this share of its peak: it has not died out (warned: leakage)
 
 
 def _base(name: str | None) -> str:
@@ -166,6 +169,34 @@ def force_window(nfft: int, start: int, window: str) -> np.ndarray:
     return shifted
 
 
+def check_pulse(force: np.ndarray, hit: Hit, fs: float, *, where: str) -> None:
+    """Refuse a record with no hit in it (a largest force under ``HIT_OVER_NOISE`` noise
+    deviations), or whose pulse the record cuts (begun before its first sample, or not ended
+    by its last): the response then holds the answer to force that was not recorded."""
+    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
+    peak = x[hit.peak]
+    noise = 1.4826 * float(np.median(x))
+    if not peak > HIT_OVER_NOISE * noise:
+        raise InputError(f"{where}: no hit: the largest force ({peak:.3g}) is {peak / noise if noise else 0:.3g} "
+                         f"times the noise, under {HIT_OVER_NOISE:g}")
+    if not np.any(x[: hit.peak + 1] < PULSE_LEVEL * peak):
+        raise InputError(f"{where}: the hit began before the record (its pulse is cut at the first sample): "
+                         "record it with a pre-trigger")
+    if not np.any(x[hit.peak:] < PULSE_LEVEL * peak):
+        raise InputError(f"{where}: the hit's pulse is not over by the record's end ({x.size / fs:.4g} s)")
+
+
+def decay_left(responses: np.ndarray, weights: np.ndarray) -> tuple[int, float]:
+    """(row, share): the response (rows of ``responses`` times ``weights``) with the largest
+    |value| over the block's last ``DECAY_SPAN``, as a share of its own peak."""
+    y = np.abs(np.asarray(responses, dtype=float) * weights)
+    tail = y[:, -max(1, int(DECAY_SPAN * y.shape[1])):].max(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(y.max(axis=1) > 0, tail / y.max(axis=1), 0.0)
+    row = int(np.argmax(share))
+    return row, float(share[row])
+
+
 def check_force_window(force: np.ndarray, weights: np.ndarray, fs: float, hit: Hit, *, window: str,
                        where: str) -> None:
     """Refuse a force window that misses the hit's pulse or leaves out other force.
@@ -194,11 +225,12 @@ def check_force_window(force: np.ndarray, weights: np.ndarray, fs: float, hit: H
 def hit_records(records: Sequence, references: Sequence[int], *, window: str, response_window: str | None,
                 take=lambda block: block) -> bool:
     """Whether ``records`` (sources with ``read`` and ``n_samples``) are a hammer test: impact
-    windows, or a pulse in the references of every record (see the module docstring).
+    windows, or a pulse in the references of any record (a record among them without one is then
+    refused by :func:`check_pulse`, not averaged as a stream; see the module docstring).
     ``take`` puts a record's channels in order, ``references`` are the rows it gives the references."""
     if is_impact_window(window) or is_impact_window(response_window):
         return True
     if len(records) == 1 and records[0].n_samples > DETECT_MAX_SAMPLES:
         return False
     rows = list(references)
-    return all(impulsive(take(np.asarray(rec.read(0, rec.n_samples), dtype=float))[rows]) for rec in records)
+    return any(impulsive(take(np.asarray(rec.read(0, rec.n_samples), dtype=float))[rows]) for rec in records)

@@ -26,7 +26,7 @@ import scipy.fft
 from ..errors import InputError
 from ..types import Dof, TimeSource
 from ._kernels import accumulate_pairs
-from .impact import check_force_window, find_hit, force_window, hit_records, hit_windows, is_force_window
+from .impact import DECAY_LEFT, DECAY_SPAN, check_force_window, check_pulse, decay_left, find_hit, force_window, hit_records, hit_windows, is_force_window
 from .windows import Window, get_window
 
 # one worker accumulates the spectra of a batch while the caller transforms the next
@@ -520,6 +520,7 @@ def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, win
                             response_window=resolved, workers=int(plan.settings["workers"]))
     q = len(plan.ref_idx)
     starts = []
+    worst = (0, 0, 0.0)          # (record, response, share of its peak left at the block's end)
     for k, rec in enumerate(records):
         block = plan.take(np.asarray(rec.read(0, nfft), dtype=float))
         label = f"{where}: hit record {k + 1}" if len(records) > 1 else where
@@ -527,11 +528,21 @@ def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, win
         if not np.all(np.isfinite(force)):
             raise InputError(f"{label}: a reference channel has a non-finite sample")
         hit = find_hit(force, start=start)
+        check_pulse(force, hit, fs, where=label)
         reference_weights, response_weights = hit_windows(nfft, fs, hit.start, window, response_window)
         if is_force_window(window):
             check_force_window(force, force_window(nfft, hit.start, window), fs, hit, window=window, where=label)
+        row, share = decay_left(block[q:], response_weights)
+        if share > worst[2]:
+            worst = (k, row, share)
         est.add_hit(block, reference_weights, response_weights)
         starts.append(hit.start / fs)
         if progress:
             progress(k + 1, len(records))
-    return replace(plan.result(est), hit_starts=tuple(starts))
+    spec = replace(plan.result(est), hit_starts=tuple(starts))
+    if worst[2] > DECAY_LEFT:
+        record = f"hit record {worst[0] + 1}" if len(records) > 1 else "the record"
+        warnings.warn(f"{where}: the response {spec.responses[worst[1]].label} of {record} has not died out by the "
+                      f"block's end ({worst[2]:.0%} of its peak in the last {DECAY_SPAN:.0%}): the FRF leaks; use "
+                      "a longer record or an exponential response window", stacklevel=3)
+    return spec
