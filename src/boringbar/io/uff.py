@@ -32,7 +32,8 @@ import numpy as np
 from ..errors import InputError
 from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData, frf_kind
 from .atomic import write_atomic
-from .uff_blocks import BadToken, end_after, find_end, parse_ascii, read_ascii_block
+from .uff_blocks import (IDENT, BadToken, end_after, find_end, is_dataset_number, parse_ascii, read_ascii_block,
+                         starts_dataset)
 
 FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: "cross spectrum", 4: "frf",
                   5: "transmissibility", 6: "coherence", 9: "psd", 21: "partial coherence",
@@ -360,6 +361,12 @@ def _binary_record(fh: BinaryIO, ident: bytes, path: Path, where: str, size: int
         if offset + need > size:
             raise InputError(f"{where}: the file ends inside the binary data ({size - offset} of the {need} bytes "
                              f"of {kind}): it is truncated")
+        following = starts_dataset(fh, offset + need)
+        if following is not None:
+            marker, number = following
+            raise InputError(f"{where}: no end marker after the {need} bytes of {kind}: the '    -1' at line "
+                             f"{_line_number(path, marker)} starts dataset {number.decode('latin-1')} (two '    -1' "
+                             "lines separate datasets)")
         found = find_end(fh, offset, min(size, offset + max(need, n_bytes, 8 * count) + 65536))
         if found is None:
             raise InputError(f"{where}: no end marker after the {need} bytes of {kind} (header says {n_bytes} bytes)")
@@ -418,12 +425,18 @@ def read_uff(path: str | Path, *, others: list[RawDataset] | None = None) -> lis
     notes = _Notes()
     with fh:
         size = os.fstat(fh.fileno()).st_size
+        previous: _Previous | None = None
+        if fh.read(3) != b"\xef\xbb\xbf":   # a UTF-8 byte-order mark before the first marker is no content
+            fh.seek(0)
         while True:
+            at = fh.tell()
             line = fh.readline()
             if not line:
                 break
-            if line.strip() != b"-1":
+            if not line.strip():
                 continue
+            if line.strip() != b"-1":
+                raise _between_datasets(path, line, at, previous)
             start = fh.tell()
             ident = fh.readline()
             while ident.strip() == b"-1":   # an empty dataset ("-1" twice): the next one starts here
@@ -431,7 +444,11 @@ def read_uff(path: str | Path, *, others: list[RawDataset] | None = None) -> lis
                 ident = fh.readline()
             if not ident:
                 break
+            if not IDENT.match(ident):
+                raise InputError(f"{path}: line {_line_number(path, start)}: {_shown(ident)} after a start marker "
+                                 "('    -1') is not a dataset number")
             if ident[:6].strip() != b"58":
+                previous = _Previous(ident.split()[0].decode("ascii"), start)
                 if others is None:
                     _skip_to_end(fh)
                 else:
@@ -439,12 +456,45 @@ def read_uff(path: str | Path, *, others: list[RawDataset] | None = None) -> lis
                 continue
             ids = {"record": len(functions) + 1, "offset": start}
             where = f"{path}: record {ids['record']} (dataset 58 at byte {start})"
+            previous = _Previous(ident.split()[0].decode("ascii"), start, ids["record"])
             if ident[6:7].lower() == b"b":
                 functions.append(_binary_record(fh, ident, path, where, size, notes, **ids))
             else:
                 functions.append(_ascii_record(fh, path, where, notes, **ids))
     notes.warn(path)
     return functions
+
+
+@dataclass(frozen=True)
+class _Previous:
+    """The dataset read last: its number as written, the byte offset of its number line and,
+    for dataset 58, its record number."""
+
+    number: str
+    offset: int
+    record: int | None = None
+
+    def name(self, path: Path) -> str:
+        where = f"dataset {self.number} at byte {self.offset}, line {_line_number(path, self.offset)}"
+        return where if self.record is None else f"record {self.record} ({where})"
+
+
+def _shown(line: bytes) -> str:
+    return repr(line.strip()[:40].decode("latin-1"))
+
+
+def _between_datasets(path: Path, line: bytes, at: int, previous: _Previous | None) -> InputError:
+    """The error for a line that is not a start marker where one is due: a dataset-number line
+    means that the "-1" before it started this dataset, so the previous one has no end marker."""
+    number = _line_number(path, at)
+    if previous is None:
+        return InputError(f"{path}: line {number}: {_shown(line)} before the first dataset (a UFF file starts with "
+                          "a '    -1' line)")
+    if is_dataset_number(line):
+        return InputError(f"{path}: {previous.name(path)}: no end marker before line {number - 1}, where dataset "
+                          f"{line.split()[0].decode('latin-1')} starts (two '    -1' lines separate datasets)")
+    return InputError(f"{path}: line {number}: {_shown(line)} after the end of {previous.name(path)}, where the "
+                      "next dataset's start marker ('    -1') is due")
 
 
 def _text(line: bytes) -> str:

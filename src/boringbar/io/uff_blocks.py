@@ -29,8 +29,27 @@ _ONE = re.compile(_TOKEN)
 _TOUCHING = re.compile(rb"(?<=[0-9.])(?=[-+])")
 # the end marker after binary data: "-1" in I6, maybe padded to 80 columns, maybe after a line break
 _END = re.compile(rb"(\r\n|\n|\r)?    -1[ \t]*(?:\r\n|\n|\r|\Z)")
-# a dataset-number line ("    58b     1 ..."): found right after a marker, that marker started a dataset
+# a dataset-number line as writers put it (I6, "    58b     1 ..." for 58b): found right after a marker,
+# that marker started a dataset
 _DATASET_NUMBER = re.compile(rb" {0,5}\d{1,6}b?(?:[ \t\r\n]|\Z)")
+# what may follow a start marker: a dataset number, however aligned
+IDENT = re.compile(rb"[ \t]*\d{1,9}b?(?:[ \t\r\n]|\Z)")
+
+
+def is_dataset_number(line: bytes) -> bool:
+    """Whether ``line`` reads as a dataset-number line ("    58", "  2411", "    58b     1 ...")."""
+    return _DATASET_NUMBER.match(line) is not None
+
+
+def starts_dataset(fh: BinaryIO, position: int) -> tuple[int, bytes] | None:
+    """(offset of the marker line, dataset number) if a start marker ("    -1") followed by a
+    dataset-number line begins at ``position`` (maybe after one line break), else None."""
+    fh.seek(position)
+    window = fh.read(192)
+    m = _END.match(window)
+    if not m or not _DATASET_NUMBER.match(window, m.end()):
+        return None
+    return position + len(m.group(1) or b""), window[m.end():].split()[0]
 
 
 class BadToken(ValueError):

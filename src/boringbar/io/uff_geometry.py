@@ -204,9 +204,13 @@ def parse_trace_line(raw: RawDataset) -> TraceLine:
     nodes: list[int] = []
     for k in range(2, len(raw.lines)):
         nodes += line_values(raw, k, "i*", what="node list")
-    if len(nodes) < count:
+    if not 0 <= count <= len(nodes):
         raise InputError(f"{where_in(raw, len(raw.lines) - 1)}: trace line {number} declares {count} nodes, "
                          f"holds {len(nodes)}")
+    if any(nodes[count:]):
+        raise InputError(f"{where_in(raw, len(raw.lines) - 1)}: trace line {number} declares {count} nodes, "
+                         f"lists {len(nodes) - nodes[count:].count(0)} (zeros beyond the count are padding, "
+                         "other nodes are not)")
     if any(n < 0 for n in nodes):
         raise InputError(f"{raw.source}: dataset 82 at byte {raw.offset}: trace line {number} has a negative node")
     # writers pad the last line with zeros (pen up, no node): keep the declared count

@@ -122,9 +122,18 @@ def parse_shape(raw: RawDataset) -> ModeShape:
     if _VALUES_PER_NODE.get(character, per) != per:
         raise InputError(f"{where_in(raw, 5)}: data characteristic {character} has "
                          f"{_VALUES_PER_NODE[character]} values per node, record 6 says {per}")
-    head = line_values(raw, 6, "ii", what="record 7")
-    n_int, n_real = head
+    if per < 1:
+        raise InputError(f"{where_in(raw, 5)}: record 6 gives {per} values per node")
+    # declared counts are checked against what the dataset holds before anything is sized by them
+    n_int, n_real = line_values(raw, 6, "ii", what="record 7")
+    held = len(raw.lines[6].split()) - 2
+    if not 0 <= n_int <= held:
+        raise InputError(f"{where_in(raw, 6)}: record 7 declares {n_int} integer values, its line holds {held}")
     ints = line_values(raw, 6, "i" * (2 + n_int), what="record 7")[2:]
+    left = len(raw.lines) - 7
+    if not 0 <= n_real <= 6 * left:
+        raise InputError(f"{where_in(raw, 6)}: record 7 declares {n_real} real values, the dataset's {left} lines "
+                         f"after it hold at most {6 * left}")
     k, reals = 7, []
     while len(reals) < n_real:
         reals += line_values(raw, k, "f" * min(6, n_real - len(reals)), what="record 8")
@@ -133,6 +142,9 @@ def parse_shape(raw: RawDataset) -> ModeShape:
         raise InputError(f"{where_in(raw, 6)}: analysis type {analysis} needs {6 if analysis in _EIGEN else 4} reals "
                          f"in record 8, record 7 declares {n_real}")
     count = per * (2 if data_type == 5 else 1)
+    if len(raw.lines) > k and count > 6 * (len(raw.lines) - k - 1):
+        raise InputError(f"{where_in(raw, 5)}: record 6 gives {per} {'complex ' if data_type == 5 else ''}values per "
+                         f"node, more than the dataset's {len(raw.lines) - k} lines after record 8 hold")
     nodes, rows = [], []
     while k < len(raw.lines):
         if not raw.lines[k].strip():
