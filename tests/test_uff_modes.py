@@ -234,7 +234,7 @@ def test_cli_export_refuses_dofs_off_the_layout(tmp_path, capsys):
     source = write_uff(tmp_path / "moved.uff", frf_functions(moved))
     out = tmp_path / "modes.uff"
     line = refused(capsys, "identify", source, "--export-modes", out)
-    assert "13-Y, 13-X is not one of the rig layout's" in line and "has no coordinate" in line
+    assert "DOF 13-Y, 13-X is not at one of the rig layout's nodes (1, 2, 3, 4, 5, 6, 7)" in line and "has no coordinate" in line
     assert not out.exists()
 
 

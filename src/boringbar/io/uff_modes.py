@@ -15,6 +15,28 @@ six significant digits, as the format has them.
 Read (:func:`read_model`, :func:`read_modes`): datasets 15, 2411, 18, 82, 151, 164, 2412
 and 55 parsed, 58 records as :func:`read_uff` reads them, every other dataset kept as a
 :class:`~.uff.RawDataset`.
+
+Units of a shape read (:func:`modes_of`).  A dataset 55 value is a motion (specific data
+type 8 displacement, 11 velocity, 12 acceleration) in the file's unit system, which 164
+gives by factors to SI: a file value divided by l (length) is metres, divided by f
+(force) newtons; the file's mass unit is then its force unit s^2 per its length unit,
+l/f kg.  Record 8 states the mode's modal mass m = phi^T M phi in that unit (normal mode),
+or modal A = 2 j w_d m (complex eigenvalue).  In SI the translation is phi/l m, a rotation
+phi rad, and the modal mass m/(l f) kg (an FRF term phi_p phi_q / m, in file length per
+file force per s^2, is l/f times its SI value).  Scaled to unit modal mass in SI the shape
+is therefore
+
+    translation  phi sqrt(f / (l m)),      rotation  phi sqrt(l f / m).
+
+A mode at unit modal mass in a file in mm and mN (164 code 5, l = f = 1000, mass unit
+1 kg) keeps its values; in mm and N (code 10, l = 1000, f = 1, mass unit 1 t) its
+translations are divided by sqrt(1000); a displacement written in mm (1000 phi_SI) with
+the modal mass that it gives in that file (10^6 in mm and mN, 10^3 in mm and N) reads back
+as phi_SI.  A record stating no modal mass (0, or a modal A that is not 2 j w_d times a
+positive number) makes all the shapes "unscaled" SI displacements (phi/l, rotations phi).
+Temperature plays no part (its factor and offset concern temperature data).  Without a
+164 the units are unknown: values as written, "unscaled", node coordinates as metres, with
+a warning.  A non-SI 164 over another specific data type (stress, unknown, ...) is refused.
 """
 
 from __future__ import annotations
@@ -38,6 +60,7 @@ ANALYSIS_TYPES = {0: "unknown", 1: "static", 2: "normal mode", 3: "complex eigen
                   5: "frequency response", 6: "buckling", 7: "complex eigenvalue second order"}
 _VALUES_PER_NODE = {1: 1, 2: 3, 3: 6}   # data characteristic -> values per node (scalar, 3 DOF, 6 DOF)
 _EIGEN = (3, 7)
+_MOTIONS = (8, 11, 12)   # specific data types whose unit is a length (per s, per s^2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,14 +123,26 @@ class ModeShape:
         return None if lam is None or lam == 0 else -lam.real / abs(lam)
 
     @property
-    def unit_modal_mass(self) -> bool:
-        """Whether the record states unit modal mass (modal mass 1, or modal A = 2 j w_d)."""
+    def modal_mass(self) -> float | None:
+        """The modal mass the record states, in the file's mass unit: record 8's modal mass
+        (normal mode) or modal A / (2 j w_d) (complex eigenvalue); None where it states none
+        (0, negative, or a modal A that is not 2 j w_d times a positive number).  Within 1e-5
+        of 1 (the six digits of E13.5) it is 1."""
         if self.analysis_type == 2:
-            return abs(self.reals[1] - 1) <= 1e-5
-        if self.analysis_type in _EIGEN:
-            a, wd = complex(self.reals[2], self.reals[3]), self.reals[1]
-            return wd != 0 and abs(a - 2j * wd) <= 1e-5 * abs(2 * wd)
-        return False
+            m = complex(self.reals[1])
+        elif self.analysis_type in _EIGEN and self.reals[1] != 0:
+            m = complex(self.reals[2], self.reals[3]) / (2j * self.reals[1])
+        else:
+            return None
+        if not (m.real > 0 and abs(m.imag) <= 1e-5 * m.real):
+            return None
+        return 1.0 if abs(m - 1) <= 1e-5 else m.real
+
+    @property
+    def unit_modal_mass(self) -> bool:
+        """Whether the record states unit modal mass (modal mass 1, or modal A = 2 j w_d) in
+        the file's units."""
+        return self.modal_mass == 1.0
 
 
 def parse_shape(raw: RawDataset) -> ModeShape:
@@ -250,9 +285,15 @@ def _rotated(system: CoordinateSystem) -> bool:
 
 
 def modes_of(model: UffModel) -> Modes:
-    """The file's mode shapes (dataset 55) as Modes, with positions (node z in m) where the
-    file gives the nodes' coordinates.  Every record must state a frequency and damping
-    (normal mode or complex eigenvalue analysis) over the same nodes."""
+    """The file's mode shapes (dataset 55) as Modes in SI, with positions (node z in m) where
+    the file gives the nodes' coordinates.  Every record must state a frequency and damping
+    (normal mode or complex eigenvalue analysis) over the same nodes.
+
+    Units (module docstring): with a 164, shapes become SI displacements (translations
+    divided by its length factor, rotations as they are), scaled to unit modal mass when
+    every record states its modal mass (converted to kg), else "unscaled".  Without a 164
+    the units are unknown: values as written, "unscaled", coordinates taken as metres (one
+    warning says so)."""
     path = model.path
     if not model.shapes:
         raise InputError(f"{path}: no mode shapes (dataset 55)")
@@ -267,9 +308,12 @@ def modes_of(model: UffModel) -> Modes:
         if not np.array_equal(s.nodes, first.nodes) or s.data_characteristic != first.data_characteristic:
             raise InputError(f"{where}: other nodes or values per node than the dataset 55 at byte {first.offset}")
     per = first.values.shape[1]
+    if first.data_characteristic > 3 or per > 6:
+        raise InputError(f"{path}: dataset 55 at byte {first.offset}: data characteristic {first.data_characteristic} "
+                         f"({per} values per node) is not a motion at DOFs (1 scalar, 2 translations, 3 translations "
+                         "and rotations)")
     directions = [0] if first.data_characteristic == 1 else list(range(1, per + 1))
-    shapes = np.array([s.values.reshape(-1) for s in model.shapes], dtype=complex).T
-    scaled = all(s.unit_modal_mass for s in model.shapes)
+    shapes, scaling = _si_shapes(model, directions)
     positions = None
     if model.nodes is not None:
         index = model.nodes.index()
@@ -285,12 +329,45 @@ def modes_of(model: UffModel) -> Modes:
             factor = model.units.length if model.units is not None else 1.0
             z = np.array([model.nodes.coordinates[index[int(n)], 2] / factor for n in first.nodes])
             positions = np.repeat(z, len(directions))
+    if model.units is None:
+        assumed = (["node coordinates read as metres"] if positions is not None else []) + \
+                  (["the modal masses stated cannot be taken to kg: shapes read as written, unscaled"]
+                   if any(s.modal_mass is not None for s in model.shapes) else [])
+        if assumed:
+            warnings.warn(f"{path}: no units dataset (164): " + "; ".join(assumed), stacklevel=3)
     try:
         dofs = tuple(Dof(int(n), d) for n in first.nodes for d in directions)
         return Modes([s.frequency_hz for s in model.shapes], [s.damping_ratio for s in model.shapes], shapes, dofs,
-                     scaling="unit modal mass" if scaled else "unscaled", source=f"UFF 55 {path}", positions=positions)
+                     scaling=scaling, source=f"UFF 55 {path}", positions=positions)
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
+
+
+def _si_shapes(model: UffModel, directions: list[int]) -> tuple[np.ndarray, str]:
+    """(DOFs, modes) shapes in SI and their scaling (module docstring: a length factor l and a
+    force factor f make a translation phi/l m and a modal mass m/(l f) kg)."""
+    values = np.array([s.values for s in model.shapes], dtype=complex)    # (modes, nodes, per node)
+    if model.units is None:
+        return values.reshape(len(model.shapes), -1).T, "unscaled"
+    length, force = model.units.length, model.units.force
+    rotation = np.array([d > 3 for d in directions])
+    if (length, force) != (1.0, 1.0):
+        for s in model.shapes:
+            if s.specific_type not in _MOTIONS:
+                raise InputError(f"{model.path}: dataset 55 at byte {s.offset}: specific data type {s.specific_type} "
+                                 f"in the units of dataset 164 (code {model.units.code}, length factor {length:g}, "
+                                 f"force factor {force:g}): only displacement, velocity and acceleration (8, 11, 12) "
+                                 "shapes are converted to SI")
+    masses = [s.modal_mass for s in model.shapes]
+    if all(m is not None for m in masses):
+        # unit modal mass in SI: phi / l / sqrt(m / (l f)), written so that 1s stay exact
+        m = np.array(masses)[:, None, None]
+        factor = np.where(rotation, np.sqrt(length * force / m), np.sqrt(force / (length * m)))
+        scaling = "unit modal mass"
+    else:
+        factor = np.where(rotation, 1.0, 1.0 / length)[None, None, :]
+        scaling = "unscaled"
+    return (values * factor).reshape(len(model.shapes), -1).T, scaling
 
 
 def read_modes(path: str | Path) -> Modes:

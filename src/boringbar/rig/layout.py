@@ -48,12 +48,14 @@ class Layout:
         return np.array([z[d.node] for d in dofs])
 
     def stations(self, dofs: tuple[Dof, ...]) -> np.ndarray:
-        """Station z (m) of each DOF, which must be one of the layout's response DOFs (node
-        and signed direction): DOFs that are not the layout's have no known position."""
-        foreign = [d.label for d in dofs if d not in self.responses]
+        """Station z (m) of each DOF's node, which must be one of the layout's nodes: a node
+        has its coordinate whatever the DOF's direction and sign (a sensor mounted +Y at
+        node 2 sits where the layout's 2-Y does); DOFs at other nodes have no known position."""
+        nodes = {s.node for s in self.sensors}
+        foreign = [d.label for d in dofs if d.node not in nodes]
         if foreign:
-            raise InputError(f"DOF {', '.join(foreign)} is not one of the rig layout's "
-                             f"({', '.join(d.label for d in self.responses)}): its node has no coordinate")
+            raise InputError(f"DOF {', '.join(foreign)} is not at one of the rig layout's nodes "
+                             f"({', '.join(str(n) for n in sorted(nodes))}): its node has no coordinate")
         return self.positions(dofs)
 
 
@@ -80,8 +82,8 @@ def report_layout(*, mass_loading: bool = True, overhang: float = OVERHANG) -> L
 def mode_positions(modes: Modes, layout: Layout | None = None) -> np.ndarray:
     """z (m) along the bar of each DOF of ``modes``, for writing them with the bar's geometry:
     the modes' own positions, else the stations of ``layout`` (default Fig. 2.4's,
-    :func:`report_layout`).  A DOF that is not one of the layout's raises InputError: its
-    node has no known coordinate."""
+    :func:`report_layout`) of the DOFs' nodes, whatever their directions.  A DOF at a node
+    that is not one of the layout's raises InputError: its node has no known coordinate."""
     if modes.positions is not None:
         return modes.positions
     return (layout or report_layout()).stations(modes.dofs)
