@@ -1,6 +1,8 @@
-"""Property tests: random truncation, byte flips and field mutations of valid files (ours and
-pyuff's, tests/data/fuzz) never raise anything but InputError from the UFF reader and the TOML
-loaders (warnings are allowed).
+"""Property tests: random truncation, byte flips, field mutations, deleted end markers and huge
+declared counts in valid files (ours and pyuff's, tests/data/fuzz; TestLab's, OROS's and
+ARTeMIS's) never raise anything but InputError from the UFF readers (58/58b and every dataset
+read_model parses: 15, 18, 55, 82, 151, 164, 2411, 2412) and the TOML loaders (warnings are
+allowed); a deleted end marker is never read silently, and a huge count allocates nothing big.
 
 CI runs a small, derandomized budget; ``make fuzz`` sets BORINGBAR_FUZZ_EXAMPLES for a long,
 random run.
@@ -9,7 +11,9 @@ random run.
 import copy
 import math
 import os
+import re
 import tomllib
+import tracemalloc
 import warnings
 from pathlib import Path
 
@@ -22,6 +26,8 @@ from boringbar.campaign.config import load_campaign
 from boringbar.errors import InputError
 from boringbar.io.uff import read_frf, read_time, read_time_records, read_uff
 from boringbar.io.uff_modes import modes_of, read_model
+
+from uff_edit import end_markers, without
 
 CORPUS = Path(__file__).parent / "data" / "fuzz"
 UFF_SEEDS = sorted(CORPUS.glob("*.uff")) + [Path(__file__).parent / "data" / "pyuff" / "MPSTD_short.uff"]
@@ -37,6 +43,14 @@ def fuzz(ci_examples: int) -> settings:
 # what a field may become: digits and signs that move counts, codes and offsets; markers; blanks
 FIELDS = [b"0", b"-1", b"1", b"2", b"5", b"7", b"99999999", b"-99999", b"18446744073709551617", b"1e308", b"nan",
           b"    -1", b"    58", b"b", b"\n", b"\r\n", b" ", b"", b"E", b".", b"1.2.3", b"\x00", b"\xff"]
+# what a declared count may become
+HUGE = [b"2147483647", b"-2147483648", b"999999999", b"1000000000000", b"-1", b"0"]
+_INTEGER = re.compile(rb"(?<![\w.+-])-?\d+(?![\w.])")
+
+
+def _integers(data: bytes) -> list[tuple[int, int]]:
+    """Spans of the integer tokens of ``data`` (counts, codes, node numbers)."""
+    return [m.span() for m in _INTEGER.finditer(data)]
 
 
 @st.composite
@@ -44,7 +58,7 @@ def mutated(draw, seeds):
     """A seed file's bytes after 1-4 random mutations."""
     data = bytearray(draw(st.sampled_from(seeds)).read_bytes())
     for _ in range(draw(st.integers(1, 4))):
-        kind = draw(st.sampled_from(["truncate", "flip", "field", "insert", "delete"]))
+        kind = draw(st.sampled_from(["truncate", "flip", "field", "insert", "delete", "end marker", "count"]))
         at = draw(st.integers(0, max(0, len(data) - 1)))
         if kind == "truncate":
             del data[at:]
@@ -57,6 +71,11 @@ def mutated(draw, seeds):
             data[at:max(end, at + draw(st.integers(0, 3)))] = draw(st.sampled_from(FIELDS))
         elif kind == "insert":
             data[at:at] = draw(st.sampled_from(FIELDS))
+        elif kind == "end marker" and end_markers(bytes(data)):
+            data[:] = without(bytes(data), draw(st.sampled_from(end_markers(bytes(data)))))
+        elif kind == "count" and _integers(bytes(data)):
+            start, stop = draw(st.sampled_from(_integers(bytes(data))))
+            data[start:stop] = draw(st.sampled_from(HUGE)).rjust(stop - start)
         else:
             del data[at:at + draw(st.integers(1, 64))]
     return bytes(data)
@@ -87,14 +106,26 @@ def test_uff_reader_raises_only_input_errors(tmp_path, data):
 
 
 PEER = Path(__file__).parent / "data" / "pyuff"
-MODEL_SEEDS = [CORPUS / "ours_modes.unv", PEER / "TestLab 161 164 18 15 82.uff", PEER / "uff55_translation.uff",
-               PEER / "uff55 sample_test record10.uff", PEER / "mesh_Oros-modal_uff15_uff2412.uff"]
+MODEL_SEEDS = [CORPUS / "ours_modes.unv", CORPUS / "pyuff_model.unv", PEER / "TestLab 161 164 18 15 82.uff",
+               PEER / "uff55_translation.uff", PEER / "uff55 sample_test record10.uff",
+               PEER / "mesh_Oros-modal_uff15_uff2412.uff",
+               PEER / "Artemis export - Geometry RPBC_setup_05_14102016_105117.uff"]
+PARSED = {"15", "18", "55", "82", "151", "164", "2411", "2412"}
 
 
 @pytest.mark.parametrize("seed", MODEL_SEEDS, ids=lambda p: p.name)
 def test_model_seeds_are_valid(seed):
     model = read_model(seed)
     assert model.nodes is not None or model.shapes
+
+
+def test_model_seeds_hold_every_dataset_read_model_parses():
+    held = set()
+    for seed in MODEL_SEEDS:
+        raws = []
+        read_uff(seed, others=raws)
+        held |= {raw.number for raw in raws}
+    assert held >= PARSED
 
 
 @fuzz(300)
@@ -105,6 +136,73 @@ def test_geometry_and_shape_readers_raise_only_input_errors(tmp_path, data):
     model = _only_input_errors(read_model, path)
     if model is not None and model.shapes:
         _only_input_errors(modes_of, model)
+
+
+def _variant(data: bytes, crlf: bool, pad: bool) -> bytes:
+    """The same file as another writer might lay it out: CR/LF line ends, lines padded to 80
+    columns (ASCII files only: binary data are not lines)."""
+    if b"58b" in data:
+        return data
+    lines = data.split(b"\n")
+    if pad:
+        lines = [line.ljust(80) if line else line for line in lines]
+    return (b"\r\n" if crlf else b"\n").join(lines)
+
+
+@fuzz(60)
+@given(seed=st.sampled_from(MODEL_SEEDS + UFF_SEEDS), crlf=st.booleans(), pad=st.booleans(), data=st.data())
+def test_a_deleted_end_marker_is_never_read_silently(tmp_path, seed, crlf, pad, data):
+    """Any end marker but the last deleted: InputError naming the file; the last: a warning."""
+    text = _variant(seed.read_bytes(), crlf, pad)
+    spans = end_markers(text)
+    k = data.draw(st.integers(0, len(spans) - 1))
+    path = tmp_path / "cut.uff"
+    path.write_bytes(without(text, spans[k]))
+    if k == len(spans) - 1:
+        with pytest.warns(UserWarning, match="no end marker"):
+            read_model(path)
+    else:
+        with pytest.raises(InputError, match=rf"^{re.escape(str(path))}: .*no end marker"):
+            read_model(path)
+
+
+@fuzz(100)
+@given(seed=st.sampled_from(MODEL_SEEDS + UFF_SEEDS), data=st.data())
+def test_a_huge_declared_count_allocates_nothing_big(tmp_path, seed, data):
+    """One integer of a valid file (a count, a code, a node number) made huge, negative or zero:
+    only InputError, and never more than 16 MB allocated (the seeds are < 25 kB)."""
+    text = seed.read_bytes()
+    start, stop = data.draw(st.sampled_from(_integers(text)))
+    path = tmp_path / "count.uff"
+    path.write_bytes(text[:start] + data.draw(st.sampled_from(HUGE)).rjust(stop - start) + text[stop:])
+    assert _peak_reading(path) < 16 * 2**20
+
+
+def _peak_reading(path: Path) -> int:
+    """Peak memory (bytes) traced while every reader takes ``path``; only InputError may come out."""
+    tracemalloc.start()
+    try:
+        model = _only_input_errors(read_model, path)
+        if model is not None and model.shapes:
+            _only_input_errors(modes_of, model)
+        for f in model.functions if model is not None else []:
+            _only_input_errors(lambda: f.values)
+        return tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+
+
+@pytest.mark.parametrize("seed", [CORPUS / "pyuff_model.unv", CORPUS / "ours_frf_ascii.uff",
+                                  CORPUS / "ours_time_binary.uff"], ids=lambda p: p.name)
+def test_every_integer_made_huge_allocates_nothing_big(tmp_path, seed):
+    """The sweep the property above samples, on seeds holding 151, 164, 18, 2411, 2412, 82, 55
+    (normal and complex), 58 and 58b: each integer in turn made 2**31 - 1, then -2**31."""
+    text = seed.read_bytes()
+    path = tmp_path / "count.uff"
+    for start, stop in _integers(text):
+        for value in (b"2147483647", b"-2147483648"):
+            path.write_bytes(text[:start] + value.rjust(stop - start) + text[stop:])
+            assert _peak_reading(path) < 16 * 2**20, (seed.name, text[:start].count(b"\n") + 1, value)
 
 
 TOML_SEEDS = sorted(CORPUS.glob("*.toml"))

@@ -9,6 +9,14 @@ block is located by its data type and point count and confirmed by the end marke
 refused.  Write: ASCII or binary, double precision by default, through a temporary file
 and a rename; an existing file is never replaced unless asked.
 
+Datasets are delimited by "    -1" lines: a start marker, the dataset-number line, the
+data, an end marker.  Between datasets only blank lines and start markers may stand, so a
+dataset whose end marker is missing cannot swallow the next one: the "-1" that ends its
+data is then the next dataset's start, followed by that dataset's number, and this is
+refused naming the file, the dataset and the line (as is any other line where a start
+marker is due).  A 58b block ends where its size puts it, so a "-1" inside binary data is
+data; there the marker must follow the block.
+
 Record layout (per the UFF 58 definition): ID lines 1-5; record 6 function type, IDs,
 response and reference entity/node/direction (directions signed: -2 is -y); record 7
 ordinate data type (2 real single, 4 real double, 5 complex single, 6 complex double),
@@ -364,9 +372,9 @@ def _binary_record(fh: BinaryIO, ident: bytes, path: Path, where: str, size: int
         following = starts_dataset(fh, offset + need)
         if following is not None:
             marker, number = following
-            raise InputError(f"{where}: no end marker after the {need} bytes of {kind}: the '    -1' at line "
-                             f"{_line_number(path, marker)} starts dataset {number.decode('latin-1')} (two '    -1' "
-                             "lines separate datasets)")
+            raise InputError(f"{where}: no end marker after the {need} bytes of {kind}: the '    -1' at byte {marker} "
+                             f"(line {_line_number(path, marker)}) starts dataset {number.decode('latin-1')} (two "
+                             "'    -1' lines separate datasets)")
         found = find_end(fh, offset, min(size, offset + max(need, n_bytes, 8 * count) + 65536))
         if found is None:
             raise InputError(f"{where}: no end marker after the {need} bytes of {kind} (header says {n_bytes} bytes)")
@@ -414,7 +422,9 @@ def read_uff(path: str | Path, *, others: list[RawDataset] | None = None) -> lis
     with one warning per file.  Anything that would shift, scale, drop or merge data is
     an :class:`InputError` naming the file and the record: a token that is not a number,
     more numbers than declared (zeros padding the last line excepted), a file cut inside a
-    number or inside a binary block, a direction code outside -6..6.
+    number or inside a binary block, a direction code outside -6..6, a dataset (of any
+    number) without its end marker before the next one, a line between datasets that is not
+    a start marker.
     """
     path = Path(path)
     try:
