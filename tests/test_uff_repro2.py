@@ -18,7 +18,7 @@ import pyuff
 
 from boringbar.errors import InputError
 from boringbar.io.uff import read_uff, write_uff
-from boringbar.io.uff_modes import read_model, read_modes, write_modes
+from boringbar.io.uff_modes import modes_of, read_model, read_modes, write_modes
 from boringbar.modes import Modes
 from boringbar.rig.layout import ACCELEROMETER_STATIONS, mode_positions
 from boringbar.types import Dof
@@ -73,6 +73,28 @@ def test_a_deleted_end_marker_is_refused_naming_file_and_line(tmp_path, seed, k)
         message = str(exc.value)
         assert message.startswith(f"{path}: ") and "\n" not in message
         assert "no end marker" in message and f"line {line_of(cut, spans[k][0])})" in message.replace(",", ")")
+
+
+_START = re.compile(rb"[ \t]*-1[ \t]*(?:\r\n|\n|\r)")
+
+
+def _runs():
+    for seed in SEEDS:
+        for k in range(len(end_markers(seed.read_bytes())) - 1):
+            yield pytest.param(seed, k, id=f"{seed.name}-{k + 1}")
+
+
+@pytest.mark.parametrize("seed, k", list(_runs()))
+def test_a_dataset_run_into_the_next_is_refused(tmp_path, seed, k):
+    """An end marker and the next start marker both deleted: the next dataset's number line and
+    records stand in this one's data, and whatever the dataset, they do not pass as its own."""
+    data = seed.read_bytes()
+    start, stop = end_markers(data)[k]
+    path = tmp_path / seed.name
+    path.write_bytes(data[:start] + data[_START.match(data, stop).end():])
+    with pytest.raises(InputError, match=rf"^{re.escape(str(path))}: "):
+        model = read_model(path)
+        modes_of(model) if model.shapes else [f.values for f in model.functions]
 
 
 def test_repro2_2c_modes_file_without_an_end_marker_loses_no_mode():

@@ -33,16 +33,18 @@ def where_in(raw: RawDataset, k: int) -> str:
     return f"{raw.source}: dataset {raw.number} at byte {raw.offset}, line {raw.first_line + k}"
 
 
-def line_values(raw: RawDataset, k: int, kinds: str, *, what: str = "record") -> list:
+def line_values(raw: RawDataset, k: int, kinds: str, *, what: str = "record", more: bool = False) -> list:
     """The numbers on line ``k`` of ``raw``: ``kinds`` is one letter per field, "i" an
-    integer, "f" a real; ``"i*"`` any number of integers."""
+    integer, "f" a real; ``"i*"`` any number of integers.  A line with more fields than
+    ``kinds`` is refused (its fields would be dropped) unless ``more``: the first ones are
+    read."""
     if k >= len(raw.lines):
         raise InputError(f"{where_in(raw, k)}: the dataset ends before its {what}")
     line = raw.lines[k]
     tokens = (_TOUCHING.sub(" ", line) if "f" in kinds else line).split()   # E13.6 fields may touch
     if kinds == "i*":
         kinds = "i" * len(tokens)
-    if len(tokens) < len(kinds):
+    if len(tokens) < len(kinds) or (len(tokens) > len(kinds) and not more):
         raise InputError(f"{where_in(raw, k)}: the {what} has {len(tokens)} fields, {len(kinds)} expected")
     out: list = []
     for token, kind in zip(tokens, kinds):
@@ -227,14 +229,26 @@ def parse_units(raw: RawDataset) -> Units:
         raise InputError(f"{where_in(raw, 0)}: malformed units record {line.strip()!r}") from None
     factors = line_values(raw, 1, "fff", what="unit factors")
     offset = line_values(raw, 2, "f", what="temperature offset")[0]
+    _no_more_lines(raw, 3, "units, factors and temperature offset")
     if min(factors) <= 0:
         raise InputError(f"{where_in(raw, 1)}: unit factors must be positive, got {factors}")
     return Units(code, line[10:30].strip(), mode, *factors, offset)
 
 
 def parse_header(raw: RawDataset) -> tuple[str, ...]:
-    """Dataset 151: model name, description, programs and dates, one per line, as written."""
+    """Dataset 151: model name, description, programs and dates, one per line, as written
+    (7 records at most)."""
+    _no_more_lines(raw, 7, "model name, description, program, dates created and saved, program, date written")
     return tuple(line.rstrip() for line in raw.lines)
+
+
+def _no_more_lines(raw: RawDataset, records: int, what: str) -> None:
+    """Refuse lines beyond a dataset's ``records`` (they would be dropped: another dataset's,
+    when both its start marker and this one's end marker are lost)."""
+    extra = [k for k in range(records, len(raw.lines)) if raw.lines[k].strip()]
+    if extra:
+        raise InputError(f"{where_in(raw, extra[0])}: a line beyond the {records} records of dataset {raw.number} "
+                         f"({what})")
 
 
 def parse_elements(raw: RawDataset) -> list[Element]:

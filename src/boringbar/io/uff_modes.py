@@ -160,7 +160,7 @@ def parse_shape(raw: RawDataset) -> ModeShape:
     if per < 1:
         raise InputError(f"{where_in(raw, 5)}: record 6 gives {per} values per node")
     # declared counts are checked against what the dataset holds before anything is sized by them
-    n_int, n_real = line_values(raw, 6, "ii", what="record 7")
+    n_int, n_real = line_values(raw, 6, "ii", what="record 7", more=True)
     held = len(raw.lines[6].split()) - 2
     if not 0 <= n_int <= held:
         raise InputError(f"{where_in(raw, 6)}: record 7 declares {n_int} integer values, its line holds {held}")
