@@ -4,8 +4,10 @@ datasets and written as text.
 
 Parsing is by whitespace-separated tokens (Fortran D exponents accepted), the way the
 fields of these datasets are laid out by every writer seen (TestLab, ARTeMIS, OROS,
-pyuff); a token that is not a number, or a record cut short, is an :class:`InputError`
-naming the file, the dataset, its byte offset and the file line.
+pyuff); a token that is not a number, a record cut short or with more fields than it has,
+a count beyond what the dataset holds, or lines beyond a 164's or 151's records (another
+dataset's, when the markers between them are lost) is an :class:`InputError` naming the
+file, the dataset, its byte offset and the file line.
 
 Coordinates stay in the file's length unit; :class:`Units` (164) gives the factor to SI
 (a file unit divided by ``length`` is metres, per the 164 definition).
