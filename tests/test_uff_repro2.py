@@ -72,7 +72,7 @@ def test_a_deleted_end_marker_is_refused_naming_file_and_line(tmp_path, seed, k)
             read(path)
         message = str(exc.value)
         assert message.startswith(f"{path}: ") and "\n" not in message
-        assert "no end marker" in message and f"line {line_of(cut, spans[k][0])})" in message.replace(",", ")")
+        assert "no end marker" in message and re.search(rf"\bline {line_of(cut, spans[k][0])}\b", message)
 
 
 _START = re.compile(rb"[ \t]*-1[ \t]*(?:\r\n|\n|\r)")
@@ -138,6 +138,24 @@ def test_legit_layouts_still_read(tmp_path):
         got = read_modes(path)
         np.testing.assert_array_equal(got.shapes, want.shapes, err_msg=name)
         np.testing.assert_array_equal(got.frequencies_hz, want.frequencies_hz, err_msg=name)
+
+
+def test_markers_inside_binary_data_are_data(tmp_path):
+    """58b samples whose bytes spell an end marker, a start marker and a dataset number: the
+    block ends where its size puts it, so they are read as the samples they are."""
+    from boringbar.io.uff import time_functions
+    from boringbar.types import TimeData
+
+    spelled = np.frombuffer(b"\n    -1\n    -1\n    58\n    -1\n   ", dtype="<f8")   # 32 bytes
+    assert np.all(np.isfinite(spelled))
+    ramp = np.linspace(-1, 1, 61)
+    # at the end of record 1's block (just before its real end marker) and at the start of record 2's
+    td = TimeData(np.vstack([np.concatenate([ramp, spelled]), np.concatenate([spelled, ramp])]), 1e-3,
+                  (Dof(1, 2), Dof(2, 2)), ("force", "acceleration"))
+    path = write_uff(tmp_path / "spelled.uff", time_functions(td))
+    assert path.read_bytes().count(b"    -1\n    58\n") == 2     # one in each record's data
+    back = read_uff(path)
+    np.testing.assert_array_equal(np.vstack([f.values for f in back]), td.data)
 
 
 @pytest.fixture(scope="module")
