@@ -17,14 +17,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from ..io.uff import read_time
+from ..io.uff import read_time_records
 from ..modal.identify import METHODS, ModalResult, identify
 from ..modes import ModeComparison, Modes, compare
 from ..rig.acquisition import Acquisition, measure
 from ..rig.layout import Layout, report_layout
 from ..rig.setups import SETUPS, Setup, variant
 from ..rig.twin import FUNDAMENTALS, best_linear_truth, modal_model
-from ..spectral.pipeline import FrfResult, ImportedFrf, frf_from_time, read_imported_frf
+from ..spectral.pipeline import FrfResult, ImportedFrf, frf_from_time, hammer_test, read_imported_frf
 
 MATCH_TOLERANCE = 0.02  # relative frequency window for matching an identified mode to the truth
 STUDY = ("overhang_m", "screw_size", "screws", "seed")   # a parameter study's fields of a Point
@@ -182,10 +182,13 @@ def run_file(point: Point, nfft: int, identification: Identification) -> Measure
         except InputError as exc:
             raise InputError(f"{point.source}: {exc}") from None
         return MeasurementResult(point, frf, modal, strongest(modal), seconds=time.perf_counter() - t0)
-    source = read_time(point.source)
-    if source.n_samples < nfft:
-        raise InputError(f"{point.source}: {source.n_samples} samples, fewer than one block of {nfft}")
+    records = read_time_records(point.source)
+    source = records[0] if len(records) == 1 else records
     try:
+        if hammer_test(records):
+            nfft = None                     # a hit record is one block of its own length
+        elif records[0].n_samples < nfft:
+            raise InputError(f"{records[0].n_samples} samples, fewer than one block of {nfft}")
         frf = frf_from_time(source, nfft)
         modal = identification.run(frf)
     except InputError as exc:

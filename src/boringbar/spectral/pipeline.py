@@ -79,6 +79,18 @@ def default_block(records: Sequence[TimeSource], *, hits: bool) -> int:
     return shortest if hits else min(STREAM_BLOCK, shortest)
 
 
+def hammer_test(records: Sequence[TimeSource], *, references: Sequence[Dof] | None = None,
+                window: str = "rectangular", response_window: str | None = None) -> bool:
+    """Whether ``records`` are hit records (:func:`~boringbar.spectral.impact.hit_records`),
+    with the references named or the force channels."""
+    if not records:
+        raise InputError("no time data given")
+    ref_idx, _ = _channel_order(records[0], references)
+    order = ref_idx + [i for i in range(len(records[0].dofs)) if i not in ref_idx]
+    return hit_records(records, range(len(ref_idx)), window=window, response_window=response_window,
+                       take=lambda block: block[order])
+
+
 def frf_from_time(
     source: TimeSource | Sequence[TimeSource],
     nfft: int | None = None,
@@ -107,12 +119,7 @@ def frf_from_time(
     split's ``map`` shows its own)."""
     options = dict(references=references, window=window, response_window=response_window, overlap=overlap)
     records = [source] if hasattr(source, "read") else list(source)
-    if not records:
-        raise InputError("no time data given")
-    ref_idx, _ = _channel_order(records[0], references)
-    order = ref_idx + [i for i in range(len(records[0].dofs)) if i not in ref_idx]
-    hits = hit_records(records, range(len(ref_idx)), window=window, response_window=response_window,
-                       take=lambda block: block[order])
+    hits = hammer_test(records, references=references, window=window, response_window=response_window)
     if nfft is None:
         nfft = default_block(records, hits=hits)
     if hits and parts != 1:
