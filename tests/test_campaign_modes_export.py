@@ -94,7 +94,7 @@ def test_resume_redoes_a_measurement_whose_modes_file_is_missing_or_damaged(refe
                                          f"{manifest.modes[1]} is missing\\)"):
         complete(copy, manifest)
     assert store._stored(copy, manifest, 4) == (None, f"its modes file {manifest.modes[4]} does not match its "
-                                                      "result (size or SHA-256)")
+                                                      "result (size or SHA-256)", "modes")
     code, _, err = run("campaign", "run", small(tmp_path), "-o", copy)
     assert code == 2 and "unfinished run of campaign 'kill test': 4 of 6 measurements done" in err
     ran = counting(monkeypatch)

@@ -219,13 +219,9 @@ def _cmd_frf(args: argparse.Namespace) -> int:
             if len(records) > 1:
                 raise InputError(f"{args.time_file}: {len(records)} separate records; --workers and --scheduler "
                                  "split one continuous record")
-            from .campaign.cluster import CONNECT_TIMEOUT, connect, mapper
+            from .campaign.cluster import connect, mapper
 
-            with connect(workers=args.workers, scheduler=args.scheduler) as client:
-                try:
-                    client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
-                except TimeoutError:
-                    raise InputError(f"scheduler {args.scheduler}: no worker joined in {CONNECT_TIMEOUT:g} s") from None
+            with connect(workers=args.workers, scheduler=args.scheduler, security=_security(args)) as client:
                 parts = args.parts or sum(client.nthreads().values())
                 on_cluster = mapper(client, progress=Progress(f"spectral estimation in {parts} parts"))
                 result = frf_from_time(source, nfft, parts=parts, map=on_cluster, **options)
@@ -760,6 +756,19 @@ def _cmd_update(args: argparse.Namespace) -> int:
     return 0
 
 # ---------------------------------------------------------------------------- campaign, demo
+def _tls_options(parser: argparse.ArgumentParser) -> None:
+    """--tls-ca-file, --tls-cert, --tls-key: this client's credentials for a tls:// scheduler."""
+    parser.add_argument("--tls-ca-file", metavar="CA.pem", help="with --scheduler tls://...: the cluster's CA")
+    parser.add_argument("--tls-cert", metavar="CERT.pem", help="with --scheduler tls://...: this client's certificate")
+    parser.add_argument("--tls-key", metavar="KEY.pem", help="with --scheduler tls://...: its private key")
+
+
+def _security(args: argparse.Namespace):
+    from .campaign.cluster import credentials
+
+    return credentials(ca_file=args.tls_ca_file, cert=args.tls_cert, key=args.tls_key)
+
+
 def _print_campaign(rows: list[dict]) -> None:
     columns = [("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
                ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz", "{:.2f}"), ("zeta [%]", "damping_pct", "{:.3f}"),
@@ -813,10 +822,11 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
         counts.append(done)
         bar(done, total, failed)
 
-    workers = None if args.scheduler else args.workers or available_cores()
+    workers = None if args.scheduler is not None else args.workers or available_cores()
     try:
         records = run_campaign(campaign, args.output, workers=workers, scheduler=args.scheduler,
-                               resume=args.resume, overwrite=args.force, progress=progress)
+                               security=_security(args), resume=args.resume, overwrite=args.force,
+                               progress=progress)
     except ExistingRun as exc:
         raise InputError(f"{exc}; {_RUN_HINTS[exc.state]}") from None
     except FailedMeasurements as exc:
@@ -957,9 +967,10 @@ def build_parser() -> argparse.ArgumentParser:
     split.add_argument("--workers", type=_positive_int,
                        help="split the record's blocks over N local dask workers (the spectral sums add: the "
                             "single pass's result to rounding); default: one pass in this process")
-    split.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+    split.add_argument("--scheduler", metavar="tls://HOST:PORT",
                        help="split the record's blocks over an existing dask cluster (its workers read the file "
-                            "at the same path)")
+                            "at the same path; tcp:// is unauthenticated: see the README)")
+    _tls_options(frf)
     frf.add_argument("--parts", type=_positive_int,
                      help="parts of the split (default: the cluster's worker threads)")
     frf.add_argument("--ascii", action="store_true", help="write ASCII 58 instead of binary 58b")
@@ -1125,8 +1136,10 @@ def build_parser() -> argparse.ArgumentParser:
     where.add_argument("--workers", type=_positive_int,
                        help="processes of a local dask cluster measuring in parallel (default: the CPUs "
                             "available; 1: in this process, no cluster)")
-    where.add_argument("--scheduler", metavar="tcp://HOST:PORT",
-                       help="measure on an existing dask.distributed cluster (its workers need this boringbar)")
+    where.add_argument("--scheduler", metavar="tls://HOST:PORT",
+                       help="measure on an existing dask.distributed cluster (its workers need this boringbar; "
+                            "tcp:// is unauthenticated: see the README)")
+    _tls_options(camp)
     again = camp.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true",
                        help="finish an interrupted run in the output directory (same campaign)")

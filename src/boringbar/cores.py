@@ -1,4 +1,5 @@
-"""The number of cores this process may run on: every thread and process count comes from it."""
+"""The machine's share this process may use: the cores every thread and process count comes
+from, and the memory that bounds the work a command may be asked."""
 
 from __future__ import annotations
 
@@ -47,6 +48,22 @@ def available_cores() -> int:
     if value < 1:
         raise InputError(f"environment variable {LIMIT}={limit!r}: expected a whole number of cores >= 1")
     return min(cores, value)
+
+
+def memory_bytes() -> int:
+    """The memory (bytes) this process may use at most: the machine's physical memory, less
+    where its address space is limited (``ulimit -v``).  Work that needs more cannot run
+    here, whatever else the machine runs: it is refused before it starts."""
+    try:
+        physical = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, ValueError, OSError):          # a platform without these
+        physical = 1 << 62
+    try:
+        import resource
+    except ImportError:                                    # Windows
+        return physical
+    soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+    return physical if soft == resource.RLIM_INFINITY or soft <= 0 else min(physical, soft)
 
 
 _blas_lock = threading.Lock()

@@ -4,7 +4,16 @@
 Either a :class:`~distributed.LocalCluster` started for the run (``workers`` processes of one
 thread each: the work is numpy and numba, which hold the GIL in places, and every worker
 compiles and caches its own numba code) and closed after it, or an existing cluster reached
-through its scheduler's address (``tcp://HOST:PORT``), left running.
+through its scheduler's address (``tls://HOST:PORT`` or ``tcp://HOST:PORT``), left running,
+once a worker has joined it.
+
+A dask scheduler runs whatever its clients submit, as the workers' user: whoever reaches its
+port runs code there.  The local cluster therefore listens on 127.0.0.1 only, with TLS both
+ways (``distributed.security.Security.temporary``: a key and self-signed certificate made in
+memory for the run, given to the scheduler, nannies, workers and this client alone, with
+encryption required), and no dashboard: a process without the run's certificate, even of
+the same user, cannot connect.  An existing cluster is reached with the credentials its owner
+gives (:func:`credentials`, or dask's own configuration).
 
 Each local worker may use its share of this process's cores (``$BORINGBAR_CORES``, see
 :mod:`boringbar.cores`): a measurement's own threads (its FFTs, the filter method's stretches,
@@ -22,6 +31,7 @@ import os
 import signal
 import threading
 from collections.abc import Iterator
+from pathlib import Path
 
 from ..cores import LIMIT, available_cores
 from ..errors import InputError
@@ -65,33 +75,95 @@ def _environ_kept() -> Iterator[None]:
         os.environ.update(kept)
 
 
+def check_scheduler(scheduler: str | None, security=None) -> None:
+    """Refuse (one line) an empty scheduler address, and credentials for one that is not
+    ``tls://``."""
+    if scheduler is None:
+        if security is not None:
+            raise InputError("TLS credentials are for an existing cluster's scheduler (tls://HOST:PORT)")
+        return
+    if not isinstance(scheduler, str) or not scheduler.strip():
+        raise InputError(f"the scheduler's address is empty ({scheduler!r}); give tls://HOST:PORT or tcp://HOST:PORT")
+    if security is not None and not scheduler.startswith("tls://"):
+        raise InputError(f"scheduler {scheduler}: TLS credentials need a tls://HOST:PORT address")
+
+
+def credentials(*, ca_file: str | None = None, cert: str | None = None, key: str | None = None):
+    """The :class:`distributed.security.Security` of a client holding ``cert`` and ``key``
+    (PEM files; the key may be in ``cert``) and trusting ``ca_file``'s authority, encryption
+    required; None when none is given (dask's configuration then applies)."""
+    given = {"CA file": ca_file, "certificate": cert, "key": key}
+    if all(v is None for v in given.values()):
+        return None
+    if ca_file is None or cert is None:
+        raise InputError("TLS needs the cluster's CA file and this client's certificate (and its key, unless the "
+                         "certificate file holds it)")
+    for what, path in given.items():
+        if path is not None and not Path(path).is_file():
+            raise InputError(f"TLS {what} {path} is not a file")
+        if path is not None:
+            try:
+                Path(path).read_bytes()
+            except OSError as exc:
+                raise InputError(f"TLS {what} {path}: cannot read ({exc.strerror})") from None
+    from distributed.security import Security
+
+    return Security(tls_ca_file=ca_file, tls_client_cert=cert, tls_client_key=key, require_encryption=True)
+
+
+def _local_security():
+    """TLS credentials made for one local cluster (see the module's description)."""
+    from distributed.security import Security
+
+    try:
+        return Security.temporary()
+    except ImportError:
+        raise InputError("the local dask cluster runs with TLS, which needs the 'cryptography' package: "
+                         "pip install cryptography (or measure in this process: --workers 1)") from None
+
+
+def wait_for_workers(client, where: str) -> None:
+    """Wait until a worker has joined ``client``'s cluster, at most :data:`CONNECT_TIMEOUT`."""
+    try:
+        client.wait_for_workers(1, timeout=CONNECT_TIMEOUT)
+    except TimeoutError:
+        raise InputError(f"{where}: no worker joined in {CONNECT_TIMEOUT:g} s (start workers with dask worker "
+                         "ADDRESS --nthreads 1)") from None
+
+
 @contextlib.contextmanager
-def connect(*, workers: int | None = None, scheduler: str | None = None) -> Iterator:
-    """A :class:`distributed.Client` on a new local cluster of ``workers`` processes, or on
-    the cluster of ``scheduler``; the local cluster is closed on leaving (also on an error or
-    an interruption)."""
+def connect(*, workers: int | None = None, scheduler: str | None = None, security=None) -> Iterator:
+    """A :class:`distributed.Client` on a new local cluster of ``workers`` processes (TLS with
+    credentials of its own), or on the cluster of ``scheduler`` (with ``security``, see
+    :func:`credentials`) once one of its workers has joined; the local cluster is closed on
+    leaving (also on an error or an interruption)."""
     import dask
     from distributed import Client, LocalCluster
 
     if (workers is None) == (scheduler is None):
         raise InputError("a cluster needs either a number of local workers or a scheduler's address")
+    check_scheduler(scheduler, security)
     _quiet()
     if scheduler is not None:
         try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
-        except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT, security=security)
+        except (OSError, TimeoutError, ValueError, TypeError, RuntimeError) as exc:
             raise InputError(f"scheduler {scheduler}: cannot connect ({exc})") from None
         with client:
+            wait_for_workers(client, f"scheduler {scheduler}")
             yield client
         return
+    security = _local_security()
     # dask's pre-spawn settings without MALLOC_TRIM_THRESHOLD_, which stops glibc reusing freed
     # memory, so that a measurement's large arrays page-fault afresh (1.30 against 1.53 s a
     # measurement); its one BLAS thread from the start, which the task's own limit then keeps
     # (OpenBLAS takes a count set from a worker's task thread unreliably, see cores.py)
     with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD}), _ignoring_ctrl_c(), \
             _environ_kept():
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.CRITICAL, env={LIMIT: str(max(1, available_cores() // workers))})
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               protocol="tls://", security=security, dashboard_address=None,
+                               worker_dashboard_address=None, silence_logs=logging.CRITICAL,
+                               env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
         yield client
 

@@ -45,18 +45,23 @@ before anything runs: the twin's linear fundamentals must lie in the identificat
 from __future__ import annotations
 
 import itertools
+import math
 import tomllib
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from ..errors import InputError
-from ..rig.acquisition import Acquisition
+from ..rig.acquisition import SECONDS_PER_SAMPLE, Acquisition, duration
 from ..rig.setups import SETUPS
 from ..rig.twin import FUNDAMENTALS, modal_model
 from .run import STUDY, Identification, Point
 
 # [[setup]] key -> Point field of a parameter study
 SWEEPS = {"overhangs": "overhang_m", "screw_sizes": "screw_size", "screw_counts": "screws", "seeds": "seed"}
+# measurements a campaign may hold: 28 h of the report's measurements on 100 workers; each
+# takes some 300 bytes of its manifest (a 30 MB manifest at the limit)
+MAX_POINTS = 100_000
+MANIFEST_BYTES_PER_POINT = 300
 
 
 @dataclass(frozen=True)
@@ -105,11 +110,21 @@ def _level(value, where: str) -> int:
     return int(value)
 
 
-def _seeds(value, where: str) -> list[int]:
-    """``seeds = N`` (seeds 1..N) or a list of distinct integers >= 0."""
+def _too_many(count: int, acq: Acquisition, where: str) -> InputError:
+    """The refusal of a campaign of ``count`` measurements, with what it would take."""
+    seconds = count * acq.samples * SECONDS_PER_SAMPLE
+    return InputError(f"{where}: {count} measurements, more than the {MAX_POINTS} a campaign may hold (about "
+                      f"{count * MANIFEST_BYTES_PER_POINT / 1e6:.3g} MB of manifest and {duration(seconds)} of "
+                      "twin measurements on one core); split it into campaigns of their own")
+
+
+def _seeds(value, where: str, acq: Acquisition | None = None) -> list[int]:
+    """``seeds = N`` (seeds 1..N, N at most :data:`MAX_POINTS`) or a list of distinct integers >= 0."""
     if isinstance(value, int) and not isinstance(value, bool):
         if value < 1:
             raise InputError(f"{where}: seeds must be a count >= 1 or a list of integers, got {value!r}")
+        if value > MAX_POINTS:
+            raise _too_many(value, acq or Acquisition(), f"{where}: seeds = {value}")
         return list(range(1, value + 1))
     seeds = _list({"seeds": value}, "seeds", [], where)
     if not all(isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in seeds) or len(set(seeds)) < len(seeds):
@@ -117,14 +132,14 @@ def _seeds(value, where: str) -> list[int]:
     return seeds
 
 
-def _study(table: dict, where: str, seeds) -> dict[str, list]:
+def _study(table: dict, where: str, seeds, acq: Acquisition) -> dict[str, list]:
     """The [[setup]] table's sweeps: Point field -> its values (checked on the setup)."""
     out = {}
     for key, field in SWEEPS.items():
         if key == "seeds":
             value = table.get(key, seeds)
             if value is not None:
-                out[field] = _seeds(value, f"{where} (seeds)" if key not in table else where)
+                out[field] = _seeds(value, f"{where} (seeds)" if key not in table else where, acq)
             continue
         if key not in table:
             continue
@@ -196,9 +211,14 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
                        f"{source}: [identification]")
     seeds = data.get("seeds")
     if seeds is not None:
-        _seeds(seeds, source)
+        _seeds(seeds, source, acq)
     points = []
-    for i, s in enumerate(_tables(data, "setup", source)):
+    setups = _tables(data, "setup", source)
+    if setups:
+        acq.check_size()           # the twin's measurements fit in memory
+    measurements = _tables(data, "measurement", source)
+    count = len(measurements)
+    for i, s in enumerate(setups):
         where = f"{source}: [[setup]] #{i + 1}"
         extra = set(s) - {"number", "torques", "levels", *SWEEPS}
         if extra:
@@ -206,13 +226,17 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
         number = s.get("number")
         if not isinstance(number, int) or isinstance(number, bool) or number not in SETUPS:
             raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
-        study = _study(s, where, seeds)
-        for torque in _list(s, "torques", [30.0], where):
-            for level in _list(s, "levels", [1, 2, 3, 4], where):
+        study = _study(s, where, seeds, acq)
+        torques, levels = _list(s, "torques", [30.0], where), _list(s, "levels", [1, 2, 3, 4], where)
+        count += len(torques) * len(levels) * math.prod(map(len, study.values()))
+        if count > MAX_POINTS:                   # counted before the points are made
+            raise _too_many(count, acq, source)
+        for torque in torques:
+            for level in levels:
                 for values in itertools.product(*study.values()):
                     points.append(Point(int(number), _torque(torque, where), _level(level, where),
                                         **dict(zip(study, values))))
-    for i, m in enumerate(_tables(data, "measurement", source)):
+    for i, m in enumerate(measurements):
         where = f"{source}: [[measurement]] #{i + 1}"
         extra = set(m) - {"file", "frf", "setup", "torque_nm", "level"}
         if extra:
@@ -223,7 +247,9 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
                              "give one of them")
         path = (base / m[given[0]]).resolve()
         if not path.is_file():
-            raise InputError(f"{where}: file {path} does not exist")
+            what = ("is a directory" if path.is_dir() else "is not a regular file (a device, pipe or socket)"
+                    if path.exists() else "does not exist")
+            raise InputError(f"{where}: {given[0]} {path} {what}; give a UFF file")
         setup = m.get("setup", 0)
         if not isinstance(setup, int) or isinstance(setup, bool):
             raise InputError(f"{where}: setup must be an integer, got {setup!r}")

@@ -25,6 +25,7 @@ from . import cutting
 from .config import Campaign
 from .execute import run_campaign
 from .run import Identification, MeasurementResult, Point, tidy_rows
+from .store import claimed
 
 BARS = {"frequency_pct": 0.1, "damping_pct": 10.0, "angle_deg": 2.0}   # pipeline vs twin truth
 ANALYTICAL = ("fixed-free", "pinned-4", "elastic-4-M8")                 # setup 1's house and screws
@@ -263,7 +264,11 @@ def run_demo(out_dir: str | Path, *, quick: bool = False, overwrite: bool = Fals
     "__main__":``), every full result coming back to this process for the report.  An earlier run there is refused unless
     ``overwrite`` (its files are removed first)."""
     campaign = demo_campaign(quick=quick, seed=seed)
-    out = Path(out_dir)
+    with claimed(out_dir) as out:             # the report and figures too, by this run alone
+        return _demo(campaign, out, overwrite=overwrite, progress=progress, workers=workers)
+
+
+def _demo(campaign: Campaign, out: Path, *, overwrite: bool, progress, workers: int) -> DemoResult:
     results: list[MeasurementResult] = []
     extra = ("report.html",) + tuple(f"figures/{f}.png" for f in FIGURES)
     run_campaign(campaign, out, workers=workers, overwrite=overwrite, progress=progress, extra=extra,

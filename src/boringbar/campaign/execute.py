@@ -21,6 +21,7 @@ path to one scheduler; run such parts as campaigns of their own.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import warnings
 from collections.abc import Callable
@@ -143,34 +144,66 @@ def _distributed(campaign: Campaign, pending: list[int], client, done: Callable)
 
 
 def run_campaign(campaign: Campaign, out_dir: str | Path, *, workers: int | None = None,
-                 scheduler: str | None = None, resume: bool = False, overwrite: bool = False, progress=None,
-                 extra: tuple[str, ...] = (),
+                 scheduler: str | None = None, security=None, resume: bool = False, overwrite: bool = False,
+                 progress=None, extra: tuple[str, ...] = (),
                  on_result: Callable[[MeasurementResult], None] | None = None) -> list[dict]:
     """Measure the campaign's matrix into ``out_dir``, each measurement stored as it finishes,
     then write the summary; returns the stored results in matrix order.
 
-    The directory is checked before any work (:func:`~boringbar.campaign.store.prepare`):
-    with ``resume``, the measurements it holds whole are kept and only the others run; with
-    ``overwrite``, its earlier run's files are removed first.
+    Everything is checked before anything is written: the options, the directory (held by
+    this run alone while it runs, :func:`~boringbar.campaign.store.claimed`; see
+    :func:`~boringbar.campaign.store.prepare`) and the cluster (connected, a worker joined).
+    With ``resume``, the measurements the directory holds whole are kept and only the others
+    run; with ``overwrite``, its earlier run's files are removed first.
 
     ``workers`` (default: the cores available, :func:`~boringbar.cores.available_cores`)
     measure as tasks on a local cluster of that many processes, at most one per measurement to
-    run; 1 measures in this process.  ``scheduler`` (``tcp://HOST:PORT``) runs the tasks on an
-    existing cluster instead.  Seeds depend on the point's index in the matrix only: results
+    run; 1 measures in this process.  ``scheduler`` (``tls://HOST:PORT`` with ``security``,
+    :func:`~boringbar.campaign.cluster.credentials`, or ``tcp://HOST:PORT``) runs the tasks on
+    an existing cluster instead.  Seeds depend on the point's index in the matrix only: results
     do not depend on where a measurement ran.  ``progress(done, total, failed=...)`` once
     before and after each measurement; ``on_result(result)`` receives each new full result.
     A measurement that fails is listed (index and message) in ``results.json``, the others
     are stored, and :class:`FailedMeasurements` names it at the end.  Interrupted (Ctrl-C),
     the cluster is closed and the measurements finished so far stay stored.
     """
+    from .cluster import check_scheduler
+
     if scheduler is not None and workers is not None:
         raise InputError("local workers and a scheduler's cluster exclude each other")
+    check_scheduler(scheduler, security)
     workers = available_cores() if workers is None else workers
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
         raise InputError(f"workers must be an integer >= 1, got {workers!r}")
+    store.output_directory(out_dir)
     plan = manifest(campaign, extra=extra)
-    records = store.prepare(out_dir, plan, resume=resume, overwrite=overwrite)
-    pending = [i for i in plan.indices if i not in records]
+    with store.claimed(out_dir) as out:
+        prepared = store.check(out, plan, resume=resume, overwrite=overwrite)
+        pending = [i for i in plan.indices if i not in prepared.records]
+        if scheduler is None and min(workers, len(pending)) <= 1:
+            cluster = contextlib.nullcontext()
+        else:
+            from .cluster import connect
+
+            local = None if scheduler is not None else min(workers, len(pending))
+            cluster = connect(workers=local, scheduler=scheduler, security=security) if pending else \
+                contextlib.nullcontext()
+        with cluster as client:                      # connected before anything is written
+            records = store.commit(out, plan, prepared)
+            failed = _measure_into(campaign, out, plan, records, pending, client, progress, on_result)
+        store.write_summary(out, plan, list(records.values()), failed=failed)
+    if failed:
+        first = sorted(failed)[:3]
+        more = f"; and {len(failed) - len(first)} more" if len(failed) > len(first) else ""
+        raise FailedMeasurements(f"{len(failed)} of {len(plan.indices)} measurements failed ({len(records)} stored "
+                                 f"in {out_dir}): {'; '.join(failed[i] for i in first)}{more}", failed)
+    return [records[i] for i in plan.indices]
+
+
+def _measure_into(campaign: Campaign, out: Path, plan: store.Manifest, records: dict[int, dict],
+                  pending: list[int], client, progress, on_result) -> dict[int, str]:
+    """Measure ``pending`` (on ``client``'s cluster, or in this process when None), storing
+    each into ``records`` as it finishes; returns the failed ones' messages by index."""
     total = len(plan.indices)
     failed: dict[int, str] = {}
 
@@ -179,36 +212,29 @@ def run_campaign(campaign: Campaign, out_dir: str | Path, *, workers: int | None
             progress(len(records), total, failed=len(failed))
 
     def done(index: int, result: MeasurementResult | None, error: str) -> None:
+        if result is not None:
+            try:
+                records[index] = store.store(out, result, fingerprint=plan.fingerprint, frf=plan.frf[index],
+                                             modes=plan.modes[index])
+            except InputError as exc:             # a file that cannot be written or does not read back
+                result, error = None, f"{where(campaign, index)}: {exc}"
         if result is None:
             failed[index] = error
-        else:
-            records[index] = store.store(out_dir, result, fingerprint=plan.fingerprint, frf=plan.frf[index],
-                                         modes=plan.modes[index])
-            if on_result:
-                on_result(result)
+        elif on_result:
+            on_result(result)
         report()
 
     report()
     try:
-        if scheduler is None and min(workers, len(pending)) <= 1:
+        if client is None:
             for index in pending:
                 try:
                     done(index, measure(campaign, index), "")
                 except (InputError, ConvergenceError) as exc:
                     done(index, None, str(exc))
-        elif pending:
-            from .cluster import connect
-
-            local = None if scheduler is not None else min(workers, len(pending))
-            with connect(workers=local, scheduler=scheduler) as client:
-                _distributed(campaign, pending, client, done)
+        else:
+            _distributed(campaign, pending, client, done)
     except BaseException:
-        store.remove_leftovers(out_dir, plan)     # a write of this process stopped midway
+        store.remove_leftovers(out, plan)     # a write of this process stopped midway
         raise
-    store.write_summary(out_dir, plan, list(records.values()), failed=failed)
-    if failed:
-        first = sorted(failed)[:3]
-        more = f"; and {len(failed) - len(first)} more" if len(failed) > len(first) else ""
-        raise FailedMeasurements(f"{len(failed)} of {total} measurements failed ({len(records)} stored in "
-                                 f"{out_dir}): {'; '.join(failed[i] for i in first)}{more}", failed)
-    return [records[i] for i in plan.indices]
+    return failed

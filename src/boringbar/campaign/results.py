@@ -62,8 +62,8 @@ VARIABLES = {
     "angle_deviation": ("angle_error_deg", "deg", "identified angle - truth"),
 }
 FILES = ("frf", "modes")     # the measurement's files, relative to the directory ("": none)
-TEXT_COLUMNS = ("source", "screw_size") + FILES
-INTEGER_COLUMNS = ("index", "setup", "level", "mode", "screws", "seed")
+TEXT_COLUMNS = store.ROW_TEXT + FILES
+INTEGER_COLUMNS = store.ROW_INTEGERS
 
 
 @dataclass(frozen=True)
@@ -181,15 +181,15 @@ def load(directory: str | Path, *, squeeze: bool = True) -> CampaignData:
     if manifest.format != store.FORMAT:
         raise InputError(f"{directory}: campaign {manifest.campaign!r} was written by another boringbar (format "
                          f"{manifest.format}; this one reads {store.FORMAT}): run the campaign again, replacing it")
-    found = store.stored(directory, manifest)
+    found, why = store.inventory(directory, manifest)
     missing = tuple(i + 1 for i in manifest.indices if i not in found)
     if not found:
         raise InputError(f"{directory}: none of the {len(manifest.indices)} measurements of campaign "
-                         f"{manifest.campaign!r} is stored yet")
+                         f"{manifest.campaign!r} is stored whole: {why}")
     if missing:
         shown = ", ".join(map(str, missing[:10])) + (", ..." if len(missing) > 10 else "")
         warnings.warn(f"{directory}: {len(missing)} of {len(manifest.indices)} measurements missing or damaged "
-                      f"(measurement {shown}); loaded the {len(found)} stored", stacklevel=2)
+                      f"(measurement {shown}): {why}; loaded the {len(found)} stored", stacklevel=2)
     frame = results_frame([found[i] for i in sorted(found)])
     ds = _dataset(frame, squeeze=squeeze)
     ds.attrs.update(campaign=manifest.campaign, fingerprint=manifest.fingerprint, directory=str(directory),

@@ -28,10 +28,17 @@ format (1: no modes files) is another run's: refused, or replaced with ``overwri
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import errno
+import fcntl
 import hashlib
 import io
 import json
+import os
+import threading
+from collections import Counter
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
@@ -39,7 +46,8 @@ import numpy as np
 
 from ..errors import InputError
 from ..io.atomic import leftovers, write_text
-from ..io.uff_modes import format_modes, write_formatted
+from ..io.uff import read_frf
+from ..io.uff_modes import format_modes, read_modes, write_formatted
 from ..rig.layout import mode_positions
 from ..spectral.pipeline import write_frf_file
 from .run import MeasurementResult, Point, tidy_rows
@@ -48,6 +56,10 @@ MANIFEST = "campaign.json"
 SUMMARY = ("measurements.csv", "results.json")
 FORMAT = 2        # of the manifest and the result files (1: without modes files)
 SUBDIRS = ("points", "frf", "modes")
+LOCK = ".boringbar.lock"     # held (flock) by the run writing the directory, removed after it
+_LOCK_TEXT = "boringbar campaign run, process "
+ROW_TEXT = ("source", "screw_size")                               # a result row's text columns
+ROW_INTEGERS = ("index", "setup", "level", "mode", "screws", "seed")  # ... and its integer ones
 
 
 def point_file(index: int) -> str:
@@ -68,7 +80,8 @@ def modes_file(index: int, point: Point) -> str:
 def _stem(index: int, point: Point) -> str:
     """``00017_setup1_30Nm_level1[_overhang190mm][_M10][_6screws][_seed2]_twin``: the study's
     parameters where the point sets them, so that a file says which point it is."""
-    origin = "twin" if point.source == "twin" else Path(point.source).stem
+    origin = "twin" if point.source == "twin" else "".join(c if c.isprintable() else "_"
+                                                           for c in Path(point.source).stem)
     study = "".join(part for part, given in (
         (f"_overhang{1e3 * (point.overhang_m or 0):.4g}mm", point.overhang_m is not None),
         (f"_{point.screw_size}", point.screw_size is not None),
@@ -217,21 +230,51 @@ def _write_modes(out: Path, name: str, result: MeasurementResult) -> dict:
         (out / name).unlink(missing_ok=True)      # an earlier attempt's: the result says there is none
         return {"file": None, "skipped": str(exc)}
     write_formatted(out / name, text, overwrite=True)
+    _read_back(out / name, lambda path: _same_modes(read_modes(path), found))
     size, sha = _digest(out / name)
     return {"file": name, "bytes": size, "sha256": sha}
+
+
+def _same_modes(back, found) -> bool:
+    """The modes read back from a modes file are the ones written (to its 6 digits)."""
+    return len(back) == len(found) and np.allclose(back.frequencies_hz, found.frequencies_hz, rtol=1e-5, atol=0) \
+        and np.allclose(back.damping_ratios, found.damping_ratios, rtol=1e-4, atol=1e-9)
+
+
+def _same_frf(back, frf) -> bool:
+    """The FRFs read back from an FRF file (58b, double precision) are the ones written, bit for bit."""
+    return back.values.shape == frf.values.shape and np.array_equal(back.values, frf.values) \
+        and np.array_equal(back.frequencies, frf.frequencies)
+
+
+def _read_back(path: Path, same) -> None:
+    """A file just written reads back as what was written (``same(path)``), or it is removed and
+    refused: a file that does not read back is never recorded as good."""
+    try:
+        ok, why = same(path), "reads back as other values"
+    except InputError as exc:
+        ok, why = False, f"does not read back: {exc}"
+    if not ok:
+        path.unlink(missing_ok=True)
+        raise InputError(f"{path}: the file written {why}")
 
 
 def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str, modes: str) -> dict:
     """Write one finished measurement: its FRF file ``frf`` and modes file ``modes`` (relative
     to ``out``), then its result file naming their sizes and SHA-256 (or why there is no modes
-    file).  Returns the result file's content."""
+    file).  Each data file is read back before it is recorded.  Returns the result file's
+    content; a file that cannot be written or does not read back raises :class:`InputError`."""
     out = Path(out)
-    write_frf_file(result.frf, out / frf, overwrite=True)
-    size, sha = _digest(out / frf)
-    record = {"format": FORMAT, "fingerprint": fingerprint, "index": result.index,
-              "frf": {"file": frf, "bytes": size, "sha256": sha}, "modes": _write_modes(out, modes, result),
-              "measurement": result.as_dict(), "rows": tidy_rows([result])}
-    return json.loads(_write_json(out / point_file(result.index), record))
+    try:
+        write_frf_file(result.frf, out / frf, overwrite=True)
+        _read_back(out / frf, lambda path: _same_frf(read_frf(path), result.frf.frf))
+        size, sha = _digest(out / frf)
+        record = {"format": FORMAT, "fingerprint": fingerprint, "index": result.index,
+                  "frf": {"file": frf, "bytes": size, "sha256": sha}, "modes": _write_modes(out, modes, result),
+                  "measurement": result.as_dict(), "rows": tidy_rows([result])}
+        return json.loads(_write_json(out / point_file(result.index), record))
+    except OSError as exc:
+        raise InputError(f"{exc.filename or out}: cannot write ({exc.strerror})") from None
 
 
 def _check_file(out: Path, entry: dict, what: str) -> str:
@@ -249,29 +292,61 @@ def _check_file(out: Path, entry: dict, what: str) -> str:
     return ""
 
 
-def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str]:
+def _bad_rows(record: dict, index: int) -> str:
+    """Why a result file's rows (one per fundamental, the CSV's) or its measurement are not
+    what a run writes, or ""."""
+    rows, measurement = record.get("rows"), record.get("measurement")
+    if not isinstance(measurement, dict) or measurement.get("index") != index:
+        return "no measurement of this index"
+    if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
+        return "no rows"
+    if [r.get("mode") for r in rows] != list(range(1, len(rows) + 1)):
+        return f"its rows' modes are {[r.get('mode') for r in rows]}, not 1..{len(rows)}"
+    for k, row in enumerate(rows):
+        if row.keys() != rows[0].keys() or row.get("index") != index:
+            return f"row {k + 1} has other columns or another index"
+        for key, value in row.items():
+            number = isinstance(value, (int, float)) and not isinstance(value, bool)
+            ok = (isinstance(value, str) if key in ROW_TEXT else
+                  (isinstance(value, int) and number) or value == "" if key in ROW_INTEGERS else
+                  number or value in ("", None))
+            if not ok:
+                return f"row {k + 1}'s {key} is {value!r}"
+    return ""
+
+
+def _stored(out: Path, manifest: Manifest, index: int) -> tuple[dict | None, str, str]:
     """The result file of measurement ``index`` if it, its FRF file and its modes file are whole and belong to
-    ``manifest``'s run; otherwise None and why not."""
+    ``manifest``'s run; otherwise None, why not, and what kind of reason ("absent", "fingerprint", "frf",
+    "modes", "damaged")."""
     name = point_file(index)
     try:
         record = json.loads((out / name).read_text("utf-8"))
     except FileNotFoundError:
-        return None, f"no result file {name}"
+        return None, f"no result file {name}", "absent"
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        return None, f"{name} unreadable ({exc})"
+        return None, f"{name} unreadable ({exc})", "damaged"
+    if not isinstance(record, dict):
+        return None, f"{name} is damaged (not a JSON object)", "damaged"
+    if record.get("fingerprint") != manifest.fingerprint and record.get("index") == index:
+        return None, (f"{name} has fingerprint {record.get('fingerprint')}, {MANIFEST} {manifest.fingerprint} (one was "
+                      "edited, or they are of different runs)"), "fingerprint"
     try:
         modes = record["modes"]
-        ok = (record["format"] == FORMAT == manifest.format and record["fingerprint"] == manifest.fingerprint
-              and record["index"] == index and record["frf"]["file"] == manifest.frf[index]
+        ok = (record["format"] == FORMAT == manifest.format and record["index"] == index
+              and record["frf"]["file"] == manifest.frf[index]
               and (modes["file"] == manifest.modes[index] or (modes["file"] is None
                                                                and isinstance(modes["skipped"], str))))
-        why = _check_file(out, record["frf"], "FRF") if ok else ""
-        why = why or (_check_file(out, modes, "modes") if ok and modes["file"] is not None else "")
-    except (KeyError, TypeError, ValueError):
-        ok = False
-    if not ok:
-        return None, f"{name} belongs to another run or is damaged"
-    return (None, why) if why else (record, "")
+        bad = _bad_rows(record, index) if ok else "another run's, or not a result file"
+        why = "" if bad else _check_file(out, record["frf"], "FRF")
+        kind = "frf"
+        if not bad and not why and modes["file"] is not None:
+            why, kind = _check_file(out, modes, "modes"), "modes"
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        bad = f"no valid {exc}" if isinstance(exc, KeyError) else "entries of the wrong type"
+    if bad:
+        return None, f"{name} is damaged ({bad})", "damaged"
+    return (None, why, kind) if why else (record, "", "")
 
 
 def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
@@ -280,12 +355,34 @@ def stored(out: str | Path, manifest: Manifest) -> dict[int, dict]:
     return {i: r for i, r in found.items() if r is not None}
 
 
+_KINDS = {"absent": "not measured yet", "fingerprint": "of another fingerprint than the manifest's",
+          "frf": "whose FRF file is missing or changed", "modes": "whose modes file is missing or changed",
+          "damaged": "with a damaged result file"}
+
+
+def inventory(out: str | Path, manifest: Manifest) -> tuple[dict[int, dict], str]:
+    """The results of ``manifest``'s run stored whole in ``out`` (as :func:`stored`) and what is
+    wrong with the others, by kind, each with its first case: ``"2 not measured yet
+    (measurement 3: no result file points/00003.json); 1 whose modes file is missing or changed
+    (...)"`` ("" when all are whole)."""
+    out = Path(out)
+    checked = {i: _stored(out, manifest, i) for i in manifest.indices}
+    found = {i: record for i, (record, _, _) in checked.items() if record is not None}
+    kinds = Counter(kind for record, _, kind in checked.values() if record is None)
+    parts = []
+    for kind in _KINDS:
+        if kinds[kind]:
+            i, (_, why, _) = next((i, c) for i, c in checked.items() if c[0] is None and c[2] == kind)
+            parts.append(f"{kinds[kind]} {_KINDS[kind]} (measurement {i + 1}: {why})")
+    return found, "; ".join(parts)
+
+
 def complete(out: str | Path, manifest: Manifest) -> list[dict]:
     """Every result of ``manifest``'s run in matrix order; raises naming the directory and the
     first missing or damaged measurement unless all are stored whole."""
     out = Path(out)
     checked = {i: _stored(out, manifest, i) for i in manifest.indices}
-    bad = [(i, why) for i, (record, why) in checked.items() if record is None]
+    bad = [(i, why) for i, (record, why, _) in checked.items() if record is None]
     if bad:
         i, why = bad[0]
         raise InputError(f"{out}: campaign {manifest.campaign!r} is incomplete: {len(bad)} of {len(checked)} "
@@ -298,6 +395,11 @@ def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | 
     if found is None:
         if old.format != new.format:
             what = f"a run of another boringbar's format ({old.format}; this one writes {new.format})"
+        elif old.fingerprint == new.fingerprint and old.indices == new.indices and old.extra == new.extra:
+            i = next(i for i in old.indices if (old.frf[i], old.modes.get(i)) != (new.frf[i], new.modes.get(i)))
+            what = (f"this campaign's run under other file names (measurement {i + 1}'s FRF file is {old.frf[i]} "
+                    f"there, {new.frf[i]} now: its measured file was renamed, the same content); give the file its "
+                    "former name to resume")
         elif old.fingerprint == new.fingerprint:
             what = f"another job on campaign {old.campaign!r}"
         else:
@@ -312,10 +414,10 @@ def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | 
 
 
 def remove_leftovers(out: str | Path, manifest: Manifest) -> None:
-    """Delete the temporary files an interrupted write of one of the run's files left."""
-    for name in manifest.files() + [MANIFEST]:
-        for tmp in leftovers(Path(out) / name):
-            tmp.unlink(missing_ok=True)
+    """Delete the temporary files an interrupted write of one of the run's files left (only
+    the atomic writer's own temporaries of those files: :func:`~boringbar.io.atomic.leftovers`)."""
+    for tmp in leftovers(*(Path(out) / name for name in manifest.files() + [MANIFEST])):
+        tmp.unlink(missing_ok=True)
 
 
 def remove(out: str | Path, manifest: Manifest) -> None:
@@ -332,6 +434,157 @@ def remove(out: str | Path, manifest: Manifest) -> None:
     (out / MANIFEST).unlink()
 
 
+def output_directory(out: str | Path) -> Path:
+    """``out`` as a run's directory: refused when empty ("" would be the current directory) or
+    an existing file."""
+    if not str(out).strip():
+        raise InputError(f"the output directory is empty ({str(out)!r}); give a directory name")
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} exists and is not a directory")
+    return out
+
+
+_held: dict[tuple[str, int], int] = {}      # (directory, thread) -> how deep this thread holds its lock
+_held_guard = threading.Lock()
+
+
+def _lock(out: Path) -> int:
+    """Open and flock ``out``'s lock file (this process's id in it); refuses when another run
+    holds it.  A lock file that a killed run left is taken over (its flock died with it)."""
+    path = out / LOCK
+    while True:
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o666)
+            ours = True
+        except FileExistsError:
+            try:
+                fd = os.open(path, os.O_RDWR | os.O_CLOEXEC | os.O_NOFOLLOW)
+            except FileNotFoundError:          # removed by the run that held it: again
+                continue
+            ours = False
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip()
+            os.close(fd)
+            who = f"process {holder[len(_LOCK_TEXT):]}" if holder.startswith(_LOCK_TEXT) else "another process"
+            raise InputError(f"{out} is in use by another campaign run ({who}, holding {path}); wait for it to end "
+                             "or choose another directory") from None
+        try:
+            same = os.stat(path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino
+        except FileNotFoundError:
+            same = False
+        if not same:                           # unlinked by its holder as this process opened it: again
+            os.close(fd)
+            continue
+        if not ours and not os.pread(fd, 200, 0).decode("utf-8", "replace").startswith(_LOCK_TEXT):
+            os.close(fd)
+            raise InputError(f"{path} exists and was not written by boringbar; move it away or choose another "
+                             "directory")
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{_LOCK_TEXT}{os.getpid()}\n".encode(), 0)
+        return fd
+
+
+@contextlib.contextmanager
+def claimed(out: str | Path) -> Iterator[Path]:
+    """``out`` (made when missing) held by this run alone while inside: a second run into it,
+    from any process, is refused in one line (:class:`InputError`), and so is a directory
+    that cannot be written, before anything is measured.  The lock is an ``flock`` on
+    ``out/.boringbar.lock``, which ends with the process that holds it (a killed run never
+    blocks a later one) and is removed on leaving; a thread that holds it may enter again.
+    Directories made here are removed on leaving when they are still empty (the run stopped
+    before writing anything)."""
+    out = output_directory(out)
+    made = [p for p in (out, *out.parents) if not p.exists()][::-1]
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{out}: cannot create the directory ({exc.strerror})") from None
+    key = (os.path.realpath(out), threading.get_ident())
+    with _held_guard:
+        depth = _held.get(key, 0)
+    fd = None
+    try:
+        if depth == 0:
+            try:
+                fd = _lock(out)
+            except InputError:
+                raise
+            except OSError as exc:
+                raise InputError(f"{out}: cannot write there ({exc.strerror})") from None
+        with _held_guard:
+            _held[key] = depth + 1
+        try:
+            yield out
+        finally:
+            with _held_guard:
+                _held[key] = depth
+                if not depth:
+                    del _held[key]
+    finally:
+        if fd is not None:
+            (out / LOCK).unlink(missing_ok=True)     # before the flock ends: no other run holds it now
+            os.close(fd)
+        for path in reversed(made):
+            try:
+                path.rmdir()                         # only when empty
+            except OSError:
+                break
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """What :func:`check` found in a run's directory: the results kept (``resume``), the
+    directory's own manifest (None: none) and whether its run goes on."""
+
+    records: dict[int, dict]
+    old: Manifest | None
+    resumed: bool
+
+
+def check(out: str | Path, manifest: Manifest, *, resume: bool = False, overwrite: bool = False) -> Prepared:
+    """What :func:`prepare` does to ``out`` for ``manifest``'s run, checked without writing
+    anything (:func:`commit` writes it); see :func:`prepare`."""
+    if resume and overwrite:
+        raise InputError("resume and overwrite exclude each other")
+    out = output_directory(out)
+    old = read_manifest(out) if out.is_dir() else None
+    if old is not None and not overwrite:
+        found = stored(out, old) if old == manifest else None    # the same run (hashes its FRFs once)
+        if resume and found is not None:
+            return Prepared(found, old, True)
+        raise _describe(out, old, manifest, found)
+    ours = set(old.files()) | {MANIFEST} if old is not None else set()
+    for name in [MANIFEST] + manifest.files():
+        if name not in ours and (out / name).exists():
+            raise InputError(f"{out / name} exists and was not written by this campaign run (no {MANIFEST} lists "
+                             "it); move it away or choose another directory")
+    return Prepared({}, old, False)
+
+
+def commit(out: str | Path, manifest: Manifest, prepared: Prepared) -> dict[int, dict]:
+    """Make ``out`` ready as :func:`check` found it: a resumed run's leftovers removed and its
+    folders made again; otherwise the earlier run's files removed, the folders made and the
+    manifest written.  Returns the results kept."""
+    out = Path(out)
+    try:
+        if prepared.resumed:
+            remove_leftovers(out, manifest)
+        elif prepared.old is not None:
+            remove(out, prepared.old)
+        for sub in SUBDIRS:                                  # one removed since: made again, not skipped
+            (out / sub).mkdir(parents=True, exist_ok=True)
+            if not os.access(out / sub, os.W_OK | os.X_OK):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(out / sub))
+        if not prepared.resumed:
+            _write_json(out / MANIFEST, manifest.as_dict())
+    except OSError as exc:
+        raise InputError(f"{exc.filename or out}: cannot write there ({exc.strerror})") from None
+    return dict(prepared.records)
+
+
 def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwrite: bool = False) -> dict[int, dict]:
     """Make ``out`` ready for ``manifest``'s run, before any measurement: returns the results
     already stored there (only with ``resume``).
@@ -339,33 +592,10 @@ def prepare(out: str | Path, manifest: Manifest, *, resume: bool = False, overwr
     A directory holding a run is refused (:class:`ExistingRun`) unless ``resume`` (the same
     run: campaign fingerprint and files) or ``overwrite`` (its files, as its manifest
     lists them, are removed first).  A file there that no manifest names is never touched: one
-    that the run would write is refused.
+    that the run would write is refused.  Hold the directory (:func:`claimed`) around it and
+    the run.
     """
-    if resume and overwrite:
-        raise InputError("resume and overwrite exclude each other")
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"{out} exists and is not a directory")
-    old = read_manifest(out) if out.is_dir() else None
-    if old is not None and not overwrite:
-        found = stored(out, old) if old == manifest else None    # the same run (hashes its FRFs once)
-        if resume and found is not None:
-            remove_leftovers(out, old)
-            for sub in SUBDIRS:                                  # one removed since: made again, not skipped
-                (out / sub).mkdir(exist_ok=True)
-            return found
-        raise _describe(out, old, manifest, found)
-    ours = set(old.files()) | {MANIFEST} if old is not None else set()
-    for name in [MANIFEST] + manifest.files():
-        if name not in ours and (out / name).exists():
-            raise InputError(f"{out / name} exists and was not written by this campaign run (no {MANIFEST} lists "
-                             "it); move it away or choose another directory")
-    if old is not None:
-        remove(out, old)
-    for sub in SUBDIRS:
-        (out / sub).mkdir(parents=True, exist_ok=True)
-    _write_json(out / MANIFEST, manifest.as_dict())
-    return {}
+    return commit(out, manifest, check(out, manifest, resume=resume, overwrite=overwrite))
 
 
 def write_summary(out: str | Path, manifest: Manifest, records: list[dict], *,

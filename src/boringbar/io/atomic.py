@@ -1,25 +1,27 @@
-"""Write files so that nothing a user saved is lost: temporary file, then rename."""
+"""Write files so that nothing a user saved is lost: temporary file, then rename.
+
+The temporary file of ``DIR/NAME`` is ``DIR/.NAME.boringbar-XXXXXXXXXXXXXXXX.tmp``: a fixed
+marker and 16 random lowercase hexadecimal digits, created exclusively (``O_EXCL``).
+:func:`leftovers` finds exactly such names, so that removing what an interrupted write left
+never touches a user's own ``.NAME.notes.tmp``.
+"""
 
 from __future__ import annotations
 
-import glob
+import errno
 import os
-import tempfile
+import re
+import secrets
 from collections.abc import Callable
 from pathlib import Path
 from typing import BinaryIO
 
 from ..errors import InputError, OutputExistsError
 
-
-def _read_umask() -> int:
-    mask = os.umask(0o022)   # the only portable way to read it; done once, at import
-    os.umask(mask)
-    return mask
-
-
-_UMASK = _read_umask()
+_MARKER = ".boringbar-"
+_RANDOM = 16          # hexadecimal digits of a temporary name's random part
 _SUFFIX = ".tmp"
+_FLAGS = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0)
 
 
 def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
@@ -36,23 +38,39 @@ def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
     return directory
 
 
+def temporary_name(path: str | Path) -> Path:
+    """A fresh name for :func:`write_atomic`'s temporary file of ``path`` (beside it)."""
+    path = Path(path)
+    return path.with_name(f".{path.name}{_MARKER}{secrets.token_hex(_RANDOM // 2)}{_SUFFIX}")
+
+
+def _create(path: Path) -> tuple[int, Path]:
+    """Create a new temporary file for ``path`` exclusively (mode 0666 less the umask)."""
+    for _ in range(100):
+        tmp = temporary_name(path)
+        try:
+            return os.open(tmp, _FLAGS, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", str(path))
+
+
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwrite: bool = False) -> Path:
     """Call ``write(fh)`` on a temporary file beside ``path``, then rename it into place.
 
     An existing ``path`` is refused unless ``overwrite``; a failed write leaves no trace.
     """
     path = Path(path)
-    directory = check_target(path, overwrite=overwrite)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
+    check_target(path, overwrite=overwrite)
+    fd, tmp = _create(path)
     try:
-        os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; a saved file gets the usual mode
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
     return path
 
@@ -64,8 +82,24 @@ def write_text(path: str | Path, text: str, *, overwrite: bool = False, encoding
     return write_atomic(path, lambda fh: fh.write(data), overwrite=overwrite)
 
 
-def leftovers(path: str | Path) -> list[Path]:
-    """The temporary files that :func:`write_atomic` calls for ``path`` left behind: only a
-    process killed outright (SIGKILL, power loss) leaves one."""
-    path = Path(path)
-    return sorted(path.parent.glob(f".{glob.escape(path.name)}.*{_SUFFIX}"))
+_TEMPORARY = re.compile(r"\.(?P<name>.+)" + re.escape(_MARKER) + f"[0-9a-f]{{{_RANDOM}}}" + re.escape(_SUFFIX))
+
+
+def leftovers(*paths: str | Path) -> list[Path]:
+    """The temporary files that :func:`write_atomic` calls for ``paths`` left behind (only a
+    process killed outright, by SIGKILL or a power loss, leaves one): exactly the names
+    :func:`temporary_name` makes, nothing else.  Each folder is listed once."""
+    wanted: dict[Path, set[str]] = {}
+    for path in map(Path, paths):
+        wanted.setdefault(path.parent, set()).add(path.name)
+    found = []
+    for folder, names in wanted.items():
+        try:
+            entries = os.listdir(folder if str(folder) else ".")
+        except (FileNotFoundError, NotADirectoryError):
+            continue
+        for entry in entries:
+            match = _TEMPORARY.fullmatch(entry)
+            if match and match["name"] in names:
+                found.append(folder / entry)
+    return sorted(found)

@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import InputError
 from ..types import CODE_OF_QUANTITY, FRF, QUANTITY_OF_CODE, SI_UNITS, Dof, TimeData, frf_kind
 from .atomic import write_atomic
-from .uff_blocks import BadToken, end_after, find_end, parse_ascii, read_ascii_block
+from .uff_blocks import BadToken, end_after, find_end, parse_ascii, read_ascii_block, text_line
 
 FUNCTION_TYPES = {0: "general", 1: "time response", 2: "auto spectrum", 3: "cross spectrum", 4: "frf",
                   5: "transmissibility", 6: "coherence", 9: "psd", 21: "partial coherence",
@@ -660,8 +660,8 @@ def coherence_functions(frequencies: np.ndarray, values: np.ndarray, responses: 
 
 # ----------------------------------------------------------------------------- writing
 def _axis_line(a: AxisInfo) -> str:
-    return "%10i%5i%5i%5i %-20s %-20s\n" % (a.spec_type, a.length_exp, a.force_exp, a.temp_exp,
-                                           a.label[:20], a.units[:20])
+    return "%10i%5i%5i%5i %s %s\n" % (a.spec_type, a.length_exp, a.force_exp, a.temp_exp,
+                                     text_line(a.label, 20), text_line(a.units, 20))
 
 
 def _encode_values(func: Function58, binary: bool, double: bool, where: str) -> bytes:
@@ -702,7 +702,7 @@ def _encode(func: Function58, binary: bool, double: bool, where: str) -> bytes:
         head.append("%6i\n%6ib%6i%6i%12i%12i%6i%6i%12i%12i\n" % (-1, 58, 1, 2, 11, len(data), 0, 0, 0, 0))
     else:
         head.append("%6i\n%6i\n" % (-1, 58))
-    head.extend("%-80s\n" % i[:80] for i in func.ids)
+    head.extend(text_line(i) + "\n" for i in func.ids)
     head.append("%5i%10i%5i%10i %-10s%10i%4i %-10s%10i%4i\n" % (
         func.func_type, func.func_id, func.version, func.load_case, func.response_entity[:10], func.response.node,
         func.response.direction, func.reference_entity[:10], func.reference.node, func.reference.direction))

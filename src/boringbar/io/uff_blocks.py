@@ -33,6 +33,14 @@ _END = re.compile(rb"(\r\n|\n|\r)?    -1[ \t]*(?:\r\n|\n|\r|\Z)")
 _DATASET_NUMBER = re.compile(rb" {0,5}\d{1,6}b?(?:[ \t\r\n]|\Z)")
 
 
+def text_line(text: str, width: int = 80) -> str:
+    """``text`` as one fixed-width text field of a record (an ID line, a name): printable ASCII
+    only, so that it stays one line of the file (a line break, any other control character or
+    a character ASCII lacks becomes ``?``), cut or padded to ``width`` characters."""
+    clean = "".join(c if " " <= c <= "~" else "?" for c in str(text))
+    return f"{clean[:width]:<{width}}"
+
+
 class BadToken(ValueError):
     """A token that is not a number: ``line`` counts from 0 at the block's first line."""
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import InputError
 from .uff import RawDataset
+from .uff_blocks import text_line
 
 # FE descriptor ids of beam-like elements: their node list follows an orientation record
 _BEAMS = (11, 21, 22, 23, 24)
@@ -265,7 +266,7 @@ def _block(number: int, body: str) -> str:
 
 def format_units(units: Units) -> str:
     """Dataset 164 as text."""
-    body = "%10i%-20s%10i\n" % (units.code, units.description[:20], units.temperature_mode)
+    body = "%10i%s%10i\n" % (units.code, text_line(units.description, 20), units.temperature_mode)
     body += "%25.17E%25.17E%25.17E\n%25.17E\n" % (units.length, units.force, units.temperature,
                                                      units.temperature_offset)
     return _block(164, body.replace("E", "D"))
@@ -283,7 +284,7 @@ def format_nodes(numbers: Sequence[int], coordinates: np.ndarray) -> str:
 def format_trace_line(number: int, name: str, nodes: Sequence[int], *, color: int = 8) -> str:
     """Dataset 82 as text: the nodes joined in order, 8 per line."""
     nodes = list(nodes)
-    body = "%10i%10i%10i\n%-80s\n" % (number, len(nodes), color, name[:80])
+    body = "%10i%10i%10i\n%s\n" % (number, len(nodes), color, text_line(name))
     for k in range(0, len(nodes), 8):
         body += "".join("%10i" % n for n in nodes[k:k + 8]) + "\n"
     return _block(82, body)

@@ -30,6 +30,7 @@ from ..modes import Modes
 from ..types import Dof
 from .atomic import write_text
 from .uff import Function58, RawDataset, _stamp, read_uff
+from .uff_blocks import text_line
 from .uff_geometry import (CoordinateSystem, Element, Nodes, TraceLine, Units, format_nodes, format_trace_line,
                            format_units, line_values, parse_coordinate_systems, parse_elements, parse_header,
                            parse_nodes, parse_trace_line, parse_units, where_in)
@@ -316,7 +317,7 @@ def _shape_record(r: int, modes: Modes, nodes: list[int], vectors: np.ndarray, d
     ids = [description, modes.source or "NONE", _stamp(),
            f"mode {r + 1}: {modes.frequencies_hz[r]:.6g} Hz, damping {100 * modes.damping_ratios[r]:.6g} %",
            f"scaling: {modes.scaling}"]
-    text = "%6i\n%6i\n" % (-1, 55) + "".join("%-80s\n" % line[:80] for line in ids)
+    text = "%6i\n%6i\n" % (-1, 55) + "".join(text_line(line) + "\n" for line in ids)
     text += "%10i%10i%10i%10i%10i%10i\n" % (1, 3, 2, 8, 5, 3)
     text += "%10i%10i%10i%10i\n" % (2, 6, 1, r + 1)
     text += "%13.5E%13.5E%13.5E%13.5E%13.5E%13.5E\n" % (lam.real, lam.imag, a.real, a.imag, b.real, b.imag)

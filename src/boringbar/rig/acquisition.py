@@ -17,10 +17,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..cores import memory_bytes
 from ..errors import InputError
 from ..signals import burst_random
 from ..types import TimeData
 from .twin import ModalModel, ModalResponse, accelerations, simulate_modes
+
+
+# One twin measurement's peak memory and time per sample of its record (all 16 channels, the
+# modal states, the spectral estimate and identification): peak RSS 574 MB at 40 averages and
+# 1116 MB at 100 (blocks of 20480, 2 cores), 3.4 s more for the 60 more blocks.
+BYTES_PER_SAMPLE = 450
+SECONDS_PER_SAMPLE = 3e-6
+
+
+def duration(seconds: float) -> str:
+    """``4.2 h``, ``3.1 days``: a time estimate in the unit that reads best."""
+    for unit, size in (("years", 365.25 * 86400), ("days", 86400), ("h", 3600), ("min", 60)):
+        if seconds >= 2 * size:
+            return f"{seconds / size:.3g} {unit}"
+    return f"{seconds:.3g} s"
 
 
 @dataclass(frozen=True)
@@ -61,6 +77,21 @@ class Acquisition:
         for tone in self.tones:
             if len(tone) != 2 or not all(isinstance(v, (int, float)) and v >= 0 for v in tone):
                 raise InputError(f"acquisition tones must be [[frequency Hz, amplitude m/s^2], ...], got {tone!r}")
+
+    @property
+    def samples(self) -> int:
+        """Samples per channel that one measurement simulates: the averages and a lead-in block."""
+        return (self.averages + 1) * self.nfft
+
+    def check_size(self) -> None:
+        """Refuse (one line, with the memory and time it would take) a measurement whose
+        record needs more memory than this process may have (:func:`~boringbar.cores.memory_bytes`)."""
+        need, have = self.samples * BYTES_PER_SAMPLE, memory_bytes()
+        if need > have:
+            raise InputError(f"acquisition: {self.averages} averages of {self.nfft} samples would need about "
+                             f"{need / 2**30:.3g} GiB for one twin measurement (and about "
+                             f"{duration(self.samples * SECONDS_PER_SAMPLE)} on one core), more than the "
+                             f"{have / 2**30:.3g} GiB this process may use; use fewer averages or shorter blocks")
 
     def force_psd(self, level: float) -> float:
         """One-sided PSD (N^2/Hz) of each shaker's force at ``level`` (1..4), block average."""
@@ -117,7 +148,9 @@ def measure(model: ModalModel, acquisition: Acquisition, level: float, *,
             seed: int | tuple[int, ...] = 0) -> Measurement:
     """One measurement at ``level``: ``averages`` blocks after one lead-in block, so that the
     first recorded block starts with the previous burst's tail, as on the rig.  ``seed``: an
-    int or a tuple of ints (a campaign passes (campaign seed, matrix index))."""
+    int or a tuple of ints (a campaign passes (campaign seed, matrix index)).  One that would
+    need more memory than this process may have is refused (:meth:`Acquisition.check_size`)."""
+    acquisition.check_size()
     model = model.below(0.5 * acquisition.fs)
     rng = np.random.default_rng(seed)
     force = shaker_forces(model, acquisition, level, rng)
