@@ -5,7 +5,7 @@ and in benchmarks/bench_chatter.py.
 """
 
 import numpy as np
-from numba import njit
+from .._numba import njit
 
 
 @njit(cache=True)

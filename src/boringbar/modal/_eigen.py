@@ -12,16 +12,17 @@ from __future__ import annotations
 
 import ctypes
 
-import numba
 import numpy as np
 from numba.extending import get_cython_function_address
+
+from .._numba import njit
 
 _P = ctypes.c_void_p   # every Fortran argument is a pointer
 _DGEEV = ctypes.CFUNCTYPE(None, *[_P] * 14)(get_cython_function_address("scipy.linalg.cython_lapack", "dgeev"))
 _NO = ctypes.c_char(b"N")
 
 
-@numba.njit(nogil=True, cache=True)
+@njit(nogil=True, cache=True)
 def complex_eigvals(a: np.ndarray) -> np.ndarray:
     """Eigenvalues of the complex square matrix ``a`` (LAPACK zgeev), GIL released."""
     return np.linalg.eigvals(a)

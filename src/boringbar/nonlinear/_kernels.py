@@ -5,7 +5,7 @@ A pure-Python reference of the filter loop lives in the tests.
 """
 
 import numpy as np
-from numba import njit
+from .._numba import njit
 
 
 @njit(cache=True, inline="always")

@@ -34,7 +34,7 @@ saturating law).
 from math import comb
 
 import numpy as np
-from numba import njit
+from .._numba import njit
 
 from .models import SATURATING
 
