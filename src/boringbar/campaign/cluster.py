@@ -11,8 +11,8 @@ A dask scheduler runs whatever its clients submit, as the workers' user: whoever
 port runs code there.  The local cluster therefore listens on 127.0.0.1 only, with TLS both
 ways (``distributed.security.Security.temporary``: a key and self-signed certificate made in
 memory for the run, given to the scheduler, nannies, workers and this client alone, with
-encryption required), and no dashboard: a process without the run's certificate, even of
-the same user, cannot connect.  An existing cluster is reached with the credentials its owner
+encryption required), and no dashboard (its HTTP servers serve no page): a process without
+the run's certificate, even of the same user, cannot connect.  An existing cluster is reached with the credentials its owner
 gives (:func:`credentials`, or dask's own configuration).
 
 Each local worker may use its share of this process's cores (``$BORINGBAR_CORES``, see
@@ -38,6 +38,7 @@ from ..errors import InputError
 
 CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
 BLAS_ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")}
+NO_HTTP = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
 
 
 def _quiet() -> None:
@@ -158,7 +159,8 @@ def connect(*, workers: int | None = None, scheduler: str | None = None, securit
     # memory, so that a measurement's large arrays page-fault afresh (1.30 against 1.53 s a
     # measurement); its one BLAS thread from the start, which the task's own limit then keeps
     # (OpenBLAS takes a count set from a worker's task thread unreliably, see cores.py)
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD}), _ignoring_ctrl_c(), \
+    # the scheduler's and workers' HTTP servers (on 127.0.0.1, as everything here) serve no page
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD, **NO_HTTP}), _ignoring_ctrl_c(), \
             _environ_kept():
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                protocol="tls://", security=security, dashboard_address=None,

@@ -113,8 +113,11 @@ def _level(value, where: str) -> int:
 def _too_many(count: int, acq: Acquisition, where: str) -> InputError:
     """The refusal of a campaign of ``count`` measurements, with what it would take."""
     seconds = count * acq.samples * SECONDS_PER_SAMPLE
+    size = count * MANIFEST_BYTES_PER_POINT
+    unit, scale = next((u, k) for u, k in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3), ("bytes", 1))
+                       if size >= k)
     return InputError(f"{where}: {count} measurements, more than the {MAX_POINTS} a campaign may hold (about "
-                      f"{count * MANIFEST_BYTES_PER_POINT / 1e6:.3g} MB of manifest and {duration(seconds)} of "
+                      f"{size / scale:.3g} {unit} of manifest and {duration(seconds)} of "
                       "twin measurements on one core); split it into campaigns of their own")
 
 
@@ -215,7 +218,10 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
     points = []
     setups = _tables(data, "setup", source)
     if setups:
-        acq.check_size()           # the twin's measurements fit in memory
+        try:
+            acq.check_size()           # the twin's measurements fit in memory
+        except InputError as exc:
+            raise InputError(f"{source}: [acquisition]: {exc}") from None
     measurements = _tables(data, "measurement", source)
     count = len(measurements)
     for i, s in enumerate(setups):

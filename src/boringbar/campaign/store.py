@@ -478,7 +478,8 @@ def _lock(out: Path) -> int:
         if not same:                           # unlinked by its holder as this process opened it: again
             os.close(fd)
             continue
-        if not ours and not os.pread(fd, 200, 0).decode("utf-8", "replace").startswith(_LOCK_TEXT):
+        text = os.pread(fd, 200, 0).decode("utf-8", "replace")
+        if not ours and text and not text.startswith(_LOCK_TEXT):     # empty: one just made by a run
             os.close(fd)
             raise InputError(f"{path} exists and was not written by boringbar; move it away or choose another "
                              "directory")
