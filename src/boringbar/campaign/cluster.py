@@ -165,6 +165,7 @@ def connect(*, workers: int | None = None, scheduler: str | None = None, securit
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                protocol="tls://", security=security, dashboard_address=None,
                                worker_dashboard_address=None, silence_logs=logging.CRITICAL,
+                               scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},   # any free port
                                env={LIMIT: str(max(1, available_cores() // workers))})
     with cluster, Client(cluster) as client:
         yield client
