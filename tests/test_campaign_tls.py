@@ -119,7 +119,7 @@ def test_repro2_12_20_a_tls_scheduler_with_its_credentials_equals_the_serial_run
     procs.append(subprocess.Popen([DASK, "worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard", *tls],
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     out = tmp_path / "tls"
-    code, printed, err = run(capsys, "campaign", "run", config, "-o", out, "--scheduler", address, *creds)
+    code, _, err = run(capsys, "campaign", "run", config, "-o", out, "--scheduler", address, *creds)
     assert code == 0, err
     serial = tmp_path / "serial"
     run_campaign(load_campaign(config), serial, workers=1)

@@ -8,13 +8,12 @@ import shutil
 import subprocess
 import sys
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from boringbar.campaign import execute, load, store
+from boringbar.campaign import load, store
 from boringbar.campaign.config import MAX_POINTS, load_campaign
 from boringbar.campaign.execute import run_campaign
 from boringbar.errors import InputError
@@ -86,7 +85,7 @@ def test_repro2_8_a_newline_in_a_measured_files_name_gives_whole_files(tmp_path,
     bad = tmp_path / "bad\nname.uff"
     shutil.copy(measured, bad)
     config = toml(tmp_path, MEASURED.format(file="bad\\nname.uff"))
-    code, out, err = run(capsys, "campaign", "run", config, "-o", tmp_path / "out", "--workers", 1)
+    code, _, err = run(capsys, "campaign", "run", config, "-o", tmp_path / "out", "--workers", 1)
     assert code == 0, err
     (record,) = [json.loads(p.read_text()) for p in (tmp_path / "out" / "points").glob("*.json")]
     assert record["modes"]["file"] == "modes/00001_setup1_30Nm_level1_bad_name.uff"
@@ -300,14 +299,14 @@ def test_repro2_22_an_empty_scheduler_address_is_refused_as_such(tmp_path, capsy
 # ------------------------------------------------------------------ 16: bounded sizes
 @pytest.mark.parametrize("setup, figures", [
     ("seeds = 1000000000", "[[setup]] #1: seeds = 1000000000: 1000000000 measurements, more than the 100000 a "
-                           "campaign may hold (about 300 GB of manifest and 9.73 years"),
+                           "campaign may hold (about 300 GB of manifest and 3.57 years"),
     ("seeds = 1000000", "[[setup]] #1: seeds = 1000000: 1000000 measurements, more than the 100000 a campaign may "
-                        "hold (about 300 MB of manifest and 3.56 days"),
+                        "hold (about 300 MB of manifest and 31.3 h"),
     ("torques = [10, 15, 20, 25, 30]\nseeds = 25000", "500000 measurements, more than the 100000 a campaign may "
                                                       "hold (about 150 MB of manifest"),
 ])
 def test_repro2_16_a_campaign_too_large_is_refused_with_what_it_would_take(setup, figures, tmp_path, capsys):
-    """300 bytes of manifest and 4.9e5 samples x 3 us per measurement of 4 averages of 20480 (the
+    """300 bytes of manifest and 1.02e5 samples x 1.1 us per measurement of 4 averages of 20480 (the
     stated estimates): 10^9 seeds, 10^6 seeds, and 5 torques x 4 levels x 25000 seeds (counted
     before the points are made); a real study stays far below the limit."""
     config = toml(tmp_path, f'name = "p"\n[acquisition]\naverages = 4\n[[setup]]\nnumber = 1\n{setup}\n')
@@ -323,7 +322,7 @@ def test_repro2_16_a_measurement_larger_than_memory_is_refused_before_it_starts(
     monkeypatch.setattr("boringbar.rig.acquisition.memory_bytes", lambda: 4 * 2**30)
     config = toml(tmp_path, 'name = "p"\n[acquisition]\naverages = 1000000000\n[[setup]]\nnumber = 1\nlevels = [1]\n')
     expected = ("acquisition: 1000000000 averages of 20480 samples would need about 8.58e+06 GiB for one twin "
-                "measurement (and about 711 days on one core), more than the 4 GiB this process may use; use fewer "
+                "measurement (and about 261 days on one core), more than the 4 GiB this process may use; use fewer "
                 "averages or shorter blocks")
     assert refused(capsys, "campaign", "run", config, "-o", tmp_path / "A9", "--workers", 1) == \
         f"boringbar: error: {config}: [acquisition]: {expected}"

@@ -58,8 +58,8 @@ from .run import STUDY, Identification, Point
 
 # [[setup]] key -> Point field of a parameter study
 SWEEPS = {"overhangs": "overhang_m", "screw_sizes": "screw_size", "screw_counts": "screws", "seeds": "seed"}
-# measurements a campaign may hold: 28 h of the report's measurements on 100 workers; each
-# takes some 300 bytes of its manifest (a 30 MB manifest at the limit)
+# measurements a campaign may hold: 100 000 of Table 2.3's take 5 days on one core (4.5 s
+# each), 1.3 h on 100 workers; each takes some 300 bytes of the manifest (30 MB at the limit)
 MAX_POINTS = 100_000
 MANIFEST_BYTES_PER_POINT = 300
 

@@ -26,9 +26,9 @@ from .twin import ModalModel, ModalResponse, accelerations, simulate_modes
 
 # One twin measurement's peak memory and time per sample of its record (all 16 channels, the
 # modal states, the spectral estimate and identification): peak RSS 574 MB at 40 averages and
-# 1116 MB at 100 (blocks of 20480, 2 cores), 3.4 s more for the 60 more blocks.
+# 1116 MB at 100 (blocks of 20480); 4.5 s for Table 2.3's 200 averages (the README's make bench).
 BYTES_PER_SAMPLE = 450
-SECONDS_PER_SAMPLE = 3e-6
+SECONDS_PER_SAMPLE = 1.1e-6
 
 
 def duration(seconds: float) -> str:
