@@ -52,6 +52,14 @@ def starts_dataset(fh: BinaryIO, position: int) -> tuple[int, bytes] | None:
     return position + len(m.group(1) or b""), window[m.end():].split()[0]
 
 
+def text_line(text: str, width: int = 80) -> str:
+    """``text`` as one fixed-width text field of a record (an ID line, a name): printable ASCII
+    only, so that it stays one line of the file (a line break, any other control character or
+    a character ASCII lacks becomes ``?``), cut or padded to ``width`` characters."""
+    clean = "".join(c if " " <= c <= "~" else "?" for c in str(text))
+    return f"{clean[:width]:<{width}}"
+
+
 class BadToken(ValueError):
     """A token that is not a number: ``line`` counts from 0 at the block's first line."""
 
