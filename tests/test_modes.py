@@ -61,7 +61,7 @@ def test_json_round_trip_and_identify_format(tmp_path):
     ([], "a JSON object with a list under 'modes'"),
     ({"modes": []}, "empty"),
     ({"modes": [{"frequency_hz": "a", "damping_ratio": 0.1}]}, "number 'frequency_hz'"),
-    ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 1.5}]}, "damping ratios must lie in"),
+    ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 1.5}]}, "mode 1.s damping ratio must lie in"),
     ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 0.01, "shape": {"dofs": ["1+X"], "real": [1, 2]}}]},
      "2 values for 1 DOFs"),
     ({"modes": [{"frequency_hz": 5.0, "damping_ratio": 0.01, "shape": {"dofs": ["1+Q"], "real": [1]}}]},

@@ -21,10 +21,25 @@ from scipy.optimize import linear_sum_assignment
 from .errors import InputError
 from .modal.mac import mac
 from .modal.poles import pole
-from .modal.shapes import angle_difference, mode_angle, mpc, node_angles
+from .modal.shapes import ANGLE_CONVENTION, angle_difference, mode_angle, mpc, node_angles
 from .types import Dof
 
 SCALINGS = ("unit modal mass", "peak one", "unscaled")
+
+
+def _check_dofs(dofs: tuple[Dof, ...]) -> None:
+    """Each DOF (node and axis) once: 6+X beside 6-X is one DOF given twice, with two values
+    that contradict each other unless one is minus the other (and which one to take?)."""
+    seen: dict[tuple[int, int], Dof] = {}
+    for dof in dofs:
+        if not isinstance(dof, Dof):
+            raise InputError(f"mode shape DOFs must be Dof, got {dof!r}")
+        key = (dof.node, abs(dof.direction))
+        if key in seen:
+            first = seen[key]
+            same = "twice" if first == dof else f"twice, as {first.label} and {dof.label}"
+            raise InputError(f"the mode shapes give DOF {dof.label} {same}; give each node and axis once")
+        seen[key] = dof
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,23 +83,37 @@ class Modes:
         zeta = np.atleast_1d(np.asarray(self.damping_ratios, dtype=float))
         if f.ndim != 1 or zeta.shape != f.shape:
             raise InputError(f"modes need one damping ratio per frequency, got {zeta.shape} for {f.shape}")
-        if not (np.all(np.isfinite(f)) and np.all(f >= 0)):
-            raise InputError(f"mode frequencies must be finite and non-negative, got {f}")
-        if not (np.all(np.isfinite(zeta)) and np.all(zeta >= 0) and np.all(zeta < 1)):
-            raise InputError(f"damping ratios must lie in [0, 1), got {zeta}")
+        for r in range(f.size):
+            if not (np.isfinite(f[r]) and f[r] >= 0):
+                raise InputError(f"mode {r + 1}'s frequency must be finite and non-negative, got {f[r]:g} Hz")
+            if not (np.isfinite(zeta[r]) and 0 <= zeta[r] < 1):
+                raise InputError(f"mode {r + 1}'s damping ratio must lie in [0, 1), got {zeta[r]:g}")
         shapes = np.zeros((0, f.size), dtype=complex) if self.shapes is None else np.asarray(self.shapes,
                                                                                               dtype=complex)
         dofs = tuple(self.dofs)
         if shapes.ndim != 2 or shapes.shape != (len(dofs), f.size):
             raise InputError(f"mode shapes must be (n_dofs, n_modes) = ({len(dofs)}, {f.size}), got {shapes.shape}")
+        _check_dofs(dofs)
+        bad = np.argwhere(~(np.isfinite(shapes.real) & np.isfinite(shapes.imag)))
+        if bad.size:
+            i, r = bad[0]
+            part = "real" if not np.isfinite(shapes.real[i, r]) else "imaginary"
+            raise InputError(f"mode {r + 1}'s shape at {dofs[i].label} is not finite ({part} part "
+                             f"{getattr(shapes[i, r], part[:4])}; {len(bad)} of {shapes.size} values are not)")
         if self.scaling not in SCALINGS:
             raise InputError(f"mode scaling must be one of {', '.join(SCALINGS)}, got {self.scaling!r}")
         positions = None if self.positions is None else np.asarray(self.positions, dtype=float)
         if positions is not None and positions.shape != (len(dofs),):
             raise InputError(f"mode positions must give one z per DOF ({len(dofs)}), got {positions.shape}")
+        if positions is not None and not np.all(np.isfinite(positions)):
+            i = int(np.flatnonzero(~np.isfinite(positions))[0])
+            raise InputError(f"the position of DOF {dofs[i].label} is not finite ({positions[i]} m)")
         angles = None if self.angles is None else np.asarray(self.angles, dtype=float)
         if angles is not None and (dofs or angles.shape != f.shape):
             raise InputError("tabulated mode angles are for modes without shapes, one per mode")
+        if angles is not None and np.any(np.isinf(angles)):
+            r = int(np.flatnonzero(np.isinf(angles))[0])
+            raise InputError(f"mode {r + 1}'s angle is {angles[r]} degrees (a finite angle, or none)")
         object.__setattr__(self, "angles", angles)
         object.__setattr__(self, "frequencies_hz", f)
         object.__setattr__(self, "damping_ratios", zeta)
@@ -109,8 +138,10 @@ class Modes:
 
     @property
     def angles_deg(self) -> np.ndarray:
-        """Each mode's direction in the x-y plane, degrees from +x in (-180, 0] (NaN: no
-        node with both an x and a y DOF); a table's own angles where there are no shapes."""
+        """Each mode's direction in the x-y plane, degrees from +x towards +y folded into
+        (-180, 0] (:mod:`~boringbar.modal.shapes`: a shape's sign is arbitrary, so +30 is
+        -150; NaN: no node with both an x and a y DOF); a table's own angles, as given, where
+        there are no shapes."""
         if self.angles is not None:
             return self.angles.copy()
         out = [mode_angle(self.shapes[:, r], self.dofs) if self.dofs else None for r in range(len(self))]
@@ -142,7 +173,9 @@ class Modes:
         return np.array(rows).reshape(len(rows), len(self))
 
     def as_dict(self) -> dict:
-        """JSON-ready: the list format ``boringbar identify --json`` writes under "modes"."""
+        """JSON-ready: the list format ``boringbar identify --json`` writes under "modes", with
+        "angle_convention" saying how the modes' "angle_deg" are folded
+        (:data:`~boringbar.modal.shapes.ANGLE_CONVENTION`)."""
         labels = [d.label for d in self.dofs]
         angles, mpcs = self.angles_deg, self.mpc
         out = []
@@ -155,7 +188,7 @@ class Modes:
                 entry["shape"] = {"dofs": labels, "real": self.shapes[:, r].real.tolist(),
                                   "imag": self.shapes[:, r].imag.tolist()}
             out.append(entry)
-        return {"source": self.source, "scaling": self.scaling, "modes": out,
+        return {"source": self.source, "scaling": self.scaling, "angle_convention": ANGLE_CONVENTION, "modes": out,
                 **({"positions_m": self.positions.tolist()} if self.positions is not None else {})}
 
     @classmethod
@@ -180,7 +213,8 @@ class Modes:
                 if not isinstance(shape["dofs"], list):
                     raise TypeError("'dofs' must be a list of labels")
                 these = tuple(shape["dofs"])
-                column = np.asarray(shape["real"], dtype=float) + 1j * np.asarray(shape.get("imag", 0.0), dtype=float)
+                column = np.array(shape["real"], dtype=float).astype(complex)   # parts set apart: inf * 1j is nan
+                column.imag = np.asarray(shape.get("imag", 0.0), dtype=float)
             except (KeyError, TypeError, ValueError) as exc:
                 raise InputError(f"{source}: mode {k + 1}'s shape needs 'dofs', 'real' and 'imag' ({exc})") from None
             if labels is not None and these != labels:
@@ -239,6 +273,47 @@ class Modes:
         return cls(np.concatenate([p.frequencies_hz for p in parts]), np.concatenate([p.damping_ratios for p in parts]),
                    np.hstack([p.shapes for p in parts]), first.dofs, scaling=first.scaling,
                    source=" + ".join(p.source for p in parts), positions=positions, angles=angles)
+
+
+def is_uff(path: str | Path) -> bool:
+    """True when ``path`` reads as a universal file: its first non-blank line is "-1"."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    lines = [line.strip() for line in head.splitlines()]
+    first = next((line for line in lines if line), b"")
+    return first == b"-1"
+
+
+def read_modes_file(path: str | Path, *, command: str = "this command") -> Modes:
+    """Modes from a JSON file (``boringbar identify --json`` output, :meth:`Modes.as_dict`) or
+    from a universal file's datasets 55 (``identify --export-modes``, ``rig modes -o``).
+
+    A universal file without datasets 55 (FRFs or time records) is refused with the way to
+    make modes from it, ``command`` naming the command in the message."""
+    if not is_uff(path):
+        return Modes.read_json(path)
+    from .io.uff import FUNCTION_TYPES
+    from .io.uff_modes import modes_of, read_model
+
+    model = read_model(path)
+    if model.shapes:
+        return modes_of(model)
+    types = {f.func_type for f in model.functions}
+    if 4 in types:
+        how = (f"identify them first: `boringbar identify {path} --json > modes.json` (or --export-modes "
+               "modes.uff)")
+        what = "FRFs (dataset 58)"
+    elif 1 in types:
+        how = f"make FRFs and identify them first: `boringbar frf {path} -o frf.uff`, then `boringbar identify frf.uff --json > modes.json`"
+        what = "time records (dataset 58)"
+    else:
+        what = ", ".join(sorted({FUNCTION_TYPES.get(t, f"function type {t}") for t in types})) or "no mode shapes"
+        how = "give `boringbar identify --json` output or a UFF file with datasets 55"
+    raise InputError(f"{path} is a universal file of {what}, not modes; {command} takes modes (JSON from "
+                     f"`boringbar identify --json`, or UFF 55): {how}")
 
 
 def read_json_object(path: str | Path) -> dict:

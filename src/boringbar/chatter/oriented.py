@@ -23,14 +23,25 @@ from ..modes import Modes
 from ..types import Dof
 from .process import CuttingProcess
 
+BLOCK = 1 << 18     # pole terms evaluated at once (4 MB of complex numbers)
 
-def tool_point(modes: Modes, node: int) -> Modes:
+
+def tool_point(modes: Modes, node: int | None = None) -> Modes:
     """The modes' shapes at ``node``'s +X and +Y (UFF signs handled by :meth:`Modes.at`).
 
-    Raises InputError unless the shapes are scaled to unit modal mass (otherwise every depth
-    would be off by the unknown scale squared), every mode has a positive frequency and
-    damping, and the node has an X and a Y DOF."""
+    ``node`` None: the shapes' only node (modes of a tool point alone); shapes at several
+    nodes are refused, naming them.  Raises InputError unless the shapes are scaled to unit
+    modal mass (otherwise every depth would be off by the unknown scale squared), every mode
+    has a positive frequency and damping, and the node has an X and a Y DOF."""
     where = modes.source or "the modes"
+    if node is None:
+        nodes = sorted({d.node for d in modes.dofs})
+        if not nodes:
+            raise InputError(f"{where}: no mode shapes; the tool point's X and Y shapes are needed")
+        if len(nodes) > 1:
+            raise InputError(f"{where}: the shapes are at nodes {', '.join(map(str, nodes))}; name the tool's "
+                             "(--tool-point NODE)")
+        node = nodes[0]
     if modes.scaling != "unit modal mass":
         raise InputError(f"{where}: mode shapes are {modes.scaling!r}, not scaled to unit modal mass; "
                          "critical depths need unit-modal-mass shapes (identify them with a driving point)")
@@ -75,14 +86,23 @@ class OrientedFRF:
 
     def __call__(self, omega) -> np.ndarray:
         """Phi at ``omega`` (rad/s, any shape)."""
-        jw = 1j * np.asarray(omega, dtype=float)[..., None]
-        return np.sum(self.residues / (jw - self.poles) + np.conj(self.residues) / (jw - np.conj(self.poles)), axis=-1)
+        return self._sum(omega, lambda jw, lam, a: a / (jw - lam) + np.conj(a) / (jw - np.conj(lam)))
 
     def derivative(self, omega) -> np.ndarray:
         """dPhi/dw at ``omega`` (rad/s)."""
-        jw = 1j * np.asarray(omega, dtype=float)[..., None]
-        return np.sum(-1j * (self.residues / (jw - self.poles) ** 2
-                             + np.conj(self.residues) / (jw - np.conj(self.poles)) ** 2), axis=-1)
+        return self._sum(omega, lambda jw, lam, a: -1j * (a / (jw - lam) ** 2 + np.conj(a) / (jw - np.conj(lam)) ** 2))
+
+    def _sum(self, omega, term) -> np.ndarray:
+        """sum_r term(jw, lambda_r, a_r) at every omega, in blocks of at most :data:`BLOCK`
+        pole terms so that many frequencies times many modes never make one huge array."""
+        w = np.asarray(omega, dtype=float)
+        flat = w.ravel()
+        out = np.empty(flat.size, dtype=complex)
+        step = max(1, BLOCK // max(1, self.poles.size))
+        for i in range(0, flat.size, step):
+            jw = 1j * flat[i:i + step, None]
+            out[i:i + step] = np.sum(term(jw, self.poles, self.residues), axis=-1)
+        return out.reshape(w.shape)
 
     @property
     def regenerates(self) -> bool:

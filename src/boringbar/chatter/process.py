@@ -26,6 +26,18 @@ A mode moving along y only has n^T phi = 0 and cannot regenerate the chip; the K
 enters through the cross receptance G_xy, which changes sign when a mode pair is mirrored
 about x (the orientation effect of boring bars).
 
+Plausible coefficients.  Kt and Kr are refused outside the ranges of metal cutting
+(:data:`KT_RANGE`, :data:`KR_RATIO_RANGE`), so that a unit slip cannot pass as a result:
+``--kt 2000`` meant as 2000 N/mm^2 is 2000 N/m^2, a million times too soft a chip, and gave
+an 87-metre critical depth.  Kt, the specific cutting force, is 350 N/mm^2 (magnesium and
+aluminium alloys) to about 4500 N/mm^2 (hardened steels) in tool makers' tables of
+kc1 (Sandvik Coromant's by ISO material group, at a 1 mm chip), and grows at thin chips as
+h^-mc with mc about 0.25 (x 2.7 at 0.02 mm, Kienzle's law); the range 0.2e9 .. 15e9 N/m^2
+holds all of these with some margin.  Kr / Kt, the feed (edge-normal) to cutting force
+ratio, is about 0.1 (sharp, positive rake) to 1.5 (worn edge, negative rake, hard steel)
+(Altintas 2012, ch. 2); 0.05 .. 2 holds these.  :func:`parse_coefficient` reads a value with
+its unit (``2000N/mm2``, ``2000MPa``, ``2e9Pa``, ``2GPa``); a bare number is N/m^2.
+
 The axes are the report's (its section 2.1: "y in the reversed cutting speed direction");
 the wording "y the cutting-speed direction" of the issue that asked for this code names the
 same axis by its line, and the signs here follow the report.  The test
@@ -35,11 +47,43 @@ one at +110 degrees give different depths.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
+from ..numbers import parse_decimal
+
+KT_RANGE = (0.2e9, 15e9)          # N/m^2: specific cutting forces of metals (module docstring)
+KR_RATIO_RANGE = (0.05, 2.0)      # Kr / Kt: feed to cutting force ratios (module docstring)
+PRESSURE_UNITS = {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9,
+                  "N/m2": 1.0, "N/m^2": 1.0, "N/m²": 1.0, "N/mm2": 1e6, "N/mm^2": 1e6, "N/mm²": 1e6,
+                  "kN/mm2": 1e9, "kN/mm^2": 1e9, "kN/mm²": 1e9}
+_LIKELY_UNITS = ((1e6, "N/mm^2 (MPa)", "N/mm2"), (1e9, "kN/mm^2 (GPa)", "GPa"))
+_WITH_UNIT = re.compile(r"^\s*(\S+?)\s*(" + "|".join(re.escape(u) for u in sorted(PRESSURE_UNITS, key=len,
+                                                                               reverse=True)) + r")\s*$")
+
+
+def parse_coefficient(text: str) -> float:
+    """A cutting coefficient in N/m^2 from ``text``: a decimal number, optionally followed by
+    one of :data:`PRESSURE_UNITS` (``"2000N/mm2"``, ``"2000 MPa"``, ``"2e9Pa"``); a bare number
+    is N/m^2.  Raises InputError for anything else."""
+    m = _WITH_UNIT.match(str(text))
+    number, factor = (m.group(1), PRESSURE_UNITS[m.group(2)]) if m else (str(text), 1.0)
+    try:
+        return parse_decimal(number) * factor
+    except ValueError:
+        raise InputError(f"cannot read the cutting coefficient {text!r}: expected a number in N/m^2 or a number "
+                         f"with one of the units {', '.join(PRESSURE_UNITS)}") from None
+
+
+def _unit_hint(value: float, lo: float, hi: float) -> str:
+    for factor, unit, spelled in _LIKELY_UNITS:
+        if lo <= value * factor <= hi:
+            return (f"; {value:g} reads as {unit}: give the unit ({value:g}{spelled}) or N/m^2 "
+                    f"({value * factor:g})")
+    return ""
 
 
 @dataclass(frozen=True)
@@ -72,6 +116,16 @@ class CuttingProcess:
             raise InputError(f"cutting process kt must be positive (N/m^2), got {self.kt:g}")
         if self.kr < 0:
             raise InputError(f"cutting process kr must be >= 0 (N/m^2), got {self.kr:g}")
+        lo, hi = KT_RANGE
+        if not lo <= self.kt <= hi:
+            raise InputError(f"cutting process kt = {self.kt:g} N/m^2 lies outside {lo:g} .. {hi:g} N/m^2 "
+                             f"({lo / 1e6:g} .. {hi / 1e6:g} N/mm^2, the specific cutting forces of metals)"
+                             + _unit_hint(self.kt, lo, hi))
+        r_lo, r_hi = KR_RATIO_RANGE
+        if not r_lo <= self.kr / self.kt <= r_hi:
+            raise InputError(f"cutting process kr = {self.kr:g} N/m^2 is {self.kr / self.kt:.3g} times kt; feed to "
+                             f"cutting force ratios lie in {r_lo:g} .. {r_hi:g}"
+                             + _unit_hint(self.kr, r_lo * self.kt, r_hi * self.kt))
         if not 0.0 < self.lead_angle_deg < 180.0:
             raise InputError(f"cutting process lead angle must lie in (0, 180) degrees, got {self.lead_angle_deg:g}")
 

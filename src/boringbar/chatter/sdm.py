@@ -29,6 +29,12 @@ log(spectral radius) against the width, from a start scaled by the modes' peak o
 receptance (sum of |a_r| / (zeta_r w_r)) or the previous speed's answer, never from the
 zero-order solution.  Steps: m = ceil(steps_per_period f_max tau) so that the fastest mode's
 period holds ``steps_per_period`` steps (first-order SDM errs by O(dt^2)).
+
+Work.  One spectral radius costs about (2R + m)^3 (the eigenvalues of the monodromy); a speed
+takes some :data:`EVALUATIONS_PER_SPEED` of them and the refined minimum
+:data:`EVALUATIONS_TO_REFINE`.  Their sum over the speeds is computed first and refused above
+:data:`MAX_WORK` (about two minutes on one core), as is a monodromy above
+:data:`MAX_STATES` states.
 """
 
 from __future__ import annotations
@@ -47,6 +53,9 @@ from .result import StabilityResult
 from .zoa import speed_grid
 
 MAX_STATES = 1500   # 2R + m above this: the eigenvalues of one monodromy take seconds
+EVALUATIONS_PER_SPEED = 20      # spectral radii per critical width (bracket and Brent)
+EVALUATIONS_TO_REFINE = 300     # the bounded minimisation over speed: some 20 critical widths
+MAX_WORK = 5e10                 # sum of (2R + m)^3 over the evaluations: about two minutes
 
 
 class DelayModel:
@@ -128,6 +137,12 @@ def sdm_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float,
     if 2 * len(modes) + longest > MAX_STATES:
         raise InputError(f"SDM at {rpm[0]:g} rpm needs {longest} steps per revolution for modes up to "
                          f"{model.f_max:.0f} Hz (over {MAX_STATES} states); use higher speeds or fewer modes")
+    states = np.array([2.0 * len(modes) + model.steps(60.0 / n, steps_per_period) for n in rpm])
+    need = EVALUATIONS_PER_SPEED * float(np.sum(states**3)) + EVALUATIONS_TO_REFINE * float(states.max()) ** 3
+    if need > MAX_WORK:
+        raise InputError(f"SDM: {rpm.size} speeds with {int(states.min())}-{int(states.max())} states need about "
+                         f"{need:.3g} state-cubes of work (limit {MAX_WORK:.3g}, about two minutes); take fewer "
+                         "speeds (--points) or higher speeds, or the zero-order method (exact for boring)")
 
     def at(n, start=None):
         tau = 60.0 / n

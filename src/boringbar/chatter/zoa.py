@@ -29,7 +29,13 @@ exactly, at w^2 = w_n^2 (1 + 2 zeta), so min a_p = sin(kappa) 2 k zeta (1 + zeta
 Envelope at a speed n (tau = 60/n): the depths of all w with R < 0 that satisfy the phase
 condition, w tau - eps(w) = 2 pi k for some integer k >= 0; the smallest is the critical
 depth, its w the chatter frequency, its k the lobe.  Chatter frequencies are sought from
-0.1 f_min to 2 f_max of the modes.  The crossings are bracketed on a frequency grid fine
+near 0 Hz to 2 f_max of the modes: lobe 0 at a speed n crosses at f = (n/60) eps/(2 pi), and
+where the band Re Phi < 0 reaches down to w = 0 (a heavily damped mode, or a static
+oriented compliance Phi(0) < 0: Phi(0) is real, so eps -> pi there) that is f -> n/120, far
+below the modes: a quasi-static chatter that a grid starting near the modes misses.  The
+grid therefore reaches down to :data:`QUASI_STATIC` of the lowest speed's revolution
+frequency (eps / 2 pi = 0.01, fifty times below the f = n/120 of eps = pi), log-spaced up to
+0.1 f_min.  The crossings are bracketed on a frequency grid fine
 around each mode (steps of a twentieth of zeta_r f_r near f_r) with the band edges
 (Re Phi = 0, where eps -> 0 or 2 pi and b -> inf) added, and polished by Newton (bisection
 where Newton does not settle) on the exact Phi; a crossing that does not converge raises
@@ -42,6 +48,15 @@ db/dw = 0 (a local minimum of -1/(2R)) at a speed n_k(w) inside the range, or at
 Both are evaluated exactly (bounded minimisation of b(w), the envelope at lo and hi); where a
 minimum depth is reached on several lobes, the highest speed is reported.  None when R >= 0
 at every frequency (no depth chatters), e.g. a mode moving along y only (n^T phi = 0).
+
+Work.  The phase grid has S x N cells (S speeds, N grid frequencies, about 600 + 241 per
+mode), Phi on it N x R pole terms (R modes), and a speed n has up to
+tau W / (2 pi) + TV(eps) / (2 pi) + (grid pairs) crossings (tau = 60/n, W the width of the
+bands Re Phi < 0 in rad/s): chatter waves per revolution.  These are counted before anything
+large is made (:func:`work`) and refused beyond :data:`LIMITS` (each about half a minute on
+one core, or a few hundred MB), with the figures; within them the speeds are taken in
+chunks so that no array exceeds a few tens of MB.  The listed lobes stop at the highest k
+that reaches the lowest speed (k <= (60 w / n_lo - eps) / 2 pi), however many are asked.
 """
 
 from __future__ import annotations
@@ -56,19 +71,37 @@ from .process import CuttingProcess
 from .result import Lobe, StabilityResult
 
 TWO_PI = 2.0 * np.pi
+QUASI_STATIC = 0.01      # the grid's floor in revolutions of the lowest speed (module docstring)
+LIMITS = {"pole terms": 2e8, "grid cells": 2e8, "crossings": 1e8, "crossings at one speed": 1e6}
+_CHUNK = 1 << 21         # phase-grid cells or crossings handled at once
 
 
-def frequency_grid(modes: Modes, *, points: int = 600, per_mode: int = 241) -> np.ndarray:
+def frequency_grid(modes: Modes, *, lowest_rpm: float | None = None, points: int = 600, per_mode: int = 241,
+                   low_points: int = 120) -> np.ndarray:
     """Angular frequencies (rad/s) from 0.1 f_min to 2 f_max: ``points`` uniform, plus
-    ``per_mode`` around each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]."""
+    ``per_mode`` around each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]; with
+    ``lowest_rpm``, ``low_points`` log-spaced from :data:`QUASI_STATIC` revolutions of that
+    speed up to 0.1 f_min (the quasi-static chatter of lobe 0, module docstring)."""
     f = modes.frequencies_hz
     lo, hi = 0.1 * f.min(), 2.0 * f.max()
     grid = [np.linspace(lo, hi, points)]
+    if lowest_rpm is not None:
+        floor = max(QUASI_STATIC * float(lowest_rpm) / 60.0, 1e-9 * lo)
+        if floor < lo:
+            grid.append(np.geomspace(floor, lo, low_points))
+            lo = floor
     s = np.sinh(np.linspace(-np.arcsinh(80.0), np.arcsinh(80.0), per_mode))
     for fr, zr in zip(f, modes.damping_ratios):
         grid.append(fr * (1.0 + zr * s))
     w = TWO_PI * np.unique(np.concatenate(grid))
     return w[(w >= TWO_PI * lo) & (w <= TWO_PI * hi)]
+
+
+def _refuse(what: str, need: float, said: str) -> None:
+    """InputError when ``need`` exceeds the limit of ``what``; ``said`` states the figure."""
+    if not need <= LIMITS[what]:
+        raise InputError(f"zero-order lobes: {said} (limit {LIMITS[what]:.3g} {what}); take fewer speeds (--points), "
+                         "a narrower or higher speed range (--rpm) or fewer modes")
 
 
 def _phase_and_width(phi: np.ndarray):
@@ -109,9 +142,33 @@ class _Grid:
         # neighbours in one band: consecutive, and not two edges (a band narrower than a step)
         self.pairs = np.flatnonzero((np.diff(index) == 1) & ~(self.edge[index[:-1]] & self.edge[index[1:]]))
 
+    def per_speed(self, tau: np.ndarray) -> np.ndarray:
+        """An upper bound of the phase crossings at each delay tau (s): over a grid pair,
+        |floor(g_right) - floor(g_left)| <= |g_right - g_left| + 1, g = (w tau - eps) / 2 pi."""
+        wv, ev = self.w[self.index], self.eps[self.index]
+        j = self.pairs
+        width = float(np.sum(wv[j + 1] - wv[j]))
+        turn = float(np.sum(np.abs(ev[j + 1] - ev[j])))
+        with np.errstate(over="ignore"):
+            return np.asarray(tau, dtype=float) * (width / TWO_PI) + turn / TWO_PI + j.size
+
     def crossings(self, tau: np.ndarray, *, prune: float = 1.5):
         """For each delay tau_s, the phase crossings w tau - eps(w) = 2 pi k (k >= 0) whose
-        depth is within ``prune`` of that speed's smallest: flat arrays (w, b, k, speed index)."""
+        depth is within ``prune`` of that speed's smallest: flat arrays (w, b, k, speed index),
+        the speeds taken in chunks of about :data:`_CHUNK` cells and crossings."""
+        bound = self.per_speed(tau)
+        parts, start = [], 0
+        while start < tau.size:
+            stop, cells, count = start, 0, 0.0
+            while stop < tau.size and (stop == start or (cells + self.index.size <= _CHUNK
+                                                         and count + bound[stop] <= _CHUNK)):
+                cells, count, stop = cells + self.index.size, count + bound[stop], stop + 1
+            w, b, k, s = self._crossings(tau[start:stop], prune=prune)
+            parts.append((w, b, k, s + start))
+            start = stop
+        return tuple(np.concatenate(a) for a in zip(*parts))
+
+    def _crossings(self, tau: np.ndarray, *, prune: float):
         wv, ev = self.w[self.index], self.eps[self.index]
         ibv = 1.0 / self.b[self.index]                             # -2 Re Phi, 0 at the edges
         g = (wv[None, :] * tau[:, None] - ev[None, :]) * (1.0 / TWO_PI)
@@ -198,19 +255,30 @@ class _Grid:
         return out
 
 
+def reaching_lobes(grid: _Grid, lo: float) -> int:
+    """How many lobes k = 0, 1, .. can reach speeds of ``lo`` rpm or more: n_k(w) =
+    60 w / (eps + 2 pi k) >= lo needs k <= (60 w / lo - eps) / 2 pi at some grid point."""
+    v = grid.valid
+    if not v.any():
+        return 0
+    with np.errstate(over="ignore"):
+        top = np.max((60.0 * grid.w[v] / lo - grid.eps[v]) / TWO_PI)
+    return int(min(np.floor(top), 2**62)) + 1 if top >= 0 else 0
+
+
 def _lobes(grid: _Grid, process: CuttingProcess, n_lobes: int, lo: float, hi: float) -> tuple[Lobe, ...]:
     v = grid.valid
     w, eps, b = grid.w[v], grid.eps[v], grid.b[v]
     breaks = np.flatnonzero(np.diff(np.flatnonzero(v)) > 1)        # a gap in the Re Phi < 0 bands
-    rpm = 60.0 * w[None, :] / (eps[None, :] + TWO_PI * np.arange(n_lobes)[:, None])
     depth = process.depth_of_width(b) * 1e3
     hz = w / TWO_PI
     out = []
-    for k in range(n_lobes):
-        inside = (rpm[k] >= lo) & (rpm[k] <= hi)
+    for k in range(min(n_lobes, reaching_lobes(grid, lo))):
+        rpm = 60.0 * w / (eps + TWO_PI * k)
+        inside = (rpm >= lo) & (rpm <= hi)
         if not inside.any():
             continue
-        r, d, f = (np.where(inside, x, np.nan) for x in (rpm[k], depth, hz))
+        r, d, f = (np.where(inside, x, np.nan) for x in (rpm, depth, hz))
         if breaks.size:
             r, d, f = (np.insert(x, breaks + 1, np.nan) for x in (r, d, f))
         # NaN runs collapse to one separator; none at the ends
@@ -230,6 +298,24 @@ def speed_grid(rpm_range: tuple[float, float], *, points: int) -> np.ndarray:
     if points < 2:
         raise InputError(f"the envelope needs at least 2 speeds, got {points}")
     return np.linspace(lo, hi, int(points))
+
+
+def work(grid: _Grid, rpm: np.ndarray, lobes: int) -> dict[str, float]:
+    """The sizes of the phase grid, the crossings and the listed lobes of an analysis at the
+    speeds ``rpm``, refused beyond :data:`LIMITS` (InputError) before anything is made."""
+    tau = 60.0 / np.asarray(rpm, dtype=float)
+    bound = grid.per_speed(tau)
+    reach = min(lobes, reaching_lobes(grid, float(np.min(rpm))))
+    need = {"grid cells": float(rpm.size) * grid.index.size + float(reach) * int(grid.valid.sum()),
+            "crossings": float(np.sum(bound)), "crossings at one speed": float(np.max(bound))}
+    lo = float(np.min(rpm))
+    _refuse("crossings at one speed", need["crossings at one speed"],
+            f"at {lo:g} rpm a revolution holds up to {need['crossings at one speed']:.3g} chatter waves (phase "
+            "crossings)")
+    _refuse("crossings", need["crossings"], f"{rpm.size} speeds hold up to {need['crossings']:.3g} phase crossings")
+    _refuse("grid cells", need["grid cells"], f"{rpm.size} speeds and {reach} lobes on {grid.index.size} grid "
+                                              f"frequencies are {need['grid cells']:.3g} grid cells")
+    return need
 
 
 def zoa_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float, float], *,
@@ -254,7 +340,11 @@ def zoa_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float,
     rpm = speed_grid(rpm_range, points=points)
     lo, hi = rpm[0], rpm[-1]
     frf = OrientedFRF.from_modes(modes, process)
-    grid = _Grid(frf, frequency_grid(modes))
+    w = frequency_grid(modes, lowest_rpm=lo)
+    terms = float(w.size) * len(modes)
+    _refuse("pole terms", terms, f"{len(modes)} modes at {w.size} grid frequencies are {terms:.3g} pole terms")
+    grid = _Grid(frf, w)
+    work(grid, rpm, lobes)
     width, chatter, lobe = grid.envelope(rpm)
     listed = _lobes(grid, process, lobes, lo, hi)
     # the minimum: interior minima of b(w) on a lobe inside the range, or the range's ends

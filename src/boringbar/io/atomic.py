@@ -23,8 +23,13 @@ _SUFFIX = ".tmp"
 
 
 def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
-    """``path`` as a file that may be written: not a directory, in a directory that exists,
-    and not existing unless ``overwrite`` (:class:`OutputExistsError`).  Returns its folder."""
+    """``path`` as a file that may be written: not a directory, in a directory that exists and
+    takes new files, and not existing unless ``overwrite`` (:class:`OutputExistsError`).
+    Returns its folder.
+
+    Whether the folder takes a file is tried, not guessed from its mode bits (root passes
+    every permission test, yet cannot create a file in /sys): a temporary file of
+    :func:`write_atomic`'s own name pattern is made there and removed at once."""
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{path} is a directory; give a file name")
@@ -32,7 +37,14 @@ def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
         raise OutputExistsError(f"{path} exists; refusing to overwrite it")
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
-        raise InputError(f"{path}: directory {directory} does not exist")
+        what = "is not a directory" if directory.exists() else "does not exist"
+        raise InputError(f"{path}: directory {directory} {what}")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write in directory {directory} ({exc.strerror})") from None
+    os.close(fd)
+    Path(tmp).unlink(missing_ok=True)
     return directory
 
 
@@ -43,7 +55,10 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwri
     """
     path = Path(path)
     directory = check_target(path, overwrite=overwrite)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=_SUFFIX, dir=directory)
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write in directory {directory} ({exc.strerror})") from None
     try:
         os.chmod(tmp, 0o666 & ~_UMASK)   # mkstemp makes 0600; a saved file gets the usual mode
         with os.fdopen(fd, "wb") as fh:
@@ -51,6 +66,11 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwri
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        if exc.errno is None:
+            raise
+        raise InputError(f"{path}: cannot write ({exc.strerror})") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -16,7 +16,7 @@ from .lsfd import LsfdResult, lsfd, refine_poles
 from .mif import multivariate_mif
 from .poles import damping_ratio, inside_band, natural_frequency_hz
 from .selection import best_fitting, physical
-from .shapes import scale_to_unit_modal_mass
+from .shapes import ANGLE_CONVENTION, scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
 
 METHODS = {"polylsce": polylsce, "plscf": plscf}
@@ -48,7 +48,7 @@ class ModalResult:
         return {"method": self.method, "band_hz": list(self.diagram.band),
                 "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
                 "fit_error": self.fit.relative_error, "scaling": self.modes.scaling,
-                "modes": self.modes.as_dict()["modes"]}
+                "angle_convention": ANGLE_CONVENTION, "modes": self.modes.as_dict()["modes"]}
 
 
 def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:

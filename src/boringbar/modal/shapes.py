@@ -1,8 +1,11 @@
 """Mode shapes: modal phase collinearity, real-ified shapes, and the mode angle in the x-y plane.
 
 Mode angles follow the report's Tables 3.7-3.10: the direction of a node's deflection
-measured from +x towards +y, in (-180, 0] degrees (a deflection line has no sign).  UFF
-direction signs are honoured: a -y accelerometer's value is negated to +y.
+measured from +x towards +y, folded into the half-open range (-180, 0] degrees
+(:data:`ANGLE_RANGE_DEG`).  A mode shape's sign is arbitrary (psi and -psi are the same
+mode), so a direction and its opposite are one line: a mode at +30 degrees is reported as
+-150 degrees, one at 0 or 180 as 0.  Differences of two angles are taken as lines too, in
+[-90, 90).  UFF direction signs are honoured: a -y accelerometer's value is negated to +y.
 """
 
 from __future__ import annotations
@@ -10,6 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..types import Dof
+
+ANGLE_RANGE_DEG = (-180.0, 0.0)   # half-open: (-180, 0]
+ANGLE_CONVENTION = ("degrees from +x towards +y, folded into (-180, 0]: a mode shape's sign is arbitrary, so a "
+                    "direction and its opposite are one line (+30 is given as -150)")
 
 
 def _scatter(shape: np.ndarray) -> np.ndarray:
@@ -35,10 +42,18 @@ def realify(shape: np.ndarray) -> np.ndarray:
     return real * np.sign(real[k]) if real[k] != 0 else real
 
 
-def _line_angle(deg: float) -> float:
-    """A direction without sign, in (-180, 0]."""
-    a = (deg + 180.0) % 180.0 - 180.0      # [-180, 0)
-    return 0.0 if np.isclose(a, -180.0) else float(a)
+def line_angle(deg: float) -> float:
+    """A direction without sign, folded into (-180, 0] degrees (:data:`ANGLE_RANGE_DEG`).
+
+    Examples
+    --------
+    >>> line_angle(30.0), line_angle(-30.0), line_angle(180.0), line_angle(-180.0)
+    (-150.0, -30.0, 0.0, 0.0)
+    """
+    lo, hi = ANGLE_RANGE_DEG
+    a = (deg - lo) % (hi - lo) + lo         # [-180, 0)
+    return hi if np.isclose(a, lo) else float(a)
+
 
 
 def angle_difference(a, b):
@@ -58,7 +73,7 @@ def node_angles(shape: np.ndarray, dofs: tuple[Dof, ...]) -> dict[int, tuple[flo
     for node, comp in sorted(by_node.items()):
         if "X" in comp and "Y" in comp:
             ux, uy = comp["X"], comp["Y"]
-            out[node] = (_line_angle(np.degrees(np.arctan2(uy, ux))), float(np.hypot(ux, uy)))
+            out[node] = (line_angle(np.degrees(np.arctan2(uy, ux))), float(np.hypot(ux, uy)))
     return out
 
 
@@ -70,7 +85,7 @@ def mode_angle(shape: np.ndarray, dofs: tuple[Dof, ...]) -> float | None:
     a = np.radians([v[0] for v in angles.values()])
     w = np.array([v[1] for v in angles.values()]) ** 2
     mean = 0.5 * np.arctan2(np.sum(w * np.sin(2 * a)), np.sum(w * np.cos(2 * a)))
-    return _line_angle(np.degrees(mean))
+    return line_angle(np.degrees(mean))
 
 
 def scale_to_unit_modal_mass(residues: np.ndarray, pole: complex, responses: tuple[Dof, ...],

@@ -1,4 +1,4 @@
-"""Figures in the report's style, written as PNG files.
+"""Figures in the report's style, written as PNG files (or PDF or SVG, as a file's suffix says).
 
 Figures are made with matplotlib's object API (``matplotlib.figure.Figure``), not pyplot:
 they render to files without a GUI backend, and importing this module leaves the user's
@@ -23,13 +23,28 @@ def _subplots(*grid, figsize: tuple[float, float], **kwargs):
     return fig, fig.subplots(*grid, **kwargs)
 
 
+PLOT_FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg"}
+
+
+def plot_format(path: str | Path) -> str:
+    """The file format a plot's name asks for by its suffix (png, pdf or svg); InputError for
+    any other, so that a file never holds another format than its name says."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in PLOT_FORMATS:
+        raise InputError(f"{path}: a plot file must end in {', '.join(PLOT_FORMATS)}, got "
+                         f"{suffix or 'no suffix'}")
+    return PLOT_FORMATS[suffix]
+
+
 def save_figure(fig, path: str | Path) -> Path:
-    """Write ``fig`` as PNG (atomically; an existing figure of that name is replaced)."""
+    """Write ``fig`` in the format of ``path``'s suffix (:func:`plot_format`), atomically; an
+    existing figure of that name is replaced."""
     from ..io.atomic import write_atomic
 
     path = Path(path)
+    fmt = plot_format(path)
     fig.tight_layout()
-    write_atomic(path, lambda fh: fig.savefig(fh, format="png", dpi=120), overwrite=True)
+    write_atomic(path, lambda fh: fig.savefig(fh, format=fmt, dpi=120), overwrite=True)
     return path
 
 

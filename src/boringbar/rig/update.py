@@ -80,6 +80,14 @@ UNITS = {"kt_along": "N/m", "kt_across": "N/m", "kr_along": "N m/rad", "kr_acros
 SD_FREQUENCY = 1e-3          # relative
 SD_ANGLE_DEG = 1.0           # degrees
 SD_SHAPE = 0.01              # per component of a unit-length real shape
+# The uncertainties a fit accepts.  Below these no measurement is that good (an identified
+# frequency is known to some 1e-5 at best, an angle to some 0.01 degree) and the weights only
+# ill-condition the normal equations (a 1e-300 Hz frequency sd overflows them); above them
+# the datum says nothing (a frequency uncertain by its own value, an angle by 90 degrees,
+# a unit-length shape's component by 1).
+SD_RANGES = {"frequency_sd_hz": (1e-6, 1.0),      # relative to the frequency
+             "angle_sd_deg": (1e-3, 90.0), "shape_sd": (1e-6, 1.0)}
+ANGLE_RANGE_DEG = (-180.0, 180.0)   # a table's mode angles: every line has two values in it (+30 and -150)
 MIN_DOF_FOR_RESIDUAL_SCALE = 10
 LOG10_SE_LIMIT = 0.25        # decades: a 2-sigma band narrower than a factor of 10 either way
 ANGLE_SE_LIMIT_DEG = 10.0
@@ -257,6 +265,37 @@ class Measured:
     angle_sd_deg: np.ndarray
     shape_sd: float = SD_SHAPE
 
+    def __post_init__(self) -> None:
+        where = self.modes.source or "measured modes"
+        n = len(self.modes)
+        f = self.modes.frequencies_hz
+        arrays = {}
+        for name in ("angles_deg", "frequency_sd_hz", "angle_sd_deg"):
+            a = np.asarray(getattr(self, name), dtype=float)
+            if a.shape != (n,):
+                raise InputError(f"{where}: {name} needs one value per mode ({n}), got shape {a.shape}")
+            arrays[name] = a
+        lo, hi = ANGLE_RANGE_DEG
+        for r, a in enumerate(arrays["angles_deg"]):
+            if not (np.isnan(a) or lo <= a <= hi):
+                raise InputError(f"{where}: mode {r + 1}'s angle must lie in [{lo:g}, {hi:g}] degrees, got {a:g}")
+        lo, hi = SD_RANGES["frequency_sd_hz"]
+        for r, (v, fr) in enumerate(zip(arrays["frequency_sd_hz"], f)):
+            if not (np.isfinite(v) and lo * fr <= v <= hi * fr and v > 0):
+                raise InputError(f"{where}: mode {r + 1}'s frequency_sd_hz ({v:g} Hz) must lie in {lo:g} .. {hi:g} "
+                                 f"times its frequency ({fr:g} Hz)")
+        lo, hi = SD_RANGES["angle_sd_deg"]
+        for r, v in enumerate(arrays["angle_sd_deg"]):
+            if not (np.isfinite(v) and lo <= v <= hi):
+                raise InputError(f"{where}: mode {r + 1}'s angle_sd_deg must lie in {lo:g} .. {hi:g} degrees, got {v:g}")
+        lo, hi = SD_RANGES["shape_sd"]
+        if not (np.isfinite(self.shape_sd) and lo <= self.shape_sd <= hi):
+            raise InputError(f"{where}: shape_sd must lie in {lo:g} .. {hi:g} (per component of a unit-length "
+                             f"shape), got {self.shape_sd:g}")
+        for name, a in arrays.items():
+            object.__setattr__(self, name, a)
+        object.__setattr__(self, "shape_sd", float(self.shape_sd))
+
     @property
     def has_shapes(self) -> bool:
         return bool(self.modes.dofs)
@@ -311,7 +350,11 @@ def measured_from_dict(data: dict, *, source: str | None = None, frequency_sd: f
                 v = float(v)
             except (TypeError, ValueError):
                 raise InputError(f"{source}: mode {k + 1}'s {key!r} is not a number ({v!r})") from None
-            if not (np.isfinite(v) and (v > 0 or key == "angle_deg")):
+            if key == "angle_deg" and not np.isfinite(v):
+                lo, hi = ANGLE_RANGE_DEG
+                raise InputError(f"{source}: mode {k + 1}'s 'angle_deg' must be a finite number of degrees in "
+                                 f"[{lo:g}, {hi:g}], got {v}")
+            if key != "angle_deg" and not (np.isfinite(v) and v > 0):
                 raise InputError(f"{source}: mode {k + 1}'s {key!r} must be a finite positive number, got {v}")
             out.append(v)
         return np.array(out, dtype=float)

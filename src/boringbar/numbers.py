@@ -1,0 +1,34 @@
+"""Numbers as people write them in tables and on the command line.
+
+Python's ``float()`` also takes spellings that no instrument or spreadsheet writes and that
+hide typing errors: ``"5_52.06"`` (underscores between digits: read as 552.06), ``"nan"``,
+``"inf"``, ``"Infinity"``, surrounding blanks of any kind.  :func:`parse_decimal` takes a
+decimal number only: an optional sign, digits with at most one decimal point, an optional
+exponent (``e`` or ``E``), and refuses values that overflow to infinity.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+_DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")   # ASCII digits only
+
+
+def parse_decimal(text: str) -> float:
+    """The decimal number ``text`` (blanks around it allowed) as a float.
+
+    Raises ValueError, with the reason, for anything else (a caller adds where it was).
+
+    Examples
+    --------
+    >>> parse_decimal(" 552.06 "), parse_decimal("-1.5e-3"), parse_decimal(".5")
+    (552.06, -0.0015, 0.5)
+    """
+    token = str(text).strip()
+    if not _DECIMAL.fullmatch(token):
+        raise ValueError(f"{text!r} is not a decimal number")
+    value = float(token)
+    if not math.isfinite(value):
+        raise ValueError(f"{text!r} overflows a floating-point number")
+    return value
