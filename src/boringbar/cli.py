@@ -377,8 +377,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- nonlinear-fit
 def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
-    from .nonlinear.fit import UNITS, confirm, fit_sweep
+    from .nonlinear.fit import UNITS, SystemMismatchError, confirm, fit_sweep
 
+    system = None
     table_options = {"--mass": args.mass, "--damping": args.damping, "--stiffness": args.stiffness,
                      "--reading": args.reading, "--fs": args.fs, "--samples": args.samples}
     if Path(args.input).is_dir():
@@ -409,7 +410,13 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
             system = SdofParameters(args.mass, args.damping, args.stiffness)
         extra = {k: v for k, v in (("fs", args.fs), ("samples", args.samples)) if v is not None}
         sweep = table_sweep(args.input, system=system, reading=args.reading or "std", **extra)
-    fit = fit_sweep(sweep)
+    try:
+        fit = fit_sweep(sweep)
+    except SystemMismatchError as exc:
+        own = ("the system: the campaign's twin" if Path(args.input).is_dir() else
+               "the system: the report's SDOF; give the table's own with --mass, --damping and --stiffness"
+               if system is None else "the system: --mass, --damping and --stiffness as given")
+        raise SystemMismatchError(f"{exc} ({own})") from None
     if not args.no_confirm:
         from dataclasses import replace
 
@@ -448,7 +455,29 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
 
 
 # ---------------------------------------------------------------------------- rig
+_RIG_OPTIONS = {"calibrate": {"json"}, "show": {"json"}, "setups": {"fit", "json"},
+                "measure": {"setup", "torque", "level", "averages", "seed", "output", "force"},
+                "modes": {"setup", "torque", "level", "output", "force", "json"}}
+_RIG_DEFAULTS = {"setup": 1, "torque": 30.0, "averages": 200, "seed": 1}
+
+
+def _rig_options(args: argparse.Namespace) -> None:
+    """Refuse an option the action does not use, then fill in the defaults of those it does."""
+    for name in ("fit", "setup", "torque", "level", "averages", "seed", "output", "force", "json"):
+        value = getattr(args, name)
+        if value is not None and value is not False and name not in _RIG_OPTIONS[args.action]:
+            users = [a for a, names in _RIG_OPTIONS.items() if name in names]
+            flag = "-o/--output" if name == "output" else f"--{name}"
+            raise InputError(f"rig {args.action} does not take {flag} (it is for rig {', '.join(users)})")
+    for name, value in _RIG_DEFAULTS.items():
+        if getattr(args, name) is None:
+            setattr(args, name, value)
+    if args.action == "measure" and args.level is None:
+        args.level = 1
+
+
 def _cmd_rig(args: argparse.Namespace) -> int:
+    _rig_options(args)
     if args.action == "measure":
         return _rig_measure(args)
     if args.action == "setups":
@@ -536,14 +565,25 @@ def _twin_setup(args: argparse.Namespace, no_output: str):
 
 def _rig_modes(args: argparse.Namespace) -> int:
     from .io.uff_modes import write_modes
+    from .rig.acquisition import Acquisition
+    from .rig.calibration import linearised_modes
     from .rig.twin import modal_model
 
     setup = _twin_setup(args, "rig modes needs -o FILE.uff")
-    modes = modal_model(setup.clamp, args.torque, bar=setup.bar).modes()
+    model = modal_model(setup.clamp, args.torque, bar=setup.bar)
+    if args.level is None:
+        modes, state = model.modes(), "linear (small motion)"
+    else:
+        modes, state = linearised_modes(model, Acquisition(), args.level), f"level {args.level}"
     path = write_modes(args.output, modes, overwrite=args.force,
-                       description=f"boringbar twin setup {args.setup} {args.torque:g} Nm")
+                       description=f"boringbar twin setup {args.setup} {args.torque:g} Nm "
+                                   + ("linear" if args.level is None else f"level {args.level}"))
+    if args.json:
+        print(json.dumps({"output": str(path), "setup": args.setup, "torque_nm": args.torque, "level": args.level,
+                          **modes.as_dict()}, indent=1))
+        return 0
     print(f"wrote {path}: {len(modes)} twin modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz) at "
-          f"{len(set(d.node for d in modes.dofs))} nodes, setup {args.setup}, {args.torque:g} N m")
+          f"{len(set(d.node for d in modes.dofs))} nodes, setup {args.setup}, {args.torque:g} N m, {state}")
     return 0
 
 
@@ -567,7 +607,7 @@ def _stability_modes(args: argparse.Namespace):
     """Tool-point modes from a modes file and --tool-point, or from the twin."""
     from .chatter.oriented import tool_point
     from .chatter.twin import twin_modes
-    from .modes import Modes
+    from .modes import read_modes_file
 
     if args.twin == (args.modes_file is not None):
         raise InputError("give a modes file (MODES.json --tool-point NODE) or --twin, not both or neither")
@@ -577,29 +617,35 @@ def _stability_modes(args: argparse.Namespace):
         return twin_modes(setup=args.setup, torque=args.torque, level=args.level)
     if any(v is not None for v in (args.setup, args.torque, args.level)):
         raise InputError("--setup, --torque and --level are for --twin")
-    if args.tool_point is None:
-        raise InputError(f"{args.modes_file}: give the tool point's node with --tool-point NODE")
-    modes = Modes.read_json(args.modes_file)
+    modes = read_modes_file(args.modes_file, command="stability")
     try:
         return tool_point(modes, args.tool_point)
     except InputError as exc:
-        raise InputError(f"{args.modes_file}: {exc} (--tool-point {args.tool_point})") from None
+        given = "" if args.tool_point is None else f" (--tool-point {args.tool_point})"
+        raise InputError(f"{args.modes_file}: {exc}{given}") from None
 
 
 def _cmd_stability(args: argparse.Namespace) -> int:
     from .chatter import CuttingProcess, sdm_stability, zoa_stability
 
+    if args.plot:
+        from .report.plots import plot_format
+
+        plot_format(args.plot)
     _check_outputs([args.plot] if args.plot else [], force=args.force)
+    if args.method == "sdm" and args.lobes is not None:
+        raise InputError("--lobes lists the zero-order lobes; --method sdm gives the envelope alone")
+    process = CuttingProcess(args.kt, args.kr, args.lead_angle)
     if args.twin:   # the twin's defaults, so that --twin alone runs setup 1 at 30 N m, level 1
         args.setup = 1 if args.setup is None else args.setup
         args.torque = 30.0 if args.torque is None else args.torque
         args.level = 1.0 if args.level is None else args.level
     modes = _stability_modes(args)
-    process = CuttingProcess(args.kt, args.kr, args.lead_angle)
     if args.method == "sdm":
         result = sdm_stability(modes, process, tuple(args.rpm), points=args.points)
     else:
-        result = zoa_stability(modes, process, tuple(args.rpm), points=args.points, lobes=args.lobes)
+        result = zoa_stability(modes, process, tuple(args.rpm), points=args.points,
+                               lobes=40 if args.lobes is None else args.lobes)
     if args.plot:
         from .chatter.plot import plot_lobes
 
@@ -608,7 +654,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))
         return 0
-    print(f"{modes.source}: {len(modes)} modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz); "
+    print(f"{modes.source}: {len(modes)} modes ({_frequency_list(modes.frequencies_hz)} Hz); "
           f"Kt = {args.kt:.4g} N/m², Kr = {args.kr:.4g} N/m², lead angle {args.lead_angle:g}°; "
           f"{args.method.upper()} over {args.rpm[0]:g}-{args.rpm[1]:g} rpm")
     if result.min_depth_mm is None:
@@ -627,6 +673,14 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     if args.plot:
         print(f"wrote {args.plot}")
     return 0
+
+
+def _frequency_list(frequencies: np.ndarray, *, most: int = 12) -> str:
+    """Frequencies (Hz) for a header line: all of a few, the first and last of many."""
+    cells = [f"{f:.1f}" for f in frequencies]
+    if len(cells) <= most:
+        return ", ".join(cells)
+    return f"{', '.join(cells[:most // 2])}, ... {', '.join(cells[-2:])}"
 
 
 # ---------------------------------------------------------------------------- update
@@ -885,6 +939,15 @@ def _number(text: str, what: str, ok) -> float:
     return value
 
 
+def _coefficient(text: str) -> float:
+    from .chatter.process import parse_coefficient
+
+    try:
+        return parse_coefficient(text)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _open_fraction(text: str) -> float:
     return _number(text, "a number in (0, 1)", lambda v: 0.0 < v < 1.0)
 
@@ -1057,34 +1120,43 @@ def build_parser() -> argparse.ArgumentParser:
                           "measure: one measurement written as UFF 58b time records; "
                       "modes: the twin's linear modes written as UFF 55 with the bar's geometry")
     rig.add_argument("--fit", action="store_true", help="setups: refit setups 2-6 now")
-    rig.add_argument("--setup", type=int, default=1)
-    rig.add_argument("--torque", type=float, default=30.0, help="N m (measure, modes)")
-    rig.add_argument("--level", type=int, choices=(1, 2, 3, 4), default=1, help="excitation level (measure)")
-    rig.add_argument("--averages", type=_positive_int, default=200, help="blocks of 20480 samples (measure)")
-    rig.add_argument("--seed", type=_seed, default=1)
+    rig.add_argument("--setup", type=int, help="measure, modes: the setup 1-6 (default 1)")
+    rig.add_argument("--torque", type=float, help="measure, modes: screw torque in N m (default 30)")
+    rig.add_argument("--level", type=int, choices=(1, 2, 3, 4),
+                     help="measure: excitation level (default 1); modes: the twin's equivalent linearisation at "
+                          "that level (the fundamentals soften; default: the linear, small-motion modes)")
+    rig.add_argument("--averages", type=_positive_int, help="measure: blocks of 20480 samples (default 200)")
+    rig.add_argument("--seed", type=_seed, help="measure: the noise's seed (default 1)")
     rig.add_argument("-o", "--output", help="UFF file to write (measure, modes)")
-    rig.add_argument("--force", action="store_true", help="replace an existing output file")
-    rig.add_argument("--json", action="store_true")
+    rig.add_argument("--force", action="store_true", help="measure, modes: replace an existing output file")
+    rig.add_argument("--json", action="store_true", help="machine-readable output (calibrate, show, setups, modes)")
     rig.set_defaults(func=_cmd_rig)
 
     stab = sub.add_parser("stability", help="chatter stability lobes of boring at the tool point")
     stab.add_argument("modes_file", nargs="?", metavar="MODES.json",
-                      help="modes with unit-modal-mass shapes (`boringbar identify --json` output)")
-    stab.add_argument("--tool-point", type=_seed, metavar="NODE", help="the tool's node (its X and Y DOFs)")
+                      help="modes with unit-modal-mass shapes: `boringbar identify --json` output, or UFF 55 "
+                           "(identify --export-modes, rig modes -o)")
+    stab.add_argument("--tool-point", type=_seed, metavar="NODE",
+                      help="the tool's node (its X and Y DOFs); not needed when the shapes are at one node")
     stab.add_argument("--twin", action="store_true", help="the twin's modes at the bar's tip instead of a file")
     stab.add_argument("--setup", type=int, help="twin: setup 1-6 (default 1)")
     stab.add_argument("--torque", type=float, help="twin: screw torque in N m (default 30)")
     stab.add_argument("--level", type=float, help="twin: excitation level 1-4 (default 1)")
-    stab.add_argument("--kt", type=float, required=True, help="tangential cutting coefficient, N/m²")
-    stab.add_argument("--kr", type=float, required=True, help="radial (edge-normal) cutting coefficient, N/m²")
+    stab.add_argument("--kt", type=_coefficient, required=True,
+                      help="tangential cutting coefficient: N/m² (0.2e9-15e9 for metals), or with a unit: "
+                           "2000N/mm2, 2000MPa, 2GPa, 2e9Pa")
+    stab.add_argument("--kr", type=_coefficient, required=True,
+                      help="radial (edge-normal) cutting coefficient, N/m² or with a unit (0.05-2 times Kt)")
     stab.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG",
                       help="lead (entering) angle in degrees (default 45)")
     stab.add_argument("--rpm", type=float, nargs=2, required=True, metavar=("LO", "HI"), help="spindle speeds")
     stab.add_argument("--points", type=_positive_int, default=400, help="speeds of the envelope (default 400)")
-    stab.add_argument("--lobes", type=_positive_int, default=40, help="lobes to list and draw (default 40)")
+    stab.add_argument("--lobes", type=_positive_int,
+                      help="zoa: lobes k = 0 .. N-1 to list and draw, those that reach the speed range (default 40)")
     stab.add_argument("--method", choices=("zoa", "sdm"), default="zoa",
                       help="zoa: zero-order lobes (exact for boring); sdm: semi-discretisation check, envelope only")
-    stab.add_argument("--plot", metavar="FILE.png", help="the lobes diagram with the chatter frequency")
+    stab.add_argument("--plot", metavar="FILE.png",
+                      help="the lobes diagram with the chatter frequency (.png, .pdf or .svg)")
     stab.add_argument("--force", action="store_true", help="replace an existing plot file")
     stab.add_argument("--json", action="store_true")
     stab.set_defaults(func=_cmd_stability)

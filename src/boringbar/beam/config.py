@@ -115,7 +115,7 @@ def load_model(path: str | Path) -> BeamModel:
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = tomllib.loads(text.decode("utf-8"))
+        data = tomllib.loads(text.decode("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: malformed TOML: {exc}") from None
     return model_from_dict(data, source=str(path))

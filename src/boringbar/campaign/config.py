@@ -241,7 +241,7 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
 def load_campaign(path: str | Path) -> Campaign:
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text("utf-8"))
+        data = tomllib.loads(path.read_text("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:

@@ -55,6 +55,17 @@ class SdofParameters:
     damping: float
     stiffness: float
 
+    def __post_init__(self) -> None:
+        for name, unit, lowest in (("mass", "kg", None), ("damping", "N s/m", 0.0), ("stiffness", "N/m", None)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise InputError(f"an SDOF system's {name} must be a number ({unit}), got {value!r}")
+            ok = np.isfinite(value) and (value > 0 if lowest is None else value >= lowest)
+            if not ok:
+                raise InputError(f"an SDOF system needs mass > 0, damping >= 0 and stiffness > 0; got {name} = "
+                                 f"{value:g} {unit}")
+            object.__setattr__(self, name, float(value))
+
     @property
     def natural_frequency_hz(self) -> float:
         return float(np.sqrt(self.stiffness / self.mass) / (2.0 * np.pi))

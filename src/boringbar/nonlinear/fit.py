@@ -48,6 +48,14 @@ UNITS = {"squared": "N/m^2", "cubic": "N/m^3"}
 CONFIDENCE = 0.95
 DECISIVE_WEIGHT = 0.95       # the Akaike weight a law needs to be chosen
 DAMPING_EXPLAINED = 0.05     # |observed - predicted| relative change of the damping ratio, last vs first level
+MAX_DAMPING_RATIO = 1 / np.sqrt(2)   # above it a receptance has no resonance peak
+# The table and the system assumed must be one system (the fit takes m and c as given):
+FREQUENCY_TOLERANCE = 0.02   # the better law's linear-limit frequency vs sqrt(k/m)/2pi
+DAMPING_TOLERANCE = 0.25     # the lowest level's damping ratio vs the law's c/(2 sqrt(k_eq m)), either way
+
+
+class SystemMismatchError(InputError):
+    """A sweep's frequencies or damping contradict the linear system it is fitted on."""
 
 
 @dataclass(frozen=True)
@@ -116,6 +124,22 @@ class LevelSweep:
         if not (np.isfinite(self.mass) and self.mass > 0 and np.isfinite(self.damping) and self.damping > 0):
             raise InputError(f"{where}: the linear system needs mass > 0 and damping > 0, got {self.mass!r} kg, "
                              f"{self.damping!r} N s/m")
+        if self.stiffness is not None and not (np.isfinite(self.stiffness) and self.stiffness > 0):
+            raise InputError(f"{where}: the linear system's stiffness must be > 0, got {self.stiffness!r} N/m")
+        zeta = arrays["damping_ratios"]
+        if np.any(zeta >= MAX_DAMPING_RATIO):
+            k = int(np.argmax(zeta >= MAX_DAMPING_RATIO))
+            raise InputError(f"{where}: level {arrays['levels'][k]:g}: damping {100 * zeta[k]:g} %; a mode whose "
+                             f"frequency is identified from a resonance peak has less than {100 * MAX_DAMPING_RATIO:.1f} "
+                             "% (1/sqrt 2: above it the receptance has no peak)")
+        nyquist = 0.5 * float(self.drive.fs)
+        if not (np.isfinite(nyquist) and nyquist > 0):
+            raise InputError(f"{where}: the force's sampling rate must be positive, got {self.drive.fs!r} Hz")
+        f = arrays["frequencies_hz"]
+        if np.any(f >= nyquist):
+            k = int(np.argmax(f >= nyquist))
+            raise InputError(f"{where}: level {arrays['levels'][k]:g}: {f[k]:g} Hz lies at or above the force's "
+                             f"Nyquist frequency {nyquist:g} Hz (sampled at {float(self.drive.fs):g} Hz)")
         order = np.argsort(arrays["levels"])
         for name, a in arrays.items():
             object.__setattr__(self, name, a[order])
@@ -283,10 +307,46 @@ def _describe(fit: LawFit) -> str:
     return f"{fit.law} {fit.coefficient:.3g} {UNITS[fit.law]} (95 % CI {lo:.3g} to {hi:.3g}, rms {fit.rms_hz:.3g} Hz)"
 
 
+def check_system(sweep: LevelSweep, fit: LawFit) -> None:
+    """Refuse (:class:`SystemMismatchError`) a sweep that is not of its stated linear system.
+
+    The fit takes m and c as given and scales the response by them (sigma^2 = G / (4 c k_eq)),
+    so a table of another system is fitted without complaint and its coefficient is wrong by
+    as much as the systems differ.  Two checks, on the law ``fit`` (the better-fitting one):
+
+    * its linear-limit frequency (the free intercept, sqrt(k_0/m)/2pi) within
+      :data:`FREQUENCY_TOLERANCE` (2 %) of the system's sqrt(k/m)/2pi, where k is known: the
+      intercept absorbs an estimator's bias (the report's table: 0.04 %; the wrong law's
+      intercept moves by 0.7 %), not another system;
+    * the lowest level's damping ratio within :data:`DAMPING_TOLERANCE` (25 %, either way) of
+      the law's c / (2 sqrt(k_eq m)) there (the law keeps c; the report's table: 3 %; damping
+      identified from FRFs scatters by some 10 %).
+    """
+    where = sweep.source or "level sweep"
+    if sweep.stiffness is not None:
+        f_sys = float(sweep.frequency_of(sweep.stiffness))
+        f_fit = float(sweep.frequency_of(fit.stiffness))
+        if not abs(f_fit / f_sys - 1) <= FREQUENCY_TOLERANCE:
+            raise SystemMismatchError(
+                f"{where}: the sweep's linear-limit frequency {f_fit:.2f} Hz (the {fit.law} law's intercept) is "
+                f"{100 * (f_fit / f_sys - 1):+.1f} % from the system's sqrt(k/m)/2pi = {f_sys:.2f} Hz (tolerance "
+                f"{100 * FREQUENCY_TOLERANCE:g} %): the sweep is of another system")
+    k_eq = float(sweep.stiffness_at(fit.fitted_hz[0]))
+    law_zeta = sweep.damping / (2 * np.sqrt(k_eq * sweep.mass))
+    measured = float(sweep.damping_ratios[0])
+    if not abs(np.log(measured / law_zeta)) <= np.log1p(DAMPING_TOLERANCE):
+        raise SystemMismatchError(
+            f"{where}: the damping at the lowest level, {100 * measured:.3g} %, is {measured / law_zeta:.2f} times "
+            f"the system's c/(2 sqrt(k m)) = {100 * law_zeta:.3g} % (c = {sweep.damping:.5g} N s/m, m = "
+            f"{sweep.mass:.5g} kg; tolerance {100 * DAMPING_TOLERANCE:g} % either way): the sweep is of another "
+            "system")
+
+
 def fit_sweep(sweep: LevelSweep) -> SweepFit:
     """Fit both laws, choose one by its Akaike weight (module docstring), or refuse."""
     fits = {law: fit_law(sweep, law) for law in LAWS}
     where = sweep.source or "level sweep"
+    check_system(sweep, min(fits.values(), key=lambda f: f.rss))
     if not any(f.interval[0] > 0 for f in fits.values()):
         raise InputError(f"{where}: the sweep shows no softening: neither law's coefficient is positive with its "
                          f"95 % interval clear of zero ({'; '.join(_describe(f) for f in fits.values())})")

@@ -9,7 +9,9 @@
     The identified damping ratio at that level, percent.
 
 CSV: a header line with the three names (any order), one line per level; lines starting
-with ``#`` are comments.  TOML: three arrays of equal length under those names::
+with ``#`` are comments.  Cells are decimal numbers (:func:`~boringbar.numbers.parse_decimal`:
+"5_52.06", "nan" and "inf" are refused); a UTF-8 byte-order mark and CRLF line ends (a CSV
+saved by Excel) are read.  TOML: three arrays of equal length under those names::
 
     level = [0.1, 0.2, 0.3, 0.4]
     frequency_hz = [552.06, 548.47, 544.87, 541.30]
@@ -30,6 +32,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..modal.poles import SdofParameters
+from ..numbers import parse_decimal
 from .experiment import READINGS, REPORT_SAMPLES, force_std, report_system
 from .fit import Drive, LevelSweep
 from .linearisation import linear_hold_gain
@@ -38,12 +41,18 @@ COLUMNS = ("level", "frequency_hz", "damping_pct")
 
 
 def _number(text, where: str) -> float:
-    if isinstance(text, bool):
+    """A CSV cell as a decimal number (:func:`~boringbar.numbers.parse_decimal`: no "5_52.06",
+    "nan" or "inf"), or a TOML value that is a finite int or float."""
+    if isinstance(text, bool) or not isinstance(text, (str, int, float)):
         raise InputError(f"{where}: expected a number, got {text!r}")
-    try:
-        return float(text)
-    except (TypeError, ValueError):
-        raise InputError(f"{where}: expected a number, got {text!r}") from None
+    if isinstance(text, str):
+        try:
+            return parse_decimal(text)
+        except ValueError as exc:
+            raise InputError(f"{where}: expected a number, got {text!r} ({exc})") from None
+    if not np.isfinite(text):
+        raise InputError(f"{where}: expected a finite number, got {text!r}")
+    return float(text)
 
 
 def _read_csv(path: Path, text: str) -> dict[str, list[float]]:
@@ -91,7 +100,7 @@ def read_table(path: str | Path) -> dict[str, np.ndarray]:
     if path.suffix.lower() not in (".csv", ".toml"):
         raise InputError(f"{path}: a sweep table must be .csv or .toml")
     try:
-        text = path.read_text("utf-8")
+        text = path.read_text("utf-8-sig")      # a spreadsheet's byte-order mark dropped; CRLF lines read
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     except UnicodeDecodeError:
