@@ -628,11 +628,11 @@ def _stability_modes(args: argparse.Namespace):
 def _cmd_stability(args: argparse.Namespace) -> int:
     from .chatter import CuttingProcess, sdm_stability, zoa_stability
 
+    _check_outputs([args.plot] if args.plot else [], force=args.force)
     if args.plot:
         from .report.plots import plot_format
 
         plot_format(args.plot)
-    _check_outputs([args.plot] if args.plot else [], force=args.force)
     if args.method == "sdm" and args.lobes is not None:
         raise InputError("--lobes lists the zero-order lobes; --method sdm gives the envelope alone")
     process = CuttingProcess(args.kt, args.kr, args.lead_angle)
@@ -734,7 +734,10 @@ def _update_tables(args: argparse.Namespace) -> int:
     from .rig.joint_tables import kt_at_analytical, report_table_fits, worst_deviations
 
     if args.plot:
+        from .report.plots import plot_format
+
         _check_outputs([args.plot], force=args.force)
+        plot_format(args.plot)
     fits = report_table_fits()
     plot = None
     if args.plot:
