@@ -239,7 +239,10 @@ def test_cli_table_plot_and_refusals(tmp_path, capsys):
     assert "unit modal mass" in refused(capsys, "stability", write_modes(tmp_path / "u.json", unscaled),
                                         "--tool-point", "6", *ARGS)
     assert "--tool-point" in refused(capsys, "stability", path, "--tool-point", "9", *ARGS)
-    assert "--tool-point" in refused(capsys, "stability", path, *ARGS)
+    two_nodes = rotated_pair(30.0)
+    two_nodes = Modes(two_nodes.frequencies_hz, two_nodes.damping_ratios, np.vstack([two_nodes.shapes] * 2),
+                      XY + (Dof(5, 1), Dof(5, 2)), scaling="unit modal mass")
+    assert "--tool-point" in refused(capsys, "stability", write_modes(tmp_path / "two.json", two_nodes), *ARGS)
     assert "not both" in refused(capsys, "stability", path, "--twin", *ARGS)
 
 

@@ -1,4 +1,10 @@
-"""Identification in one call: estimator over orders, stability, pole selection, LSFD, shapes."""
+"""Identification in one call: estimator over orders, stability, pole selection, LSFD, shapes.
+
+The modes' angles (``boringbar identify``'s "angle [deg]", the JSON's ``angle_deg``) are
+degrees from +x towards +y folded into (-180, 0] (:mod:`~boringbar.modal.shapes`): a shape's
+sign is arbitrary, so a mode at +30 degrees is given as -150; :meth:`ModalResult.as_dict`
+states it as ``angle_convention``.
+"""
 
 from __future__ import annotations
 
