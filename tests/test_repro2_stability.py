@@ -214,7 +214,7 @@ def test_13_too_much_work_is_one_line_before_any_allocation(capsys, args, said):
 
 
 @pytest.mark.parametrize("what, said", [("1 GHz", "at 300 rpm a revolution holds up to"),
-                                        ("2000 modes", "2000 modes at 482719 grid frequencies are 9.65e+08 pole terms")])
+                                        ("2000 modes", "2000 modes at 4.83e+05 grid frequencies (steps of 5 % of the lowest mode up to twice the highest) are 9.65e+08 pole terms")])
 def test_13_a_mode_at_1ghz_and_2000_modes_are_refused(tmp_path, capsys, what, said):
     data = modes_ok()
     if what == "1 GHz":
@@ -411,8 +411,8 @@ def test_3_a_table_of_another_system_is_refused(capsys):
     the linear-limit frequency); on its own system the truth comes back."""
     table = REPRO2 / "stab_nlfit_table_100Hz_system.csv"
     line = refused(capsys, "nonlinear-fit", table, "--no-confirm")
-    assert "linear-limit frequency 100.00 Hz" in line and "555.67 Hz (tolerance 2 %)" in line
-    assert "--mass, --damping and --stiffness" in line
+    assert "the frequency at the lowest level, 99.8982 Hz, is 0.18 times the system's sqrt(k/m)/2pi = 555.675 Hz" \
+        in line and "the sweep is of another system" in line and "--mass, --damping and --stiffness" in line
     code, out, _ = run(capsys, "nonlinear-fit", table, "--no-confirm", "--mass", "0.5", "--damping", "10",
                        "--stiffness", str(0.5 * (2 * np.pi * 100) ** 2), "--json")
     fit = json.loads(out)
@@ -421,6 +421,18 @@ def test_3_a_table_of_another_system_is_refused(capsys):
     line = refused(capsys, "nonlinear-fit", table, "--no-confirm", "--mass", "0.5", "--damping", "40",
                    "--stiffness", str(0.5 * (2 * np.pi * 100) ** 2))
     assert "the damping at the lowest level, 1.59 %, is 0.25 times the system's" in line
+
+
+def test_3_a_table_a_few_percent_off_its_system_is_refused_after_the_fit(tmp_path, capsys):
+    """Table 3.14 five percent low in frequency (damping scaled to match c): the lowest level
+    passes the coarse check, the better law's intercept lies 5 % from 555.675 Hz (tolerance 2 %);
+    the table itself gives 555.47 Hz (0.04 %) and is fitted."""
+    rows = [(lv, round(0.95 * f, 4), round(d / 0.95, 4)) for lv, f, d in TABLE_3_14]
+    line = refused(capsys, "nonlinear-fit", write_table(tmp_path / "low.csv", rows), "--no-confirm")
+    assert "linear-limit frequency 527.69 Hz" in line and "-5.0 % from the system's sqrt(k/m)/2pi = 555.67 Hz " \
+        "(tolerance 2 %)" in line
+    code, out, _ = run(capsys, "nonlinear-fit", write_table(tmp_path / "t.csv", TABLE_3_14), "--no-confirm", "--json")
+    assert code == 0 and json.loads(out)["fits"]["squared"]["linear_frequency_hz"] == pytest.approx(555.47, abs=0.01)
 
 
 def write_table(path, rows, header="level,frequency_hz,damping_pct"):

@@ -12,6 +12,7 @@ along its signed direction (a -Y accelerometer's value is the deflection along -
 from __future__ import annotations
 
 import json
+import numbers
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -200,8 +201,8 @@ class Modes:
         if not entries:
             raise InputError(f"{source}: the 'modes' list is empty")
         try:
-            f = [float(e["frequency_hz"]) for e in entries]
-            zeta = [float(e["damping_ratio"]) for e in entries]
+            f = [_json_number(e["frequency_hz"]) for e in entries]
+            zeta = [_json_number(e["damping_ratio"]) for e in entries]
         except (KeyError, TypeError, ValueError) as exc:
             raise InputError(f"{source}: every mode needs a number 'frequency_hz' and 'damping_ratio' ({exc})") from None
         labels, columns = None, []
@@ -213,8 +214,12 @@ class Modes:
                 if not isinstance(shape["dofs"], list):
                     raise TypeError("'dofs' must be a list of labels")
                 these = tuple(shape["dofs"])
-                column = np.array(shape["real"], dtype=float).astype(complex)   # parts set apart: inf * 1j is nan
-                column.imag = np.asarray(shape.get("imag", 0.0), dtype=float)
+                column = _json_numbers(shape["real"], "'real'").astype(complex)   # parts set apart: inf * 1j is nan
+                if shape.get("imag") is not None:
+                    imag = _json_numbers(shape["imag"], "'imag'")
+                    if imag.shape != column.shape:
+                        raise ValueError(f"{imag.size} imaginary parts for {column.size} real parts")
+                    column.imag = imag
             except (KeyError, TypeError, ValueError) as exc:
                 raise InputError(f"{source}: mode {k + 1}'s shape needs 'dofs', 'real' and 'imag' ({exc})") from None
             if labels is not None and these != labels:
@@ -237,13 +242,13 @@ class Modes:
         positions = data.get("positions_m")
         if positions is not None:
             try:
-                positions = np.asarray(positions, dtype=float)
+                positions = _json_numbers(positions, "'positions_m'")
             except (TypeError, ValueError) as exc:
                 raise InputError(f"{source}: 'positions_m' must be numbers, one z (m) per DOF ({exc})") from None
         angles = None
         if not columns and any(e.get("angle_deg") is not None for e in entries):
             try:
-                angles = [np.nan if e.get("angle_deg") is None else float(e["angle_deg"]) for e in entries]
+                angles = [np.nan if e.get("angle_deg") is None else _json_number(e["angle_deg"]) for e in entries]
             except (TypeError, ValueError) as exc:
                 raise InputError(f"{source}: a mode's 'angle_deg' is no number ({exc})") from None
         try:
@@ -273,6 +278,23 @@ class Modes:
         return cls(np.concatenate([p.frequencies_hz for p in parts]), np.concatenate([p.damping_ratios for p in parts]),
                    np.hstack([p.shapes for p in parts]), first.dofs, scaling=first.scaling,
                    source=" + ".join(p.source for p in parts), positions=positions, angles=angles)
+
+
+def _json_number(value) -> float:
+    """A JSON number as a float: true, false and strings are not numbers (TypeError)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{value!r} is not a number")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{value!r} overflows a floating-point number") from None
+
+
+def _json_numbers(values, what: str) -> np.ndarray:
+    """A JSON list of numbers as a float array (TypeError for anything else)."""
+    if not isinstance(values, list):
+        raise TypeError(f"{what} must be a list of numbers, got {type(values).__name__}")
+    return np.array([_json_number(v) for v in values], dtype=float)
 
 
 def is_uff(path: str | Path) -> bool:

@@ -79,9 +79,17 @@ class OrientedFRF:
         if [(d.axis, d.sign) for d in modes.dofs] != [("X", 1), ("Y", 1)]:
             raise InputError(f"oriented FRF needs tool-point shapes at +X and +Y, got "
                              f"{', '.join(d.label for d in modes.dofs) or 'none'}")
-        lam = modes.poles
         psi = modes.shapes
-        a = (process.chip_normal @ psi) * (process.force_direction @ psi) / (2j * lam.imag)
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            lam = modes.poles
+            a = (process.chip_normal @ psi) * (process.force_direction @ psi) / (2j * lam.imag)
+        bad = np.flatnonzero(~(np.isfinite(a) & np.isfinite(lam)))
+        if bad.size:   # a NaN would read as "no chatter": refuse instead
+            r = int(bad[0])
+            raise InputError(f"{modes.source or 'the modes'}: mode {r + 1} ({modes.frequencies_hz[r]:g} Hz, damping "
+                             f"{modes.damping_ratios[r]:g}, shape {psi[0, r]:.3g}, {psi[1, r]:.3g}) overflows the "
+                             "oriented receptance (its residue is no finite number): a frequency, damping or shape "
+                             "value beyond what floating point carries")
         return cls(lam, a)
 
     def __call__(self, omega) -> np.ndarray:

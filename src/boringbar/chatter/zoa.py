@@ -50,7 +50,8 @@ minimum depth is reached on several lobes, the highest speed is reported.  None 
 at every frequency (no depth chatters), e.g. a mode moving along y only (n^T phi = 0).
 
 Work.  The phase grid has S x N cells (S speeds, N grid frequencies, about 600 + 241 per
-mode), Phi on it N x R pole terms (R modes), and a speed n has up to
+mode, more when the modes lie so far apart that steps of 5 % of the lowest frequency need
+more than 600 between 0.1 f_min and 2 f_max), Phi on it N x R pole terms (R modes), and a speed n has up to
 tau W / (2 pi) + TV(eps) / (2 pi) + (grid pairs) crossings (tau = 60/n, W the width of the
 bands Re Phi < 0 in rad/s): chatter waves per revolution.  These are counted before anything
 large is made (:func:`work`) and refused beyond :data:`LIMITS` (each about half a minute on
@@ -72,19 +73,30 @@ from .result import Lobe, StabilityResult
 
 TWO_PI = 2.0 * np.pi
 QUASI_STATIC = 0.01      # the grid's floor in revolutions of the lowest speed (module docstring)
+UNIFORM_STEP = 0.05      # the uniform grid's step, at most this fraction of the lowest mode's frequency
 LIMITS = {"pole terms": 2e8, "grid cells": 2e8, "crossings": 1e8, "crossings at one speed": 1e6}
 _CHUNK = 1 << 21         # phase-grid cells or crossings handled at once
 
 
 def frequency_grid(modes: Modes, *, lowest_rpm: float | None = None, points: int = 600, per_mode: int = 241,
                    low_points: int = 120) -> np.ndarray:
-    """Angular frequencies (rad/s) from 0.1 f_min to 2 f_max: ``points`` uniform, plus
-    ``per_mode`` around each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]; with
+    """Angular frequencies (rad/s) from 0.1 f_min to 2 f_max: ``points`` uniform (more where
+    steps of :data:`UNIFORM_STEP` f_min need more: modes far apart), plus ``per_mode`` around
+    each mode, w_r (1 + zeta_r s) for s sinh-spaced in [-80, 80]; with
     ``lowest_rpm``, ``low_points`` log-spaced from :data:`QUASI_STATIC` revolutions of that
     speed up to 0.1 f_min (the quasi-static chatter of lobe 0, module docstring)."""
     f = modes.frequencies_hz
     lo, hi = 0.1 * f.min(), 2.0 * f.max()
-    grid = [np.linspace(lo, hi, points)]
+    with np.errstate(over="ignore", invalid="ignore"):
+        even = np.ceil((hi - lo) / (UNIFORM_STEP * f.min())) + 1
+    size = max(points, even) + low_points + per_mode * f.size
+    if not np.isfinite(size):
+        raise InputError(f"zero-order lobes: modes at {f.min():g} to {f.max():g} Hz span more than floating point "
+                         "can grid")
+    _refuse("pole terms", size * f.size, f"{f.size} modes at {size:.3g} grid frequencies (steps of "
+                                         f"{100 * UNIFORM_STEP:g} % of the lowest mode up to twice the highest) are "
+                                         f"{size * f.size:.3g} pole terms")
+    grid = [np.linspace(lo, hi, int(max(points, even)))]
     if lowest_rpm is not None:
         floor = max(QUASI_STATIC * float(lowest_rpm) / 60.0, 1e-9 * lo)
         if floor < lo:
@@ -122,7 +134,16 @@ class _Grid:
     the band are bracketed too."""
 
     def __init__(self, frf: OrientedFRF, w: np.ndarray) -> None:
-        phi = frf(w)
+        if not np.all(np.isfinite(w)):
+            raise InputError("zero-order lobes: the chatter frequencies sought (to twice the highest mode) overflow "
+                             "floating point")
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            phi = frf(w)
+        bad = ~np.isfinite(phi)
+        if bad.any():   # a NaN would read as Re Phi >= 0, "no chatter": refuse instead
+            raise InputError(f"zero-order lobes: the oriented receptance overflows at {int(bad.sum())} of {w.size} "
+                             f"chatter frequencies (first {w[bad][0] / TWO_PI:.6g} Hz): the modes' values are beyond "
+                             "what floating point carries")
         inside = phi.real < 0
         edges = []
         for i in np.flatnonzero(inside[:-1] != inside[1:]):
@@ -163,7 +184,8 @@ class _Grid:
             while stop < tau.size and (stop == start or (cells + self.index.size <= _CHUNK
                                                          and count + bound[stop] <= _CHUNK)):
                 cells, count, stop = cells + self.index.size, count + bound[stop], stop + 1
-            w, b, k, s = self._crossings(tau[start:stop], prune=prune)
+            with np.errstate(over="ignore", divide="ignore", invalid="ignore"):   # Newton's trials near a pole;
+                w, b, k, s = self._crossings(tau[start:stop], prune=prune)          # every root is checked after
             parts.append((w, b, k, s + start))
             start = stop
         return tuple(np.concatenate(a) for a in zip(*parts))
@@ -333,17 +355,17 @@ def zoa_stability(modes: Modes, process: CuttingProcess, rpm_range: tuple[float,
     points : int
         Speeds of the envelope, evenly spaced, both ends included.
     lobes : int
-        Lobes k = 0 .. lobes-1 to list (the envelope uses every lobe).
+        Lobes k = 0 .. lobes-1 to list, those that reach the speed range (the envelope uses
+        every lobe).
+
+    Raises InputError when the work exceeds :data:`LIMITS` (module docstring).
     """
     if lobes < 1:
         raise InputError(f"at least one lobe is needed, got {lobes}")
     rpm = speed_grid(rpm_range, points=points)
     lo, hi = rpm[0], rpm[-1]
     frf = OrientedFRF.from_modes(modes, process)
-    w = frequency_grid(modes, lowest_rpm=lo)
-    terms = float(w.size) * len(modes)
-    _refuse("pole terms", terms, f"{len(modes)} modes at {w.size} grid frequencies are {terms:.3g} pole terms")
-    grid = _Grid(frf, w)
+    grid = _Grid(frf, frequency_grid(modes, lowest_rpm=lo))
     work(grid, rpm, lobes)
     width, chatter, lobe = grid.envelope(rpm)
     listed = _lobes(grid, process, lobes, lo, hi)

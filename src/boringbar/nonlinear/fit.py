@@ -52,6 +52,7 @@ MAX_DAMPING_RATIO = 1 / np.sqrt(2)   # above it a receptance has no resonance pe
 # The table and the system assumed must be one system (the fit takes m and c as given):
 FREQUENCY_TOLERANCE = 0.02   # the better law's linear-limit frequency vs sqrt(k/m)/2pi
 DAMPING_TOLERANCE = 0.25     # the lowest level's damping ratio vs the law's c/(2 sqrt(k_eq m)), either way
+DROP_TOLERANCE = 0.25        # the lowest level's frequency vs sqrt(k/m)/2pi, before the fit
 
 
 class SystemMismatchError(InputError):
@@ -117,6 +118,8 @@ class LevelSweep:
         if n < 3:
             raise InputError(f"{where}: {n} level(s); a law needs at least three (two parameters and a residual)")
         for name, a in arrays.items():
+            if name == "psd":
+                continue
             if not (np.all(np.isfinite(a)) and np.all(a > 0)):
                 raise InputError(f"{where}: every {name.replace('_', ' ')} must be finite and positive, got {a.tolist()}")
         if np.unique(arrays["levels"]).size != n:
@@ -140,6 +143,11 @@ class LevelSweep:
             k = int(np.argmax(f >= nyquist))
             raise InputError(f"{where}: level {arrays['levels'][k]:g}: {f[k]:g} Hz lies at or above the force's "
                              f"Nyquist frequency {nyquist:g} Hz (sampled at {float(self.drive.fs):g} Hz)")
+        g = arrays["psd"]
+        if not (np.all(np.isfinite(g)) and np.all(g > 0)):
+            k = int(np.argmax(~(np.isfinite(g) & (g > 0))))
+            raise InputError(f"{where}: level {arrays['levels'][k]:g}: the force's PSD at the mode is {g[k]:g} N^2/Hz "
+                             "(it must be finite and positive: a level or sampling rate beyond floating point)")
         order = np.argsort(arrays["levels"])
         for name, a in arrays.items():
             object.__setattr__(self, name, a[order])
@@ -307,43 +315,56 @@ def _describe(fit: LawFit) -> str:
     return f"{fit.law} {fit.coefficient:.3g} {UNITS[fit.law]} (95 % CI {lo:.3g} to {hi:.3g}, rms {fit.rms_hz:.3g} Hz)"
 
 
-def check_system(sweep: LevelSweep, fit: LawFit) -> None:
+def check_system(sweep: LevelSweep, fit: LawFit | None = None) -> None:
     """Refuse (:class:`SystemMismatchError`) a sweep that is not of its stated linear system.
 
     The fit takes m and c as given and scales the response by them (sigma^2 = G / (4 c k_eq)),
     so a table of another system is fitted without complaint and its coefficient is wrong by
-    as much as the systems differ.  Two checks, on the law ``fit`` (the better-fitting one):
+    as much as the systems differ.  Before the fit (``fit`` None), on the measured values:
 
-    * its linear-limit frequency (the free intercept, sqrt(k_0/m)/2pi) within
-      :data:`FREQUENCY_TOLERANCE` (2 %) of the system's sqrt(k/m)/2pi, where k is known: the
-      intercept absorbs an estimator's bias (the report's table: 0.04 %; the wrong law's
-      intercept moves by 0.7 %), not another system;
     * the lowest level's damping ratio within :data:`DAMPING_TOLERANCE` (25 %, either way) of
-      the law's c / (2 sqrt(k_eq m)) there (the law keeps c; the report's table: 3 %; damping
-      identified from FRFs scatters by some 10 %).
+      the law's c / (2 m w_1) there (the law keeps c; k_eq = m w_1^2 at the measured w_1; the
+      report's table: 3 %; damping identified from FRFs scatters by some 10 %);
+    * where k is known, the lowest level's frequency within :data:`DROP_TOLERANCE` (25 %) of
+      sqrt(k/m)/2pi (softening lowers it; by a quarter no linearised law holds);
+
+    and after it, on the better-fitting law ``fit``: its linear-limit frequency (the free
+    intercept, sqrt(k_0/m)/2pi) within :data:`FREQUENCY_TOLERANCE` (2 %) of sqrt(k/m)/2pi: the
+    intercept absorbs an estimator's bias (the report's table: 0.04 %; the wrong law's
+    intercept moves by 0.7 %), not another system.
     """
     where = sweep.source or "level sweep"
-    if sweep.stiffness is not None:
-        f_sys = float(sweep.frequency_of(sweep.stiffness))
+    f_sys = None if sweep.stiffness is None else float(sweep.frequency_of(sweep.stiffness))
+    if fit is not None:
+        if f_sys is None:
+            return
         f_fit = float(sweep.frequency_of(fit.stiffness))
         if not abs(f_fit / f_sys - 1) <= FREQUENCY_TOLERANCE:
             raise SystemMismatchError(
                 f"{where}: the sweep's linear-limit frequency {f_fit:.2f} Hz (the {fit.law} law's intercept) is "
                 f"{100 * (f_fit / f_sys - 1):+.1f} % from the system's sqrt(k/m)/2pi = {f_sys:.2f} Hz (tolerance "
                 f"{100 * FREQUENCY_TOLERANCE:g} %): the sweep is of another system")
-    k_eq = float(sweep.stiffness_at(fit.fitted_hz[0]))
-    law_zeta = sweep.damping / (2 * np.sqrt(k_eq * sweep.mass))
-    measured = float(sweep.damping_ratios[0])
-    if not abs(np.log(measured / law_zeta)) <= np.log1p(DAMPING_TOLERANCE):
+        return
+    f_1 = float(sweep.frequencies_hz[0])
+    if f_sys is not None and not abs(f_1 / f_sys - 1) <= DROP_TOLERANCE:
         raise SystemMismatchError(
-            f"{where}: the damping at the lowest level, {100 * measured:.3g} %, is {measured / law_zeta:.2f} times "
-            f"the system's c/(2 sqrt(k m)) = {100 * law_zeta:.3g} % (c = {sweep.damping:.5g} N s/m, m = "
-            f"{sweep.mass:.5g} kg; tolerance {100 * DAMPING_TOLERANCE:g} % either way): the sweep is of another "
+            f"{where}: the frequency at the lowest level, {f_1:.6g} Hz, is {f_1 / f_sys:.3g} times the system's "
+            f"sqrt(k/m)/2pi = {f_sys:.6g} Hz (tolerance {100 * DROP_TOLERANCE:g} %: softening lowers it, by less "
+            "for any linearised law): the sweep is of another system")
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore", under="ignore"):
+        law_zeta = sweep.damping / (2 * sweep.mass * 2 * np.pi * f_1)
+        ratio = float(sweep.damping_ratios[0] / law_zeta)
+    if not (np.isfinite(ratio) and ratio > 0 and abs(np.log(ratio)) <= np.log1p(DAMPING_TOLERANCE)):
+        raise SystemMismatchError(
+            f"{where}: the damping at the lowest level, {100 * sweep.damping_ratios[0]:.3g} %, is {ratio:.3g} times "
+            f"the system's c/(2 m w) = {100 * law_zeta:.3g} % (c = {sweep.damping:.5g} N s/m, m = {sweep.mass:.5g} "
+            f"kg, w at {f_1:.6g} Hz; tolerance {100 * DAMPING_TOLERANCE:g} % either way): the sweep is of another "
             "system")
 
 
 def fit_sweep(sweep: LevelSweep) -> SweepFit:
     """Fit both laws, choose one by its Akaike weight (module docstring), or refuse."""
+    check_system(sweep)
     fits = {law: fit_law(sweep, law) for law in LAWS}
     where = sweep.source or "level sweep"
     check_system(sweep, min(fits.values(), key=lambda f: f.rss))

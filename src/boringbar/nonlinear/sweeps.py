@@ -38,6 +38,7 @@ from .fit import Drive, LevelSweep
 from .linearisation import linear_hold_gain
 
 COLUMNS = ("level", "frequency_hz", "damping_pct")
+MAX_FS = 1e9     # Hz: above any force recorder's sampling rate (the force PSD 2 std^2 / fs would underflow)
 
 
 def _number(text, where: str) -> float:
@@ -116,8 +117,8 @@ def table_sweep(path: str | Path, *, system: SdofParameters | None = None, readi
     (Hz) in records of ``samples`` (for the peak reading)."""
     if reading not in READINGS:
         raise InputError(f"level reading must be one of {READINGS}, got {reading!r}")
-    if not (np.isfinite(fs) and fs > 0):
-        raise InputError(f"sampling frequency must be positive, got {fs!r} Hz")
+    if not (np.isfinite(fs) and 0 < fs <= MAX_FS):
+        raise InputError(f"the force's sampling frequency must lie in (0, {MAX_FS:g}] Hz, got {fs!r} Hz")
     columns = read_table(path)
     system = system or report_system().mck()
     levels, freqs = columns["level"], columns["frequency_hz"]

@@ -279,6 +279,9 @@ class Measured:
         for r, a in enumerate(arrays["angles_deg"]):
             if not (np.isnan(a) or lo <= a <= hi):
                 raise InputError(f"{where}: mode {r + 1}'s angle must lie in [{lo:g}, {hi:g}] degrees, got {a:g}")
+        for r, fr in enumerate(f):
+            if not fr > 0:
+                raise InputError(f"{where}: mode {r + 1}'s frequency must be positive to be fitted, got {fr:g} Hz")
         lo, hi = SD_RANGES["frequency_sd_hz"]
         for r, (v, fr) in enumerate(zip(arrays["frequency_sd_hz"], f)):
             if not (np.isfinite(v) and lo * fr <= v <= hi * fr and v > 0):
@@ -347,8 +350,10 @@ def measured_from_dict(data: dict, *, source: str | None = None, frequency_sd: f
                 out.append(default[k])
                 continue
             try:
+                if isinstance(v, (bool, str)):
+                    raise TypeError
                 v = float(v)
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 raise InputError(f"{source}: mode {k + 1}'s {key!r} is not a number ({v!r})") from None
             if key == "angle_deg" and not np.isfinite(v):
                 lo, hi = ANGLE_RANGE_DEG
