@@ -213,7 +213,7 @@ def test_13_too_much_work_is_one_line_before_any_allocation(capsys, args, said):
     assert time.perf_counter() - start < 10.0
 
 
-@pytest.mark.parametrize("what, said", [("1 GHz", "at 300 rpm a revolution holds up to"),
+@pytest.mark.parametrize("what, said", [("1 GHz", "modes at 527.909 to 1e+09 Hz need 7.58e+07 grid frequencies"),
                                         ("2000 modes", "2000 modes at 4.83e+05 grid frequencies (steps of 5 % of the lowest mode up to twice the highest) are 9.65e+08 pole terms")])
 def test_13_a_mode_at_1ghz_and_2000_modes_are_refused(tmp_path, capsys, what, said):
     data = modes_ok()

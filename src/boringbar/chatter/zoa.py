@@ -51,7 +51,8 @@ at every frequency (no depth chatters), e.g. a mode moving along y only (n^T phi
 
 Work.  The phase grid has S x N cells (S speeds, N grid frequencies, about 600 + 241 per
 mode, more when the modes lie so far apart that steps of 5 % of the lowest frequency need
-more than 600 between 0.1 f_min and 2 f_max), Phi on it N x R pole terms (R modes), and a speed n has up to
+more than 600 between 0.1 f_min and 2 f_max; N itself is bounded), Phi on it N x R pole
+terms (R modes), and a speed n has up to
 tau W / (2 pi) + TV(eps) / (2 pi) + (grid pairs) crossings (tau = 60/n, W the width of the
 bands Re Phi < 0 in rad/s): chatter waves per revolution.  These are counted before anything
 large is made (:func:`work`) and refused beyond :data:`LIMITS` (each about half a minute on
@@ -74,7 +75,8 @@ from .result import Lobe, StabilityResult
 TWO_PI = 2.0 * np.pi
 QUASI_STATIC = 0.01      # the grid's floor in revolutions of the lowest speed (module docstring)
 UNIFORM_STEP = 0.05      # the uniform grid's step, at most this fraction of the lowest mode's frequency
-LIMITS = {"pole terms": 2e8, "grid cells": 2e8, "crossings": 1e8, "crossings at one speed": 1e6}
+LIMITS = {"grid frequencies": 2e6, "pole terms": 2e8, "grid cells": 2e8, "crossings": 1e8,
+          "crossings at one speed": 1e6}
 _CHUNK = 1 << 21         # phase-grid cells or crossings handled at once
 
 
@@ -93,6 +95,9 @@ def frequency_grid(modes: Modes, *, lowest_rpm: float | None = None, points: int
     if not np.isfinite(size):
         raise InputError(f"zero-order lobes: modes at {f.min():g} to {f.max():g} Hz span more than floating point "
                          "can grid")
+    _refuse("grid frequencies", size, f"modes at {f.min():g} to {f.max():g} Hz need {size:.3g} grid frequencies "
+                                      f"(steps of {100 * UNIFORM_STEP:g} % of the lowest mode up to twice the highest, "
+                                      f"{per_mode} per mode)")
     _refuse("pole terms", size * f.size, f"{f.size} modes at {size:.3g} grid frequencies (steps of "
                                          f"{100 * UNIFORM_STEP:g} % of the lowest mode up to twice the highest) are "
                                          f"{size * f.size:.3g} pole terms")
