@@ -8,7 +8,6 @@ never touches a user's own ``.NAME.notes.tmp``.
 
 from __future__ import annotations
 
-import errno
 import os
 import re
 import secrets
@@ -25,8 +24,13 @@ _FLAGS = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | ge
 
 
 def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
-    """``path`` as a file that may be written: not a directory, in a directory that exists,
-    and not existing unless ``overwrite`` (:class:`OutputExistsError`).  Returns its folder."""
+    """``path`` as a file that may be written: not a directory, in a directory that exists and
+    takes new files, and not existing unless ``overwrite`` (:class:`OutputExistsError`).
+    Returns its folder.
+
+    Whether the folder takes a file is tried, not guessed from its mode bits (root passes
+    every permission test, yet cannot create a file in /sys): a temporary file of
+    :func:`write_atomic`'s own name pattern is made there and removed at once."""
     path = Path(path)
     if path.is_dir():
         raise InputError(f"{path} is a directory; give a file name")
@@ -34,7 +38,11 @@ def check_target(path: str | Path, *, overwrite: bool = False) -> Path:
         raise OutputExistsError(f"{path} exists; refusing to overwrite it")
     directory = path.parent if str(path.parent) else Path(".")
     if not directory.is_dir():
-        raise InputError(f"{path}: directory {directory} does not exist")
+        what = "is not a directory" if directory.exists() else "does not exist"
+        raise InputError(f"{path}: directory {directory} {what}")
+    fd, tmp = _create(path)
+    os.close(fd)
+    tmp.unlink(missing_ok=True)
     return directory
 
 
@@ -45,14 +53,17 @@ def temporary_name(path: str | Path) -> Path:
 
 
 def _create(path: Path) -> tuple[int, Path]:
-    """Create a new temporary file for ``path`` exclusively (mode 0666 less the umask)."""
+    """Create a new temporary file for ``path`` exclusively (mode 0666 less the umask); a
+    folder that takes no file is an :class:`InputError` naming it."""
     for _ in range(100):
         tmp = temporary_name(path)
         try:
             return os.open(tmp, _FLAGS, 0o666), tmp
         except FileExistsError:
             continue
-    raise FileExistsError(errno.EEXIST, "no free temporary name", str(path))
+        except OSError as exc:
+            raise InputError(f"{path}: cannot write in directory {tmp.parent} ({exc.strerror})") from None
+    raise InputError(f"{path}: no free temporary name in {path.parent}")
 
 
 def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwrite: bool = False) -> Path:
@@ -69,6 +80,11 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None], *, overwri
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        if exc.errno is None:
+            raise
+        raise InputError(f"{path}: cannot write ({exc.strerror})") from None
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise

@@ -1,4 +1,10 @@
-"""Identification in one call: estimator over orders, stability, pole selection, LSFD, shapes."""
+"""Identification in one call: estimator over orders, stability, pole selection, LSFD, shapes.
+
+The modes' angles (``boringbar identify``'s "angle [deg]", the JSON's ``angle_deg``) are
+degrees from +x towards +y folded into (-180, 0] (:mod:`~boringbar.modal.shapes`): a shape's
+sign is arbitrary, so a mode at +30 degrees is given as -150; :meth:`ModalResult.as_dict`
+states it as ``angle_convention``.
+"""
 
 from __future__ import annotations
 
@@ -16,7 +22,7 @@ from .lsfd import LsfdResult, lsfd, refine_poles
 from .mif import multivariate_mif
 from .poles import damping_ratio, inside_band, natural_frequency_hz
 from .selection import best_fitting, physical
-from .shapes import scale_to_unit_modal_mass
+from .shapes import ANGLE_CONVENTION, scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
 
 METHODS = {"polylsce": polylsce, "plscf": plscf}
@@ -48,7 +54,7 @@ class ModalResult:
         return {"method": self.method, "band_hz": list(self.diagram.band),
                 "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
                 "fit_error": self.fit.relative_error, "scaling": self.modes.scaling,
-                "modes": self.modes.as_dict()["modes"]}
+                "angle_convention": ANGLE_CONVENTION, "modes": self.modes.as_dict()["modes"]}
 
 
 def band_of(frf: FRF, band: tuple[float, float] | None) -> FRF:
