@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -10,6 +11,7 @@ import numpy as np
 from ..errors import InputError
 from ..modes import Modes
 from ..types import FRF
+from .coverage import FitCheck, check_fit, prominent_peaks
 from .lsce import polylsce
 from .lscf import plscf
 from .lsfd import LsfdResult, lsfd, refine_poles
@@ -18,6 +20,7 @@ from .poles import damping_ratio, inside_band, natural_frequency_hz
 from .selection import best_fitting, physical
 from .shapes import scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
+from .subbands import Part, identify_parts
 
 METHODS = {"polylsce": polylsce, "plscf": plscf}
 
@@ -27,13 +30,20 @@ class NoModeError(InputError):
     :mod:`~boringbar.modal.selection`."""
 
 
+class PoorFitWarning(UserWarning):
+    """The identified modes do not explain the FRFs (:mod:`~boringbar.modal.coverage`): a
+    prominent peak without a mode, or a synthesis error above 15 %."""
+
+
 @dataclass(frozen=True)
 class ModalResult:
     """Modes with the diagram, MIF and fit they came from.
 
     ``fit`` is the LSFD fit of the measured FRFs (its poles and receptance residues as
     measured, one per mode); the modes are the structure's, compensated for an exponential
-    window when one was given.
+    window when one was given.  ``check``: how well the fit explains the band's prominent
+    peaks; ``sub_bands``: the bands (Hz) the modes were identified in, the whole band's
+    alone unless it was split (:mod:`~boringbar.modal.subbands`).
     """
 
     modes: Modes
@@ -43,11 +53,15 @@ class ModalResult:
     frf: FRF
     method: str
     exp_window_tau: float | None = None   # s; the modes' poles are compensated for it
+    check: FitCheck | None = None
+    sub_bands: tuple[tuple[float, float], ...] = ()
 
     def as_dict(self) -> dict:
         return {"method": self.method, "band_hz": list(self.diagram.band),
                 "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
                 "fit_error": self.fit.relative_error, "scaling": self.modes.scaling,
+                "sub_bands_hz": [list(b) for b in self.sub_bands],
+                **(self.check.as_dict() if self.check is not None else {}),
                 "modes": self.modes.as_dict()["modes"]}
 
 
@@ -122,10 +136,88 @@ def _refined(data: FRF, poles: np.ndarray, free: np.ndarray, modes: Sequence[flo
     return poles[order], free[order]
 
 
+def _fit_band(data: FRF, max_order: int, method: str, modes: Sequence[float] | None, crit: StabilityCriteria,
+              real_modes: bool, refine: bool | None) -> tuple[np.ndarray, LsfdResult, StabilityDiagram]:
+    """One model of the lines of ``data``: the diagram up to ``max_order``, the poles picked
+    or selected, refined and fitted; (poles sorted by frequency, LSFD fit, diagram)."""
+    f = data.frequencies
+    lo, hi = float(f[0]), float(f[-1])
+    df = float(f[1] - f[0])
+    estimates = METHODS[method](data, max_order)
+    diagram = StabilityDiagram.build(estimates, (lo, hi), criteria=crit, line_spacing_hz=df)
+    choose = best_fitting(data)
+    poles = _picked(diagram.pick(modes, choose=choose), modes) if modes else diagram.select(choose=choose)
+    if poles.size == 0:
+        raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole up to order {max_order}")
+    if refine is None:   # the rational fits are biased for a mode narrower than two lines: refine those
+        free = 2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df
+    else:
+        free = np.full(poles.size, bool(refine))
+    while True:
+        poles, free = _refined(data, poles, free, modes, real_modes, crit.max_damping)   # sorted by frequency
+        fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
+        if modes:
+            return poles, fit, diagram
+        keep = physical(data, fit, same_shape=crit.vector_mac) if fit is not None else np.zeros(0, bool)
+        if not keep.any():
+            raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole is a decaying resonance "
+                              "inside the band that stands above the misfit of the fit and shows in the FRFs")
+        if keep.all():
+            return poles, fit, diagram
+        poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
+
+
+def _physical_fit(data: FRF, poles: np.ndarray, real_modes: bool, crit: StabilityCriteria
+                  ) -> tuple[np.ndarray, LsfdResult] | None:
+    """The poles (sorted by frequency) fitted together, without those the selection rules
+    reject, and their fit; None when none passes."""
+    poles = poles[np.argsort(natural_frequency_hz(poles))]
+    while poles.size:
+        fit = lsfd(data, poles, real_modes=real_modes)
+        keep = physical(data, fit, same_shape=crit.vector_mac)
+        if keep.all():
+            return poles, fit
+        poles = poles[keep]
+    return None
+
+
+def _split(data: FRF, peaks: np.ndarray, whole: tuple[np.ndarray, LsfdResult, StabilityDiagram] | None,
+           max_order: int, method: str, crit: StabilityCriteria, real_modes: bool, refine: bool | None
+           ) -> tuple[np.ndarray, LsfdResult, StabilityDiagram, tuple[tuple[float, float], ...]] | None:
+    """The whole band's model (None: it has no physical mode), or, when it is poor, the
+    sub-bands' modes fitted together (:mod:`~boringbar.modal.subbands`) if they explain more
+    prominent peaks, or as many with a smaller error; (poles, fit, diagram, sub-bands in
+    Hz), None when neither has a mode."""
+    f = data.frequencies
+    band = ((float(f[0]), float(f[-1])),)
+
+    def fit_part(lines: FRF, order: int):
+        try:
+            return _fit_band(lines, order, method, None, crit, real_modes, refine)
+        except NoModeError:
+            return None
+
+    start = (Part(0, f.size - 1, np.zeros(0, complex), 1.0, None) if whole is None
+             else Part(0, f.size - 1, whole[0], whole[1].relative_error, whole[2]))
+    parts = identify_parts(data, peaks, max_order, start, fit_part)
+    if len(parts) == 1:
+        return None if whole is None else (*whole, band)
+    found = [p.poles for p in parts if p.poles.size]
+    joint = _physical_fit(data, np.concatenate(found), real_modes, crit) if found else None
+    if joint is None:
+        return None if whole is None else (*whole, band)
+    if whole is not None:
+        before, after = (check_fit(data, fit.poles, fit.relative_error, peaks) for fit in (whole[1], joint[1]))
+        if (len(after.unexplained_hz), after.error) >= (len(before.unexplained_hz), before.error):
+            return (*whole, band)
+    diagram = StabilityDiagram.merged([p.diagram for p in parts if p.diagram is not None], band[0])
+    return joint[0], joint[1], diagram, tuple((float(f[p.first]), float(f[p.last])) for p in parts)
+
+
 def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
              modes: Sequence[float] | None = None, criteria: StabilityCriteria | None = None,
              real_modes: bool = False, refine: bool | None = None,
-             exp_window_tau: float | None = None) -> ModalResult:
+             exp_window_tau: float | None = None, split: bool = True) -> ModalResult:
     """Identify the modes of ``frf`` in ``band`` (Hz).
 
     Parameters
@@ -153,6 +245,14 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
         Decay time (s) of an exponential window exp(-t / tau) applied to the responses
         when the FRFs were estimated (impact testing).  The modes' poles are compensated
         (see :func:`compensate_exponential_window`); the fit stays that of the windowed FRFs.
+    split : bool
+        Automatic selection only: when one model of the band is poor (a prominent peak
+        without a mode, or a synthesis error above 15 %: :mod:`~boringbar.modal.coverage`),
+        identify the band in sub-bands split at FRF minima (:mod:`~boringbar.modal.subbands`)
+        and fit their modes together.  False: one model, as given.
+
+    A fit that stays poor warns (:class:`PoorFitWarning`); ``check`` of the result holds the
+    prominent peaks, those without a mode and the error.
 
     Raises
     ------
@@ -169,29 +269,25 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
     data = band_of(frf, band)
     f = data.frequencies
     lo, hi = float(f[0]), float(f[-1])
-    df = float(f[1] - f[0])
-    estimates = METHODS[method](data, max_order)
-    diagram = StabilityDiagram.build(estimates, (lo, hi), criteria=crit, line_spacing_hz=df)
-    choose = best_fitting(data)
-    poles = _picked(diagram.pick(modes, choose=choose), modes) if modes else diagram.select(choose=choose)
-    if poles.size == 0:
-        raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole up to order {max_order}")
-    if refine is None:   # the rational fits are biased for a mode narrower than two lines: refine those
-        free = 2 * damping_ratio(poles) * natural_frequency_hz(poles) < 2 * df
+    peaks = prominent_peaks(data)
+    splits = split and not modes and len(peaks) >= 2
+    try:
+        whole = _fit_band(data, max_order, method, modes, crit, real_modes, refine)
+    except NoModeError as exc:
+        if not splits:
+            raise
+        whole, nothing = None, exc   # the sub-bands may show what the whole band's model does not
+    if splits:
+        found = _split(data, peaks, whole, max_order, method, crit, real_modes, refine)
+        if found is None:
+            raise nothing
+        poles, fit, diagram, bands = found
     else:
-        free = np.full(poles.size, bool(refine))
-    while True:
-        poles, free = _refined(data, poles, free, modes, real_modes, crit.max_damping)   # sorted by frequency
-        fit = lsfd(data, poles, real_modes=real_modes) if poles.size else None
-        if modes:
-            break
-        keep = physical(data, fit, same_shape=crit.vector_mac) if fit is not None else np.zeros(0, bool)
-        if not keep.any():
-            raise NoModeError(f"no physical mode in {lo:g}-{hi:g} Hz: no stable pole is a decaying resonance "
-                              "inside the band that stands above the misfit of the fit and shows in the FRFs")
-        if keep.all():
-            break
-        poles, free = poles[keep], free[keep]   # fitted again without the poles that are no modes
+        (poles, fit, diagram), bands = whole, ((lo, hi),)
+    check = check_fit(data, poles, fit.relative_error, peaks, min_lines=4 * max_order)   # a band for the order
+    if check.poor:
+        warnings.warn(PoorFitWarning(f"{check.summary(lo, hi)}: try a narrower band{check.suggested_band()}, an "
+                                     f"order above {max_order}, or the modes picked by hand"), stacklevel=2)
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
     scaled = [scale_to_unit_modal_mass(fit.residues[:, :, r], lam, data.responses, data.references)
               for r, lam in enumerate(structural)]
@@ -205,4 +301,4 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
             shapes[:, r] = column / column[np.argmax(np.abs(column))]
     out = Modes(natural_frequency_hz(structural), damping_ratio(structural), shapes, data.responses,
                 scaling=scaling, source=f"identified by {method} in {lo:g}-{hi:g} Hz")
-    return ModalResult(out, diagram, multivariate_mif(data), fit, data, method, exp_window_tau)
+    return ModalResult(out, diagram, multivariate_mif(data), fit, data, method, exp_window_tau, check, bands)

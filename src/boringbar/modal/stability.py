@@ -119,6 +119,7 @@ class StabilityDiagram:
     poles: list[np.ndarray] = field(default_factory=list)
     vectors: list[np.ndarray] = field(default_factory=list)
     labels: list[np.ndarray] = field(default_factory=list)
+    line_spacing_hz: float = 0.0
 
     @classmethod
     def build(cls, estimates: list[OrderPoles], band: tuple[float, float],
@@ -130,7 +131,7 @@ class StabilityDiagram:
         ``line_spacing_hz``: the FRFs' line spacing, which sets the damping floor above.
         """
         crit = criteria or StabilityCriteria()
-        diagram = cls(band, crit)
+        diagram = cls(band, crit, line_spacing_hz=line_spacing_hz)
         prev = None
         for est in sorted(estimates, key=lambda e: e.order):
             lam = est.poles
@@ -150,6 +151,37 @@ class StabilityDiagram:
             prev = (fr, zeta, vec)
         return diagram
 
+    @classmethod
+    def merged(cls, diagrams: list["StabilityDiagram"], band: tuple[float, float]) -> "StabilityDiagram":
+        """The diagrams of adjacent sub-bands as one over ``band`` (Hz): per order, the poles
+        of every sub-band that has that order, each labelled within its own sub-band."""
+        out = cls(band, diagrams[0].criteria, line_spacing_hz=diagrams[0].line_spacing_hz)
+        for order in sorted({o for d in diagrams for o in d.orders}):
+            parts = [(d, d.orders.index(order)) for d in diagrams if order in d.orders]
+            fr = np.concatenate([d.frequencies[k] for d, k in parts])
+            idx = np.argsort(fr, kind="stable")
+            out.orders.append(order)
+            out.frequencies.append(fr[idx])
+            out.dampings.append(np.concatenate([d.dampings[k] for d, k in parts])[idx])
+            out.poles.append(np.concatenate([d.poles[k] for d, k in parts])[idx])
+            out.vectors.append(np.concatenate([d.vectors[k] for d, k in parts], axis=1)[:, idx])
+            out.labels.append(np.concatenate([d.labels[k] for d, k in parts])[idx])
+        return out
+
+    def clipped(self, lo: float, hi: float) -> "StabilityDiagram":
+        """The poles of every order with frequencies in lo..hi (Hz), labels kept."""
+        out = StabilityDiagram(self.band, self.criteria, line_spacing_hz=self.line_spacing_hz)
+        for o, fr, z, lam, vec, lab in zip(self.orders, self.frequencies, self.dampings, self.poles, self.vectors,
+                                           self.labels):
+            keep = (fr >= lo) & (fr <= hi)
+            out.orders.append(o)
+            out.frequencies.append(fr[keep])
+            out.dampings.append(z[keep])
+            out.poles.append(lam[keep])
+            out.vectors.append(vec[:, keep])
+            out.labels.append(lab[keep])
+        return out
+
     def stable(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(order, frequency, pole) of every fully stable pole."""
         rows = [(o, f, p) for o, fr, lam, lab in zip(self.orders, self.frequencies, self.poles, self.labels)
@@ -163,11 +195,15 @@ class StabilityDiagram:
         """Clusters of stable poles across orders that count as modes.
 
         Stable poles whose half-power band lies inside the band are sorted by frequency and
-        split where neighbours differ by more than half the frequency tolerance; a cluster
-        is a mode when it holds stable poles from at least ``min_count`` orders (default: a
-        third of the orders, at least 3).  A repeated root shows as m stable poles per
-        order (m the most common count): the cluster's candidates are the orders' sets of
-        m poles.
+        split where neighbours differ by more than half the frequency tolerance, or by more
+        than their half-power half-widths zeta f_n together (each at least the line spacing):
+        two poles whose resonance bands do not overlap are not one mode seen twice.  Without
+        the second rule the lightly damped modes of a wide band chain into one cluster (at
+        4 kHz half of 1 % is 20 Hz, more than the gaps between the stable poles of modes
+        36 Hz apart with 1 Hz bandwidths), which yields one of them.  A cluster is a mode
+        when it holds stable poles from at least ``min_count`` orders (default: a third of
+        the orders, at least 3).  A repeated root shows as m stable poles per order (m the
+        most common count): the cluster's candidates are the orders' sets of m poles.
         """
         orders, freqs, poles = self.stable()
         inside = inside_band(poles, self.band)
@@ -177,7 +213,9 @@ class StabilityDiagram:
         need = min_count if min_count is not None else max(3, len(self.orders) // 3)
         idx = np.argsort(freqs)
         orders, freqs, poles = orders[idx], freqs[idx], poles[idx]
-        breaks = np.flatnonzero(np.diff(freqs) > 0.5 * self.criteria.frequency * freqs[1:]) + 1
+        half = np.maximum(damping_ratio(poles) * freqs, self.line_spacing_hz)
+        gap = np.minimum(0.5 * self.criteria.frequency * freqs[1:], half[1:] + half[:-1])
+        breaks = np.flatnonzero(np.diff(freqs) > gap) + 1
         out = []
         for group in np.split(np.arange(freqs.size), breaks):
             group_orders = orders[group]
@@ -196,9 +234,11 @@ class StabilityDiagram:
         return np.concatenate(chosen) if chosen else np.zeros(0, complex)
 
     def pick(self, frequencies_hz, *, choose=None) -> np.ndarray:
-        """Manual selection: for each frequency a pole of the cluster seen in the most orders
-        (at least 2: a pole stable in one order only estimates nothing) within 2 % of it,
-        chosen as in :meth:`select` (the nearest of its m poles)."""
+        """Manual selection: for each frequency a pole of a cluster within 2 % of it seen in
+        at least 2 orders (a pole stable in one order only estimates nothing): of those seen
+        in at least half as many orders as the most-seen one (a companion seen in a few
+        orders is no pick), the nearest; the pole chosen as in :meth:`select` (the nearest
+        of its m poles)."""
         clusters = self.clusters(min_count=2)
         choose = choose or Cluster.nearest_median
         out = []
@@ -208,7 +248,9 @@ class StabilityDiagram:
                 nearest = min((c.frequency_hz for c in clusters), key=lambda f: abs(f - target), default=None)
                 nearest = "" if nearest is None else f"; the nearest is at {nearest:.2f} Hz"
                 raise InputError(f"no stable pole within 2 % of {target:g} Hz seen in at least 2 orders{nearest}")
-            k = max(near, key=lambda k: (len(clusters[k].candidates), -abs(clusters[k].frequency_hz - target)))
+            most = max(len(clusters[k].candidates) for k in near)
+            k = min((k for k in near if 2 * len(clusters[k].candidates) >= most),
+                    key=lambda k: abs(clusters[k].frequency_hz - target))
             chosen = choose(clusters[k])    # only the picked clusters: choosing may fit the FRFs
             out.append(chosen[int(np.argmin(np.abs(natural_frequency_hz(chosen) - target)))])
         return np.array(out)
