@@ -12,7 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from test_campaign_store import BORINGBAR, assert_same_results, points, reference, run, small, wait_for  # noqa: F401 (reference: a fixture)
+from test_campaign_store import (BORINGBAR, assert_same_results, points, reference, run, small,  # noqa: F401
+                                 wait_for, without_poor_fits)   # (reference: a fixture)
 
 DASK = str(Path(sys.executable).with_name("dask"))
 
@@ -83,7 +84,7 @@ def test_a_worker_killed_mid_run_its_task_reruns_and_the_results_are_identical(c
             proc.kill()
             proc.wait()
     assert proc.returncode == 0, err
-    assert err == "", err
+    assert without_poor_fits(err) == "", err
     assert printed.endswith("(6 measured now, 0 from an earlier run)\n"), printed
     assert_same_results(out, reference)
 

@@ -25,6 +25,13 @@ BORINGBAR = [sys.executable, "-m", "boringbar"]
 STAMP = re.compile(rb"\d\d-[A-Z][a-z]{2}-\d\d \d\d:\d\d:\d\d")   # the UFF header's date and time
 
 
+def without_poor_fits(err: str) -> str:
+    """stderr without the warnings of measurements whose modes fit poorly: campaign_6 at 10 N m,
+    level 4 with 4 averages fits to 18 % (the clamp's nonlinearity), whenever it is measured."""
+    return "".join(line for line in err.splitlines(keepends=True)
+                   if not line.startswith("boringbar: warning: the modes do not explain the FRFs"))
+
+
 def small(tmp_path: Path, name: str = "campaign_6.toml") -> Path:
     """A repro campaign with 4 averages instead of 10 (the same points and seed)."""
     text = (REPRO / name).read_text()
@@ -177,7 +184,8 @@ def test_ctrl_c_stops_cleanly_keeps_what_finished_and_resumes(workers, tmp_path,
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     kept = len(points(out))
-    assert err == (f"boringbar: interrupted: {kept} of 6 measurements kept in {out}; run the same command with "
+    assert without_poor_fits(err) == (f"boringbar: interrupted: {kept} of 6 measurements kept in {out}; run the "
+                                      "same command with "
                    "--resume to finish\n")
     t0 = time.monotonic()
     while live_in_group(proc.pid):

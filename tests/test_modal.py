@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from boringbar.errors import InputError
-from boringbar.modal.identify import identify
+from boringbar.modal.identify import PoorFitWarning, identify
 from boringbar.modal.mac import mac
 from boringbar.modal.mif import cmif, multivariate_mif
 from boringbar.modal.poles import mck_from_pole, pole, synthesize
@@ -110,7 +110,8 @@ def test_periodic_disturbances_are_not_modes():
         h[k] += 3 * np.abs(h[k]).mean() * (rng.standard_normal((k.size,) + h.shape[1:])
                                             + 1j * rng.standard_normal((k.size,) + h.shape[1:]))
     frf = FRF(f, h, dofs, refs, "accelerance")
-    result = identify(frf, band=(550, 640), max_order=40)
+    with pytest.warns(PoorFitWarning, match="synthesis error"):   # the tones' lines are not fitted, and it says so
+        result = identify(frf, band=(550, 640), max_order=40)
     freqs = np.sort(result.modes.frequencies_hz)
     assert len(freqs) == 2, freqs
     np.testing.assert_allclose(freqs, [583.8, 602.3], rtol=2e-3)

@@ -284,7 +284,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
             warnings.simplefilter("ignore", PoorFitWarning)
             result = identify(frf, band=tuple(args.band) if args.band else None, max_order=args.max_order,
                               method=args.method, modes=args.modes, criteria=criteria, real_modes=args.real_modes,
-                              refine=args.refine, exp_window_tau=tau, split=not args.no_split)
+                              refine=args.refine, exp_window_tau=tau, one_model=args.one_model)
     except NoModeError as exc:
         raise NoModeError(f"{args.frf_file}: {exc} (widen --band, raise --max-order, or pick modes with --modes)"
                           ) from None
@@ -293,11 +293,13 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     check = result.check
     if check.poor:
         peaks = " ".join(f"{v:g}" for v in check.unexplained_hz)
-        warnings.warn(f"{args.frf_file}: {check.summary(*result.diagram.band)}: try "
-                      + (f"--band{check.suggested_band(prefix=' ', separator=' ', suffix='')}, " if peaks else
-                         "a narrower --band, ")
-                      + f"--max-order {2 * args.max_order}" + (f", or --modes with {peaks} among them" if peaks else "")
-                      + (", or without --no-split" if args.no_split else ""), PoorFitWarning)
+        tries = [check.suggested_band(prefix="--band ", separator=" ", suffix="") or ("" if peaks else
+                                                                                       "a narrower --band"),
+                 f"--max-order {2 * args.max_order}", f"--modes with {peaks} among them" if peaks else "",
+                 "without --one-model" if args.one_model else ""]
+        tries = [t for t in tries if t]
+        warnings.warn(f"{args.frf_file}: {check.summary()}: try {', '.join(tries[:-1])}, or {tries[-1]}",
+                      PoorFitWarning)
     summary = {"input": args.frf_file, **result.as_dict()}
     if args.export_modes:
         summary["modes_file"] = str(_export_modes(args.export_modes, result.modes, force=args.force))
@@ -318,7 +320,8 @@ def _cmd_identify(args: argparse.Namespace) -> int:
         print(json.dumps(summary, indent=2))
         return 0
     print(f"{args.frf_file}: {len(result.modes)} modes in {result.diagram.band[0]:g}-{result.diagram.band[1]:g} Hz "
-          f"({args.method}, orders up to {args.max_order}); synthesis error {result.fit.relative_error:.2%}")
+          f"({args.method}, orders up to {max(result.diagram.orders, default=0)}); "
+          f"synthesis error {result.fit.relative_error:.2%}")
     if len(result.sub_bands) > 1:
         print(f"identified in {len(result.sub_bands)} sub-bands split at FRF minima (one model did not explain "
               f"the band): {', '.join(f'{lo:g}-{hi:g}' for lo, hi in result.sub_bands)} Hz")
@@ -994,10 +997,10 @@ def build_parser() -> argparse.ArgumentParser:
                        help="stability: relative damping change, in (0, 1) (default 0.05)")
     ident.add_argument("--tol-mac", type=_closed_fraction, default=0.98,
                        help="stability: participation-vector MAC, in [0, 1] (default 0.98)")
-    ident.add_argument("--no-split", action="store_true",
-                       help="one model of the whole band (default: when it leaves a prominent peak without a mode "
-                            "or a synthesis error above 15 %%, the band is identified in sub-bands split at FRF "
-                            "minima)")
+    ident.add_argument("--one-model", action="store_true",
+                       help="one model of the whole band at --max-order (default: when it leaves a prominent peak "
+                            "without a mode or a synthesis error above 15 %%, the band is identified again in "
+                            "sub-bands split at FRF minima, and a part that cannot be split at twice the order)")
     ident.add_argument("--real-modes", action="store_true", help="fit real (normal) modes")
     ident.add_argument("--refine", action="store_true", default=None,
                        help="refine every pole by nonlinear least squares (default: the poles of under-resolved "

@@ -73,6 +73,7 @@ class FitCheck:
     synthesis error, and the sub-band (Hz) that holds each unexplained peak between the FRF
     minima next to it (where to look again)."""
 
+    band_hz: tuple[float, float]
     peaks_hz: tuple[float, ...]
     unexplained_hz: tuple[float, ...]
     error: float
@@ -82,8 +83,9 @@ class FitCheck:
     def poor(self) -> bool:
         return bool(self.unexplained_hz) or not self.error <= POOR_FIT
 
-    def summary(self, lo: float, hi: float) -> str:
-        """What is poor about the fit of lo-hi Hz, in one clause."""
+    def summary(self) -> str:
+        """What is poor about the fit, in one clause."""
+        lo, hi = self.band_hz
         said = [f"synthesis error {100 * self.error:.1f} %" + (f" (above {100 * POOR_FIT:g} %)"
                                                                 if not self.error <= POOR_FIT else "")]
         if self.unexplained_hz:
@@ -93,8 +95,8 @@ class FitCheck:
 
     def suggested_band(self, *, prefix: str = " (e.g. ", separator: str = "-", suffix: str = " Hz)") -> str:
         """The band between the FRF minima around the first unexplained peak, formatted; ""
-        when every peak has a mode."""
-        if not self.around_hz:
+        when every peak has a mode or that band is the whole band."""
+        if not self.around_hz or tuple(self.around_hz[0]) == tuple(self.band_hz):
             return ""
         lo, hi = self.around_hz[0]
         return f"{prefix}{lo:g}{separator}{hi:g}{suffix}"
@@ -128,5 +130,6 @@ def check_fit(frf: FRF, poles: np.ndarray, error: float, peaks: np.ndarray | Non
     f = frf.frequencies
     ok = explained(f[peaks], poles, float(f[1] - f[0]))
     missing = np.flatnonzero(~ok)
-    return FitCheck(tuple(float(v) for v in f[peaks]), tuple(float(f[peaks[k]]) for k in missing), float(error),
+    return FitCheck((float(f[0]), float(f[-1])), tuple(float(v) for v in f[peaks]),
+                    tuple(float(f[peaks[k]]) for k in missing), float(error),
                     tuple(around(frf, peaks, int(k), min_lines) for k in missing))

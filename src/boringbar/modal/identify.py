@@ -58,6 +58,7 @@ class ModalResult:
 
     def as_dict(self) -> dict:
         return {"method": self.method, "band_hz": list(self.diagram.band),
+                "max_order": max(self.diagram.orders, default=0),
                 "references": [d.label for d in self.frf.references], "exp_window_tau_s": self.exp_window_tau,
                 "fit_error": self.fit.relative_error, "scaling": self.modes.scaling,
                 "sub_bands_hz": [list(b) for b in self.sub_bands],
@@ -200,7 +201,7 @@ def _split(data: FRF, peaks: np.ndarray, whole: tuple[np.ndarray, LsfdResult, St
     start = (Part(0, f.size - 1, np.zeros(0, complex), 1.0, None) if whole is None
              else Part(0, f.size - 1, whole[0], whole[1].relative_error, whole[2]))
     parts = identify_parts(data, peaks, max_order, start, fit_part)
-    if len(parts) == 1:
+    if parts[0] is start:
         return None if whole is None else (*whole, band)
     found = [p.poles for p in parts if p.poles.size]
     joint = _physical_fit(data, np.concatenate(found), real_modes, crit) if found else None
@@ -217,7 +218,7 @@ def _split(data: FRF, peaks: np.ndarray, whole: tuple[np.ndarray, LsfdResult, St
 def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: int = 40, method: str = "polylsce",
              modes: Sequence[float] | None = None, criteria: StabilityCriteria | None = None,
              real_modes: bool = False, refine: bool | None = None,
-             exp_window_tau: float | None = None, split: bool = True) -> ModalResult:
+             exp_window_tau: float | None = None, one_model: bool = False) -> ModalResult:
     """Identify the modes of ``frf`` in ``band`` (Hz).
 
     Parameters
@@ -227,7 +228,8 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
     band : (float, float), optional
         Analysis band in Hz (default: every line above 0 Hz).
     max_order : int
-        Highest model order of the stability diagram.
+        Highest model order of the stability diagram (a poor part that cannot be split is
+        identified again at twice it, see ``one_model``).
     method : {"polylsce", "plscf"}
     modes : sequence of float, optional
         Frequencies (Hz) to pick by hand; default: automatic selection
@@ -245,11 +247,12 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
         Decay time (s) of an exponential window exp(-t / tau) applied to the responses
         when the FRFs were estimated (impact testing).  The modes' poles are compensated
         (see :func:`compensate_exponential_window`); the fit stays that of the windowed FRFs.
-    split : bool
-        Automatic selection only: when one model of the band is poor (a prominent peak
-        without a mode, or a synthesis error above 15 %: :mod:`~boringbar.modal.coverage`),
-        identify the band in sub-bands split at FRF minima (:mod:`~boringbar.modal.subbands`)
-        and fit their modes together.  False: one model, as given.
+    one_model : bool
+        Keep the one model of the whole band at ``max_order``.  By default (automatic
+        selection) a model that is poor (a prominent peak without a mode, or a synthesis
+        error above 15 %: :mod:`~boringbar.modal.coverage`) is identified again in
+        sub-bands split at FRF minima and, where a part cannot be split, at twice the order
+        (:mod:`~boringbar.modal.subbands`), and the parts' modes are fitted together.
 
     A fit that stays poor warns (:class:`PoorFitWarning`); ``check`` of the result holds the
     prominent peaks, those without a mode and the error.
@@ -270,7 +273,7 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
     f = data.frequencies
     lo, hi = float(f[0]), float(f[-1])
     peaks = prominent_peaks(data)
-    splits = split and not modes and len(peaks) >= 2
+    splits = not one_model and not modes and peaks.size > 0
     try:
         whole = _fit_band(data, max_order, method, modes, crit, real_modes, refine)
     except NoModeError as exc:
@@ -286,8 +289,11 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
         (poles, fit, diagram), bands = whole, ((lo, hi),)
     check = check_fit(data, poles, fit.relative_error, peaks, min_lines=4 * max_order)   # a band for the order
     if check.poor:
-        warnings.warn(PoorFitWarning(f"{check.summary(lo, hi)}: try a narrower band{check.suggested_band()}, an "
-                                     f"order above {max_order}, or the modes picked by hand"), stacklevel=2)
+        narrower = check.suggested_band(prefix="a narrower band (e.g. ", suffix=" Hz), ")
+        if not narrower and not check.unexplained_hz:
+            narrower = "a narrower band, "
+        warnings.warn(PoorFitWarning(f"{check.summary()}: try {narrower}an order above {max_order}, or the modes "
+                                     "picked by hand"), stacklevel=2)
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
     scaled = [scale_to_unit_modal_mass(fit.residues[:, :, r], lam, data.responses, data.references)
               for r, lam in enumerate(structural)]

@@ -109,30 +109,42 @@ def cut(level: np.ndarray, peaks: np.ndarray, first: int, last: int) -> int | No
     return None if best is None else best[1]
 
 
+def _unexplained(frf: FRF, peaks: np.ndarray, part: Part) -> int:
+    """How many prominent peaks inside the part have no mode."""
+    f = frf.frequencies
+    inside = peaks[(peaks > part.first) & (peaks < part.last)]
+    return int((~explained(f[inside], part.poles, float(f[1] - f[0]))).sum())
+
+
 def identify_parts(frf: FRF, peaks: np.ndarray, max_order: int, first_fit: Part,
                    fit_part: Callable[[FRF, int], tuple[np.ndarray, LsfdResult, StabilityDiagram] | None]
                    ) -> list[Part]:
     """The parts of ``frf``'s band (module docstring), in order of frequency.
 
-    ``first_fit`` is the whole band's identification; ``fit_part(lines, order)`` identifies
-    one part at an order and returns (poles, fit, diagram), or None when the part shows no
-    physical mode.  A part is kept as it is when every prominent peak (``peaks``, line
-    indices of ``frf``) inside it has a mode and its synthesis error is at most POOR_FIT.
+    ``first_fit`` is the whole band's identification at ``max_order``; ``fit_part(lines,
+    order)`` identifies lines at an order and returns (poles, fit, diagram), or None when
+    they show no physical mode.  A part is kept as it is when every prominent peak
+    (``peaks``, line indices of ``frf``) inside it has a mode and its synthesis error is at
+    most POOR_FIT; one that is poor and cannot be split is identified once more at twice
+    the order, and the better of the two kept (fewer unexplained peaks, then the smaller
+    error).  The result is ``[first_fit]`` itself when nothing did better.
     """
-    f = frf.frequencies
-    df = float(f[1] - f[0])
     level = peak_indicator(frf)
-    pending: deque[Part] = deque([first_fit])
+    pending: deque[tuple[Part, int]] = deque([(first_fit, max_order)])
     done: list[Part] = []
     while pending:
-        part = pending.popleft()
-        inside = peaks[(peaks > part.first) & (peaks < part.last)]
-        fits = part.error <= POOR_FIT and explained(f[inside], part.poles, df).all()
-        split = None if fits or len(done) + len(pending) + 2 > MAX_BANDS else cut(level, peaks, part.first,
-                                                                                  part.last)
-        if split is None:
+        part, order = pending.popleft()
+        if _unexplained(frf, peaks, part) == 0 and part.error <= POOR_FIT:
             done.append(part)
             continue
-        pending.extend(fit_lines(frf, first, last, max_order, fit_part)
-                       for first, last in ((part.first, split), (split, part.last)))
+        split = None if len(done) + len(pending) + 2 > MAX_BANDS else cut(level, peaks, part.first, part.last)
+        if split is not None:
+            pending.extend((fit_lines(frf, first, last, max_order, fit_part), max_order)
+                           for first, last in ((part.first, split), (split, part.last)))
+        elif order == max_order:   # a higher order, once
+            again = fit_lines(frf, part.first, part.last, 2 * max_order, fit_part)
+            better = (_unexplained(frf, peaks, again), again.error) < (_unexplained(frf, peaks, part), part.error)
+            pending.append((again, 2 * max_order) if better else (part, 2 * max_order))
+        else:
+            done.append(part)
     return sorted(done, key=lambda p: p.first)

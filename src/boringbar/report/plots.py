@@ -199,7 +199,8 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
     ax_zy.set_xlabel("z [m]" if positions else "node")
     ax_zy.set_ylabel("normalised deflection")
     ax_zy.grid(True, alpha=0.4)
-    ax_zy.legend(fontsize=7)
+    if ax_zy.get_legend_handles_labels()[0]:   # no X and Y at any node (a Z hammer test): nothing drawn
+        ax_zy.legend(fontsize=7)
     ax_xy.set_xlabel("x (cutting depth)")
     ax_xy.set_ylabel("y (reversed cutting speed)")
     ax_xy.set_xlim(-1.1, 1.1)
@@ -208,7 +209,8 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
     ax_xy.axhline(0, color="0.6", lw=0.6)
     ax_xy.axvline(0, color="0.6", lw=0.6)
     ax_xy.grid(True, alpha=0.4)
-    ax_xy.legend(fontsize=7, loc="lower left")
+    if ax_xy.get_legend_handles_labels()[0]:
+        ax_xy.legend(fontsize=7, loc="lower left")
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)
