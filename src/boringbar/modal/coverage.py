@@ -21,7 +21,7 @@ plainly show.  Two measures, both unit-free:
 A fit with an unexplained peak or an error above the threshold is poor.  On the measured
 FRFs the tests use, good fits lie far from both thresholds: the twin's 0.04 %, pyuff's
 roving-hammer FRFs 2.9 % with all six peaks; pyFRF's hammer hits over 100-5000 Hz went from
-82 % with seven of its ten peaks unexplained (one model of order 40) to 11 % with all ten
+82 % with seven of their ten peaks unexplained (one model of order 40) to 10.4 % with all ten
 (:mod:`~boringbar.modal.subbands`).
 """
 

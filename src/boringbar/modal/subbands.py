@@ -25,14 +25,19 @@ line.  One PolyLSCE model found 4 modes at order 40 (82 % synthesis error, 0.7 s
 The order such a band needs grows with its modes and its dynamic range, the time of the
 diagram with the cube of the order, and the peaks of the loudest modes take the fit's
 attention from the others.  Split, the same band took 11 identifications at order 40
-(6 parts, about 4 s in all) and gave every one of the ten peaks a mode, 10.4 % error; so
-did each hit alone and the force + exponential windows (9-12 %, p-LSCF 12-16 %).
+(6 parts, 5 s in all, 0.2-0.8 s each) and gave every one of the ten peaks a mode, 10.4 %
+error; so did each hit alone and the force + exponential windows (9-12 %; p-LSCF 12-16 %).
 
-Bounds: at most ``MAX_BANDS`` = 32 parts, hence at most 63 identifications; a part is
-split only when it holds two or more prominent peaks and both halves keep at least
-``MIN_LINES`` = 16 lines.  Each identification costs what a band of its lines at its order
-costs (0.1-0.7 s for the parts of the band above at order 40, on one core): a band split
-into n parts takes about 2n times one part's time.
+A part that is still poor but cannot be split (one prominent peak, or no minimum that leaves
+both halves ``MIN_LINES`` = 16 lines) is identified once more at twice the order, and the
+better of the two kept: the raised order that a lone mode under a poor model may need (a
+twin measurement at 440-640 Hz, order 12, found its first mode at order 24).
+
+Bounds: at most ``MAX_BANDS`` = 32 parts, each identified at most twice, the second time at
+twice the order: at most 95 identifications.  Each costs what a band of its lines at its
+order costs (0.2-0.8 s for the parts of the band above at order 40, on 2 cores shared): a
+band split into n parts takes about 2n times one part's time.  A band that one model
+explains costs what it did: nothing more is run.
 """
 
 from __future__ import annotations
