@@ -986,7 +986,8 @@ def build_parser() -> argparse.ArgumentParser:
     ident = sub.add_parser("identify", help="modal parameters from UFF FRFs")
     ident.add_argument("frf_file", metavar="FRF.uff", help="UFF 58/58b FRF records (function type 4)")
     ident.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
-    ident.add_argument("--max-order", type=_positive_int, default=40, help="highest model order (default 40)")
+    ident.add_argument("--max-order", type=_positive_int, default=40,
+                       help="highest model order (default 40; see --one-model)")
     ident.add_argument("--method", choices=("polylsce", "plscf"), default="polylsce")
     ident.add_argument("--modes", type=_frequency, nargs="+", metavar="F",
                        help="pick the stable poles nearest these frequencies in Hz, each mode once (default: "
