@@ -221,7 +221,10 @@ def test_each_hit_alone(tmp_path, hit, window):
 
 
 @pytest.mark.slow
+@pytest.mark.filterwarnings("ignore::boringbar.modal.identify.PoorFitWarning")
 @pytest.mark.parametrize("window", list(WINDOWS))
 def test_plscf_explains_every_peak_too(hammer, window):
+    """p-LSCF's parts fit a little worse than PolyLSCE's (12-16 %: at 15.4 % it warns)."""
     result = identify(read_frf(hammer[window]), band=BAND, method="plscf")
     assert modes_near(result.modes.frequencies_hz, peaks_of(hammer[window])) == []
+    assert result.fit.relative_error < 0.2
