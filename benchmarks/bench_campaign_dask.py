@@ -42,7 +42,7 @@ from boringbar.campaign.config import campaign_from_dict
 from boringbar.campaign.execute import run_campaign
 campaign = campaign_from_dict(json.loads(sys.argv[2]), "half")
 t0 = time.perf_counter()
-run_campaign(campaign, sys.argv[1], workers=1)
+run_campaign(campaign, sys.argv[1], workers=1, overwrite=True)
 print(time.perf_counter() - t0)
 """
 
@@ -88,7 +88,7 @@ def main() -> None:
         halves = []
         t1, t2, _ = best_times(serial, lambda: run_campaign(campaign, out[2], workers=2, overwrite=True),
                                lambda: halves.append(_two_halves(Path(tmp))),
-                               repeats=int(os.environ.get("BENCH_REPEATS", "1")))
+                               repeats=int(os.environ.get("BENCH_REPEATS", "2")))
         same = (out[1] / "measurements.csv").read_bytes() == (out[2] / "measurements.csv").read_bytes()
     ceiling = t1 / min(halves)
     check(f"{MEASUREMENTS}-measurement twin campaign ({campaign.acquisition.averages} averages), {available_cores()} "

@@ -38,6 +38,14 @@ from ..errors import InputError
 
 CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
 BLAS_ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")}
+# The local workers' housekeeping, thinned: dask's statistical profiler samples every thread's
+# stack every 10 ms (it takes the GIL from a measurement's Python code), and the event loop's
+# tick (20 ms), memory monitor (100 ms) and system monitor (500 ms) wake the worker as often.
+# A measurement runs for seconds and a local worker's memory is the machine's: once a second
+# (two for the system monitor) is enough, and no profile is kept.
+QUIET_WORKERS = {"distributed.worker.profile.enabled": False, "distributed.admin.tick.interval": "1s",
+                 "distributed.worker.memory.monitor-interval": "1s",
+                 "distributed.admin.system-monitor.interval": "2s"}
 NO_HTTP = {"distributed.scheduler.http.routes": [], "distributed.worker.http.routes": []}
 
 
@@ -160,7 +168,8 @@ def connect(*, workers: int | None = None, scheduler: str | None = None, securit
     # measurement); its one BLAS thread from the start, which the task's own limit then keeps
     # (OpenBLAS takes a count set from a worker's task thread unreliably, see cores.py)
     # the scheduler's and workers' HTTP servers (on 127.0.0.1, as everything here) serve no page
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD, **NO_HTTP}), _ignoring_ctrl_c(), \
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": BLAS_ONE_THREAD, **NO_HTTP, **QUIET_WORKERS}), \
+            _ignoring_ctrl_c(), \
             _environ_kept():
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
                                protocol="tls://", security=security, dashboard_address=None,

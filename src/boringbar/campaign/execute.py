@@ -101,29 +101,42 @@ def _measure(campaign: Campaign, point: Point, index: int) -> MeasurementResult:
     return run_file(point, campaign.acquisition.nfft, campaign.identification)
 
 
-def task(campaign: Campaign, index: int) -> tuple[str, MeasurementResult | None, str, list]:
+def task(campaign: Campaign, index: int, into: tuple[str, str, str] | None = None
+         ) -> tuple[str, MeasurementResult | store.Written | None, str, list]:
     """One task on a worker: (the worker's boringbar version, the measurement or None, why it
     failed or "", the warnings it gave as (category, message)).  A measurement's own error is
     returned, not raised, so that the cluster does not retry what would fail again; its
-    warnings go to the client, which shows them as a run in its own process would."""
+    warnings go to the client, which shows them as a run in its own process would.
+
+    ``into`` = (output directory, FRF file, modes file), for a worker that shares the client's
+    disk (a local cluster): the worker writes and reads back the data files itself and hands
+    back what the result file says of them (:class:`~boringbar.campaign.store.Written`), not
+    the measurement's arrays (some 10 MB).  The client still writes the result file, after
+    checking the data files' sizes and SHA-256."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
             result, error = measure(campaign, index), ""
+            if into is not None:
+                out, frf, modes = into
+                result = store.write_data(out, result, frf=frf, modes=modes)
         except (InputError, ConvergenceError) as exc:
             result, error = None, str(exc)
     return __version__, result, error, [(w.category, str(w.message)) for w in caught]
 
 
-def _distributed(campaign: Campaign, pending: list[int], client, done: Callable) -> None:
-    """Submit a task per pending measurement and hand each to ``done(index, result, error)``
-    as it finishes, in the order they finish."""
+def _distributed(campaign: Campaign, pending: list[int], client, done: Callable,
+                 into: Callable[[int], tuple[str, str, str]] | None = None) -> None:
+    """Submit a task per pending measurement (``into(index)``: where its worker writes its data
+    files, see :func:`task`) and hand each to ``done(index, result, error)`` as it finishes, in
+    the order they finish."""
     from distributed import as_completed
 
     running = as_completed()
     index_of = {}
     for index in pending:
-        future = client.submit(task, campaign, index, retries=RETRIES, pure=False)
+        future = client.submit(task, campaign, index, None if into is None else into(index), retries=RETRIES,
+                               pure=False)
         index_of[future.key] = index
         running.add(future)
     for future in running:
@@ -190,7 +203,8 @@ def run_campaign(campaign: Campaign, out_dir: str | Path, *, workers: int | None
                 contextlib.nullcontext()
         with cluster as client:                      # connected before anything is written
             records = store.commit(out, plan, prepared)
-            failed = _measure_into(campaign, out, plan, records, pending, client, progress, on_result)
+            failed = _measure_into(campaign, out, plan, records, pending, client, progress, on_result,
+                                   shared_disk=scheduler is None)
         store.write_summary(out, plan, list(records.values()), failed=failed)
     if failed:
         first = sorted(failed)[:3]
@@ -201,9 +215,11 @@ def run_campaign(campaign: Campaign, out_dir: str | Path, *, workers: int | None
 
 
 def _measure_into(campaign: Campaign, out: Path, plan: store.Manifest, records: dict[int, dict],
-                  pending: list[int], client, progress, on_result) -> dict[int, str]:
+                  pending: list[int], client, progress, on_result, *, shared_disk: bool) -> dict[int, str]:
     """Measure ``pending`` (on ``client``'s cluster, or in this process when None), storing
-    each into ``records`` as it finishes; returns the failed ones' messages by index."""
+    each into ``records`` as it finishes; returns the failed ones' messages by index.
+    ``shared_disk``: the cluster's workers write the data files themselves (a local cluster;
+    not when ``on_result`` wants each measurement whole)."""
     total = len(plan.indices)
     failed: dict[int, str] = {}
 
@@ -211,11 +227,14 @@ def _measure_into(campaign: Campaign, out: Path, plan: store.Manifest, records: 
         if progress:
             progress(len(records), total, failed=len(failed))
 
-    def done(index: int, result: MeasurementResult | None, error: str) -> None:
+    def done(index: int, result: MeasurementResult | store.Written | None, error: str) -> None:
         if result is not None:
             try:
-                records[index] = store.store(out, result, fingerprint=plan.fingerprint, frf=plan.frf[index],
-                                             modes=plan.modes[index])
+                if isinstance(result, store.Written):
+                    records[index] = store.write_record(out, result, fingerprint=plan.fingerprint)
+                else:
+                    records[index] = store.store(out, result, fingerprint=plan.fingerprint, frf=plan.frf[index],
+                                                 modes=plan.modes[index])
             except InputError as exc:             # a file that cannot be written or does not read back
                 result, error = None, f"{where(campaign, index)}: {exc}"
         if result is None:
@@ -233,7 +252,10 @@ def _measure_into(campaign: Campaign, out: Path, plan: store.Manifest, records: 
                 except (InputError, ConvergenceError) as exc:
                     done(index, None, str(exc))
         else:
-            _distributed(campaign, pending, client, done)
+            into = None
+            if shared_disk and on_result is None:
+                into = lambda index: (str(out.resolve()), plan.frf[index], plan.modes[index])  # noqa: E731
+            _distributed(campaign, pending, client, done, into)
     except BaseException:
         store.remove_leftovers(out, plan)     # a write of this process stopped midway
         raise

@@ -259,22 +259,56 @@ def _read_back(path: Path, same) -> None:
         raise InputError(f"{path}: the file written {why}")
 
 
-def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str, modes: str) -> dict:
-    """Write one finished measurement: its FRF file ``frf`` and modes file ``modes`` (relative
-    to ``out``), then its result file naming their sizes and SHA-256 (or why there is no modes
-    file).  Each data file is read back before it is recorded.  Returns the result file's
-    content; a file that cannot be written or does not read back raises :class:`InputError`."""
+@dataclass(frozen=True)
+class Written:
+    """A measurement's data files written and read back, and what its result file says of it:
+    all a result file needs, without the measurement's arrays (what a local worker, sharing
+    the run's disk, hands back instead of the measurement itself)."""
+
+    index: int
+    frf: dict            # the result file's entry: file, bytes, sha256
+    modes: dict          # file, bytes, sha256, or no file and why
+    measurement: dict
+    rows: list
+
+
+def write_data(out: str | Path, result: MeasurementResult, *, frf: str, modes: str) -> Written:
+    """Write one finished measurement's FRF file ``frf`` and modes file ``modes`` (relative to
+    ``out``), each read back before it counts; a file that cannot be written or does not
+    read back raises :class:`InputError`."""
     out = Path(out)
     try:
         write_frf_file(result.frf, out / frf, overwrite=True)
         _read_back(out / frf, lambda path: _same_frf(read_frf(path), result.frf.frf))
         size, sha = _digest(out / frf)
-        record = {"format": FORMAT, "fingerprint": fingerprint, "index": result.index,
-                  "frf": {"file": frf, "bytes": size, "sha256": sha}, "modes": _write_modes(out, modes, result),
-                  "measurement": result.as_dict(), "rows": tidy_rows([result])}
-        return json.loads(_write_json(out / point_file(result.index), record))
+        return Written(result.index, {"file": frf, "bytes": size, "sha256": sha}, _write_modes(out, modes, result),
+                       result.as_dict(), tidy_rows([result]))
     except OSError as exc:
         raise InputError(f"{exc.filename or out}: cannot write ({exc.strerror})") from None
+
+
+def write_record(out: str | Path, written: Written, *, fingerprint: str, check: bool = True) -> dict:
+    """The result file of a measurement whose data files ``written`` names; with ``check``,
+    each is checked against its size and SHA-256 first (another process wrote it).  Returns
+    the result file's content."""
+    out = Path(out)
+    for entry, what in ((written.frf, "FRF"), (written.modes, "modes")):
+        if check and entry.get("file") is not None and (why := _check_file(out, entry, what)):
+            raise InputError(f"{out}: measurement {written.index + 1}: {why}")
+    record = {"format": FORMAT, "fingerprint": fingerprint, "index": written.index, "frf": written.frf,
+              "modes": written.modes, "measurement": written.measurement, "rows": written.rows}
+    try:
+        return json.loads(_write_json(out / point_file(written.index), record))
+    except OSError as exc:
+        raise InputError(f"{exc.filename or out}: cannot write ({exc.strerror})") from None
+
+
+def store(out: str | Path, result: MeasurementResult, *, fingerprint: str, frf: str, modes: str) -> dict:
+    """Write one finished measurement: its FRF file ``frf`` and modes file ``modes`` (relative
+    to ``out``), then its result file naming their sizes and SHA-256 (or why there is no modes
+    file).  Each data file is read back before it is recorded.  Returns the result file's
+    content; a file that cannot be written or does not read back raises :class:`InputError`."""
+    return write_record(out, write_data(out, result, frf=frf, modes=modes), fingerprint=fingerprint, check=False)
 
 
 def _check_file(out: Path, entry: dict, what: str) -> str:
