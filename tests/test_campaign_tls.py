@@ -125,9 +125,12 @@ def test_repro2_12_20_a_tls_scheduler_with_its_credentials_equals_the_serial_run
     run_campaign(load_campaign(config), serial, workers=1)
     assert (out / "measurements.csv").read_bytes() == (serial / "measurements.csv").read_bytes()
     monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 3.0)
-    for argv in ([address], [address.replace("tls://", "tcp://")]):
-        line = refused(capsys, "campaign", "run", config, "-o", tmp_path / "x", "--scheduler", *argv)
-        assert line.startswith(f"boringbar: error: scheduler {argv[0]}: cannot connect ("), line
+    line = refused(capsys, "campaign", "run", config, "-o", tmp_path / "x", "--scheduler", address)
+    assert line == (f"boringbar: error: scheduler {address}: a tls:// cluster needs this client's credentials: give "
+                    "--tls-ca-file and --tls-cert (and --tls-key), or set distributed.comm.tls in dask's configuration")
+    plain = address.replace("tls://", "tcp://")
+    line = refused(capsys, "campaign", "run", config, "-o", tmp_path / "x", "--scheduler", plain)
+    assert line.startswith(f"boringbar: error: scheduler {plain}: cannot connect ("), line
     assert refused(capsys, "campaign", "run", config, "-o", tmp_path / "x", "--scheduler",
                    address.replace("tls://", "tcp://"), *creds) == (
         f"boringbar: error: scheduler {address.replace('tls://', 'tcp://')}: TLS credentials need a tls://HOST:PORT "

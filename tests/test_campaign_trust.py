@@ -321,7 +321,7 @@ def test_repro2_16_a_measurement_larger_than_memory_is_refused_before_it_starts(
     memory (here stated as 4 GiB); refused by campaign run and by rig measure, nothing written."""
     monkeypatch.setattr("boringbar.rig.acquisition.memory_bytes", lambda: 4 * 2**30)
     config = toml(tmp_path, 'name = "p"\n[acquisition]\naverages = 1000000000\n[[setup]]\nnumber = 1\nlevels = [1]\n')
-    expected = ("acquisition: 1000000000 averages of 20480 samples would need about 8.58e+06 GiB for one twin "
+    expected = ("1000000000 averages of 20480 samples would need about 8.58e+06 GiB for one twin "
                 "measurement (and about 261 days on one core), more than the 4 GiB this process may use; use fewer "
                 "averages or shorter blocks")
     assert refused(capsys, "campaign", "run", config, "-o", tmp_path / "A9", "--workers", 1) == \

@@ -148,3 +148,21 @@ def test_a_response_that_has_not_died_out_is_warned(capsys, tmp_path):
     hammer.write_hits(tmp_path / "early.uff", hammer.hits(Dof(6, -1)))
     code, _, err = run(capsys, "frf", tmp_path / "early.uff", "-o", tmp_path / "frf2.uff")
     assert code == 0 and "died out" not in err      # 50 ms in: 0.95 s of decay
+
+
+def test_a_lone_garbled_sample_is_no_hit(capsys, tmp_path):
+    """One force sample of 1e30 in a random-excitation record does not make it a hammer test,
+    and, given impact windows, is refused as a garbled value."""
+    from boringbar.io.uff import time_functions, write_uff
+    from boringbar.types import TimeData
+
+    rng = np.random.default_rng(4)
+    force = rng.standard_normal(8192)
+    response = np.convolve(force, np.exp(-np.arange(64) / 9.0), "same") + 0.01 * rng.standard_normal(8192)
+    force[3000] = 1e30
+    td = TimeData(np.vstack([force, response]), 1e-4, (Dof(1, -2), Dof(2, -2)), ("force", "acceleration"))
+    write_uff(tmp_path / "spiked.uff", time_functions(td))
+    code, out, _ = run(capsys, "frf", tmp_path / "spiked.uff", "-o", tmp_path / "a.uff", "--nfft", "1024")
+    assert code == 0 and "hammer test" not in out
+    line = refused(capsys, "frf", tmp_path / "spiked.uff", "-o", tmp_path / "b.uff", *IMPACT)
+    assert "one sample alone" in line and "garbled" in line

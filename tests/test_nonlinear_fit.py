@@ -254,6 +254,9 @@ def test_cli_table_with_simulated_check(tmp_path, capsys):
 def test_cli_refusals(tmp_path, capsys):
     flat = write_table(tmp_path / "flat.csv", [555.6] * 4, [1.0] * 4)
     assert "no softening" in refused(capsys, "nonlinear-fit", flat, "--no-confirm")
+    # unchanged frequencies fit either law exactly, with a zero-width interval: refused all the same
+    varying = write_table(tmp_path / "flat_damping.csv", [555.6] * 4, [1.0, 1.1, 1.2, 1.3])
+    assert "the frequency does not fall with level" in refused(capsys, "nonlinear-fit", varying, "--no-confirm")
     assert "--mass, --damping and --stiffness" in refused(capsys, "nonlinear-fit", flat, "--mass", "1.4")
     assert "is a table" in refused(capsys, "nonlinear-fit", flat, "--torque", "30")
     assert "not a campaign result directory" in refused(capsys, "nonlinear-fit", tmp_path)

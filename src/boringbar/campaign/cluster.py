@@ -95,6 +95,14 @@ def check_scheduler(scheduler: str | None, security=None) -> None:
         raise InputError(f"the scheduler's address is empty ({scheduler!r}); give tls://HOST:PORT or tcp://HOST:PORT")
     if security is not None and not scheduler.startswith("tls://"):
         raise InputError(f"scheduler {scheduler}: TLS credentials need a tls://HOST:PORT address")
+    if security is None and scheduler.startswith("tls://"):
+        import dask
+
+        tls = dask.config.get("distributed.comm.tls", default={}) or {}
+        if not (tls.get("ca-file") and (tls.get("client") or {}).get("cert")):
+            raise InputError(f"scheduler {scheduler}: a tls:// cluster needs this client's credentials: give "
+                             "--tls-ca-file and --tls-cert (and --tls-key), or set distributed.comm.tls in dask's "
+                             "configuration")
 
 
 def credentials(*, ca_file: str | None = None, cert: str | None = None, key: str | None = None):

@@ -121,7 +121,8 @@ class LevelSweep:
             if name == "psd":
                 continue
             if not (np.all(np.isfinite(a)) and np.all(a > 0)):
-                raise InputError(f"{where}: every {name.replace('_', ' ')} must be finite and positive, got {a.tolist()}")
+                label = {"levels": "levels", "frequencies_hz": "frequencies", "damping_ratios": "damping ratios"}[name]
+                raise InputError(f"{where}: the {label} must all be finite and positive, got {a.tolist()}")
         if np.unique(arrays["levels"]).size != n:
             raise InputError(f"{where}: levels repeat ({arrays['levels'].tolist()}); give each level once")
         if not (np.isfinite(self.mass) and self.mass > 0 and np.isfinite(self.damping) and self.damping > 0):
@@ -365,8 +366,14 @@ def check_system(sweep: LevelSweep, fit: LawFit | None = None) -> None:
 def fit_sweep(sweep: LevelSweep) -> SweepFit:
     """Fit both laws, choose one by its Akaike weight (module docstring), or refuse."""
     check_system(sweep)
-    fits = {law: fit_law(sweep, law) for law in LAWS}
     where = sweep.source or "level sweep"
+    order = np.argsort(sweep.levels)
+    f_low, f_high = float(sweep.frequencies_hz[order[0]]), float(sweep.frequencies_hz[order[-1]])
+    if not f_high < f_low * (1 - 1e-9):   # an exact fit of unchanged frequencies has a zero-width interval
+        raise InputError(f"{where}: the sweep shows no softening: the frequency does not fall with level "
+                         f"({f_low:.6g} Hz at level {sweep.levels[order[0]]:g}, {f_high:.6g} Hz at level "
+                         f"{sweep.levels[order[-1]]:g})")
+    fits = {law: fit_law(sweep, law) for law in LAWS}
     check_system(sweep, min(fits.values(), key=lambda f: f.rss))
     if not any(f.interval[0] > 0 for f in fits.values()):
         raise InputError(f"{where}: the sweep shows no softening: neither law's coefficient is positive with its "

@@ -88,7 +88,7 @@ class Acquisition:
         record needs more memory than this process may have (:func:`~boringbar.cores.memory_bytes`)."""
         need, have = self.samples * BYTES_PER_SAMPLE, memory_bytes()
         if need > have:
-            raise InputError(f"acquisition: {self.averages} averages of {self.nfft} samples would need about "
+            raise InputError(f"{self.averages} averages of {self.nfft} samples would need about "
                              f"{need / 2**30:.3g} GiB for one twin measurement (and about "
                              f"{duration(self.samples * SECONDS_PER_SAMPLE)} on one core), more than the "
                              f"{have / 2**30:.3g} GiB this process may use; use fewer averages or shorter blocks")

@@ -95,10 +95,25 @@ def impulsive(force: np.ndarray) -> bool:
     total = float(energy.sum())
     if not total > 0 or not np.isfinite(total):
         return False
+    peak = int(np.argmax(energy))
+    if _lone(np.sqrt(energy), peak):
+        return False                      # a garbled sample, not a pulse
     cum = np.concatenate([[0.0], np.cumsum(energy)])
     starts = np.flatnonzero(cum[:-1] + IMPULSIVE_ENERGY * total <= cum[-1])   # spans that can hold the share
     ends = np.searchsorted(cum, cum[starts] + IMPULSIVE_ENERGY * total)      # the first end that does
     return int(np.min(ends - starts)) <= IMPULSIVE_SPAN * energy.size
+
+
+LONE_LEVEL = 0.1           # a "pulse" whose neighbours both lie below this share of it is one sample
+
+
+def _lone(x: np.ndarray, peak: int) -> bool:
+    """Whether the largest |force| ``x[peak]`` stands alone: both neighbours below
+    ``LONE_LEVEL`` of it.  A recorded hit spans samples (the anti-aliasing filter spreads
+    even the hardest tip's pulse over several); one sample alone is a garbled value."""
+    left = x[peak - 1] if peak > 0 else 0.0
+    right = x[peak + 1] if peak + 1 < x.size else 0.0
+    return max(left, right) < LONE_LEVEL * x[peak]
 
 
 @dataclass(frozen=True)
@@ -171,7 +186,7 @@ def force_window(nfft: int, start: int, window: str) -> np.ndarray:
 
 def check_pulse(force: np.ndarray, hit: Hit, fs: float, *, where: str) -> None:
     """Refuse a record with no hit in it (a largest force under ``HIT_OVER_NOISE`` noise
-    deviations), or whose pulse the record cuts (begun before its first sample, or not ended
+    deviations, or one sample alone: a garbled value), or whose pulse the record cuts (begun before its first sample, or not ended
     by its last): the response then holds the answer to force that was not recorded."""
     x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
     peak = x[hit.peak]
@@ -179,6 +194,9 @@ def check_pulse(force: np.ndarray, hit: Hit, fs: float, *, where: str) -> None:
     if not peak > HIT_OVER_NOISE * noise:
         raise InputError(f"{where}: no hit: the largest force ({peak:.3g}) is {peak / noise if noise else 0:.3g} "
                          f"times the noise, under {HIT_OVER_NOISE:g}")
+    if _lone(x, hit.peak):
+        raise InputError(f"{where}: the largest force, at {hit.peak / fs:.4g} s, is one sample alone (its neighbours "
+                         f"under {LONE_LEVEL:.0%} of it): a garbled value, not a hit")
     if not np.any(x[: hit.peak + 1] < PULSE_LEVEL * peak):
         raise InputError(f"{where}: the hit began before the record (its pulse is cut at the first sample): "
                          "record it with a pre-trigger")
