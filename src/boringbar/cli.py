@@ -287,8 +287,12 @@ def _cmd_identify(args: argparse.Namespace) -> int:
                               method=args.method, modes=args.modes, criteria=criteria, real_modes=args.real_modes,
                               refine=args.refine, exp_window_tau=tau, one_model=args.one_model)
     except NoModeError as exc:
-        raise NoModeError(f"{args.frf_file}: {exc} (widen --band, raise --max-order, or pick modes with --modes)"
-                          ) from None
+        lo, hi = args.band if args.band else (0.0, np.inf)
+        lines = int(np.count_nonzero((frf.frequencies >= lo) & (frf.frequencies <= hi) & (frf.frequencies > 0)))
+        hint = (f"the band holds {lines} lines, few for order {args.max_order}: try --max-order "
+                f"{max(2, lines // 2)}, a wider --band, or longer records" if lines < 2 * args.max_order else
+                "widen --band, raise --max-order, or pick modes with --modes")
+        raise NoModeError(f"{args.frf_file}: {exc} ({hint})") from None
     except InputError as exc:
         raise InputError(f"{args.frf_file}: {exc}") from None
     check = result.check
@@ -634,7 +638,7 @@ def _stability_modes(args: argparse.Namespace):
         return twin_modes(setup=args.setup, torque=args.torque, level=args.level)
     if any(v is not None for v in (args.setup, args.torque, args.level)):
         raise InputError("--setup, --torque and --level are for --twin")
-    modes = read_modes_file(args.modes_file, command="stability")
+    modes = read_modes_file(args.modes_file, command="stability", accept_poor=args.accept_poor_fit)
     try:
         return tool_point(modes, args.tool_point)
     except InputError as exc:
@@ -813,7 +817,8 @@ def _cmd_update(args: argparse.Namespace) -> int:
     setup = SETUPS[args.setup if args.setup is not None else 1]
     clamp = setup.clamp if args.house is None else house_clamp(args.house, args.screw, base=SETUPS[1].clamp)
     measured = combined([read_measured(path, frequency_sd=args.sigma_frequency / 100, angle_sd_deg=args.sigma_angle,
-                                       shape_sd=args.sigma_shape) for path in args.modes_file])
+                                       shape_sd=args.sigma_shape, accept_poor=args.accept_poor_fit)
+                         for path in args.modes_file])
     free = tuple(args.free) if args.free else ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
     start = Joint.from_clamp(clamp, args.torque)
     result = fit_joint(measured, start=start, free=free, bar=setup.bar if args.house is None else SETUPS[1].bar,
@@ -1209,6 +1214,8 @@ def build_parser() -> argparse.ArgumentParser:
     stab.add_argument("--plot", metavar="FILE.png",
                       help="the lobes diagram with the chatter frequency (.png, .pdf or .svg)")
     stab.add_argument("--force", action="store_true", help="replace an existing plot file")
+    stab.add_argument("--accept-poor-fit", action="store_true",
+                      help="take modes whose identification identify marked poor (refused by default)")
     stab.add_argument("--json", action="store_true")
     stab.set_defaults(func=_cmd_stability)
 
@@ -1237,6 +1244,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="fit setup 1's joint to Tables 3.2 and 3.7 at every torque (level 1)")
     upd.add_argument("--plot", metavar="FILE.png", help="with --report-tables: stiffness against torque")
     upd.add_argument("--force", action="store_true", help="replace an existing plot file")
+    upd.add_argument("--accept-poor-fit", action="store_true",
+                     help="take modes whose identification identify marked poor (refused by default)")
     upd.add_argument("--json", action="store_true")
     upd.set_defaults(func=_cmd_update)
 

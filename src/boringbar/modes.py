@@ -309,14 +309,33 @@ def is_uff(path: str | Path) -> bool:
     return first == b"-1"
 
 
-def read_modes_file(path: str | Path, *, command: str = "this command") -> Modes:
+def check_fit_quality(doc: dict, path: str | Path, *, accept_poor: bool = False) -> None:
+    """Refuse the modes of an identification that marked its own fit poor (``"poor": true``
+    in ``boringbar identify --json``: a prominent FRF peak without a mode, or a synthesis error
+    above 15 %), unless ``accept_poor``: a depth of cut or a joint from them would look as
+    sure as any other."""
+    if accept_poor or doc.get("poor") is not True:
+        return
+    error = doc.get("fit_error")
+    missing = doc.get("unexplained_peaks_hz") or []
+    said = [f"synthesis error {100 * error:.1f} %"] if isinstance(error, (int, float)) else []
+    if missing:
+        said.append("FRF peaks without a mode at " + ", ".join(f"{f:.6g}" for f in missing[:6]) + " Hz")
+    raise InputError(f"{path}: identify marked this fit poor ({'; '.join(said) or 'see its warning'}): identify "
+                     "again (a narrower band, a higher --max-order, or --modes), or give --accept-poor-fit")
+
+
+def read_modes_file(path: str | Path, *, command: str = "this command", accept_poor: bool = False) -> Modes:
     """Modes from a JSON file (``boringbar identify --json`` output, :meth:`Modes.as_dict`) or
     from a universal file's datasets 55 (``identify --export-modes``, ``rig modes -o``).
 
     A universal file without datasets 55 (FRFs or time records) is refused with the way to
-    make modes from it, ``command`` naming the command in the message."""
+    make modes from it, ``command`` naming the command in the message; the modes of a fit
+    that identify marked poor are refused unless ``accept_poor`` (:func:`check_fit_quality`)."""
     if not is_uff(path):
-        return Modes.read_json(path)
+        doc = read_json_object(path)
+        check_fit_quality(doc, path, accept_poor=accept_poor)
+        return Modes.from_dict(doc, source=str(path))
     from .io.uff import FUNCTION_TYPES
     from .io.uff_modes import modes_of, read_model
 

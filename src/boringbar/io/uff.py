@@ -641,9 +641,10 @@ def read_time(path: str | Path) -> UffTimeSource:
 
 
 def read_time_records(path: str | Path) -> list[UffTimeSource]:
-    """Time records grouped into measurements: a file that is the same sequence of DOFs
-    repeated (e.g. one group per hammer hit) gives one source per repetition, any other
-    file one source (which may hold two channels of one DOF)."""
+    """Time records grouped into measurements: a file whose channels repeat (e.g. one group per
+    hammer hit) gives one source per group, each in the first group's channel order, any other
+    file one source (which may hold two channels of one DOF, such as an impedance head's force
+    and acceleration).  Groups of other channels are refused, naming the group."""
     funcs = [f for f in read_uff(path) if f.func_type == 1]
     if not funcs:
         raise InputError(f"{path}: no time records (dataset 58, function type 1)")
@@ -655,10 +656,19 @@ def read_time_records(path: str | Path) -> list[UffTimeSource]:
         if any(channel(g) == channel(f) for g in groups[-1]):
             groups.append([])
         groups[-1].append(f)
-    channels = [channel(g) for g in groups[0]]
-    if len(groups) > 1 and all([channel(f) for f in g] == channels for g in groups):
-        return [UffTimeSource(tuple(g), str(path)) for g in groups]
-    return [UffTimeSource(tuple(funcs), str(path))]
+    if len(groups) == 1:
+        return [UffTimeSource(tuple(funcs), str(path))]
+    channels = [channel(f) for f in groups[0]]
+    out = []
+    for k, group in enumerate(groups):
+        by_channel = {channel(f): f for f in group}
+        if set(by_channel) != set(channels):
+            name = lambda chs: ", ".join(f"{dof.label} {q}" for dof, q in chs)  # noqa: E731
+            raise InputError(f"{path}: its records repeat channels, as hit records do, but group {k + 1} (from record "
+                             f"{group[0].record}) holds {name(by_channel)}, group 1 {name(channels)}: every hit needs "
+                             "the same channels")
+        out.append(UffTimeSource(tuple(by_channel[c] for c in channels), str(path)))   # group 1's order
+    return out
 
 
 def _stamp() -> str:

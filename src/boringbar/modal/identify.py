@@ -323,8 +323,10 @@ def identify(frf: FRF, *, band: tuple[float, float] | None = None, max_order: in
                                      "picked by hand"), stacklevel=2)
     structural = poles if exp_window_tau is None else compensate_exponential_window(poles, exp_window_tau)
     residues = compensate_window_residues(fit.residues, poles, structural, data.kind)
-    scaled = [scale_to_unit_modal_mass(residues[:, :, r], lam, data.responses, data.references)
-              for r, lam in enumerate(structural)]
+    # a modal mass needs motion per force: FRFs of another kind ("general") give shapes of peak one
+    physical_kind = data.kind in ("receptance", "mobility", "accelerance")
+    scaled = [scale_to_unit_modal_mass(residues[:, :, r], lam, data.responses, data.references) if physical_kind
+              else None for r, lam in enumerate(structural)]
     if all(s is not None for s in scaled):
         shapes, scaling = np.array([s[0] for s in scaled]).T, "unit modal mass"
     else:   # no driving point (or a mode without one): each shape from its strongest reference, peak one

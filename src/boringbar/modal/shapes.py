@@ -94,24 +94,31 @@ def scale_to_unit_modal_mass(residues: np.ndarray, pole: complex, responses: tup
                              references: tuple[Dof, ...]) -> tuple[np.ndarray, int] | None:
     """Shape psi (P,) with A_pq = psi_p psi_q / (2 j w_d), from a driving point; None if there is none.
 
-    ``residues`` are the receptance residues of one mode, (P, Q).  Returns (psi, q used).
+    ``residues`` are the receptance residues of one mode, (P, Q).  Returns (psi, q used).  A
+    driving point is a response at the reference's node and axis, in its direction or the
+    opposite one (a hammer labelled 6+X beside a sensor labelled 6-X): its residue is
+    s psi_q^2 / (2 j w_d), s = +-1 the product of the two signs.  Raises :class:`InputError`
+    when s 2 j w_d A, which is 1 / m_r, has no positive real part: the labels or a sensor's
+    sign contradict the measurement.
     """
     wd = pole.imag
     best = None
     for q, ref in enumerate(references):
-        if ref in responses:
-            d = responses.index(ref)
-            strength = abs(residues[d, q])
-            if best is None or strength > best[0]:
-                best = (strength, q, d)
+        for d, rsp in enumerate(responses):
+            if rsp.node == ref.node and rsp.axis == ref.axis and ref.axis:
+                strength = abs(residues[d, q])
+                if best is None or strength > best[0]:
+                    best = (strength, q, d)
     if best is None or best[0] == 0:
         return None
     _, q, d = best
-    mass_term = 2j * wd * residues[d, q]      # psi_q^2 = 1 / m_r: real and positive for a true driving point
+    same = responses[d].sign * references[q].sign
+    mass_term = same * 2j * wd * residues[d, q]      # psi_q^2 = 1 / m_r: real and positive for a true driving point
     if mass_term.real <= 0:
         raise InputError(f"the driving point {references[q].label}/{responses[d].label} has the residue of a negative "
                          f"mass at {abs(pole) / (2 * np.pi):.2f} Hz: the force and the response measured there point "
-                         "opposite ways (check the sign of the sensor or of the hammer's direction label)")
+                         "opposite ways to what their labels say (check the sign of the sensor or of the hammer's "
+                         "direction label)")
     psi_q = np.sqrt(mass_term)
     if psi_q.real < 0:
         psi_q = -psi_q

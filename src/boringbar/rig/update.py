@@ -69,7 +69,7 @@ from threadpoolctl import threadpool_limits
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
 from ..modal.shapes import angle_difference, realify
-from ..modes import Modes, compare, is_uff, read_json_object, read_modes_file
+from ..modes import Modes, check_fit_quality, compare, is_uff, read_json_object, read_modes_file
 from ..presets import HOUSES, STANDARD_BAR
 from .bar_xy import AnisotropicSupport, BarXY
 from .clamp import ClampModel
@@ -374,11 +374,13 @@ def measured_from_dict(data: dict, *, source: str | None = None, frequency_sd: f
     return Measured(modes, angles, f_sd, a_sd, float(s_sd))
 
 
-def read_measured(path: str | Path, **defaults) -> Measured:
+def read_measured(path: str | Path, *, accept_poor: bool = False, **defaults) -> Measured:
     """:func:`measured_from_dict` of a JSON file, or of the modes of a UFF file's datasets 55
     (:func:`~boringbar.modes.read_modes_file`: a UFF file of FRFs or time records is refused
     with the way to identify modes from it), without the DOFs that are zero in every mode (a
-    dataset 55 holds three translations per node, an axis not measured as zeros)."""
+    dataset 55 holds three translations per node, an axis not measured as zeros).  The modes of
+    a fit identify marked poor are refused unless ``accept_poor``
+    (:func:`~boringbar.modes.check_fit_quality`)."""
     if is_uff(path):
         modes = read_modes_file(path, command="update")
         # a dataset 55 holds three translations per node: an axis nobody measured is all zeros
@@ -386,7 +388,9 @@ def read_measured(path: str | Path, **defaults) -> Measured:
         modes = replace(modes, shapes=modes.shapes[keep], dofs=tuple(modes.dofs[k] for k in keep),
                         positions=None if modes.positions is None else modes.positions[keep])
         return measured_from_dict(modes.as_dict(), source=str(path), **defaults)
-    return measured_from_dict(read_json_object(path), source=str(path), **defaults)
+    doc = read_json_object(path)
+    check_fit_quality(doc, path, accept_poor=accept_poor)
+    return measured_from_dict(doc, source=str(path), **defaults)
 
 
 def combined(parts: list[Measured]) -> Measured:

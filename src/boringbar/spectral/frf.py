@@ -91,11 +91,20 @@ ESTIMATORS = {"H1": h1, "H2": h2, "HV": hv}
 
 
 def estimate_frf(spec: SpectralMatrices, *, estimator: str = "H1") -> FRF:
-    """The named estimator ("H1", "H2" or "Hv")."""
+    """The named estimator ("H1", "H2" or "Hv").  Responses that measure different motions
+    (a displacement probe beside accelerometers) are each converted to accelerance, (j w)^(2 - n)
+    times their own FRF, so that the set has one kind."""
     try:
-        return ESTIMATORS[estimator.upper()](spec)
+        frf = ESTIMATORS[estimator.upper()](spec)
     except KeyError:
         raise InputError(f"unknown FRF estimator {estimator!r}; choose H1, H2 or Hv") from None
+    kinds = [frf_kind(q) for q in spec.response_quantities]
+    forces = all(q == "force" for q in spec.reference_quantities)
+    if forces and len(set(kinds)) > 1 and all(k in FRF_KINDS for k in kinds):
+        jw = 2j * np.pi * frf.frequencies
+        factor = np.stack([jw ** (2 - jw_power(k)) for k in kinds], axis=1)     # (F, P)
+        frf = FRF(frf.frequencies, frf.values * factor[:, :, None], frf.responses, frf.references, "accelerance")
+    return frf
 
 
 def convert_frf(frf: FRF, to: str) -> FRF:

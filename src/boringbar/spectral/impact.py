@@ -10,7 +10,8 @@ the pre-trigger's noise included; the exponential window ``exponential:END`` is
 
     w(t) = 1 for t < t0,    w(t) = exp(-(t - t0) / tau) for t >= t0,    tau = -(N - 1) / (fs ln END),
 
-the same tau in every record whatever its pre-trigger, so that every pole of every record
+(END at the record's end for a hit at its start, less decay for a later hit), the same tau
+in every record whatever its pre-trigger, so that every pole of every record
 moves by the same 1 / tau.  Started at the record's start instead, it would also scale the
 response at the hit by exp(-t0 / tau) (0.86 for a hit 50 ms into a 1 s record through
 ``exponential:0.05``): residues, and the modal mass from them, wrong by that factor while
@@ -29,11 +30,24 @@ accelerance, scaling each residue by ((lambda - 1/tau) / lambda)^n, n = 1, 2, si
 window multiplies the response's derivative, not the derivative of the windowed
 displacement: :func:`boringbar.modal.identify.compensate_exponential_window`).
 
-The hit is found in the references: the sample of the largest |f - median(f)| over the
-reference channels, and the start of its pulse, the last sample before the peak where the
-force is below 1 % of the peak.  A force window that does not hold the pulse, or that
-leaves out force above 5 % of the peak and ten times the noise (a double hit, a hit the
-window misses), is refused: the FRF would be that of another force.
+Each channel of a hit record is taken about its median (its baseline: a charge amplifier's
+offset, kept over the force window's width, would add a rectangular pulse to the hit).  The
+hit is found in the references: the sample of the largest |f| over the reference channels,
+and the start of its pulse, the last sample before the peak where the force is below 1 % of
+the peak.  Refused, because the FRF would be that of another force or response:
+
+* a record with no hit (a peak under 30 noise deviations), or whose pulse the record cuts;
+* a garbled sample: a force sample above 1 % of the peak (and ten noise deviations) whose
+  neighbours both lie under a tenth of it (a recorded hit spans samples: the anti-aliasing
+  filter spreads even the hardest tip's pulse over several);
+* a clipped channel: three or more consecutive samples at its largest |value| (an
+  overloaded sensor or amplifier);
+* a force window that does not hold the pulse, or that leaves out force above 1 % of the
+  peak and ten noise deviations (a rebound, a double hit, a hit the window misses);
+* windows given to start (``hit_at``) after the hit has begun.
+
+A response that has not died out by the block's end (2 % of its peak in the block's last
+2 %, through its window) is warned about: the FRF leaks.
 
 A measurement is a hammer test when its windows are impact windows (``force:W`` on the
 references, or an exponential window), or when, in any record, nine tenths of the
@@ -44,6 +58,7 @@ refused for hit records.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -52,15 +67,17 @@ import numpy as np
 from ..errors import InputError
 from .windows import exponential_decay_time, get_window
 
-PULSE_LEVEL = 0.01         # the pulse starts where the force falls below this share of the peak
-MISSED_SHARE = 0.05        # force outside the force window above this share of the peak is refused ...
-MISSED_NOISE = 10.0        # ... when it is also this many noise deviations (MAD) above zero
-IMPULSIVE_ENERGY = 0.9     # a record is a hit when this share of its force energy lies ...
-IMPULSIVE_SPAN = 0.02      # ... within this share of the record
+PULSE_LEVEL = 0.01          # the pulse starts where the force falls below this share of the peak
+MISSED_SHARE = 0.01         # force outside the force window above this share of the peak is refused ...
+MISSED_NOISE = 10.0         # ... when it is also this many noise deviations (MAD) above zero
+LONE_LEVEL = 0.1            # a sample whose neighbours both lie below this share of it stands alone
+CLIPPED_RUN = 3             # this many consecutive samples at a channel's largest |value|: clipped
+IMPULSIVE_ENERGY = 0.9      # a record is a hit when this share of its force energy lies ...
+IMPULSIVE_SPAN = 0.02       # ... within this share of the record
 DETECT_MAX_SAMPLES = 2**18  # a single record longer than this is a stream, never looked at as a hit
-HIT_OVER_NOISE = 30.0      # a hit's peak stands this many noise deviations (MAD) above the force's median
-DECAY_SPAN = 0.02          # the response's last share of the block ...
-DECAY_LEFT = 0.02          # ... above this share of its peak: it has not died out (warned: leakage)
+HIT_OVER_NOISE = 30.0       # a hit's peak stands this many noise deviations (MAD) above the force's median
+DECAY_SPAN = 0.02           # the response's last share of the block ...
+DECAY_LEFT = 0.02           # ... above this share of its peak: it has not died out (warned: leakage)
 
 
 def _base(name: str | None) -> str:
@@ -77,9 +94,29 @@ def is_force_window(name: str | None) -> bool:
     return _base(name) == "force"
 
 
+def _magnitude(force: np.ndarray) -> np.ndarray:
+    """|f - median(f)|, the largest over the channels of ``force`` (channels, n)."""
+    x = np.asarray(force, dtype=float)
+    return np.abs(x - np.median(x, axis=-1, keepdims=True)).max(axis=0)
+
+
+def _noise(x: np.ndarray) -> float:
+    """The noise deviation of a magnitude ``x`` (1.4826 times its median)."""
+    return 1.4826 * float(np.median(x))
+
+
+def lone_samples(x: np.ndarray, threshold: float) -> np.ndarray:
+    """Indices of the samples of ``x`` (>= 0) above ``threshold`` whose neighbours both lie
+    below ``LONE_LEVEL`` of them (the first and last samples, with one neighbour, never)."""
+    inner = x[1:-1]
+    lone = (inner > threshold) & (np.maximum(x[:-2], x[2:]) < LONE_LEVEL * inner)
+    return np.flatnonzero(lone) + 1
+
+
 def impulsive(force: np.ndarray) -> bool:
     """Whether ``IMPULSIVE_ENERGY`` of the energy of ``force`` (channels, n), about each
-    channel's median, lies within ``IMPULSIVE_SPAN`` of the record.
+    channel's median and without samples that stand alone, lies within ``IMPULSIVE_SPAN`` of
+    the record.
 
     Examples
     --------
@@ -89,31 +126,16 @@ def impulsive(force: np.ndarray) -> bool:
     >>> bool(impulsive(np.sin(0.3 * n)[None]))
     False
     """
-    x = np.asarray(force, dtype=float)
-    x = x - np.median(x, axis=-1, keepdims=True)
-    energy = np.sum(x * x, axis=0)
+    x = _magnitude(force)
+    x[lone_samples(x, 0.0)] = 0.0            # a garbled sample is no pulse
+    energy = x * x
     total = float(energy.sum())
     if not total > 0 or not np.isfinite(total):
         return False
-    peak = int(np.argmax(energy))
-    if _lone(np.sqrt(energy), peak):
-        return False                      # a garbled sample, not a pulse
     cum = np.concatenate([[0.0], np.cumsum(energy)])
     starts = np.flatnonzero(cum[:-1] + IMPULSIVE_ENERGY * total <= cum[-1])   # spans that can hold the share
     ends = np.searchsorted(cum, cum[starts] + IMPULSIVE_ENERGY * total)      # the first end that does
     return int(np.min(ends - starts)) <= IMPULSIVE_SPAN * energy.size
-
-
-LONE_LEVEL = 0.1           # a "pulse" whose neighbours both lie below this share of it is one sample
-
-
-def _lone(x: np.ndarray, peak: int) -> bool:
-    """Whether the largest |force| ``x[peak]`` stands alone: both neighbours below
-    ``LONE_LEVEL`` of it.  A recorded hit spans samples (the anti-aliasing filter spreads
-    even the hardest tip's pulse over several); one sample alone is a garbled value."""
-    left = x[peak - 1] if peak > 0 else 0.0
-    right = x[peak + 1] if peak + 1 < x.size else 0.0
-    return max(left, right) < LONE_LEVEL * x[peak]
 
 
 @dataclass(frozen=True)
@@ -126,21 +148,24 @@ class Hit:
         First sample of the windows (the pulse's start, or the sample given).
     peak : int
         Sample of the largest force.
+    pulse : int
+        First sample of the pulse as found (the last below ``PULSE_LEVEL`` of the peak).
     """
 
     start: int
     peak: int
+    pulse: int
 
 
 def find_hit(force: np.ndarray, *, start: int | None = None) -> Hit:
     """The hit in ``force`` (reference channels, n): its peak and the start of its pulse
-    (the last sample before the peak below ``PULSE_LEVEL`` of it), or ``start`` if given."""
-    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
+    (the last sample before the peak below ``PULSE_LEVEL`` of it); the windows start there,
+    or at ``start`` if given."""
+    x = _magnitude(force)
     peak = int(np.argmax(x))
-    if start is None:
-        below = np.flatnonzero(x[: peak + 1] < PULSE_LEVEL * x[peak])
-        start = int(below[-1]) if below.size else 0
-    return Hit(int(start), peak)
+    below = np.flatnonzero(x[: peak + 1] < PULSE_LEVEL * x[peak])
+    pulse = int(below[-1]) if below.size else 0
+    return Hit(pulse if start is None else int(start), peak, pulse)
 
 
 def hit_windows(nfft: int, fs: float, start: int, window: str, response_window: str | None
@@ -184,24 +209,76 @@ def force_window(nfft: int, start: int, window: str) -> np.ndarray:
     return shifted
 
 
-def check_pulse(force: np.ndarray, hit: Hit, fs: float, *, where: str) -> None:
+def check_pulse(force: np.ndarray, hit: Hit, fs: float, *, where: str, given_start: bool = False) -> None:
     """Refuse a record with no hit in it (a largest force under ``HIT_OVER_NOISE`` noise
-    deviations, or one sample alone: a garbled value), or whose pulse the record cuts (begun before its first sample, or not ended
-    by its last): the response then holds the answer to force that was not recorded."""
-    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
+    deviations), with a garbled force sample (:func:`lone_samples`), whose pulse the record
+    cuts (begun before its first sample, or not ended by its last), or whose windows are
+    given to start (``given_start``) after the pulse has begun: the response then holds the
+    answer to force that was not recorded, or not windowed as it was."""
+    x = _magnitude(force)
     peak = x[hit.peak]
-    noise = 1.4826 * float(np.median(x))
+    noise = _noise(x)
     if not peak > HIT_OVER_NOISE * noise:
         raise InputError(f"{where}: no hit: the largest force ({peak:.3g}) is {peak / noise if noise else 0:.3g} "
                          f"times the noise, under {HIT_OVER_NOISE:g}")
-    if _lone(x, hit.peak):
-        raise InputError(f"{where}: the largest force, at {hit.peak / fs:.4g} s, is one sample alone (its neighbours "
-                         f"under {LONE_LEVEL:.0%} of it): a garbled value, not a hit")
+    if not np.any(x[hit.peak:] < PULSE_LEVEL * peak):
+        raise InputError(f"{where}: the hit's pulse is not over by the record's end ({x.size / fs:.4g} s)")
     if not np.any(x[: hit.peak + 1] < PULSE_LEVEL * peak):
         raise InputError(f"{where}: the hit began before the record (its pulse is cut at the first sample): "
                          "record it with a pre-trigger")
-    if not np.any(x[hit.peak:] < PULSE_LEVEL * peak):
-        raise InputError(f"{where}: the hit's pulse is not over by the record's end ({x.size / fs:.4g} s)")
+    garbled = lone_samples(x, max(MISSED_SHARE * peak, MISSED_NOISE * noise))
+    if garbled.size:
+        k = int(garbled[np.argmax(x[garbled])])
+        raise InputError(f"{where}: the force at {k / fs:.4g} s ({x[k] / peak:.0%} of the largest) is one sample "
+                         f"alone, its neighbours under {LONE_LEVEL:.0%} of it: a garbled value, not a hit")
+    if given_start and hit.pulse < hit.start - 1:
+        raise InputError(f"{where}: the hit begins at {hit.pulse / fs:.4g} s, before the windows' start at "
+                         f"{hit.start / fs:.4g} s (--hit-at): let them start at or before it")
+
+
+def check_clipping(block: np.ndarray, labels: Sequence[str], fs: float, *, where: str) -> None:
+    """Refuse a channel of ``block`` (channels, n) with ``CLIPPED_RUN`` or more consecutive
+    samples at its largest |value|: a sensor or amplifier overloaded by the hit."""
+    for row, label in zip(np.asarray(block, dtype=float), labels):
+        top = np.abs(row)
+        m = float(top.max())
+        if not m > 0:
+            continue
+        at = np.concatenate([[False], top >= m * (1 - 1e-12), [False]])
+        edges = np.flatnonzero(np.diff(at.astype(np.int8)))
+        runs = edges[1::2] - edges[::2]
+        if runs.size and runs.max() >= CLIPPED_RUN:
+            k = int(edges[::2][np.argmax(runs)])
+            raise InputError(f"{where}: channel {label} is clipped: {int(runs.max())} consecutive samples at its "
+                             f"largest value {row[k]:.6g} from {k / fs:.4g} s (an overload); hit softer or give "
+                             "the sensor more range")
+
+
+def check_force_window(force: np.ndarray, weights: np.ndarray, fs: float, hit: Hit, *, window: str,
+                       where: str, given_start: bool = False) -> None:
+    """Refuse a force window that misses the hit's pulse or leaves out other force.
+
+    ``force`` (channels, n) the record's references, ``weights`` (n,) the force window
+    (:func:`force_window`, without the exponential).
+    """
+    x = _magnitude(force)
+    peak = x[hit.peak]
+    noise = _noise(x)
+    if weights[hit.peak] < 1.0:
+        hint = "let the windows start at the hit (no --hit-at)" if given_start else "widen it"
+        raise InputError(f"{where}: the force window {window} ({hit.start / fs:.4g} s on) misses the hit at "
+                         f"{hit.peak / fs:.4g} s: {hint}")
+    after = np.flatnonzero(x[hit.peak:] < PULSE_LEVEL * peak)
+    pulse_end = hit.peak + int(after[0]) if after.size else x.size
+    if weights[pulse_end - 1] < 1.0:
+        raise InputError(f"{where}: the force window {window} ends inside the hit's pulse ({hit.start / fs:.4g}-"
+                         f"{pulse_end / fs:.4g} s): widen it")
+    outside = x * (weights == 0)
+    k = int(np.argmax(outside))
+    if outside[k] > max(MISSED_SHARE * peak, MISSED_NOISE * noise):
+        raise InputError(f"{where}: the force window {window} leaves out force of {outside[k] / peak:.1%} of the "
+                         f"hit's peak at {k / fs:.4g} s (a rebound or a double hit?): discard the record or widen "
+                         "the window")
 
 
 def decay_left(responses: np.ndarray, weights: np.ndarray) -> tuple[int, float]:
@@ -215,29 +292,47 @@ def decay_left(responses: np.ndarray, weights: np.ndarray) -> tuple[int, float]:
     return row, float(share[row])
 
 
-def check_force_window(force: np.ndarray, weights: np.ndarray, fs: float, hit: Hit, *, window: str,
-                       where: str) -> None:
-    """Refuse a force window that misses the hit's pulse or leaves out other force.
+@dataclass(frozen=True)
+class WindowedHit:
+    """One hit record ready for the spectral engine: its block about each channel's baseline,
+    the windows placed at its hit, and how much of its response the block's end still holds."""
 
-    ``force`` (channels, n) the record's references, ``weights`` (n,) the force window
-    (:func:`force_window`, without the exponential).
-    """
-    x = np.abs(np.asarray(force, dtype=float) - np.median(force, axis=-1, keepdims=True)).max(axis=0)
-    peak = x[hit.peak]
-    noise = 1.4826 * float(np.median(x))
-    if weights[hit.peak] < 1.0:
-        raise InputError(f"{where}: the force window {window} ({hit.start / fs:.4g} s on) misses the hit at "
-                         f"{hit.peak / fs:.4g} s: let the windows start at the hit (no --hit-at) or widen it")
-    after = np.flatnonzero(x[hit.peak:] < PULSE_LEVEL * peak)
-    pulse_end = hit.peak + int(after[0]) if after.size else x.size
-    if weights[pulse_end - 1] < 1.0:
-        raise InputError(f"{where}: the force window {window} ends inside the hit's pulse ({hit.start / fs:.4g}-"
-                         f"{pulse_end / fs:.4g} s): widen it")
-    outside = x * (weights == 0)
-    k = int(np.argmax(outside))
-    if outside[k] > max(MISSED_SHARE * peak, MISSED_NOISE * noise):
-        raise InputError(f"{where}: the force window {window} leaves out force of {outside[k] / peak:.0%} of the "
-                         f"hit's peak at {k / fs:.4g} s (a double hit?): discard the record or widen the window")
+    block: np.ndarray              # (channels, nfft), references first
+    reference_weights: np.ndarray  # (nfft,)
+    response_weights: np.ndarray   # (nfft,)
+    hit: Hit
+    decay: tuple[int, float]       # (response row, share of its peak left at the block's end)
+
+
+def prepare_hit(block: np.ndarray, n_references: int, fs: float, *, window: str, response_window: str | None,
+                start: int | None, labels: Sequence[str], where: str) -> WindowedHit:
+    """A hit record's block (channels, nfft; references first) checked and windowed, as the
+    module docstring says; ``start``: the windows' first sample if given (else the hit's)."""
+    block = np.asarray(block, dtype=float)
+    if not np.all(np.isfinite(block)):
+        ch = int(np.argwhere(~np.isfinite(block))[0][0])
+        raise InputError(f"{where}: channel {labels[ch]} has a non-finite sample")
+    block = block - np.median(block, axis=1, keepdims=True)
+    force = block[:n_references]
+    check_clipping(block, labels, fs, where=where)
+    hit = find_hit(force, start=start)
+    check_pulse(force, hit, fs, where=where, given_start=start is not None)
+    reference_weights, response_weights = hit_windows(block.shape[1], fs, hit.start, window, response_window)
+    if is_force_window(window):
+        check_force_window(force, force_window(block.shape[1], hit.start, window), fs, hit, window=window,
+                           where=where, given_start=start is not None)
+    decay = decay_left(block[n_references:], response_weights)
+    return WindowedHit(block, reference_weights, response_weights, hit, decay)
+
+
+def warn_leakage(where: str, record: str, response: str, share: float, *, exponential: bool,
+                 seconds_left: float) -> None:
+    """The warning of a response that has not died out by the block's end."""
+    advice = (f"the hit lies {seconds_left:.3g} s before the record's end, too late for the exponential to bring it "
+              "down: trigger earlier or record longer" if exponential else
+              "use a longer record or an exponential response window")
+    warnings.warn(f"{where}: the response {response} of {record} has not died out by the block's end "
+                  f"({share:.0%} of its peak in the last {DECAY_SPAN:.0%}): the FRF leaks; {advice}", stacklevel=4)
 
 
 def hit_records(records: Sequence, references: Sequence[int], *, window: str, response_window: str | None,

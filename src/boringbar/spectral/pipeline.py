@@ -164,7 +164,9 @@ def recorded_exponential_tau(functions) -> tuple[bool, float | None]:
     if not notes:
         return False, None
     if len(notes) > 1:
-        raise InputError(f"FRF records note different response windows: {', '.join(sorted(n[0] for n in notes))}")
+        said = sorted(f"{name}" + ("" if tau is None else f" (tau {tau} s)") for name, tau in notes)
+        raise InputError(f"FRF records note different response windows: {', '.join(said)}; join FRFs measured "
+                         "with one window (the same END over the same record length and sampling rate)")
     tau = notes.pop()[1]
     return True, None if tau is None else float(tau)
 
@@ -205,7 +207,8 @@ def write_frf_file(result: FrfResult | ImportedFrf, path: str | Path, *, binary:
     if isinstance(result, ImportedFrf):
         return write_uff(path, result.records, binary=binary, overwrite=overwrite)
     s = result.spectra
-    response_q = s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general"
+    response_q = {"receptance": "displacement", "mobility": "velocity", "accelerance": "acceleration"}.get(
+        result.frf.kind, s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general")
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
     note, hits = window_note(s), hits_note(s)
     funcs = [replace(f, ids=(*f.ids[:3], note, hits))

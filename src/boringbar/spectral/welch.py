@@ -26,8 +26,8 @@ import scipy.fft
 from ..errors import InputError
 from ..types import Dof, TimeSource
 from ._kernels import accumulate_pairs
-from .impact import DECAY_LEFT, DECAY_SPAN, check_force_window, check_pulse, decay_left, find_hit, force_window, hit_records, hit_windows, is_force_window
-from .windows import Window, get_window
+from .impact import DECAY_LEFT, hit_records, is_force_window, prepare_hit, warn_leakage
+from .windows import Window, exponential_decay_time, get_window
 
 # one worker accumulates the spectra of a batch while the caller transforms the next
 _WORKER = ThreadPoolExecutor(max_workers=1, thread_name_prefix="boringbar-spectra")
@@ -496,19 +496,21 @@ def estimate(
 def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, window: str,
                    response_window: str | None, overlap: float, hit_at: float | None,
                    progress: Callable[[int, int], None] | None) -> SpectralMatrices:
-    """Hit records: one block each, windows from each record's hit (:mod:`~boringbar.spectral.impact`)."""
+    """Hit records: one block each, checked and windowed from each record's hit
+    (:func:`~boringbar.spectral.impact.prepare_hit`)."""
     where = getattr(records[0], "path", "") or "time data"
     if overlap:
         raise InputError(f"overlap {overlap:g}: hit records are one block each, nothing overlaps")
     fs = float(plan.settings["fs"])
-    longest = max(rec.n_samples for rec in records)
-    for k, rec in enumerate(records):
-        if rec.n_samples < nfft:
-            raise InputError(f"{where}: hit record {k + 1} has {rec.n_samples} samples, fewer than the block "
-                             f"length {nfft}")
-    if nfft < longest:
-        warnings.warn(f"{where}: hit records of {longest} samples cut to blocks of {nfft}: the response after "
-                      f"{nfft / fs:.4g} s is dropped, which leaks; the default block is the whole record",
+    lengths = [rec.n_samples for rec in records]
+    for k, n in enumerate(lengths):
+        if n < nfft:
+            raise InputError(f"{where}: hit record {k + 1} has {n} samples, fewer than the block length {nfft}")
+    if nfft < max(lengths):
+        cut = (f"hit records of {min(lengths)}-{max(lengths)} samples are cut to the shortest's {nfft}"
+               if nfft == min(lengths) else f"hit records of {max(lengths)} samples cut to blocks of {nfft}; the "
+               "default block is the whole record")
+        warnings.warn(f"{where}: {cut}: the response after {nfft / fs:.4g} s is dropped, which leaks",
                       stacklevel=3)
     start = None
     if hit_at is not None:
@@ -518,31 +520,23 @@ def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, win
     resolved = response_window or ("rectangular" if is_force_window(window) else window)
     est = SpectralEstimator(fs, nfft, len(plan.ref_idx), len(plan.resp_idx), window=window,
                             response_window=resolved, workers=int(plan.settings["workers"]))
-    q = len(plan.ref_idx)
+    labels = [plan.first.dofs[i].label for i in plan.order]
     starts = []
-    worst = (0, 0, 0.0)          # (record, response, share of its peak left at the block's end)
+    worst = (0, 0, 0.0, 0)        # (record, response, share of its peak left at the block's end, hit start)
     for k, rec in enumerate(records):
-        block = plan.take(np.asarray(rec.read(0, nfft), dtype=float))
         label = f"{where}: hit record {k + 1}" if len(records) > 1 else where
-        force = block[:q]
-        if not np.all(np.isfinite(force)):
-            raise InputError(f"{label}: a reference channel has a non-finite sample")
-        hit = find_hit(force, start=start)
-        check_pulse(force, hit, fs, where=label)
-        reference_weights, response_weights = hit_windows(nfft, fs, hit.start, window, response_window)
-        if is_force_window(window):
-            check_force_window(force, force_window(nfft, hit.start, window), fs, hit, window=window, where=label)
-        row, share = decay_left(block[q:], response_weights)
-        if share > worst[2]:
-            worst = (k, row, share)
-        est.add_hit(block, reference_weights, response_weights)
-        starts.append(hit.start / fs)
+        hit = prepare_hit(plan.take(np.asarray(rec.read(0, nfft), dtype=float)), len(plan.ref_idx), fs,
+                          window=window, response_window=response_window, start=start, labels=labels, where=label)
+        if hit.decay[1] > worst[2]:
+            worst = (k, *hit.decay, hit.hit.start)
+        est.add_hit(hit.block, hit.reference_weights, hit.response_weights)
+        starts.append(hit.hit.start / fs)
         if progress:
             progress(k + 1, len(records))
     spec = replace(plan.result(est), hit_starts=tuple(starts))
     if worst[2] > DECAY_LEFT:
-        record = f"hit record {worst[0] + 1}" if len(records) > 1 else "the record"
-        warnings.warn(f"{where}: the response {spec.responses[worst[1]].label} of {record} has not died out by the "
-                      f"block's end ({worst[2]:.0%} of its peak in the last {DECAY_SPAN:.0%}): the FRF leaks; use "
-                      "a longer record or an exponential response window", stacklevel=3)
+        warn_leakage(where, f"hit record {worst[0] + 1}" if len(records) > 1 else "the record",
+                     spec.responses[worst[1]].label, worst[2],
+                     exponential=exponential_decay_time(resolved, nfft, fs) is not None,
+                     seconds_left=(nfft - worst[3]) / fs)
     return spec
