@@ -7,11 +7,11 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
+from dask_procs import scheduler_address
 from test_campaign_store import (BORINGBAR, assert_same_results, points, reference, run, small,  # noqa: F401
                                  wait_for, without_poor_fits)   # (reference: a fixture)
 
@@ -33,11 +33,7 @@ def cluster(tmp_path):
     info = tmp_path / "scheduler.json"
     procs = [start(["scheduler", "--scheduler-file", str(info), "--port", "0", "--no-dashboard"])]
     try:
-        t0 = time.monotonic()
-        while not info.exists():
-            assert procs[0].poll() is None and time.monotonic() - t0 < 60, "the scheduler did not start"
-            time.sleep(0.05)
-        address = json.loads(info.read_text())["address"]
+        address = scheduler_address(info, procs[0])
         worker = ["worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard"]
         procs += [start(worker, BORINGBAR_CORES="1", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1"), start(worker)]
         from distributed import Client

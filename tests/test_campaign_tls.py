@@ -4,12 +4,10 @@ with TLS credentials (the README's recipe); a scheduler without workers is named
 cache degrades on a read-only install without a home."""
 
 import asyncio
-import json
 import os
 import shutil
 import subprocess
 import sys
-import time
 import urllib.error
 import urllib.request
 from pathlib import Path
@@ -20,6 +18,7 @@ from boringbar.campaign import cluster
 from boringbar.campaign.config import load_campaign
 from boringbar.campaign.execute import run_campaign
 
+from dask_procs import scheduler_address
 from cli_run import refused, run
 from test_campaign_trust import TWO, as_nobody, measured, tempfile_dir, toml  # noqa: F401 (measured: a fixture)
 
@@ -86,11 +85,7 @@ def tls_cluster(tmp_path):
                                "--no-dashboard", "--scheduler-file", str(info), *tls],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
-        t0 = time.monotonic()
-        while not info.exists():
-            assert procs[0].poll() is None and time.monotonic() - t0 < 60, "the scheduler did not start"
-            time.sleep(0.05)
-        address = json.loads(info.read_text())["address"]
+        address = scheduler_address(info, procs[0])
         yield address, ca, cert, key, procs, tls
     finally:
         for proc in procs:
