@@ -644,7 +644,7 @@ def read_time_records(path: str | Path) -> list[UffTimeSource]:
     """Time records grouped into measurements: a file whose channels repeat (e.g. one group per
     hammer hit) gives one source per group, each in the first group's channel order, any other
     file one source (which may hold two channels of one DOF, such as an impedance head's force
-    and acceleration).  Groups of other channels are refused, naming the group."""
+    and acceleration, or channels that repeat without forming groups of the same channels)."""
     funcs = [f for f in read_uff(path) if f.func_type == 1]
     if not funcs:
         raise InputError(f"{path}: no time records (dataset 58, function type 1)")
@@ -659,16 +659,10 @@ def read_time_records(path: str | Path) -> list[UffTimeSource]:
     if len(groups) == 1:
         return [UffTimeSource(tuple(funcs), str(path))]
     channels = [channel(f) for f in groups[0]]
-    out = []
-    for k, group in enumerate(groups):
-        by_channel = {channel(f): f for f in group}
-        if set(by_channel) != set(channels):
-            name = lambda chs: ", ".join(f"{dof.label} {q}" for dof, q in chs)  # noqa: E731
-            raise InputError(f"{path}: its records repeat channels, as hit records do, but group {k + 1} (from record "
-                             f"{group[0].record}) holds {name(by_channel)}, group 1 {name(channels)}: every hit needs "
-                             "the same channels")
-        out.append(UffTimeSource(tuple(by_channel[c] for c in channels), str(path)))   # group 1's order
-    return out
+    by_channel = [{channel(f): f for f in group} for group in groups]
+    if any(set(found) != set(channels) for found in by_channel):
+        return [UffTimeSource(tuple(funcs), str(path))]
+    return [UffTimeSource(tuple(found[c] for c in channels), str(path)) for found in by_channel]   # group 1's order
 
 
 def _stamp() -> str:
