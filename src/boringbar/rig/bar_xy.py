@@ -126,6 +126,22 @@ class BarXY:
         vec[1::2] /= bar.length           # slopes per scaled length -> per metre
         return np.sqrt(w2 * self._omega2_per_w2) / (2 * np.pi), vec
 
+    def joint_shares(self, frequencies_hz: np.ndarray, vectors: np.ndarray,
+                     supports: list[AnisotropicSupport] | None = None) -> np.ndarray:
+        """Each mode's share of its strain energy stored in the supports' springs, from
+        :meth:`vectors`' output: e_r = sum over supports (u^T kt u + theta^T kr theta) / w_r^2
+        (unit modal mass: a mode's strain energy is w_r^2 / 2 per unit modal amplitude).
+        ``supports``: the springs the vectors were computed on, if not this model's own
+        (at the same stations)."""
+        energy = np.zeros(vectors.shape[1])
+        for sup in self.supports if supports is None else supports:
+            kt, kr = sup.matrices()
+            i = self.node_of[float(sup.z)]
+            u, th = vectors[[4 * i, 4 * i + 2]], vectors[[4 * i + 1, 4 * i + 3]]
+            energy += np.einsum("ir,ij,jr->r", u, kt, u) + np.einsum("ir,ij,jr->r", th, kr, th)
+        w2 = (2 * np.pi * np.asarray(frequencies_hz, dtype=float)) ** 2
+        return np.clip(energy / np.where(w2 > 0, w2, np.inf), 0.0, 1.0)
+
     def modes(self, n_modes: int = 4) -> Modes:
         """Lowest modes with real shapes at the sensor nodes (+X, +Y), unit modal mass."""
         freqs, vec = self.vectors(n_modes)

@@ -11,7 +11,18 @@ a contact stiffness that stiffens with pressure until the joint is locked (s -> 
 screw direction turns by ``angle_slack_deg`` (1 - s); joint damping and the softening of
 the joint's rotation (across and along the screws; cubic for small rotations, saturating
 once the front plane's rotational stiffness is lost, see :mod:`~boringbar.rig.twin`)
-follow the same slack.  The
+follow the same slack.
+
+Damping has two laws.  The report's rig (setups 1-6) keeps the calibrated one: each
+fundamental's zeta = zeta_locked + zeta_slack (1 - s), higher modes ``zeta_higher``.  A
+described bar's joint (``joint_loss_factor`` set) damps by strain energy instead: mode r
+stores the share e_r of its strain energy in the joint's springs (:func:`energy_shares`),
+and with loss factors eta_j for the joint and eta_m for the bar's material
+
+    zeta_r = (eta_m (1 - e_r) + eta_j e_r) / 2,
+
+the modal strain energy method.  A tighter joint is stiffer, stores less of the mode's
+energy and so damps less: the damping follows the clamping physically, for every mode.  The
 parameters are fitted to setup 1 over Tables 3.2, 3.3 and 3.7 by
 :func:`boringbar.rig.calibration.calibrate`; :data:`SETUP_1` holds the result
 (``boringbar rig calibrate`` recomputes it).
@@ -24,6 +35,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from ..clamping.preload import preload
+from ..errors import InputError
 from ..presets import HOUSE_4_SCREWS
 from .bar_xy import AnisotropicSupport
 
@@ -47,6 +59,14 @@ class ClampModel:
     softening_along: float = 1.0
     kt_ratio: float = 1.0            # translational stiffness across / along the screws
     angle_slack_deg: float = 0.0     # the screw direction turns by this times (1 - s) as the joint loosens
+    joint_loss_factor: float | None = None   # eta_j: damping by strain energy (None: the rig's zeta law)
+    material_loss_factor: float = 0.0        # eta_m of the bar's material (with joint_loss_factor)
+
+    def __post_init__(self) -> None:
+        for name in ("joint_loss_factor", "material_loss_factor"):
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0 <= v < 1):
+                raise InputError(f"joint {name} must be a number in [0, 1), got {v!r}")
 
     def locking(self, torque: float) -> float:
         """s = F / (F + F_half) in [0, 1): how far the joint is locked at ``torque`` (N m)."""
@@ -64,9 +84,21 @@ class ClampModel:
                                    self.screw_angle(torque))
                 for z in self.planes]
 
-    def damping(self, torque: float, n_modes: int) -> np.ndarray:
-        """Modal damping ratios: the fundamentals' joint damping falls as the joint locks,
-        zeta = zeta_locked + zeta_slack (1 - s); higher modes get ``zeta_higher``."""
+    @property
+    def damps_by_energy(self) -> bool:
+        """True when damping follows each mode's strain-energy share in the joint."""
+        return self.joint_loss_factor is not None
+
+    def damping(self, torque: float, n_modes: int, *, shares: np.ndarray | None = None) -> np.ndarray:
+        """Modal damping ratios.  By strain energy (``joint_loss_factor`` set): zeta_r =
+        (eta_m (1 - e_r) + eta_j e_r) / 2 with each mode's joint share e_r (``shares``,
+        required).  Else the rig's law: the fundamentals' joint damping falls as the joint
+        locks, zeta = zeta_locked + zeta_slack (1 - s); higher modes get ``zeta_higher``."""
+        if self.damps_by_energy:
+            if shares is None or np.shape(shares) != (n_modes,):
+                raise InputError(f"damping by strain energy needs each of the {n_modes} modes' joint shares")
+            e = np.asarray(shares, dtype=float)
+            return 0.5 * (self.material_loss_factor * (1.0 - e) + self.joint_loss_factor * e)
         slack = 1.0 - self.locking(torque)
         zeta = np.full(n_modes, self.zeta_higher)
         for r in range(min(2, n_modes)):

@@ -111,7 +111,8 @@ def modal_model(clamp: ClampModel, torque: float, *, n_modes: int = 6, bar: Bar 
     limit = clamp.locking(torque) * (clamp.kr_major * along**2 + clamp.kr_minor * across**2)
     shapes = rows(layout.responses)
     angles = np.array([mode_angle(shapes[:, r], layout.responses) for r in range(n_modes)])
-    zeta = clamp.damping(torque, n_modes)
+    shares = model.joint_shares(freqs, vec) if clamp.damps_by_energy else None
+    zeta = clamp.damping(torque, n_modes, shares=shares)
     return ModalModel(freqs, zeta, shapes, rows(layout.references),
                       kc_across * across**4 + kc_along * along**4, angles, layout, np.array([across, along]), limit)
 

@@ -224,9 +224,16 @@ class _JointBar:
 
     def modes(self, joint: Joint, n_modes: int):
         with threadpool_limits(1, "blas"):   # a small eigenproblem: threads only contend
-            return self._modes(joint, n_modes)
+            return self._on(joint).modes(n_modes)
 
-    def _modes(self, joint: Joint, n_modes: int):
+    def shares(self, joint: Joint, n_modes: int) -> np.ndarray:
+        """Each of the lowest ``n_modes``' share of its strain energy in the joint's springs."""
+        with threadpool_limits(1, "blas"):
+            model = self._on(joint)
+            freqs, vec = model.vectors(n_modes)
+            return model.joint_shares(freqs, vec, joint.supports())
+
+    def _on(self, joint: Joint) -> BarXY:
         k = self.model.stiffness.copy()
         for sup, (t, r) in zip(joint.supports(), zip(self.patterns[::2], self.patterns[1::2])):
             for matrix, triple in zip(sup.matrices(), (t, r)):
@@ -234,12 +241,19 @@ class _JointBar:
                     k[rows, cols] += value * unit
         model = copy.copy(self.model)
         model.stiffness = k
-        return model.modes(n_modes)
+        return model
 
 
 @functools.lru_cache(maxsize=8)
 def _joint_bar(bar: Bar, planes: tuple[float, ...], layout: Layout) -> _JointBar:
     return _JointBar(bar, planes, layout)
+
+
+def joint_shares(joint: Joint, *, bar: Bar = STANDARD_BAR, layout: Layout | None = None,
+                 n_modes: int = 6) -> np.ndarray:
+    """Each mode's share of its strain energy in the joint (:meth:`BarXY.joint_shares`), for
+    the modes :func:`joint_modes` gives."""
+    return _joint_bar(bar, joint.planes, layout or report_layout()).shares(joint, n_modes)
 
 
 def joint_modes(joint: Joint, *, bar: Bar = STANDARD_BAR, layout: Layout | None = None, n_modes: int = 6) -> Modes:

@@ -1,0 +1,228 @@
+"""Bar descriptions in TOML: ``beam --config``'s [bar] with the holder, the layout and the joint.
+
+::
+
+    name = "32 mm steel bar, 160 mm stick-out, four M10 screws"
+
+    [bar]                          # beam --config's [bar] (boringbar.beam.config)
+    length = 0.250                 # m, z = 0 at the bar's clamped end
+    diameter = 0.032
+    material = "steel"
+
+    [holder]
+    clamped_length = 0.090         # m of the bar in the holder: the stick-out is the rest
+    screw_planes = [0.025, 0.070]  # m from the bar's clamped end
+    screws_per_plane = 2
+    screw = "M10"                  # ISO 261 coarse thread
+    seated_first = "top"           # which side was tightened first: "top" or "bottom"
+
+    [layout]
+    tool_point = 4                 # the node whose X and Y are the tool's
+    tool_mass = 0.0                # kg that stays at the tool when cutting (optional)
+
+    [[layout.station]]             # one per node: where it sits and what it carries
+    node = 1
+    z = 0.130                      # m
+    mass = 0.010                   # kg: every transducer at this station
+    transducers = ["-Y", "-X"]     # the responses measured here (UFF signs)
+
+    [[layout.station]]
+    node = 4
+    z = 0.245
+    mass = 0.010
+    transducers = ["-Y", "-X"]
+    excitation = ["-Y", "-X"]      # the forces applied here: shakers, or the hammer's two directions
+
+    [joint]                        # the law the twin simulates; every field optional
+    kt = 1.9e10                    # N/m per plane (default: the screws' analytical kT)
+    kr_along = 2.7e7               # N m/rad per plane, saturated (default: the report's calibration)
+    kr_across = 5.1e6
+    preload_half = 3.2e4           # N: one screw's preload at which the joint is half locked
+    angle_deg = -120.0             # the stiff axis, degrees from +x towards +y
+    joint_loss_factor = 0.05       # damping by strain energy (boringbar.rig.clamp)
+    material_loss_factor = 2e-4
+
+Every node a modes or FRF file names must be a station here
+(:meth:`~boringbar.description.model.MeasurementLayout.check_nodes`).  The same file is a
+``beam --config`` model (:func:`beam_model`): the holder's screw planes become elastic
+supports with the screws' analytical springs, the stations point masses.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from ..beam.config import bar_from_dict, model_from_dict
+from ..beam.model import BeamModel, PointMass, Support
+from ..clamping.stiffness import ScrewSpring, plane_stiffness
+from ..errors import InputError
+from ..rig.bar_xy import Sensor
+from ..rig.clamp import SETUP_1, ClampModel
+from ..types import Dof
+from .model import BarDescription, Holder, MeasurementLayout
+
+SECTIONS = {"name", "bar", "holder", "layout", "joint"}
+HOLDER_KEYS = {"clamped_length", "screw_planes", "screws_per_plane", "screw", "seated_first"}
+STATION_KEYS = {"node", "z", "mass", "transducers", "excitation"}
+# [joint] key -> ClampModel field
+JOINT_KEYS = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
+              "angle_deg": "angle_deg", "kt_ratio": "kt_ratio", "joint_loss_factor": "joint_loss_factor",
+              "material_loss_factor": "material_loss_factor"}
+DEFAULT_LOSS_FACTORS = (0.05, 2e-4)   # joint, material: a start for `update`, which fits both
+
+
+def _number(value, where: str, *, positive: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value == value or abs(value) == float("inf"):
+        raise InputError(f"{where} must be a finite number, got {value!r}")
+    if positive and not value > 0:
+        raise InputError(f"{where} must be positive, got {value!r}")
+    return float(value)
+
+
+def _fields(data: Any, where: str, allowed: set[str], required: set[str]) -> dict:
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: expected a table, got {type(data).__name__}")
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise InputError(f"{where}: unknown field {unknown[0]!r} (allowed: {', '.join(sorted(allowed))})")
+    missing = sorted(required - set(data))
+    if missing:
+        raise InputError(f"{where}: missing field {missing[0]!r}")
+    return data
+
+
+def _holder(data: Any, where: str) -> Holder:
+    h = _fields(data, where, HOLDER_KEYS, {"clamped_length", "screw_planes", "screw"})
+    planes = h["screw_planes"]
+    if not isinstance(planes, list) or not planes:
+        raise InputError(f"{where}.screw_planes must be a list of stations (m)")
+    planes = tuple(_number(z, f"{where}.screw_planes", positive=False) for z in planes)
+    if not isinstance(h["screw"], str):
+        raise InputError(f"{where}.screw must be a size such as \"M10\", got {h['screw']!r}")
+    try:
+        return Holder(_number(h["clamped_length"], f"{where}.clamped_length"), planes,
+                      h.get("screws_per_plane", 2), h["screw"], h.get("seated_first", "top"))
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+
+
+def _dofs(items: Any, node: int, where: str) -> tuple[Dof, ...]:
+    if not isinstance(items, list) or not all(isinstance(i, str) for i in items):
+        raise InputError(f"{where} must be a list of directions such as [\"-Y\", \"-X\"]")
+    dofs = []
+    for text in items:
+        try:
+            dof = Dof.parse(f"{node}{text.strip()}")
+        except InputError:
+            raise InputError(f"{where}: {text!r} is not a direction (+X, -X, +Y, -Y)") from None
+        if any(abs(d.direction) == abs(dof.direction) for d in dofs):
+            raise InputError(f"{where}: axis {dof.axis} is listed twice at node {node}")
+        dofs.append(dof)
+    return tuple(dofs)
+
+
+def _layout(data: Any, where: str) -> MeasurementLayout:
+    lay = _fields(data, where, {"tool_point", "tool_mass", "station"}, {"tool_point", "station"})
+    stations = lay["station"]
+    if not isinstance(stations, list) or not stations:
+        raise InputError(f"{where}: list the stations as [[layout.station]] tables")
+    sensors, refs, resp = [], [], []
+    for i, st in enumerate(stations):
+        at = f"{where}.station #{i + 1}"
+        st = _fields(st, at, STATION_KEYS, {"node", "z"})
+        node = st["node"]
+        if isinstance(node, bool) or not isinstance(node, int) or not 1 <= node <= 99999999:
+            raise InputError(f"{at}.node must be a UFF node number (a positive whole number), got {node!r}")
+        sensors.append(Sensor(_number(st["z"], f"{at}.z", positive=False),
+                              _number(st.get("mass", 0.0), f"{at}.mass", positive=False), node))
+        resp += _dofs(st.get("transducers", []), node, f"{at}.transducers")
+        refs += _dofs(st.get("excitation", []), node, f"{at}.excitation")
+    tool = lay["tool_point"]
+    if isinstance(tool, bool) or not isinstance(tool, int):
+        raise InputError(f"{where}.tool_point must be a node number, got {tool!r}")
+    return MeasurementLayout(tuple(sensors), tuple(refs), tuple(resp), tool)
+
+
+def default_clamp(holder: Holder) -> ClampModel:
+    """The joint law of a holder no measurement has calibrated: the screws' analytical kT,
+    the report's calibrated rotational law and angle (:data:`~boringbar.rig.clamp.SETUP_1`),
+    no softening, damping by strain energy with :data:`DEFAULT_LOSS_FACTORS`.  A start for
+    ``update``, not a prediction."""
+    kt, _ = plane_stiffness(ScrewSpring(holder.screw), screws_per_plane=holder.screws_per_plane)
+    return ClampModel(kt=kt, kr_major=SETUP_1.kr_major, kr_minor=SETUP_1.kr_minor,
+                      preload_half=SETUP_1.preload_half, angle_deg=SETUP_1.angle_deg, screw=holder.screw,
+                      planes=holder.screw_planes, joint_loss_factor=DEFAULT_LOSS_FACTORS[0],
+                      material_loss_factor=DEFAULT_LOSS_FACTORS[1])
+
+
+def _joint(data: Any, where: str, holder: Holder) -> ClampModel:
+    clamp = default_clamp(holder)
+    if data is None:
+        return clamp
+    j = _fields(data, where, set(JOINT_KEYS), set())
+    values = {}
+    for key, name in JOINT_KEYS.items():
+        if key in j:
+            positive = key not in ("angle_deg", "material_loss_factor")
+            values[name] = _number(j[key], f"{where}.{key}", positive=positive)
+    try:
+        return replace(clamp, **values)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+
+
+def description_from_dict(data: dict, *, source: str = "bar description") -> BarDescription:
+    """A :class:`BarDescription` from parsed TOML; errors name ``source`` and the field."""
+    unknown = sorted(set(data) - SECTIONS)
+    if unknown:
+        raise InputError(f"{source}: unknown section [{unknown[0]}] (a bar description has "
+                         f"{', '.join(f'[{s}]' for s in sorted(SECTIONS - {'name'}))})")
+    for section in ("bar", "holder", "layout"):
+        if section not in data:
+            raise InputError(f"{source}: missing section [{section}]")
+    bar = bar_from_dict(data["bar"], where=f"{source}: [bar]")
+    holder = _holder(data["holder"], f"{source}: [holder]")
+    layout = _layout(data["layout"], f"{source}: [layout]")
+    clamp = _joint(data.get("joint"), f"{source}: [joint]", holder)
+    tool_mass = _number(data["layout"].get("tool_mass", 0.0), f"{source}: [layout].tool_mass", positive=False)
+    name = data.get("name", "")
+    if not isinstance(name, str):
+        raise InputError(f"{source}: name must be a string")
+    return BarDescription(name or Path(source).stem, bar, holder, layout, clamp, source=source, tool_mass=tool_mass)
+
+
+def _read(path: str | Path) -> dict:
+    path = Path(path)
+    try:
+        text = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text.decode("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"{path}: malformed TOML: {exc}") from None
+
+
+def load_description(path: str | Path) -> BarDescription:
+    """Read a bar description (module docstring) from a TOML file."""
+    return description_from_dict(_read(path), source=str(path))
+
+
+def beam_model(path: str | Path) -> BeamModel:
+    """A ``beam --config`` file as a :class:`~boringbar.beam.model.BeamModel`: a beam file
+    (:mod:`boringbar.beam.config`), or a bar description, whose screw planes become elastic
+    supports with the screws' analytical springs (section 2.3.5) and whose stations become
+    point masses."""
+    data = _read(path)
+    if "holder" not in data and "layout" not in data:
+        return model_from_dict(data, source=str(path))
+    d = description_from_dict(data, source=str(path))
+    if d.holder.screw == "epoxy":
+        raise InputError(f"{path}: a glued holder has no screw springs for the beam model")
+    kt, kr = plane_stiffness(ScrewSpring(d.holder.screw), screws_per_plane=d.holder.screws_per_plane)
+    supports = tuple(Support(z, "elastic", kt, kr) for z in d.holder.screw_planes)
+    masses = tuple(PointMass(s.z, s.mass) for s in d.layout.sensors if s.mass > 0)
+    return BeamModel(d.bar, supports, masses, name=d.name)

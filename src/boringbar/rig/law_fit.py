@@ -1,0 +1,349 @@
+"""The joint's torque law and damping from measurements at known torques.
+
+The law is the twin's (:mod:`~boringbar.rig.clamp`): per screw plane a translational
+stiffness kt, and rotational stiffness along and across the screws that rises with one
+screw's preload F = preload(torque) and saturates,
+
+    kr(T) = kr_sat F / (F + F_half),
+
+the stiff axis at ``angle`` (the same at every torque).  The parameters are fitted as
+log10 kt, log10 kr_along, log10 kr_across, log10 F_half (N) and the angle (degrees).
+
+Stiffness: weighted least squares over every measurement at once
+    The residuals are :func:`~boringbar.rig.update.fit_joint`'s (frequencies, and the unit
+    shapes at the measured DOFs or the mode angles) of each measurement against the law's
+    joint at its torque.  A weak prior ties F_half to the nominal torque: the joint is
+    half locked at the preload of ``PRIOR_TORQUE`` N m, within ``PRIOR_DECADES`` decades
+    (one standard deviation).  With one torque, F_half and kr_sat trade exactly and the
+    prior alone sets F_half (said as such, so predictions at other torques are marked as
+    extrapolations and their bands carry the prior's width); with two or more the data
+    decide.  kt needs the second bending pair; without it (a standard error over
+    :data:`~boringbar.rig.update.LOG10_SE_LIMIT` decades) it is held at the start (the
+    screws' analytical kT) and said so.
+
+Not a lucky start
+    Each measurement is first fitted alone (kr along, across and the angle at its torque,
+    :func:`~boringbar.rig.update.fit_joint`) from several starts: the rotational stiffness
+    scaled by 0.1, 1 and 10 and the angle turned by 0 and 90 degrees; the start with the
+    least chi^2 whose modes pair as the start's did wins, and the result says which.  The
+    law's start then follows from those joints: kr at two torques gives F_half in closed
+    form, F1 F2 (r - 1) / (F2 - r F1) with r = kr(T2) / kr(T1).
+
+Damping: the modal strain energy method
+    With the law fitted, each measured mode r at torque T stores the share e_r(T) of its
+    strain energy in the joint (:meth:`~boringbar.rig.bar_xy.BarXY.joint_shares`), and
+
+        2 zeta_r = eta_m (1 - e_r) + eta_j e_r,
+
+    linear in the material's and the joint's loss factors: weighted linear least squares,
+    each zeta with ``DAMPING_SD`` relative uncertainty.  Covariance: s^2 (A^T W A)^-1 with the same scale rule as the
+    stiffness.  A tighter joint stores less energy, so it damps less, at every mode.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from ..beam.model import Bar
+from ..errors import ConvergenceError, InputError
+from ..modes import compare
+from .clamp import ClampModel
+from .layout import Layout
+from .update import (LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLERANCE, MIN_DOF_FOR_RESIDUAL_SCALE, Joint, Measured,
+                     UnidentifiableError, _Problem, fit_joint, joint_modes, joint_shares)
+
+LAW = ("kt", "kr_along", "kr_across", "preload_half", "angle")
+FIELD = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
+         "angle": "angle_deg"}
+UNITS = {"kt": "N/m", "kr_along": "N m/rad", "kr_across": "N m/rad", "preload_half": "N", "angle": "deg",
+         "joint_loss_factor": "1", "material_loss_factor": "1"}
+PRIOR_TORQUE = 30.0       # N m: the joint is half locked near the nominal torque ...
+PRIOR_DECADES = 0.5       # ... within a factor of 3 (one standard deviation)
+DAMPING_SD = 0.05         # relative uncertainty of an identified damping ratio
+KR_STARTS = (1.0, 0.1, 10.0)
+ANGLE_STARTS = (0.0, 90.0)
+N_MODES = 6
+
+
+@dataclass(frozen=True)
+class TorqueMeasurement:
+    """Measured modes at one screw torque (N m)."""
+
+    measured: Measured
+    torque_nm: float
+
+    def __post_init__(self) -> None:
+        t = self.torque_nm
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 < t <= 200:
+            raise InputError(f"{self.measured.modes.source}: torque must lie in (0, 200] N m, got {t!r}")
+
+
+@dataclass(frozen=True)
+class LawEstimate:
+    """A fitted law parameter in fit units (log10 of SI, or degrees; loss factors as they
+    are) with its standard error, and what determined it: "data", "prior" or "held"."""
+
+    name: str
+    value: float
+    standard_error: float
+    determined_by: str
+
+    @property
+    def log_scale(self) -> bool:
+        return self.name in ("kt", "kr_along", "kr_across", "preload_half")
+
+    @property
+    def si(self) -> float:
+        return 10.0**self.value if self.log_scale else self.value
+
+    def band(self, k: float = 2.0) -> tuple[float, float]:
+        lo, hi = self.value - k * self.standard_error, self.value + k * self.standard_error
+        return (10.0**lo, 10.0**hi) if self.log_scale else (lo, hi)
+
+    def as_dict(self) -> dict:
+        lo, hi = self.band(2.0)
+        out = {"name": self.name, "unit": UNITS[self.name], "value": self.si, "band_2sigma": [lo, hi],
+               "determined_by": self.determined_by}
+        if self.log_scale:
+            out.update(log10_value=self.value, log10_standard_error=self.standard_error,
+                       relative_standard_error=float(np.log(10.0) * self.standard_error))
+        else:
+            out["standard_error"] = self.standard_error
+        return out
+
+
+@dataclass(frozen=True)
+class LawFit:
+    """The joint law fitted to measurements at their torques."""
+
+    law: ClampModel
+    estimates: tuple[LawEstimate, ...]
+    covariance: np.ndarray          # over ``estimates``, fit units (held ones: zero rows)
+    torques_nm: tuple[float, ...]
+    chi2: float
+    dof: int
+    scale: str
+    start: str                      # which start won
+    comparisons: tuple[list[dict], ...]   # per measurement: its modes against the law's
+    damping_chi2: float
+    damping_dof: int
+
+    def estimate(self, name: str) -> LawEstimate:
+        for e in self.estimates:
+            if e.name == name:
+                return e
+        raise InputError(f"the law has no parameter {name!r}")
+
+    @property
+    def extrapolates_torque(self) -> bool:
+        """True when F_half rests on the prior (one torque): predictions at other torques
+        extrapolate."""
+        return self.estimate("preload_half").determined_by != "data"
+
+    def as_dict(self) -> dict:
+        return {"parameters": [e.as_dict() for e in self.estimates],
+                "covariance": {"names": [e.name for e in self.estimates], "matrix": self.covariance.tolist(),
+                               "units": "log10 of N/m, N m/rad, N; degrees; loss factors as they are"},
+                "calibrated_torques_nm": list(self.torques_nm), "chi2": self.chi2, "dof": self.dof,
+                "standard_errors_from": self.scale, "start": self.start,
+                "damping": {"chi2": self.damping_chi2, "dof": self.damping_dof, "model": "2 zeta_r = eta_m (1 - e_r) "
+                            "+ eta_j e_r, e_r the mode's strain-energy share in the joint"},
+                "comparison": [{"torque_nm": t, "modes": rows} for t, rows in zip(self.torques_nm, self.comparisons)]}
+
+
+def law_value(law: ClampModel, name: str) -> float:
+    v = getattr(law, FIELD[name])
+    return float(v) if name == "angle" else float(np.log10(v))
+
+
+def with_law_values(law: ClampModel, values: dict[str, float]) -> ClampModel:
+    """``law`` with parameters in fit units (log10 of SI, degrees; loss factors as they are)."""
+    out = {}
+    for name, v in values.items():
+        if name in FIELD:
+            out[FIELD[name]] = float(v) if name == "angle" else float(10.0**v)
+        else:
+            out[name] = float(v)
+    return replace(law, **out)
+
+
+def _joint_fit(m: TorqueMeasurement, law: ClampModel, bar: Bar, layout: Layout):
+    """One measurement's joint (kr along, across, angle) from several starts; the best."""
+    best, tried = None, []
+    for kr in KR_STARTS:
+        for turn in ANGLE_STARTS:
+            start_law = replace(law, kr_major=law.kr_major * kr, kr_minor=law.kr_minor * kr,
+                                angle_deg=law.angle_deg + turn)
+            label = f"kr x{kr:g}, angle {start_law.angle_deg:+.0f} deg"
+            try:
+                fit = fit_joint(m.measured, start=Joint.from_clamp(start_law, m.torque_nm),
+                                free=("kr_along", "kr_across", "angle"), bar=bar, layout=layout, n_modes=N_MODES)
+            except (ConvergenceError, UnidentifiableError) as exc:
+                tried.append(f"{label}: {exc}")
+                continue
+            if best is None or fit.chi2 < best[0].chi2:
+                best = (fit, label)
+    if best is None:
+        raise ConvergenceError(f"{m.measured.modes.source}: no start fitted the joint at {m.torque_nm:g} N m "
+                               f"({'; '.join(tried[:2])})")
+    return best
+
+
+def _closed_form_half(f1: float, f2: float, r: float) -> float | None:
+    """F_half from kr(T2)/kr(T1) = r at preloads f1 < f2 (None when r shows no saturation)."""
+    den = f2 - r * f1
+    half = f1 * f2 * (r - 1.0) / den if den > 0 else np.inf
+    return half if np.isfinite(half) and half > 0 else None
+
+
+def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Bar, layout: Layout) -> LawFit:
+    """Fit the joint law (module docstring) to ``measurements`` from ``start`` (whose screw
+    and planes are the holder's; its kt is held where the data do not determine it)."""
+    if not measurements:
+        raise InputError("no measurement to fit the joint to")
+    if start.joint_loss_factor is None:
+        start = replace(start, joint_loss_factor=0.05, material_loss_factor=2e-4)
+    start = replace(start, angle_slack_deg=0.0, softening_slack=0.0)
+    # 1. each measurement alone, from several starts
+    singles = [_joint_fit(m, start, bar, layout) for m in measurements]
+    order = np.argsort([m.torque_nm for m in measurements])
+    first, last = singles[order[0]][0], singles[order[-1]][0]
+    angle0 = float(np.mean([s[0].joint.angle_deg for s in singles]))
+    prior_half = float(np.log10(_preload(start, PRIOR_TORQUE)))
+    half0 = prior_half
+    if len(measurements) > 1:
+        f1, f2 = (_preload(start, measurements[order[i]].torque_nm) for i in (0, -1))
+        r = last.joint.kr_along[0] / first.joint.kr_along[0]
+        closed = _closed_form_half(f1, f2, r)
+        if closed is not None:
+            half0 = float(np.clip(np.log10(closed), prior_half - 2, prior_half + 2))
+    s_last = _locking(_preload(start, measurements[order[-1]].torque_nm), 10.0**half0)
+    law0 = replace(start, kr_major=last.joint.kr_along[0] / s_last, kr_minor=last.joint.kr_across[0] / s_last,
+                   preload_half=10.0**half0, angle_deg=angle0)
+    start_label = "; ".join(f"{m.torque_nm:g} N m: {label}" for m, (_, label) in zip(measurements, singles))
+    # 2. every measurement at once
+    problems = [_Problem.build(m.measured, joint_modes(Joint.from_clamp(law0, m.torque_nm), bar=bar, layout=layout,
+                                                       n_modes=N_MODES), bar=bar, layout=layout, n_modes=N_MODES)
+                for m in measurements]
+    names = list(LAW)
+    held: list[str] = []
+    while True:
+        p0 = np.array([law_value(law0, n) for n in names])
+
+        def residuals(p, names=tuple(names)):
+            law = with_law_values(law0, dict(zip(names, p)))
+            out = [pr.residuals(Joint.from_clamp(law, m.torque_nm)) for pr, m in zip(problems, measurements)]
+            if "preload_half" in names:
+                out.append(np.array([(np.log10(law.preload_half) - prior_half) / PRIOR_DECADES]))
+            return np.concatenate(out)
+
+        span = np.array([90.0 if n == "angle" else LOG10_SPAN for n in names])
+        try:
+            sol = least_squares(residuals, p0, bounds=(p0 - span, p0 + span), x_scale="jac", diff_step=1e-5,
+                                max_nfev=60 * len(names))
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            raise ConvergenceError(f"joint law fit failed ({exc})") from None
+        n_data = sum(pr.n_data for pr in problems)
+        dof = max(n_data - len(names) + ("preload_half" in names), 0)
+        chi2 = float(sol.fun @ sol.fun)
+        residual = dof >= MIN_DOF_FOR_RESIDUAL_SCALE and chi2 > dof
+        s2 = chi2 / dof if residual else 1.0
+        cov = s2 * np.linalg.pinv(sol.jac.T @ sol.jac, hermitian=True)
+        se = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        kt = names.index("kt") if "kt" in names else None
+        if kt is not None and (se[kt] > LOG10_SE_LIMIT or sol.active_mask[kt] != 0):
+            names.remove("kt")
+            held.append("kt")
+            continue
+        break
+    if sol.status <= 0:
+        raise ConvergenceError(f"joint law fit did not converge: {sol.message}")
+    law = with_law_values(law0, dict(zip(names, sol.x)))
+    for pr, m in zip(problems, measurements):
+        model = joint_modes(Joint.from_clamp(law, m.torque_nm), bar=bar, layout=layout, n_modes=N_MODES)
+        check = compare(model, m.measured.modes, tolerance=MATCH_TOLERANCE)
+        if any(check.index_a[i] != j for i, j in pr.pairs):
+            raise ConvergenceError(f"{m.measured.modes.source}: the fitted law pairs the measured modes with other "
+                                   "model modes than its start did (the fit swapped modes)")
+    # the prior's share: with the data alone, how well is F_half known?
+    estimates, full_cov = [], np.zeros((len(LAW) + 2, len(LAW) + 2))
+    for n in LAW:
+        if n in names:
+            k = names.index(n)
+            by = "data"
+            if n == "preload_half":
+                info_prior = 1.0 / PRIOR_DECADES**2
+                info_total = 1.0 / max(cov[k, k], 1e-300)
+                by = "prior" if info_prior > 0.5 * info_total else "data"
+            estimates.append(LawEstimate(n, float(sol.x[k]), float(se[k]), by))
+        else:
+            estimates.append(LawEstimate(n, law_value(law, n), 0.0, "held"))
+    idx = [LAW.index(n) for n in names]
+    full_cov[np.ix_(idx, idx)] = cov
+    # 3. damping
+    damping, d_cov, d_chi2, d_dof = _fit_damping(measurements, problems, law, bar, layout)
+    law = replace(law, joint_loss_factor=float(damping[0]), material_loss_factor=float(damping[1]))
+    for k, n in enumerate(("joint_loss_factor", "material_loss_factor")):
+        estimates.append(LawEstimate(n, float(damping[k]), float(np.sqrt(d_cov[k, k])), "data"))
+    full_cov[len(LAW):, len(LAW):] = d_cov
+    comparisons = tuple(_rows(law, m, bar, layout) for m in measurements)
+    return LawFit(law, tuple(estimates), full_cov, tuple(float(m.torque_nm) for m in measurements), chi2, dof,
+                  "residuals" if residual else "stated uncertainties", start_label, comparisons, d_chi2, d_dof)
+
+
+def _preload(law: ClampModel, torque: float) -> float:
+    from ..clamping.preload import preload
+
+    return float(preload(torque, law.screw))
+
+
+def _locking(force: float, half: float) -> float:
+    return force / (force + half)
+
+
+def _fit_damping(measurements, problems, law: ClampModel, bar: Bar, layout: Layout):
+    rows, rhs, sd = [], [], []
+    for pr, m in zip(problems, measurements):
+        e = joint_shares(Joint.from_clamp(law, m.torque_nm), bar=bar, layout=layout, n_modes=N_MODES)
+        for i, j in pr.pairs:
+            zeta = float(m.measured.modes.damping_ratios[i])
+            if not zeta > 0:
+                raise InputError(f"{m.measured.modes.source}: mode {i + 1} has no damping ratio to fit")
+            rows.append([e[j], 1.0 - e[j]])
+            rhs.append(2.0 * zeta)
+            sd.append(2.0 * zeta * DAMPING_SD)
+    a, b, w = np.array(rows), np.array(rhs), 1.0 / np.array(sd)
+    if len(b) < 2 or np.ptp(a[:, 0]) < 1e-3 * max(a[:, 0].max(), 1e-12):
+        raise UnidentifiableError("the measured modes' joint shares of strain energy do not differ: the joint's "
+                                  "and the material's loss factors cannot be separated; measure more modes or torques")
+    aw, bw = a * w[:, None], b * w
+    x, *_ = np.linalg.lstsq(aw, bw, rcond=None)
+    r = aw @ x - bw
+    dof = len(b) - 2
+    chi2 = float(r @ r)
+    s2 = chi2 / dof if dof >= MIN_DOF_FOR_RESIDUAL_SCALE and chi2 > dof else 1.0
+    cov = s2 * np.linalg.inv(aw.T @ aw)
+    if x[0] < 0:
+        raise ConvergenceError(f"the joint's loss factor fitted negative ({x[0]:.3g}): the measured damping does not "
+                               "grow with the modes' joint share; the damping model does not describe these modes")
+    return np.maximum(x, 0.0), cov, chi2, dof
+
+
+def _rows(law: ClampModel, m: TorqueMeasurement, bar: Bar, layout: Layout) -> list[dict]:
+    joint = Joint.from_clamp(law, m.torque_nm)
+    model = joint_modes(joint, bar=bar, layout=layout, n_modes=N_MODES)
+    zeta = law.damping(m.torque_nm, N_MODES, shares=joint_shares(joint, bar=bar, layout=layout, n_modes=N_MODES))
+    comp = compare(model, m.measured.modes, tolerance=MATCH_TOLERANCE)
+    out = []
+    for i, j in enumerate(comp.index_a):
+        row = {"mode": i + 1, "frequency_hz": float(m.measured.modes.frequencies_hz[i]),
+               "damping_ratio": float(m.measured.modes.damping_ratios[i])}
+        if j >= 0:
+            row.update(model_frequency_hz=float(model.frequencies_hz[j]),
+                       frequency_deviation=float(comp.frequency_deviation[i]), model_damping_ratio=float(zeta[j]),
+                       mac=None if np.isnan(comp.mac[i]) else float(comp.mac[i]))
+        out.append(row)
+    return out
