@@ -3,7 +3,8 @@
 The independent truth for flats and cavities is ``quadrature_reference``: for each x the
 material is an interval of y (the chord of the circle cut by the flats) minus the cavities'
 intervals, integrated over y in closed form and over x = R sin(t) by scipy's adaptive ``quad``
-(break points at every kink; its error estimate checked) -- a method sharing nothing with the module's triangle/sector sums.
+(break points at every kink; its error estimate checked) -- a method sharing nothing with
+the module's triangle/sector sums.
 """
 
 import math
@@ -209,7 +210,7 @@ def test_as_dict_has_plain_floats():
         (lambda: section_properties(diameter=D, cavities=[Cavity(0.001, 0.001, x=0.019, y=0.019)]), "cavities[0]"),
         (lambda: section_properties(diameter=D, flats=[Flat("+y", 0.005)], cavities=[Cavity(0.01, 0.004, y=0.018)]),
          "cavities[0]"),
-        (lambda: section_properties(diameter=D, cavities=[Cavity(0.004, 0.004), Cavity(0.004, 0.004, x=0.003, y=0.001)]),
+        (lambda: section_properties(diameter=D, cavities=[Cavity(0.004, 0.004), Cavity(0.004, 0.004, x=0.003)]),
          "cavities[1] overlaps cavities[0]"),
         (lambda: section_properties(diameter=D, cavities=[Cavity(0.002, 0.05)]), "split the section into 2"),
         (lambda: section_properties(diameter=D, cavities=[Cavity(0.05, 0.05)]), "no material"),

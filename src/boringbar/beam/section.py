@@ -13,7 +13,8 @@ Method (exact, no quadrature).  Every region used is a disk ∩ a convex polygon
 square of side 4R clipped by the flats' half-planes; C ∩ K clips it further by the four sides
 of C).  Its moments M_pq = ∫ x^p y^q dA (p + q <= 2) are summed over the signed triangles
 (O, a, b) of P's edges a -> b (counter-clockwise), O the disk's centre, each intersected with
-the disk (the signed triangles tile P whether or not O lies in P): the edge is cut at the circle, a piece p -> q inside the circle adds the triangle (O, p, q),
+the disk (the signed triangles tile P whether or not O lies in P): the edge is cut at the
+circle, a piece p -> q inside the circle adds the triangle (O, p, q),
 
     A = (p x q)/2,  ∫x = A (px + qx)/3,  ∫x^2 = A (px^2 + px qx + qx^2)/6,
     ∫xy = A (2 px py + px qy + qx py + 2 qx qy)/12     (and x <-> y),
