@@ -477,21 +477,25 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- rig
 _RIG_OPTIONS = {"calibrate": {"json"}, "show": {"json"}, "setups": {"fit", "json"},
-                "measure": {"setup", "torque", "level", "averages", "seed", "output", "force"},
-                "modes": {"setup", "torque", "level", "output", "force", "json"}}
+                "measure": {"setup", "bar", "joint", "torque", "level", "averages", "seed", "output", "force"},
+                "modes": {"setup", "bar", "joint", "torque", "level", "output", "force", "json"}}
 _RIG_DEFAULTS = {"setup": 1, "torque": 30.0, "averages": 200, "seed": 1}
 
 
 def _rig_options(args: argparse.Namespace) -> None:
     """Refuse an option the action does not use, then fill in the defaults of those it does."""
-    for name in ("fit", "setup", "torque", "level", "averages", "seed", "output", "force", "json"):
+    for name in ("fit", "setup", "bar", "joint", "torque", "level", "averages", "seed", "output", "force", "json"):
         value = getattr(args, name)
         if value is not None and value is not False and name not in _RIG_OPTIONS[args.action]:
             users = [a for a, names in _RIG_OPTIONS.items() if name in names]
             flag = "-o/--output" if name == "output" else f"--{name}"
             raise InputError(f"rig {args.action} does not take {flag} (it is for rig {', '.join(users)})")
+    if args.bar is not None and args.setup is not None:
+        raise InputError("give --setup (the report's rig) or --bar (a described bar), not both")
+    if args.joint is not None and args.bar is None:
+        raise InputError("--joint goes with --bar (the described bar whose joint it is)")
     for name, value in _RIG_DEFAULTS.items():
-        if getattr(args, name) is None:
+        if getattr(args, name) is None and not (name == "setup" and args.bar is not None):
             setattr(args, name, value)
     if args.action == "measure" and args.level is None:
         args.level = 1
@@ -569,57 +573,54 @@ def _rig_setups(args: argparse.Namespace) -> int:
     return 0
 
 
-def _twin_setup(args: argparse.Namespace, no_output: str):
-    """The setup a ``rig`` action writes a file from, after checking -o, --setup, --torque and
-    that the output may be written."""
-    from .rig.setups import SETUPS
+def _twin_description(args: argparse.Namespace, no_output: str):
+    """The described bar (--bar, with its fitted --joint) or the setup (--setup) a ``rig``
+    action writes a file from, after checking -o, --torque and that the output may be written."""
+    from .description.twin import check_torque, twin_description
 
     if args.output is None:
         raise InputError(no_output)
-    if args.setup not in SETUPS:
-        raise InputError(f"setup must be one of {sorted(SETUPS)}, got {args.setup}")
-    if not 0 < args.torque <= 60:
-        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
+    check_torque(args.torque)
     _check_outputs([args.output], force=args.force)
-    return SETUPS[args.setup]
+    return twin_description(setup=args.setup, bar=args.bar, joint=args.joint)
 
 
 def _rig_modes(args: argparse.Namespace) -> int:
     from .io.uff_modes import write_modes
     from .rig.acquisition import Acquisition
+    from .description.twin import twin_model
     from .rig.calibration import linearised_modes
-    from .rig.twin import modal_model
 
-    setup = _twin_setup(args, "rig modes needs -o FILE.uff")
-    model = modal_model(setup.clamp, args.torque, bar=setup.bar)
+    described = _twin_description(args, "rig modes needs -o FILE.uff")
+    model = twin_model(described, args.torque)
     if args.level is None:
         modes, state = model.modes(), "linear (small motion)"
     else:
         modes, state = linearised_modes(model, Acquisition(), args.level), f"level {args.level}"
     path = write_modes(args.output, modes, overwrite=args.force,
-                       description=f"boringbar twin setup {args.setup} {args.torque:g} Nm "
+                       description=f"boringbar twin {described.source} {args.torque:g} Nm "
                                    + ("linear" if args.level is None else f"level {args.level}"))
     if args.json:
-        print(json.dumps({"output": str(path), "setup": args.setup, "torque_nm": args.torque, "level": args.level,
-                          **modes.as_dict()}, indent=1))
+        print(json.dumps({"output": str(path), "setup": args.setup, "bar": args.bar, "torque_nm": args.torque,
+                          "level": args.level, **modes.as_dict()}, indent=1))
         return 0
     print(f"wrote {path}: {len(modes)} twin modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz) at "
-          f"{len(set(d.node for d in modes.dofs))} nodes, setup {args.setup}, {args.torque:g} N m, {state}")
+          f"{len(set(d.node for d in modes.dofs))} nodes, {described.source}, {args.torque:g} N m, {state}")
     return 0
 
 
 def _rig_measure(args: argparse.Namespace) -> int:
+    from .description.twin import twin_model
     from .io.uff import time_functions, write_uff
     from .rig.acquisition import Acquisition, measure
-    from .rig.twin import modal_model
 
-    setup = _twin_setup(args, "rig measure needs -o FILE.uff for the time records")
+    described = _twin_description(args, "rig measure needs -o FILE.uff for the time records")
     acq = Acquisition(averages=args.averages)
-    data = measure(modal_model(setup.clamp, args.torque, bar=setup.bar), acq, args.level, seed=args.seed)
-    description = f"boringbar twin setup {args.setup} {args.torque:g} Nm level {args.level}"
+    data = measure(twin_model(described, args.torque), acq, args.level, seed=args.seed)
+    description = f"boringbar twin {described.source} {args.torque:g} Nm level {args.level}"
     path = write_uff(args.output, time_functions(data.time, description=description), overwrite=args.force)
     print(f"wrote {path}: {data.time.data.shape[0]} channels x {data.time.n_samples} samples at "
-          f"{acq.fs:g} Hz (setup {args.setup}, {args.torque:g} N m, level {args.level})")
+          f"{acq.fs:g} Hz ({described.source}, {args.torque:g} N m, level {args.level})")
     return 0
 
 
@@ -627,17 +628,22 @@ def _rig_measure(args: argparse.Namespace) -> int:
 def _stability_modes(args: argparse.Namespace):
     """Tool-point modes from a modes file and --tool-point, or from the twin."""
     from .chatter.oriented import tool_point
-    from .chatter.twin import twin_modes
+    from .description.twin import twin_modes
     from .modes import read_modes_file
 
     if args.twin == (args.modes_file is not None):
         raise InputError("give a modes file (MODES.json --tool-point NODE) or --twin, not both or neither")
     if args.twin:
         if args.tool_point is not None:
-            raise InputError("--tool-point is for a modes file; the twin's tool point is the bar's tip (node 6)")
-        return twin_modes(setup=args.setup, torque=args.torque, level=args.level)
-    if any(v is not None for v in (args.setup, args.torque, args.level)):
-        raise InputError("--setup, --torque and --level are for --twin")
+            raise InputError("--tool-point is for a modes file; the twin's tool point is its description's")
+        if args.bar is None:
+            return twin_modes(setup=args.setup, torque=args.torque, level=args.level)
+        from .description.twin import description_modes, twin_description
+
+        described = twin_description(setup=None, bar=args.bar, joint=args.joint)
+        return description_modes(described.cutting(), torque=args.torque)
+    if any(v is not None for v in (args.setup, args.torque, args.level, args.bar, args.joint)):
+        raise InputError("--setup, --bar, --joint, --torque and --level are for --twin")
     modes = read_modes_file(args.modes_file, command="stability", accept_poor=args.accept_poor_fit)
     try:
         return tool_point(modes, args.tool_point)
@@ -657,7 +663,13 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     if args.method == "sdm" and args.lobes is not None:
         raise InputError("--lobes lists the zero-order lobes; --method sdm gives the envelope alone")
     process = CuttingProcess(args.kt, args.kr, args.lead_angle)
-    if args.twin:   # the twin's defaults, so that --twin alone runs setup 1 at 30 N m, level 1
+    if args.twin and args.bar is not None:
+        if args.setup is not None or args.level is not None:
+            raise InputError("--bar describes the bar: --setup and --level are for the report's rig")
+        args.torque = 30.0 if args.torque is None else args.torque
+    elif args.joint is not None:
+        raise InputError("--joint goes with --twin --bar")
+    elif args.twin:   # the twin's defaults, so that --twin alone runs setup 1 at 30 N m, level 1
         args.setup = 1 if args.setup is None else args.setup
         args.torque = 30.0 if args.torque is None else args.torque
         args.level = 1.0 if args.level is None else args.level
@@ -796,10 +808,41 @@ def _update_tables(args: argparse.Namespace) -> int:
     return 0
 
 
+def _update_bar(args: argparse.Namespace) -> int:
+    from .description.joint_file import write_joint
+    from .description.update import update_joint
+
+    for name in ("setup", "house", "screw", "free", "plot"):
+        if getattr(args, name) not in (None, False):
+            raise InputError(f"--{name} is for the report's rig; --bar fits the described bar's joint law")
+    if args.output is None:
+        raise InputError("update --bar needs -o JOINT.json for the fitted joint")
+    _check_outputs([args.output], force=args.force)
+    result = update_joint(args.bar, args.modes_file, torques=args.torques, accept_poor=args.accept_poor_fit,
+                          frequency_sd=args.sigma_frequency / 100, angle_sd_deg=args.sigma_angle,
+                          shape_sd=args.sigma_shape)
+    path = write_joint(args.output, result.fit, description=result.description, description_file=args.bar,
+                       measurements=result.measurements(), overwrite=args.force)
+    if args.json:
+        print(json.dumps({"output": str(path), **result.fit.as_dict()}, indent=1))
+        return 0
+    from .report.text import law_fit_text
+
+    print(f"{result.description.name}: joint law fitted to {len(result.files)} measurement(s) at "
+          f"{', '.join(f'{t:g}' for t in result.torques_nm)} N m")
+    print(law_fit_text(result.fit))
+    print(f"wrote {path}")
+    return 0
+
+
 def _cmd_update(args: argparse.Namespace) -> int:
     from .rig.setups import SETUPS
     from .rig.update import Joint, combined, fit_joint, house_clamp, read_measured
 
+    if args.bar is not None:
+        return _update_bar(args)
+    if args.torques is not None or args.output is not None:
+        raise InputError("--torques and -o go with --bar (a described bar's joint law)")
     if args.report_tables:
         if args.modes_file:
             raise InputError("give MODES.json or --report-tables, not both")
@@ -837,6 +880,48 @@ def _cmd_update(args: argparse.Namespace) -> int:
           f"start: the twin's joint at {args.torque:g} N m")
     _print_update(result)
     return 0
+
+# ---------------------------------------------------------------------------- options
+def _cmd_options(args: argparse.Namespace) -> int:
+    from .chatter import CuttingProcess
+    from .description.joint_file import read_joint
+    from .description.options import options_grid, rank_options
+    from .description.toml import load_description
+    from .progress import Progress
+
+    outputs = [args.plot] if args.plot else []
+    _check_outputs(outputs, force=args.force)
+    if args.plot:
+        from .report.plots import plot_format
+
+        plot_format(args.plot)
+    description = load_description(args.bar)
+    joint = read_joint(args.joint)
+    joint.check_bar(description, args.bar)
+    stick_outs = None if args.stick_outs is None else [s / 1e3 for s in args.stick_outs]
+    options = options_grid(description, joint, torques=args.torques, stick_outs=stick_outs, screws=args.screws)
+    process = CuttingProcess(args.kt, args.kr, args.lead_angle)
+    progress = Progress("options", enabled=not args.json)
+    try:
+        result = rank_options(description, joint, options, process=process, rpm=tuple(args.rpm), progress=progress)
+    finally:
+        progress.close()
+    if args.plot:
+        from .chatter.plot import plot_envelopes
+
+        plot_envelopes([(p.option.label + (" (extrapolation)" if p.extrapolation else ""), p.stability)
+                        for p in result.ranked[:3]], args.plot, title=f"{description.name}: the best options",
+                       reference=(f"as measured: {result.measured.option.label}", result.measured.stability))
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=1))
+        return 0
+    from .report.text import options_text
+
+    print(options_text(result, name=description.name))
+    if args.plot:
+        print(f"wrote {args.plot}")
+    return 0
+
 
 # ---------------------------------------------------------------------------- campaign, demo
 def _tls_options(parser: argparse.ArgumentParser) -> None:
@@ -1177,6 +1262,9 @@ def build_parser() -> argparse.ArgumentParser:
                       "modes: the twin's linear modes written as UFF 55 with the bar's geometry")
     rig.add_argument("--fit", action="store_true", help="setups: refit setups 2-6 now")
     rig.add_argument("--setup", type=int, help="measure, modes: the setup 1-6 (default 1)")
+    rig.add_argument("--bar", metavar="BAR.toml", help="measure, modes: a described bar instead of a setup")
+    rig.add_argument("--joint", metavar="JOINT.json", help="with --bar: its fitted joint law (update --bar -o) "
+                                                           "instead of the description's [joint]")
     rig.add_argument("--torque", type=float, help="measure, modes: screw torque in N m (default 30)")
     rig.add_argument("--level", type=int, choices=(1, 2, 3, 4),
                      help="measure: excitation level (default 1); modes: the twin's equivalent linearisation at "
@@ -1196,6 +1284,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="the tool's node (its X and Y DOFs); not needed when the shapes are at one node")
     stab.add_argument("--twin", action="store_true", help="the twin's modes at the bar's tip instead of a file")
     stab.add_argument("--setup", type=int, help="twin: setup 1-6 (default 1)")
+    stab.add_argument("--bar", metavar="BAR.toml", help="twin: a described bar, as it cuts (transducers off)")
+    stab.add_argument("--joint", metavar="JOINT.json", help="twin --bar: its fitted joint law (update --bar -o)")
     stab.add_argument("--torque", type=float, help="twin: screw torque in N m (default 30)")
     stab.add_argument("--level", type=float, help="twin: excitation level 1-4 (default 1)")
     stab.add_argument("--kt", type=_coefficient, required=True,
@@ -1228,6 +1318,11 @@ def build_parser() -> argparse.ArgumentParser:
     upd.add_argument("--house", type=int, choices=(4, 6), help="a house with 4 or 6 screws (with --screw)")
     upd.add_argument("--screw", choices=("M8", "M10"), help="the screws' size (with --house)")
     upd.add_argument("--torque", type=float, default=30.0, help="torque of the start joint, N m (default 30)")
+    upd.add_argument("--bar", metavar="BAR.toml",
+                     help="a described bar (its holder, layout): fit its joint law to the modes, one file per torque")
+    upd.add_argument("--torques", type=float, nargs="+", metavar="NM",
+                     help="with --bar: the torque of each modes file, in order (default: each file's 'torque_nm')")
+    upd.add_argument("-o", "--output", metavar="JOINT.json", help="with --bar: the fitted joint law")
     upd.add_argument("--free", nargs="+", metavar="NAME",
                      help="parameters to fit: kt_along kt_across kr_along kr_across angle, a stiffness @Zmm for "
                           "one plane (default: all five, tied over the planes; those the data do not determine are "
@@ -1248,6 +1343,23 @@ def build_parser() -> argparse.ArgumentParser:
                      help="take modes whose identification identify marked poor (refused by default)")
     upd.add_argument("--json", action="store_true")
     upd.set_defaults(func=_cmd_update)
+
+    opt = sub.add_parser("options", help="clamping options for a described bar, predicted from its fitted joint, "
+                                         "ranked by the minimum stable depth")
+    opt.add_argument("--bar", required=True, metavar="BAR.toml", help="the described bar")
+    opt.add_argument("--joint", required=True, metavar="JOINT.json", help="its joint law (update --bar -o)")
+    opt.add_argument("--torques", type=float, nargs="+", metavar="NM", help="screw torques (default: the measured)")
+    opt.add_argument("--stick-outs", type=lambda t: _number(t, "a positive length in mm", lambda v: v > 0),
+                     nargs="+", metavar="MM", help="the bar's free lengths in mm (default: the description's)")
+    opt.add_argument("--screws", nargs="+", metavar="SIZE", help="screw sizes, e.g. M8 M10 M12 (default: the holder's)")
+    opt.add_argument("--kt", type=_coefficient, required=True, help="tangential cutting coefficient (as stability)")
+    opt.add_argument("--kr", type=_coefficient, required=True, help="radial cutting coefficient (as stability)")
+    opt.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG", help="lead angle (default 45)")
+    opt.add_argument("--rpm", type=float, nargs=2, required=True, metavar=("LO", "HI"), help="spindle speeds")
+    opt.add_argument("--plot", metavar="FILE.png", help="the best options' stability limits over the measured one")
+    opt.add_argument("--force", action="store_true", help="replace an existing plot file")
+    opt.add_argument("--json", action="store_true")
+    opt.set_defaults(func=_cmd_options)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
     camp.add_argument("action", choices=("run",), help="run: measure the campaign's matrix")

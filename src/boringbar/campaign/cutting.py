@@ -6,7 +6,7 @@ lowest point of the zero-order envelope, :func:`~boringbar.chatter.zoa.zoa_stabi
 computed
 
 - for setup 1 at every torque and level of the campaign, from the twin's best linear modes
-  at the tool (:func:`~boringbar.chatter.twin.twin_modes`), and from the modes the pipeline
+  at the tool (:func:`~boringbar.description.twin.twin_modes`), and from the modes the pipeline
   identified in that measurement beside the same from its truth (both the two fundamentals
   alone, matched by :func:`~boringbar.modes.compare`): the error identification leaves in
   the answer;
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..chatter import STEEL_BORING, STEEL_BORING_RPM, CuttingProcess, StabilityResult, tool_point, zoa_stability
-from ..chatter.twin import TOOL_NODE, twin_modes
+from ..description.twin import TOOL_NODE, twin_modes
 from ..modes import compare
 from ..rig.setups import SETUPS
 from .run import MeasurementResult

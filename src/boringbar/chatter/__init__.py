@@ -2,8 +2,8 @@
 
 Signs and physics: :mod:`~boringbar.chatter.process` (axes, chip, forces),
 :mod:`~boringbar.chatter.oriented` (the oriented FRF), :mod:`~boringbar.chatter.zoa` (lobes,
-envelope, minimum), :mod:`~boringbar.chatter.sdm` (time-domain check),
-:mod:`~boringbar.chatter.twin` (the twin's tool-point modes at a torque and level).
+envelope, minimum), :mod:`~boringbar.chatter.sdm` (time-domain check); the twin's tool-point modes at a torque
+and level: :mod:`boringbar.description.twin`.
 """
 
 from .oriented import OrientedFRF, tool_point

@@ -51,3 +51,34 @@ def plot_lobes(result: StabilityResult, path: str | Path, *, title: str = "") ->
         low.legend(loc="upper left", fontsize=8)
     axes[-1].set_xlabel("spindle speed [rpm]")
     return save_figure(fig, path)
+
+
+def plot_envelopes(curves: list[tuple[str, StabilityResult]], path: str | Path, *, title: str = "",
+                   reference: tuple[str, StabilityResult] | None = None) -> Path:
+    """Several stability limits (critical depth, mm, against speed) on one diagram, each with
+    its minimum marked; ``reference`` (e.g. the clamping as measured) dashed in black."""
+    fig = Figure(figsize=(8.0, 4.8))
+    ax = fig.subplots()
+    top = 0.0
+    for k, (label, result) in enumerate(curves):
+        ax.plot(result.rpm, result.depth_mm, lw=1.6, color=f"C{k % 10}",
+                label=label + ("" if result.min_depth_mm is None else f": {result.min_depth_mm:.3g} mm"))
+        if result.min_depth_mm is not None:
+            ax.plot([result.min_depth_rpm], [result.min_depth_mm], "v", color=f"C{k % 10}", ms=7)
+            top = max(top, result.min_depth_mm)
+    if reference is not None:
+        label, result = reference
+        ax.plot(result.rpm, result.depth_mm, "--", color="k", lw=1.4,
+                label=label + ("" if result.min_depth_mm is None else f": {result.min_depth_mm:.3g} mm"))
+        if result.min_depth_mm is not None:
+            top = max(top, result.min_depth_mm)
+    if top > 0:
+        ax.set_ylim(0.0, 4.0 * top)
+    ax.set_xlabel("spindle speed [rpm]")
+    ax.set_ylabel("critical depth of cut a_p [mm]")
+    ax.grid(True, alpha=0.4)
+    ax.legend(loc="upper left", fontsize=7)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.set_xlim(curves[0][1].rpm[0], curves[0][1].rpm[-1])
+    return save_figure(fig, path)

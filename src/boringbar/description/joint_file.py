@@ -1,0 +1,113 @@
+"""The fitted joint as a file: what ``update --bar`` writes and the twin, ``stability`` and
+``options`` read.
+
+JSON, one object::
+
+    {"kind": "boringbar joint law", "version": 1,
+     "bar": {"file": "bar-32.toml", "name": "...", "sha256": "..."},
+     "law": {ClampModel's fields},
+     "parameters": [{"name", "value", "unit", "determined_by", ...}, ...],
+     "covariance": {"names": [...], "matrix": [[...]], "units": "..."},
+     "calibrated_torques_nm": [10.0, 30.0], "measurements": [{"file", "torque_nm"}], ...}
+
+The covariance is over the parameters in fit units (log10 of N/m, N m/rad and N; degrees;
+the loss factors as they are); a held parameter has zero rows.  The bar's description is
+named with its SHA-256: a joint read with another description is refused, since a joint
+fitted on one bar says nothing of another.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..io.atomic import write_text
+from ..modes import read_json_object
+from ..rig.clamp import ClampModel
+from ..rig.law_fit import LAW, LawEstimate, LawFit
+from .model import BarDescription
+
+KIND = "boringbar joint law"
+NAMES = LAW + ("joint_loss_factor", "material_loss_factor")
+
+
+@dataclass(frozen=True)
+class FittedJoint:
+    """A joint law with its parameters' covariance, the torques that calibrate it and the
+    bar description it was fitted on."""
+
+    law: ClampModel
+    estimates: tuple[LawEstimate, ...]
+    covariance: np.ndarray
+    calibrated_torques_nm: tuple[float, ...]
+    bar_sha256: str
+    source: str = "joint"
+
+    @property
+    def torque_range(self) -> tuple[float, float]:
+        return min(self.calibrated_torques_nm), max(self.calibrated_torques_nm)
+
+    @property
+    def torque_law_from_data(self) -> bool:
+        """True when the data (two or more torques) determine F_half, not the prior."""
+        return next(e for e in self.estimates if e.name == "preload_half").determined_by == "data"
+
+    @classmethod
+    def of(cls, fit: LawFit, description_file: str | Path) -> "FittedJoint":
+        return cls(fit.law, fit.estimates, fit.covariance, fit.torques_nm, file_sha256(description_file))
+
+    def check_bar(self, description: BarDescription, description_file: str | Path) -> None:
+        if file_sha256(description_file) != self.bar_sha256:
+            raise InputError(f"{self.source}: fitted on another bar description than {description_file} "
+                             "(its SHA-256 differs); fit the joint of this bar with update --bar")
+        if tuple(self.law.planes) != description.holder.screw_planes:
+            raise InputError(f"{self.source}: its screw planes {list(self.law.planes)} are not the holder's")
+
+
+def file_sha256(path: str | Path) -> str:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+
+
+def write_joint(path: str | Path, fit: LawFit, *, description: BarDescription, description_file: str | Path,
+                measurements: list[dict], overwrite: bool = False) -> Path:
+    """Write ``fit`` (module docstring) to ``path`` atomically."""
+    law = {f.name: (list(v) if isinstance(v := getattr(fit.law, f.name), tuple) else v) for f in fields(ClampModel)}
+    doc = {"kind": KIND, "version": 1,
+           "bar": {"file": str(description_file), "name": description.name, "sha256": file_sha256(description_file)},
+           "law": law, **fit.as_dict(), "measurements": measurements}
+    return write_text(path, json.dumps(doc, indent=1) + "\n", overwrite=overwrite)
+
+
+def read_joint(path: str | Path) -> FittedJoint:
+    """A joint file written by ``update --bar``; anything else is refused in one line."""
+    doc = read_json_object(path)
+    if doc.get("kind") != KIND:
+        raise InputError(f"{path}: not a joint file of `boringbar update --bar` (kind {doc.get('kind')!r})")
+    try:
+        raw = doc["law"]
+        law = ClampModel(**{f.name: tuple(raw[f.name]) if isinstance(raw[f.name], list) else raw[f.name]
+                            for f in fields(ClampModel) if f.name in raw})
+        estimates = tuple(LawEstimate(p["name"], float(p["log10_value"] if "log10_value" in p else p["value"]),
+                                      float(p.get("log10_standard_error", p.get("standard_error", 0.0))),
+                                      p["determined_by"]) for p in doc["parameters"])
+        names = doc["covariance"]["names"]
+        cov = np.array(doc["covariance"]["matrix"], dtype=float)
+        torques = tuple(float(t) for t in doc["calibrated_torques_nm"])
+        sha = str(doc["bar"]["sha256"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InputError(f"{path}: malformed joint file ({type(exc).__name__}: {exc})") from None
+    if tuple(names) != NAMES or cov.shape != (len(NAMES),) * 2 or not np.all(np.isfinite(cov)):
+        raise InputError(f"{path}: the covariance must be over {', '.join(NAMES)}")
+    if tuple(e.name for e in estimates) != NAMES:
+        raise InputError(f"{path}: the parameters must be {', '.join(NAMES)}")
+    if not torques:
+        raise InputError(f"{path}: no calibrated torque")
+    return FittedJoint(law, estimates, cov, torques, sha, source=str(path))

@@ -1,0 +1,217 @@
+"""What if: clamping options for a described bar, predicted from its fitted joint, ranked.
+
+Each option is a torque, a stick-out and a screw size.  For each, the fitted joint law
+(:mod:`~boringbar.rig.law_fit`) gives the joint at that torque (with that screw's
+preload), the bar slid to that stick-out keeps the joint (:meth:`BarDescription.with_stick_out`),
+and the bar is taken as it cuts: the transducers off, the tool point alone with the
+description's ``tool_mass`` (:meth:`BarDescription.cutting`).  From its modes come the
+fundamentals (frequency, damping, angle at the tool) and the minimum stable depth of cut
+over the speed range by the zero-order solution (:func:`~boringbar.chatter.zoa.zoa_stability`).
+
+Bands (2 sigma): linearised
+    Every output y is differentiated with respect to the law's parameters p (forward
+    differences: 0.01 decade for a stiffness or F_half, 0.2 degree for the angle, 1 % for
+    a loss factor) and var y = g C g^T with the fit's covariance C.  The depth's band is
+    taken on log depth (it stays positive).  The bands carry the parameters' uncertainty
+    (with one torque, the prior's on F_half), not the law's form: an extrapolated option
+    says so in its ``extrapolation`` reasons.
+
+Extrapolations
+    A torque outside the calibrated ones; any torque but the one measured when the torque
+    law rests on one torque (F_half from the prior); another screw size (the law holds the
+    joint to depend on the preload alone, which no measurement of this bar has tested).
+
+Ranking: deepest minimum stable depth first (an option with no chatter in the range ranks
+first).  The recommendation compares the best option with the clamping as measured (the
+highest calibrated torque, the description's stick-out and screw).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..chatter.oriented import tool_point
+from ..chatter.process import CuttingProcess
+from ..chatter.result import StabilityResult
+from ..chatter.zoa import zoa_stability
+from ..errors import InputError
+from ..rig.law_fit import with_law_values
+from .joint_file import NAMES, FittedJoint
+from .model import BarDescription
+from .twin import check_torque, twin_model
+
+STEPS = {"kt": 0.01, "kr_along": 0.01, "kr_across": 0.01, "preload_half": 0.01, "angle": 0.2}
+LOSS_STEP = 0.01            # relative, for the loss factors
+N_MODES = 4                 # the fundamentals and the second bending pair
+MAX_OPTIONS = 200
+OUTPUTS = ("f1_hz", "f2_hz", "zeta1", "zeta2", "angle1_deg", "angle2_deg", "log_depth")
+
+
+@dataclass(frozen=True)
+class ClampingOption:
+    """A torque (N m), a stick-out (m) and a screw size."""
+
+    torque_nm: float
+    stick_out_m: float
+    screw: str
+
+    @property
+    def label(self) -> str:
+        return f"{self.torque_nm:g} N m, {1e3 * self.stick_out_m:g} mm, {self.screw}"
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """One option's fundamentals and minimum stable depth, with 2-sigma bands."""
+
+    option: ClampingOption
+    frequencies_hz: tuple[float, float]
+    damping_ratios: tuple[float, float]
+    angles_deg: tuple[float, float]
+    min_depth_mm: float | None
+    min_depth_rpm: float | None
+    bands: dict            # output -> (lo, hi), 2 sigma
+    extrapolation: tuple[str, ...]
+    stability: StabilityResult
+
+    def as_dict(self) -> dict:
+        b = self.bands
+        return {"torque_nm": self.option.torque_nm, "stick_out_m": self.option.stick_out_m,
+                "screw": self.option.screw,
+                "fundamentals": [{"frequency_hz": self.frequencies_hz[k], "frequency_band_2sigma": list(b[f"f{k + 1}_hz"]),
+                                  "damping_ratio": self.damping_ratios[k], "damping_band_2sigma": list(b[f"zeta{k + 1}"]),
+                                  "angle_deg": self.angles_deg[k], "angle_band_2sigma": list(b[f"angle{k + 1}_deg"])}
+                                 for k in range(2)],
+                "min_depth_mm": self.min_depth_mm, "min_depth_rpm": self.min_depth_rpm,
+                "min_depth_band_2sigma_mm": None if self.min_depth_mm is None else list(b["depth_mm"]),
+                "extrapolation": list(self.extrapolation)}
+
+
+@dataclass(frozen=True)
+class OptionsResult:
+    """The options ranked (deepest stable cut first), the clamping as measured, and the
+    recommendation."""
+
+    ranked: tuple[Prediction, ...]
+    measured: Prediction
+    recommendation: str
+    process: CuttingProcess
+    rpm: tuple[float, float]
+    bands: str = "linearised: first order in the joint law's parameters, with the fit's covariance"
+
+    def as_dict(self) -> dict:
+        return {"recommendation": self.recommendation, "bands": self.bands,
+                "process": {"kt": self.process.kt, "kr": self.process.kr,
+                            "lead_angle_deg": self.process.lead_angle_deg},
+                "rpm": list(self.rpm), "as_measured": self.measured.as_dict(),
+                "options": [p.as_dict() for p in self.ranked]}
+
+
+def options_grid(description: BarDescription, joint: FittedJoint, *, torques=None, stick_outs=None,
+                 screws=None) -> list[ClampingOption]:
+    """Every combination of the lists (None: the measured torques, the description's
+    stick-out, its screw), refused beyond :data:`MAX_OPTIONS`."""
+    torques = list(joint.calibrated_torques_nm) if torques is None else [check_torque(t) for t in torques]
+    stick_outs = [description.stick_out] if stick_outs is None else list(stick_outs)
+    screws = [description.holder.screw] if screws is None else list(screws)
+    n = len(torques) * len(stick_outs) * len(screws)
+    if not n:
+        raise InputError("no clamping option to predict")
+    if n > MAX_OPTIONS:
+        raise InputError(f"{n} clamping options asked for; at most {MAX_OPTIONS} (each takes some 0.1 s)")
+    return [ClampingOption(float(t), float(s), str(w)) for t, s, w in itertools.product(torques, stick_outs, screws)]
+
+
+def _evaluate(description: BarDescription, joint: FittedJoint, option: ClampingOption, values: np.ndarray,
+              process: CuttingProcess, rpm, points: int):
+    law = with_law_values(joint.law, dict(zip(NAMES, values)))
+    bar = description.with_stick_out(option.stick_out_m)
+    if option.screw != bar.holder.screw:
+        bar = bar.with_screw(option.screw)
+    bar = replace(bar, clamp=replace(law, screw=bar.holder.screw)).cutting()
+    model = twin_model(bar, option.torque_nm, n_modes=N_MODES)
+    modes = tool_point(replace(model.modes(), source=option.label), bar.layout.tool_node)
+    result = zoa_stability(modes, process, rpm, points=points, lobes=20)
+    depth = np.inf if result.min_depth_mm is None else result.min_depth_mm
+    y = np.array([*modes.frequencies_hz[:2], *modes.damping_ratios[:2], *modes.angles_deg[:2], np.log(depth)])
+    return y, result
+
+
+def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOption) -> tuple[str, ...]:
+    out = []
+    lo, hi = joint.torque_range
+    measured = any(abs(option.torque_nm - t) < 1e-9 for t in joint.calibrated_torques_nm)
+    if not joint.torque_law_from_data and not measured:
+        out.append(f"the torque law rests on one torque ({lo:g} N m): F_half is the prior's")
+    elif not lo - 1e-9 <= option.torque_nm <= hi + 1e-9:
+        out.append(f"torque beyond the measured {lo:g}-{hi:g} N m")
+    if option.screw != description.holder.screw:
+        out.append(f"another screw ({option.screw}; measured with {description.holder.screw}): the law's "
+                   "dependence on the preload alone is untested")
+    return tuple(out)
+
+
+def predict(description: BarDescription, joint: FittedJoint, option: ClampingOption, *,
+            process: CuttingProcess, rpm: tuple[float, float], points: int = 200) -> Prediction:
+    """One option's prediction with its linearised 2-sigma bands (module docstring)."""
+    p0 = np.array([e.value for e in joint.estimates])
+    y0, result = _evaluate(description, joint, option, p0, process, rpm, points)
+    grads = np.zeros((len(OUTPUTS), len(NAMES)))
+    for k, name in enumerate(NAMES):
+        if joint.covariance[k, k] <= 0:
+            continue
+        h = STEPS.get(name, LOSS_STEP * max(abs(p0[k]), 1e-6))
+        p = p0.copy()
+        p[k] += h
+        grads[:, k] = (_evaluate(description, joint, option, p, process, rpm, points)[0] - y0) / h
+    sd = np.sqrt(np.maximum(np.einsum("ik,kl,il->i", grads, joint.covariance, grads), 0.0))
+    bands = {name: (float(y0[i] - 2 * sd[i]), float(y0[i] + 2 * sd[i])) for i, name in enumerate(OUTPUTS[:-1])}
+    finite = np.isfinite(y0[-1])
+    bands["depth_mm"] = ((float(np.exp(y0[-1] - 2 * sd[-1])), float(np.exp(y0[-1] + 2 * sd[-1]))) if finite
+                         else (None, None))
+    return Prediction(option, (float(y0[0]), float(y0[1])), (float(y0[2]), float(y0[3])),
+                      (float(y0[4]), float(y0[5])), result.min_depth_mm, result.min_depth_rpm, bands,
+                      _reasons(description, joint, option), result)
+
+
+def rank_options(description: BarDescription, joint: FittedJoint, options: list[ClampingOption], *,
+                 process: CuttingProcess, rpm: tuple[float, float], points: int = 200,
+                 progress=None) -> OptionsResult:
+    """Predict every option and the clamping as measured, rank them, and recommend."""
+    measured_option = ClampingOption(max(joint.calibrated_torques_nm), description.stick_out, description.holder.screw)
+    preds = []
+    for k, option in enumerate(options):
+        preds.append(predict(description, joint, option, process=process, rpm=rpm, points=points))
+        if progress is not None:
+            progress(k + 1, len(options))
+    measured = next((p for p in preds if p.option == measured_option), None) or predict(
+        description, joint, measured_option, process=process, rpm=rpm, points=points)
+    ranked = tuple(sorted(preds, key=lambda p: -(np.inf if p.min_depth_mm is None else p.min_depth_mm)))
+    return OptionsResult(ranked, measured, _recommend(ranked, measured), process, tuple(rpm))
+
+
+def _depth_text(p: Prediction) -> str:
+    if p.min_depth_mm is None:
+        return "no chatter in the speed range"
+    lo, hi = p.bands["depth_mm"]
+    return f"minimum stable depth {p.min_depth_mm:.3g} mm (2 sigma {lo:.3g}-{hi:.3g})"
+
+
+def _recommend(ranked: tuple[Prediction, ...], measured: Prediction) -> str:
+    best = ranked[0]
+    safe = next((p for p in ranked if not p.extrapolation), None)
+    text = f"best: {best.option.label}: {_depth_text(best)}"
+    if best.min_depth_mm is not None and measured.min_depth_mm is not None:
+        gain = best.min_depth_mm / measured.min_depth_mm - 1.0
+        overlap = best.bands["depth_mm"][0] <= measured.bands["depth_mm"][1]
+        text += (f", {100 * gain:+.0f} % against the clamping as measured ({measured.option.label}, "
+                 f"{measured.min_depth_mm:.3g} mm)" + ("; the bands overlap: not a certain gain" if overlap and
+                                                        best is not measured else ""))
+    if best.extrapolation:
+        text += f"; an extrapolation ({'; '.join(best.extrapolation)})"
+        if safe is not None and safe is not best:
+            text += f"; within what the measurements calibrate: {safe.option.label}: {_depth_text(safe)}"
+    return text
