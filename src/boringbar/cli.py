@@ -837,7 +837,7 @@ def _update_bar(args: argparse.Namespace) -> int:
 
 def _cmd_update(args: argparse.Namespace) -> int:
     from .rig.setups import SETUPS
-    from .rig.update import Joint, combined, fit_joint, house_clamp, read_measured
+    from .rig.update import Joint, combined, fit_from_starts, house_clamp, read_measured
 
     if args.bar is not None:
         return _update_bar(args)
@@ -864,20 +864,21 @@ def _cmd_update(args: argparse.Namespace) -> int:
                          for path in args.modes_file])
     free = tuple(args.free) if args.free else ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
     start = Joint.from_clamp(clamp, args.torque)
-    result = fit_joint(measured, start=start, free=free, bar=setup.bar if args.house is None else SETUPS[1].bar,
-                       reduce=not args.strict)
+    started = fit_from_starts(measured, start=start, free=free,
+                              bar=setup.bar if args.house is None else SETUPS[1].bar, reduce=not args.strict)
+    result = started.result
     where = (f"setup {args.setup if args.setup is not None else 1}" if args.house is None
              else f"the house with {args.house} {args.screw} screws")
     if args.json:
         print(json.dumps({"input": args.modes_file, "start": {"clamp": where, "torque_nm": args.torque,
-                                                               "joint": start.as_dict()},
+                                                               "joint": start.as_dict(), "won": started.start},
                           **result.as_dict()}, indent=1))
         return 0
     data = (f"frequencies and shapes at {len(measured.modes.dofs)} DOFs" if measured.has_shapes
             else "frequencies and angles")
     print(f"{' + '.join(args.modes_file)}: joint of {where} (planes at "
           f"{', '.join(f'{1e3 * z:g}' for z in start.planes)} mm) fitted to {len(result.pairs)} modes ({data}); "
-          f"start: the twin's joint at {args.torque:g} N m")
+          f"start: the twin's joint at {args.torque:g} N m ({started.start} won)")
     _print_update(result)
     return 0
 

@@ -22,10 +22,9 @@ Stiffness: weighted least squares over every measurement at once
     screws' analytical kT) and said so.
 
 Not a lucky start
-    Each measurement is first fitted alone (kr along, across and the angle at its torque,
-    :func:`~boringbar.rig.update.fit_joint`) from several starts: the rotational stiffness
-    scaled by 0.1, 1 and 10 and the angle turned by 0 and 90 degrees; the start with the
-    least chi^2 whose modes pair as the start's did wins, and the result says which.  The
+    Each measurement is first fitted alone (kr along, across and the angle at its torque)
+    from several starts (:func:`~boringbar.rig.update.fit_from_starts`); the result says
+    which won.  The
     law's start then follows from those joints: kr at two torques gives F_half in closed
     form, F1 F2 (r - 1) / (F2 - r F1) with r = kr(T2) / kr(T1).
 
@@ -53,7 +52,7 @@ from ..modes import compare
 from .clamp import ClampModel
 from .layout import Layout
 from .update import (LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLERANCE, MIN_DOF_FOR_RESIDUAL_SCALE, Joint, Measured,
-                     UnidentifiableError, _Problem, fit_joint, joint_modes, joint_shares)
+                     UnidentifiableError, _Problem, fit_from_starts, joint_modes, joint_shares)
 
 LAW = ("kt", "kr_along", "kr_across", "preload_half", "angle")
 FIELD = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
@@ -63,8 +62,6 @@ UNITS = {"kt": "N/m", "kr_along": "N m/rad", "kr_across": "N m/rad", "preload_ha
 PRIOR_TORQUE = 30.0       # N m: the joint is half locked near the nominal torque ...
 PRIOR_DECADES = 0.5       # ... within a factor of 3 (one standard deviation)
 DAMPING_SD = 0.05         # relative uncertainty of an identified damping ratio
-KR_STARTS = (1.0, 0.1, 10.0)
-ANGLE_STARTS = (0.0, 90.0)
 N_MODES = 6
 
 
@@ -172,24 +169,9 @@ def with_law_values(law: ClampModel, values: dict[str, float]) -> ClampModel:
 
 def _joint_fit(m: TorqueMeasurement, law: ClampModel, bar: Bar, layout: Layout):
     """One measurement's joint (kr along, across, angle) from several starts; the best."""
-    best, tried = None, []
-    for kr in KR_STARTS:
-        for turn in ANGLE_STARTS:
-            start_law = replace(law, kr_major=law.kr_major * kr, kr_minor=law.kr_minor * kr,
-                                angle_deg=law.angle_deg + turn)
-            label = f"kr x{kr:g}, angle {start_law.angle_deg:+.0f} deg"
-            try:
-                fit = fit_joint(m.measured, start=Joint.from_clamp(start_law, m.torque_nm),
-                                free=("kr_along", "kr_across", "angle"), bar=bar, layout=layout, n_modes=N_MODES)
-            except (ConvergenceError, UnidentifiableError) as exc:
-                tried.append(f"{label}: {exc}")
-                continue
-            if best is None or fit.chi2 < best[0].chi2:
-                best = (fit, label)
-    if best is None:
-        raise ConvergenceError(f"{m.measured.modes.source}: no start fitted the joint at {m.torque_nm:g} N m "
-                               f"({'; '.join(tried[:2])})")
-    return best
+    started = fit_from_starts(m.measured, start=Joint.from_clamp(law, m.torque_nm),
+                              free=("kr_along", "kr_across", "angle"), bar=bar, layout=layout, n_modes=N_MODES)
+    return started.result, started.start
 
 
 def _closed_form_half(f1: float, f2: float, r: float) -> float | None:

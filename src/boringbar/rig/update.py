@@ -745,3 +745,41 @@ def fit_joint(measured: Measured, *, start: Joint, free: tuple[str, ...] = ("kr_
     sensitivity = -np.linalg.pinv(sol.jac) @ jac_held
     return UpdateResult(joint, start, estimates, diagnosis.correlation, tuple(not_determined), held, chi2, dof,
                         scale, model, measured, problem.pairs, sensitivity)
+
+
+KR_STARTS = (1.0, 0.1, 10.0)      # the rotational stiffness of the start, scaled
+ANGLE_STARTS = (0.0, 90.0)        # the start's screw axis, turned (degrees)
+
+
+@dataclass(frozen=True)
+class StartedFit:
+    """The fit of :func:`fit_from_starts` and the start that won."""
+
+    result: UpdateResult
+    start: str
+
+
+def fit_from_starts(measured: Measured, *, start: Joint, **options) -> StartedFit:
+    """:func:`fit_joint` from several starts, so that the answer does not hang on a lucky
+    one: ``start``'s rotational stiffness scaled by :data:`KR_STARTS` and its axis turned by
+    :data:`ANGLE_STARTS`, in that order.  The first fit consistent with the stated
+    uncertainties (chi^2 at most the number of data) wins, else the least chi^2 among those
+    that converged without swapping modes; if none did, the first start's error is raised."""
+    best, first_error = None, None
+    for kr in KR_STARTS:
+        for turn in ANGLE_STARTS:
+            s = replace(start, kr_along=tuple(kr * v for v in start.kr_along),
+                        kr_across=tuple(kr * v for v in start.kr_across), angle_deg=start.angle_deg + turn)
+            label = f"kr x{kr:g}, axis {s.angle_deg:+.1f} deg"
+            try:
+                fit = fit_joint(measured, start=s, **options)
+            except (ConvergenceError, UnidentifiableError) as exc:
+                first_error = first_error or exc
+                continue
+            if best is None or fit.chi2 < best.result.chi2:
+                best = StartedFit(fit, label)
+            if fit.chi2 <= fit.dof + len(fit.estimates):
+                return best
+    if best is None:
+        raise first_error
+    return best

@@ -1,0 +1,272 @@
+"""A bar that is not the report's: its description, its twin, its joint law and its options.
+
+Claims, each against an independent truth:
+- the description's section and screw springs are the closed forms (pi D^2/4, pi D^4/64,
+  E As / l per screw);
+- the six setups as descriptions give the rig's twin exactly;
+- a mode's joint share of strain energy is d ln w^2 / d ln k_joint (Hellmann-Feynman);
+- the law fitted to the twin's exact modes at 10 and 30 N m recovers the twin's joint within
+  2 standard errors, and from 30 N m alone F_half is the prior's (said so);
+- through the user's commands (twin time data, frf, identify, update --bar, options) the
+  prediction at 20 N m and at 140 mm stick-out meets the issue's bars against the twin's truth;
+- nodes the description does not name, a joint fitted on another bar, malformed
+  descriptions: one-line refusals.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from boringbar.chatter import CuttingProcess, zoa_stability
+from boringbar.clamping.stiffness import ScrewSpring
+from boringbar.description.joint_file import FittedJoint, read_joint
+from boringbar.description.options import ClampingOption, predict
+from boringbar.description.presets import setup_description
+from boringbar.description.toml import beam_model, default_clamp, description_from_dict, load_description
+from boringbar.description.twin import description_modes, twin_model, twin_modes
+from boringbar.errors import InputError
+from boringbar.rig.law_fit import TorqueMeasurement, fit_law
+from boringbar.rig.setups import SETUPS
+from boringbar.rig.twin import modal_model
+from boringbar.rig.update import Joint, joint_modes, joint_shares, measured_from_dict
+
+from cli_run import refused, run
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "bar-32.toml"
+PROCESS, RPM = CuttingProcess(2e9, 0.8e9, 45.0), (300.0, 1600.0)
+
+
+@pytest.fixture(scope="module")
+def bar():
+    return load_description(EXAMPLE)
+
+
+def test_round_section_and_screw_springs_are_the_closed_forms(bar):
+    d = 0.032
+    assert bar.bar.area == pytest.approx(math.pi * d**2 / 4, rel=1e-12)
+    assert bar.bar.Ix == pytest.approx(math.pi * d**4 / 64, rel=1e-12)
+    assert bar.bar.youngs_modulus == 210e9 and bar.stick_out == pytest.approx(0.160, abs=1e-12)
+    beam = beam_model(EXAMPLE)                     # beam --config reads the same file
+    spring = ScrewSpring("M10")
+    assert [s.kT for s in beam.supports] == pytest.approx([2 * spring.kT] * 2, rel=1e-12)
+    assert [s.kR for s in beam.supports] == pytest.approx([2 * spring.kR] * 2, rel=1e-12)
+    assert sum(m.mass for m in beam.masses) == pytest.approx(0.040)
+
+
+@pytest.mark.parametrize("number", sorted(SETUPS))
+def test_setups_as_descriptions_are_the_rigs_twin(number):
+    s = SETUPS[number]
+    rig = modal_model(s.clamp, 20.0, bar=s.bar)
+    described = twin_model(setup_description(number), 20.0)
+    np.testing.assert_allclose(described.frequencies_hz, rig.frequencies_hz, rtol=1e-10)   # BLAS threads: 1e-12
+    np.testing.assert_allclose(described.damping_ratios, rig.damping_ratios, rtol=1e-10)
+    np.testing.assert_allclose(np.abs(described.shapes), np.abs(rig.shapes), rtol=1e-9, atol=1e-12)
+
+
+def test_twin_modes_of_a_setup_keep_their_source_and_tool_point():
+    modes = twin_modes(setup=1, torque=30.0, level=1.0)
+    assert modes.source == "twin setup 1, 30 N m, level 1"
+    assert [d.label for d in modes.dofs] == ["6+X", "6+Y"]
+
+
+def test_joint_share_of_strain_energy_is_the_frequencys_log_derivative(bar):
+    """Hellmann-Feynman: with the joint's springs scaled by a, d(w_r^2)/da = phi^T K_joint phi,
+    so d ln w_r^2 / d ln a = e_r at a = 1 (central differences, step 1e-4)."""
+    joint = Joint.from_clamp(bar.clamp, 20.0)
+    layout = bar.layout.rig_layout()
+
+    def w2(a):
+        scaled = replace(joint, **{k: tuple(a * v for v in getattr(joint, k))
+                                   for k in ("kt_along", "kt_across", "kr_along", "kr_across")})
+        return joint_modes(scaled, bar=bar.bar, layout=layout, n_modes=4).frequencies_hz ** 2
+
+    h = 1e-4
+    derivative = (np.log(w2(1 + h)) - np.log(w2(1 - h))) / (np.log(1 + h) - np.log(1 - h))
+    np.testing.assert_allclose(joint_shares(joint, bar=bar.bar, layout=layout, n_modes=4), derivative, rtol=1e-5)
+
+
+def test_damping_by_strain_energy_falls_as_the_joint_locks(bar):
+    zeta = [twin_model(bar, t).damping_ratios[:2] for t in (10.0, 20.0, 30.0)]
+    assert np.all(np.diff(np.array(zeta), axis=0) < 0)
+
+
+def _exact(bar, torque):
+    modes = twin_model(bar, torque, n_modes=4).modes()
+    return TorqueMeasurement(measured_from_dict(modes.as_dict(), source=f"twin {torque:g} N m"), torque)
+
+
+@pytest.fixture(scope="module")
+def two_torque_fit(bar):
+    return fit_law([_exact(bar, 10.0), _exact(bar, 30.0)], start=default_clamp(bar.holder), bar=bar.bar,
+                   layout=bar.layout.rig_layout())
+
+
+def test_law_from_two_torques_recovers_the_twins_joint_within_two_se(bar, two_torque_fit):
+    truth = bar.clamp
+    values = {"kt": truth.kt, "kr_along": truth.kr_major, "kr_across": truth.kr_minor,
+              "preload_half": truth.preload_half, "angle": truth.angle_deg,
+              "joint_loss_factor": truth.joint_loss_factor, "material_loss_factor": truth.material_loss_factor}
+    for e in two_torque_fit.estimates:
+        true = np.log10(values[e.name]) if e.log_scale else values[e.name]
+        assert e.determined_by == "data", e.name
+        assert abs(e.value - true) <= 2 * e.standard_error, (e.name, e.si, values[e.name])
+    assert two_torque_fit.estimate("joint_loss_factor").si == pytest.approx(truth.joint_loss_factor, rel=0.10)
+
+
+def test_one_torque_leaves_f_half_to_the_prior_and_says_so(bar):
+    fit = fit_law([_exact(bar, 30.0)], start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())
+    assert fit.estimate("preload_half").determined_by == "prior"
+    assert fit.extrapolates_torque
+    joint = FittedJoint(fit.law, fit.estimates, fit.covariance, fit.torques_nm, "")
+    p = predict(bar, joint, ClampingOption(10.0, bar.stick_out, "M10"), process=PROCESS, rpm=RPM)
+    assert any("one torque" in r for r in p.extrapolation)
+    truth = zoa_stability(description_modes(bar.cutting(), torque=10.0), PROCESS, RPM, points=200, lobes=20)
+    lo, hi = p.bands["depth_mm"]
+    assert lo <= truth.min_depth_mm <= hi
+
+
+# ---------------------------------------------------------------------------- the user's commands
+@pytest.fixture(scope="module")
+def chain(tmp_path_factory):
+    """Twin time data at 10 and 30 N m (40 averages of the burst period), frf, identify,
+    update --bar: the user's commands."""
+    from boringbar.cli import main
+
+    out = tmp_path_factory.mktemp("described")
+    modes = []
+    for torque in (10, 30):
+        time_file, frf_file, modes_file = (out / f"{k}{torque}.uff" for k in ("time", "frf", "modes"))
+        assert main(["rig", "measure", "--bar", str(EXAMPLE), "--torque", str(torque), "--averages", "40",
+                     "-o", str(time_file)]) == 0
+        assert main(["frf", str(time_file), "-o", str(frf_file), "--nfft", "20480"]) == 0
+        modes_file = out / f"modes{torque}.json"
+        import contextlib
+        import io
+
+        buffer = io.StringIO()
+        with contextlib.redirect_stdout(buffer):
+            assert main(["identify", str(frf_file), "--band", "300", "4000", "--json"]) == 0
+        modes_file.write_text(buffer.getvalue())
+        modes.append(modes_file)
+    joint = out / "joint.json"
+    with contextlib.redirect_stdout(io.StringIO()):
+        assert main(["update", "--bar", str(EXAMPLE), *map(str, modes), "--torques", "10", "30", "-o", str(joint)]) == 0
+    return out, modes, joint
+
+
+@pytest.mark.parametrize("torque, stick_out", [(20.0, 0.160), (20.0, 0.140)])
+def test_prediction_from_two_measurements_meets_the_bars(bar, chain, torque, stick_out):
+    """Frequencies within 0.5 %, damping 15 %, minimum stable depth 5 % of the twin's truth,
+    and the truth inside every 2-sigma band (the issue's bars)."""
+    _, _, joint_file = chain
+    joint = read_joint(joint_file)
+    p = predict(bar, joint, ClampingOption(torque, stick_out, "M10"), process=PROCESS, rpm=RPM)
+    truth = description_modes(bar.with_stick_out(stick_out).cutting(), torque=torque)
+    depth = zoa_stability(truth, PROCESS, RPM, points=200, lobes=20).min_depth_mm
+    assert not p.extrapolation
+    for k in range(2):
+        assert p.frequencies_hz[k] == pytest.approx(truth.frequencies_hz[k], rel=0.005)
+        assert p.damping_ratios[k] == pytest.approx(truth.damping_ratios[k], rel=0.15)
+        assert p.bands[f"f{k + 1}_hz"][0] <= truth.frequencies_hz[k] <= p.bands[f"f{k + 1}_hz"][1]
+        assert p.bands[f"zeta{k + 1}"][0] <= truth.damping_ratios[k] <= p.bands[f"zeta{k + 1}"][1]
+    assert p.min_depth_mm == pytest.approx(depth, rel=0.05)
+    assert p.bands["depth_mm"][0] <= depth <= p.bands["depth_mm"][1]
+
+
+def test_options_command_ranks_and_recommends(capsys, chain, tmp_path):
+    _, _, joint = chain
+    plot = tmp_path / "options.png"
+    code, out, _ = run(capsys, "options", "--bar", EXAMPLE, "--joint", joint, "--kt", "2e9", "--kr", "0.8e9",
+                       "--rpm", "300", "1600", "--torques", "10", "30", "40", "--stick-outs", "140", "160",
+                       "--plot", plot, "--json")
+    assert code == 0
+    doc = json.loads(out)
+    depths = [o["min_depth_mm"] for o in doc["options"]]
+    assert depths == sorted(depths, reverse=True) and len(depths) == 6
+    beyond = [o for o in doc["options"] if o["torque_nm"] == 40]
+    assert all("beyond the measured" in o["extrapolation"][0] for o in beyond)
+    assert doc["recommendation"].startswith("best: ")
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_stability_twin_of_a_described_bar_with_its_fitted_joint(capsys, chain):
+    _, _, joint = chain
+    code, out, _ = run(capsys, "stability", "--twin", "--bar", EXAMPLE, "--joint", joint, "--torque", "20",
+                       "--kt", "2e9", "--kr", "0.8e9", "--rpm", "300", "1600", "--json")
+    assert code == 0
+    truth = zoa_stability(description_modes(load_description(EXAMPLE).cutting(), torque=20.0), PROCESS, RPM,
+                          points=400, lobes=40)
+    assert json.loads(out)["min_depth_mm"] == pytest.approx(truth.min_depth_mm, rel=0.05)
+
+
+# ---------------------------------------------------------------------------- refusals
+def test_update_refuses_nodes_the_description_does_not_name(capsys, chain, tmp_path):
+    _, modes, _ = chain
+    doc = json.loads(modes[0].read_text())
+    for m in doc["modes"]:
+        m["shape"]["dofs"] = [d.replace("4", "9", 1) if d.startswith("4") else d for d in m["shape"]["dofs"]]
+    foreign = tmp_path / "foreign.json"
+    foreign.write_text(json.dumps(doc))
+    line = refused(capsys, "update", "--bar", EXAMPLE, foreign, "--torques", "10", "-o", tmp_path / "j.json")
+    assert "node 9 is not in the bar description's layout" in line
+
+
+def test_a_joint_fitted_on_another_bar_is_refused(capsys, chain, tmp_path):
+    _, _, joint = chain
+    other = tmp_path / "other.toml"
+    other.write_text(EXAMPLE.read_text().replace("diameter = 0.032", "diameter = 0.030"))
+    line = refused(capsys, "options", "--bar", other, "--joint", joint, "--kt", "2e9", "--kr", "0.8e9",
+                   "--rpm", "300", "1600")
+    assert "fitted on another bar description" in line
+
+
+def test_update_needs_a_torque_for_every_file(capsys, chain, tmp_path):
+    _, modes, _ = chain
+    line = refused(capsys, "update", "--bar", EXAMPLE, *modes, "-o", tmp_path / "j.json")
+    assert "no torque" in line and str(modes[0]) in line
+
+
+def _description(**changes) -> dict:
+    import tomllib
+
+    data = tomllib.loads(EXAMPLE.read_text())
+    for path, value in changes.items():
+        section, key = path.split(".", 1)
+        if value is None:
+            del data[section][key]
+        else:
+            data[section][key] = value
+    return data
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"holder.screw_planes": [0.02, 0.095]}, "must lie in the clamped length"),
+    ({"holder.clamped_length": 0.3}, "must be shorter than the bar"),
+    ({"holder.screw": "M7"}, "M7"),
+    ({"layout.tool_point": 7}, "tool_point 7 is not one of the layout's nodes"),
+    ({"bar.material": "unobtainium"}, "unknown material"),
+    ({"bar.area": 1e-3}, "not both"),
+    ({"joint.joint_loss_factor": 1.5}, "joint_loss_factor"),
+    ({"joint.kt": -1.0}, "kt must be positive"),
+])
+def test_malformed_descriptions_are_refused_naming_the_field(changes, message):
+    with pytest.raises(InputError, match=message):
+        description_from_dict(_description(**changes), source="bar.toml")
+
+
+def test_a_station_inside_the_holder_is_refused():
+    data = _description()
+    data["layout"]["station"][0]["z"] = 0.05
+    with pytest.raises(InputError, match="node 1 at z = 0.05 m is not on the stick-out"):
+        description_from_dict(data, source="bar.toml")
+
+
+def test_a_stick_out_that_puts_a_transducer_in_the_holder_is_refused(bar):
+    with pytest.raises(InputError, match="inside the holder"):
+        bar.with_stick_out(0.080)
