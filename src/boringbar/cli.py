@@ -68,13 +68,13 @@ def _check_plot_band(band: tuple[float, float], frequencies: np.ndarray) -> None
 
 # ---------------------------------------------------------------------------- beam
 def _cmd_beam(args: argparse.Namespace) -> int:
-    from .beam.config import load_model
+    from .description.toml import beam_model
     from .beam.model import DIRECTIONS
     from .beam.solver import natural_modes
     from .presets import beam_preset
 
     _check_outputs([args.plot] if args.plot else [], force=args.force)
-    model = beam_preset(args.preset) if args.preset else load_model(args.config)
+    model = beam_preset(args.preset) if args.preset else beam_model(args.config)
     points = args.shapes or (201 if args.plot else None)   # a plot needs shapes even if not printed
     results = {d: natural_modes(model, d, n_modes=args.modes, theory=args.theory, kappa=args.kappa,
                                    shape_points=points) for d in DIRECTIONS}
