@@ -124,7 +124,7 @@ def test_one_torque_leaves_f_half_to_the_prior_and_says_so(bar):
     assert fit.estimate("preload_half").determined_by == "prior"
     assert fit.extrapolates_torque
     joint = FittedJoint(fit.law, fit.estimates, fit.covariance, fit.torques_nm, "")
-    p = predict(bar, joint, ClampingOption(10.0, bar.stick_out, "M10"), process=PROCESS, rpm=RPM)
+    p = predict(bar, joint, ClampingOption(10.0, bar.stick_out, "M10", 4, "top"), process=PROCESS, rpm=RPM)
     assert any("one torque" in r for r in p.extrapolation)
     truth = zoa_stability(description_modes(bar.cutting(), torque=10.0), PROCESS, RPM, points=200, lobes=20)
     lo, hi = p.bands["depth_mm"]
@@ -166,7 +166,7 @@ def test_prediction_from_two_measurements_meets_the_bars(bar, chain, torque, sti
     and the truth inside every 2-sigma band (the issue's bars)."""
     _, _, joint_file = chain
     joint = read_joint(joint_file)
-    p = predict(bar, joint, ClampingOption(torque, stick_out, "M10"), process=PROCESS, rpm=RPM)
+    p = predict(bar, joint, ClampingOption(torque, stick_out, "M10", 4, "top"), process=PROCESS, rpm=RPM)
     truth = description_modes(bar.with_stick_out(stick_out).cutting(), torque=torque)
     depth = zoa_stability(truth, PROCESS, RPM, points=200, lobes=20).min_depth_mm
     assert not p.extrapolation
@@ -270,3 +270,52 @@ def test_a_station_inside_the_holder_is_refused():
 def test_a_stick_out_that_puts_a_transducer_in_the_holder_is_refused(bar):
     with pytest.raises(InputError, match="inside the holder"):
         bar.with_stick_out(0.080)
+
+
+def test_six_screws_are_three_planes_of_the_laws_joint(bar, two_torque_fit):
+    """An option of 6 screws predicts what a description with three planes (20, 45, 70 mm)
+    and the fitted law per plane gives."""
+    from boringbar.description.options import plane_stations
+
+    joint = FittedJoint(two_torque_fit.law, two_torque_fit.estimates, two_torque_fit.covariance,
+                        two_torque_fit.torques_nm, "")
+    assert plane_stations(bar, 6) == pytest.approx((0.020, 0.045, 0.070))
+    p = predict(bar, joint, ClampingOption(20.0, bar.stick_out, "M10", 6, "top"), process=PROCESS, rpm=RPM)
+    planes = (0.020, 0.045, 0.070)
+    three = replace(bar, holder=replace(bar.holder, screw_planes=planes),
+                    clamp=replace(two_torque_fit.law, planes=planes)).cutting()
+    truth = description_modes(three, torque=20.0)
+    np.testing.assert_allclose(p.frequencies_hz, truth.frequencies_hz[:2], rtol=1e-9)
+    assert any("6 screws" in r for r in p.extrapolation)
+
+
+def test_other_seating_applies_the_reports_setup_3_effect_and_says_so(bar, two_torque_fit):
+    from boringbar.description.options import SEATING_EFFECT
+
+    joint = FittedJoint(two_torque_fit.law, two_torque_fit.estimates, two_torque_fit.covariance,
+                        two_torque_fit.torques_nm, "")
+    p = predict(bar, joint, ClampingOption(30.0, bar.stick_out, "M10", 4, "bottom"), process=PROCESS, rpm=RPM)
+    law = two_torque_fit.law
+    seated = replace(bar, clamp=replace(law, kr_major=law.kr_major * SEATING_EFFECT["kr_major"],
+                                        kr_minor=law.kr_minor * SEATING_EFFECT["kr_minor"],
+                                        angle_deg=law.angle_deg + SEATING_EFFECT["angle_deg"])).cutting()
+    np.testing.assert_allclose(p.frequencies_hz, description_modes(seated, torque=30.0).frequencies_hz[:2], rtol=1e-9)
+    assert SEATING_EFFECT["kr_major"] == pytest.approx(7.5290e6 / 3.4157e7, rel=1e-6)
+    assert any("setup 3 against 2" in r for r in p.extrapolation)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"counts": [5]}, "5 screws do not fill planes of 2"),
+    ({"seatings": ["left"]}, "seating must be 'top' or 'bottom'"),
+    ({"stick_outs": [0.05]}, "inside the holder"),
+    ({"screws": ["M7"]}, "M7"),
+    ({"torques": [10, 20, 30], "stick_outs": [0.12 + 0.001 * k for k in range(40)], "counts": [2, 4]},
+     "240 clamping options asked for; at most 200"),
+])
+def test_options_beyond_the_model_are_refused_before_any_work(bar, two_torque_fit, kwargs, message):
+    from boringbar.description.options import options_grid
+
+    joint = FittedJoint(two_torque_fit.law, two_torque_fit.estimates, two_torque_fit.covariance,
+                        two_torque_fit.torques_nm, "")
+    with pytest.raises(InputError, match=message):
+        options_grid(bar, joint, **kwargs)

@@ -478,13 +478,15 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------------------- rig
 _RIG_OPTIONS = {"calibrate": {"json"}, "show": {"json"}, "setups": {"fit", "json"},
                 "measure": {"setup", "bar", "joint", "torque", "level", "averages", "seed", "output", "force"},
-                "modes": {"setup", "bar", "joint", "torque", "level", "output", "force", "json"}}
+                "modes": {"setup", "bar", "joint", "torque", "level", "output", "force", "json"},
+                "hammer": {"setup", "bar", "joint", "torque", "hits", "seed", "output", "force"}}
 _RIG_DEFAULTS = {"setup": 1, "torque": 30.0, "averages": 200, "seed": 1}
 
 
 def _rig_options(args: argparse.Namespace) -> None:
     """Refuse an option the action does not use, then fill in the defaults of those it does."""
-    for name in ("fit", "setup", "bar", "joint", "torque", "level", "averages", "seed", "output", "force", "json"):
+    for name in ("fit", "setup", "bar", "joint", "torque", "level", "averages", "hits", "seed", "output", "force",
+                 "json"):
         value = getattr(args, name)
         if value is not None and value is not False and name not in _RIG_OPTIONS[args.action]:
             users = [a for a, names in _RIG_OPTIONS.items() if name in names]
@@ -509,6 +511,8 @@ def _cmd_rig(args: argparse.Namespace) -> int:
         return _rig_setups(args)
     if args.action == "modes":
         return _rig_modes(args)
+    if args.action == "hammer":
+        return _rig_hammer(args)
     from .rig.calibration import calibrate, comparison
     from .rig.clamp import SETUP_1, as_dict
 
@@ -606,6 +610,24 @@ def _rig_modes(args: argparse.Namespace) -> int:
         return 0
     print(f"wrote {path}: {len(modes)} twin modes ({', '.join(f'{f:.1f}' for f in modes.frequencies_hz)} Hz) at "
           f"{len(set(d.node for d in modes.dofs))} nodes, {described.source}, {args.torque:g} N m, {state}")
+    return 0
+
+
+def _rig_hammer(args: argparse.Namespace) -> int:
+    from .description.twin import twin_model
+    from .io.uff import time_functions, write_uff
+    from .rig.hammer import HammerTest, hammer_records
+
+    described = _twin_description(args, "rig hammer needs -o FILE.uff for the hit records")
+    test = HammerTest(hits=5 if args.hits is None else args.hits)
+    records = hammer_records(twin_model(described, args.torque), test, seed=args.seed)
+    description = f"boringbar twin {described.source} {args.torque:g} Nm hammer"
+    path = write_uff(args.output, [f for rec in records for f in time_functions(rec, description=description)],
+                     overwrite=args.force)
+    directions = ", ".join(d.label for d in described.layout.references)
+    print(f"wrote {path}: {len(records)} hit records ({test.hits} along each of {directions}), "
+          f"{test.record_s:g} s at {test.fs:g} Hz, the hit {1e3 * test.hit_at:g} ms in "
+          f"({described.source}, {args.torque:g} N m)")
     return 0
 
 
@@ -900,7 +922,8 @@ def _cmd_options(args: argparse.Namespace) -> int:
     joint = read_joint(args.joint)
     joint.check_bar(description, args.bar)
     stick_outs = None if args.stick_outs is None else [s / 1e3 for s in args.stick_outs]
-    options = options_grid(description, joint, torques=args.torques, stick_outs=stick_outs, screws=args.screws)
+    options = options_grid(description, joint, torques=args.torques, stick_outs=stick_outs, screws=args.screws,
+                           counts=args.screw_counts, seatings=args.seatings)
     process = CuttingProcess(args.kt, args.kr, args.lead_angle)
     progress = Progress("options", enabled=not args.json)
     try:
@@ -1256,11 +1279,12 @@ def build_parser() -> argparse.ArgumentParser:
     nlf.set_defaults(func=_cmd_nonlinear_fit)
 
     rig = sub.add_parser("rig", help="the digital twin of the test rig")
-    rig.add_argument("action", choices=("calibrate", "show", "setups", "measure", "modes"),
+    rig.add_argument("action", choices=("calibrate", "show", "setups", "measure", "modes", "hammer"),
                      help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration; "
                           "setups: the six setups against Table 3.10; "
                           "measure: one measurement written as UFF 58b time records; "
-                      "modes: the twin's linear modes written as UFF 55 with the bar's geometry")
+                      "modes: the twin's linear modes written as UFF 55 with the bar's geometry; "
+                          "hammer: a hammer test at the excitation DOFs, separate hit records as UFF 58b")
     rig.add_argument("--fit", action="store_true", help="setups: refit setups 2-6 now")
     rig.add_argument("--setup", type=int, help="measure, modes: the setup 1-6 (default 1)")
     rig.add_argument("--bar", metavar="BAR.toml", help="measure, modes: a described bar instead of a setup")
@@ -1271,7 +1295,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="measure: excitation level (default 1); modes: the twin's equivalent linearisation at "
                           "that level (the fundamentals soften; default: the linear, small-motion modes)")
     rig.add_argument("--averages", type=_positive_int, help="measure: blocks of 20480 samples (default 200)")
-    rig.add_argument("--seed", type=_seed, help="measure: the noise's seed (default 1)")
+    rig.add_argument("--hits", type=_positive_int, help="hammer: hits per direction (default 5)")
+    rig.add_argument("--seed", type=_seed, help="measure, hammer: the noise's seed (default 1)")
     rig.add_argument("-o", "--output", help="UFF file to write (measure, modes)")
     rig.add_argument("--force", action="store_true", help="measure, modes: replace an existing output file")
     rig.add_argument("--json", action="store_true", help="machine-readable output (calibrate, show, setups, modes)")
@@ -1353,6 +1378,10 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--stick-outs", type=lambda t: _number(t, "a positive length in mm", lambda v: v > 0),
                      nargs="+", metavar="MM", help="the bar's free lengths in mm (default: the description's)")
     opt.add_argument("--screws", nargs="+", metavar="SIZE", help="screw sizes, e.g. M8 M10 M12 (default: the holder's)")
+    opt.add_argument("--screw-counts", type=_positive_int, nargs="+", metavar="N",
+                     help="screws in the holder, a multiple of its screws per plane (default: the holder's)")
+    opt.add_argument("--seatings", nargs="+", choices=("top", "bottom"),
+                     help="the side tightened first (default: the holder's; the other: the report's effect)")
     opt.add_argument("--kt", type=_coefficient, required=True, help="tangential cutting coefficient (as stability)")
     opt.add_argument("--kr", type=_coefficient, required=True, help="radial cutting coefficient (as stability)")
     opt.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG", help="lead angle (default 45)")

@@ -1,6 +1,6 @@
 """What if: clamping options for a described bar, predicted from its fitted joint, ranked.
 
-Each option is a torque, a stick-out and a screw size.  For each, the fitted joint law
+Each option is a torque, a stick-out, a screw size, a screw count and a seating.  For each, the fitted joint law
 (:mod:`~boringbar.rig.law_fit`) gives the joint at that torque (with that screw's
 preload), the bar slid to that stick-out keeps the joint (:meth:`BarDescription.with_stick_out`),
 and the bar is taken as it cuts: the transducers off, the tool point alone with the
@@ -16,10 +16,20 @@ Bands (2 sigma): linearised
     (with one torque, the prior's on F_half), not the law's form: an extrapolated option
     says so in its ``extrapolation`` reasons.
 
+Screw count and seating
+    Another count of screws (a multiple of the holder's screws per plane) puts that many
+    planes evenly between the holder's first and last plane (one plane: the front one), each
+    with the law's per-plane joint.  Tightening from the other side first applies the
+    report's measured effect of seating (setup 3 against setup 2, the same six-screw house:
+    rotational stiffness along the screws x0.22, across x0.35, the axis turned +12.1
+    degrees; the inverse for the other way round): no law predicts it, so it is evidence
+    from the report's rig, not from this bar.
+
 Extrapolations
     A torque outside the calibrated ones; any torque but the one measured when the torque
     law rests on one torque (F_half from the prior); another screw size (the law holds the
-    joint to depend on the preload alone, which no measurement of this bar has tested).
+    joint to depend on the preload alone, which no measurement of this bar has tested);
+    another screw count; another seating.
 
 Ranking: deepest minimum stable depth first (an option with no chatter in the range ranks
 first).  The recommendation compares the best option with the clamping as measured (the
@@ -37,7 +47,9 @@ from ..chatter.oriented import tool_point
 from ..chatter.process import CuttingProcess
 from ..chatter.result import StabilityResult
 from ..chatter.zoa import zoa_stability
+from ..clamping.threads import thread
 from ..errors import InputError
+from ..rig.setups import SETUPS
 from ..rig.law_fit import with_law_values
 from .joint_file import NAMES, FittedJoint
 from .model import BarDescription
@@ -50,17 +62,26 @@ MAX_OPTIONS = 200
 OUTPUTS = ("f1_hz", "f2_hz", "zeta1", "zeta2", "angle1_deg", "angle2_deg", "log_depth")
 
 
+# the report's seating effect: setup 3 (tightened from the bottom first) against setup 2 (from the top)
+SEATING_EFFECT = {"kr_major": SETUPS[3].clamp.kr_major / SETUPS[2].clamp.kr_major,
+                  "kr_minor": SETUPS[3].clamp.kr_minor / SETUPS[2].clamp.kr_minor,
+                  "angle_deg": SETUPS[3].clamp.angle_deg - SETUPS[2].clamp.angle_deg}
+
+
 @dataclass(frozen=True)
 class ClampingOption:
-    """A torque (N m), a stick-out (m) and a screw size."""
+    """A torque (N m), a stick-out (m), a screw size, a screw count and a seating."""
 
     torque_nm: float
     stick_out_m: float
     screw: str
+    screws: int
+    seating: str
 
     @property
     def label(self) -> str:
-        return f"{self.torque_nm:g} N m, {1e3 * self.stick_out_m:g} mm, {self.screw}"
+        return (f"{self.torque_nm:g} N m, {1e3 * self.stick_out_m:g} mm, {self.screws} x {self.screw}, "
+                f"{self.seating} first")
 
 
 @dataclass(frozen=True)
@@ -80,7 +101,7 @@ class Prediction:
     def as_dict(self) -> dict:
         b = self.bands
         return {"torque_nm": self.option.torque_nm, "stick_out_m": self.option.stick_out_m,
-                "screw": self.option.screw,
+                "screw": self.option.screw, "screws": self.option.screws, "seating": self.option.seating,
                 "fundamentals": [{"frequency_hz": self.frequencies_hz[k], "frequency_band_2sigma": list(b[f"f{k + 1}_hz"]),
                                   "damping_ratio": self.damping_ratios[k], "damping_band_2sigma": list(b[f"zeta{k + 1}"]),
                                   "angle_deg": self.angles_deg[k], "angle_band_2sigma": list(b[f"angle{k + 1}_deg"])}
@@ -111,18 +132,52 @@ class OptionsResult:
 
 
 def options_grid(description: BarDescription, joint: FittedJoint, *, torques=None, stick_outs=None,
-                 screws=None) -> list[ClampingOption]:
+                 screws=None, counts=None, seatings=None) -> list[ClampingOption]:
     """Every combination of the lists (None: the measured torques, the description's
-    stick-out, its screw), refused beyond :data:`MAX_OPTIONS`."""
+    stick-out, its screw size, count and seating), refused beyond :data:`MAX_OPTIONS`;
+    each value is checked before any work."""
+    holder = description.holder
     torques = list(joint.calibrated_torques_nm) if torques is None else [check_torque(t) for t in torques]
     stick_outs = [description.stick_out] if stick_outs is None else list(stick_outs)
-    screws = [description.holder.screw] if screws is None else list(screws)
-    n = len(torques) * len(stick_outs) * len(screws)
+    screws = [holder.screw] if screws is None else [thread(s).size for s in screws]
+    counts = [holder.screw_count] if counts is None else list(counts)
+    given_seatings = seatings is not None
+    seatings = [holder.seated_first] if seatings is None else list(seatings)
+    for s in stick_outs:
+        description.with_stick_out(s)           # refuses a stick-out that puts a transducer in the holder
+    for c in counts:
+        plane_stations(description, c)
+    for s in seatings if given_seatings else ():
+        if s not in ("top", "bottom"):
+            raise InputError(f"seating must be 'top' or 'bottom' (the side tightened first), got {s!r}")
+    if holder.screw == "epoxy" and (screws != [holder.screw] or counts != [0]):
+        raise InputError(f"{description.where}: the joint is glued; it has no screws to change")
+    n = len(torques) * len(stick_outs) * len(screws) * len(counts) * len(seatings)
     if not n:
         raise InputError("no clamping option to predict")
     if n > MAX_OPTIONS:
         raise InputError(f"{n} clamping options asked for; at most {MAX_OPTIONS} (each takes some 0.1 s)")
-    return [ClampingOption(float(t), float(s), str(w)) for t, s, w in itertools.product(torques, stick_outs, screws)]
+    return [ClampingOption(float(t), float(s), str(w), int(c), str(e))
+            for t, s, w, c, e in itertools.product(torques, stick_outs, screws, counts, seatings)]
+
+
+def plane_stations(description: BarDescription, count: int) -> tuple[float, ...]:
+    """The screw planes (m) of ``count`` screws in the holder: the holder's own for its own
+    count, else count / screws-per-plane planes evenly between its first and last plane
+    (one plane: the front one)."""
+    holder = description.holder
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise InputError(f"a screw count must be a positive whole number, got {count!r}")
+    if count == holder.screw_count:
+        return holder.screw_planes
+    per = holder.screws_per_plane
+    if count % per:
+        raise InputError(f"{count} screws do not fill planes of {per} (the holder's screws per plane)")
+    n = count // per
+    if n > 8:
+        raise InputError(f"{count} screws would need {n} planes; at most 8")
+    first, last = holder.screw_planes[0], holder.screw_planes[-1]
+    return (last,) if n == 1 else tuple(float(z) for z in np.linspace(first, last, n))
 
 
 def _evaluate(description: BarDescription, joint: FittedJoint, option: ClampingOption, values: np.ndarray,
@@ -131,7 +186,14 @@ def _evaluate(description: BarDescription, joint: FittedJoint, option: ClampingO
     bar = description.with_stick_out(option.stick_out_m)
     if option.screw != bar.holder.screw:
         bar = bar.with_screw(option.screw)
-    bar = replace(bar, clamp=replace(law, screw=bar.holder.screw)).cutting()
+    planes = plane_stations(description, option.screws)
+    law = replace(law, screw=bar.holder.screw, planes=planes)
+    if option.seating != description.holder.seated_first:
+        sign = 1.0 if option.seating == "bottom" else -1.0
+        law = replace(law, kr_major=law.kr_major * SEATING_EFFECT["kr_major"] ** sign,
+                      kr_minor=law.kr_minor * SEATING_EFFECT["kr_minor"] ** sign,
+                      angle_deg=law.angle_deg + sign * SEATING_EFFECT["angle_deg"])
+    bar = replace(bar, holder=replace(bar.holder, screw_planes=planes), clamp=law).cutting()
     model = twin_model(bar, option.torque_nm, n_modes=N_MODES)
     modes = tool_point(replace(model.modes(), source=option.label), bar.layout.tool_node)
     result = zoa_stability(modes, process, rpm, points=points, lobes=20)
@@ -151,6 +213,13 @@ def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOp
     if option.screw != description.holder.screw:
         out.append(f"another screw ({option.screw}; measured with {description.holder.screw}): the law's "
                    "dependence on the preload alone is untested")
+    if option.screws != description.holder.screw_count:
+        planes = ", ".join(f"{1e3 * z:g}" for z in plane_stations(description, option.screws))
+        out.append(f"{option.screws} screws (measured with {description.holder.screw_count}): each plane "
+                   f"(at {planes} mm) taken as the measured ones")
+    if option.seating != description.holder.seated_first:
+        out.append(f"seated from the {option.seating} first: the report's rig's effect (setup 3 against 2), "
+                   "not this bar's")
     return tuple(out)
 
 
@@ -181,7 +250,9 @@ def rank_options(description: BarDescription, joint: FittedJoint, options: list[
                  process: CuttingProcess, rpm: tuple[float, float], points: int = 200,
                  progress=None) -> OptionsResult:
     """Predict every option and the clamping as measured, rank them, and recommend."""
-    measured_option = ClampingOption(max(joint.calibrated_torques_nm), description.stick_out, description.holder.screw)
+    holder = description.holder
+    measured_option = ClampingOption(max(joint.calibrated_torques_nm), description.stick_out, holder.screw,
+                                     holder.screw_count, holder.seated_first)
     preds = []
     for k, option in enumerate(options):
         preds.append(predict(description, joint, option, process=process, rpm=rpm, points=points))
@@ -210,6 +281,9 @@ def _recommend(ranked: tuple[Prediction, ...], measured: Prediction) -> str:
         text += (f", {100 * gain:+.0f} % against the clamping as measured ({measured.option.label}, "
                  f"{measured.min_depth_mm:.3g} mm)" + ("; the bands overlap: not a certain gain" if overlap and
                                                         best is not measured else ""))
+    if best is not measured and best.frequencies_hz[0] < measured.frequencies_hz[0]:
+        text += ("; a softer clamping than measured: its gain is the joint's damping, which a linear joint law "
+                 "may overstate (a loose joint also softens with amplitude): measure it before relying on it")
     if best.extrapolation:
         text += f"; an extrapolation ({'; '.join(best.extrapolation)})"
         if safe is not None and safe is not best:

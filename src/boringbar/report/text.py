@@ -77,14 +77,15 @@ def options_text(result, *, name: str) -> str:
         b = p.bands
         depth = "none" if p.min_depth_mm is None else f"{p.min_depth_mm:.4g}"
         band = "" if p.min_depth_mm is None else f"{b['depth_mm'][0]:.4g}..{b['depth_mm'][1]:.4g}"
-        rows.append((k + 1, f"{p.option.torque_nm:g}", f"{1e3 * p.option.stick_out_m:g}", p.option.screw, depth, band,
+        rows.append((k + 1, f"{p.option.torque_nm:g}", f"{1e3 * p.option.stick_out_m:g}",
+                     f"{p.option.screws} x {p.option.screw}", p.option.seating, depth, band,
                      f"{p.frequencies_hz[0]:.1f}±{(b['f1_hz'][1] - b['f1_hz'][0]) / 2:.2g}",
                      f"{p.frequencies_hz[1]:.1f}±{(b['f2_hz'][1] - b['f2_hz'][0]) / 2:.2g}",
                      f"{100 * p.damping_ratios[0]:.3f}±{50 * (b['zeta1'][1] - b['zeta1'][0]):.2g}",
                      f"{100 * p.damping_ratios[1]:.3f}±{50 * (b['zeta2'][1] - b['zeta2'][0]):.2g}",
                      f"{p.angles_deg[0]:.1f}", f"{p.angles_deg[1]:.1f}",
                      "; ".join(p.extrapolation) or "-"))
-    heads = ("rank", "torque", "stick-out", "screw", "a_min [mm]", "2 sigma", "f1 [Hz]", "f2 [Hz]", "zeta1 [%]",
+    heads = ("rank", "torque", "stick-out", "screws", "first", "a_min [mm]", "2 sigma", "f1 [Hz]", "f2 [Hz]", "zeta1 [%]",
              "zeta2 [%]", "angle1", "angle2", "extrapolation")
     rpm = result.rpm
     return "\n".join([
