@@ -319,3 +319,25 @@ def test_options_beyond_the_model_are_refused_before_any_work(bar, two_torque_fi
                         two_torque_fit.torques_nm, "")
     with pytest.raises(InputError, match=message):
         options_grid(bar, joint, **kwargs)
+
+
+def test_shapes_along_one_axis_cannot_give_the_joints_axis(bar):
+    """Y transducers alone: every direction of the joint's axis gives the same normalised
+    shapes, so the law is refused, not fitted with a meaningless angle."""
+    from boringbar.errors import BoringBarError
+
+    measurements = []
+    for torque in (10.0, 30.0):
+        modes = twin_model(bar, torque, n_modes=4).modes()
+        keep = [k for k, d in enumerate(modes.dofs) if d.axis == "Y"]
+        modes = replace(modes, shapes=modes.shapes[keep], dofs=tuple(modes.dofs[k] for k in keep),
+                        positions=modes.positions[keep])
+        measurements.append(TorqueMeasurement(measured_from_dict(modes.as_dict(), source="y only"), torque))
+    with pytest.raises(BoringBarError, match=r"do not determine the joint's axis \(angle\)"):
+        fit_law(measurements, start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())
+
+
+def test_the_joints_axis_comes_out_folded_to_one_half_turn():
+    from boringbar.rig.law_fit import fold_axis
+
+    assert [fold_axis(a) for a in (30.0, -150.0, -100.0, 80.0, -180.0)] == [-150.0, -150.0, -100.0, -100.0, -180.0]

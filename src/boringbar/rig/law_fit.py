@@ -51,7 +51,7 @@ from ..errors import ConvergenceError, InputError
 from ..modes import compare
 from .clamp import ClampModel
 from .layout import Layout
-from .update import (LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLERANCE, MIN_DOF_FOR_RESIDUAL_SCALE, Joint, Measured,
+from .update import (ANGLE_SE_LIMIT_DEG, LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLERANCE, MIN_DOF_FOR_RESIDUAL_SCALE, Joint, Measured,
                      UnidentifiableError, _Problem, fit_from_starts, joint_modes, joint_shares)
 
 LAW = ("kt", "kr_along", "kr_across", "preload_half", "angle")
@@ -189,6 +189,10 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     if start.joint_loss_factor is None:
         start = replace(start, joint_loss_factor=0.05, material_loss_factor=2e-4)
     start = replace(start, angle_slack_deg=0.0, softening_slack=0.0)
+    if not any(m.measured.sees_angle for m in measurements):
+        raise UnidentifiableError(f"{measurements[0].measured.modes.source}: the measurements do not determine the "
+                                  "joint's axis (angle), on which the stable depth depends: measure X and Y at one "
+                                  "station at least (the tool point's)")
     # 1. each measurement alone, from several starts
     singles = [_joint_fit(m, start, bar, layout) for m in measurements]
     order = np.argsort([m.torque_nm for m in measurements])
@@ -243,7 +247,17 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
         break
     if sol.status <= 0:
         raise ConvergenceError(f"joint law fit did not converge: {sol.message}")
-    law = with_law_values(law0, dict(zip(names, sol.x)))
+    # determined by the data given F_half (which the prior bounds): its column out, the prior's row with it
+    given = [k for k, n in enumerate(names) if n != "preload_half"]
+    rows = slice(None, -1) if "preload_half" in names else slice(None)
+    jac_given = sol.jac[rows][:, given]
+    cov_given = s2 * np.linalg.pinv(jac_given.T @ jac_given, hermitian=True)
+    _check_determined(jac_given, [names[k] for k in given], np.sqrt(np.maximum(np.diag(cov_given), 0.0)),
+                      cov_given, sol.active_mask[given])
+    values = dict(zip(names, sol.x))
+    values["angle"] = fold_axis(values["angle"])
+    law = with_law_values(law0, values)
+    sol.x[names.index("angle")] = values["angle"]
     for pr, m in zip(problems, measurements):
         model = joint_modes(Joint.from_clamp(law, m.torque_nm), bar=bar, layout=layout, n_modes=N_MODES)
         check = compare(model, m.measured.modes, tolerance=MATCH_TOLERANCE)
@@ -274,6 +288,36 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     comparisons = tuple(_rows(law, m, bar, layout) for m in measurements)
     return LawFit(law, tuple(estimates), full_cov, tuple(float(m.torque_nm) for m in measurements), chi2, dof,
                   "residuals" if residual else "stated uncertainties", start_label, comparisons, d_chi2, d_dof)
+
+
+def fold_axis(angle_deg: float) -> float:
+    """An axis' angle (degrees, period 180) in [-180, 0): +30 and -150 are one axis."""
+    return float((angle_deg % 180.0) - 180.0)
+
+
+def _check_determined(jac: np.ndarray, names: list[str], se: np.ndarray, cov: np.ndarray, active) -> None:
+    """Refuse a law the data do not determine (given F_half, which the prior bounds): a
+    rank-deficient Jacobian (the pseudo-inverse would report zero errors along the blind
+    direction), a standard error over the limits of :mod:`~boringbar.rig.update`, or a
+    parameter on its bound."""
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    d = np.where(se > 0, se, 1.0)
+    corr = cov / np.outer(d, d)
+    bad = []
+    for k, name in enumerate(names):
+        limit = ANGLE_SE_LIMIT_DEG if name == "angle" else LOG10_SE_LIMIT
+        if not (sv[-1] > 1e-9 * sv[0]) or se[k] > limit or active[k] != 0:
+            others = [j for j in range(len(names)) if j != k]
+            partner = max(others, key=lambda j: abs(corr[k, j])) if others else None
+            note = "" if partner is None else f" (correlation {corr[k, partner]:+.3f} with {names[partner]})"
+            bad.append(f"{name}{note}")
+    if not (sv[-1] > 1e-9 * sv[0]):
+        blind = ", ".join(names[j] for j in np.argsort(-np.abs(vt[-1]))[:2] if abs(vt[-1][j]) > 0.3)
+        raise UnidentifiableError(f"the measurements do not determine the joint law's {blind}: changing "
+                                  "it leaves every residual unchanged; measure X and Y at one station at least")
+    if bad:
+        raise UnidentifiableError("the measurements do not determine the joint law's " + "; ".join(bad)
+                                  + "; measure X and Y at more stations, or more torques")
 
 
 def _preload(law: ClampModel, torque: float) -> float:

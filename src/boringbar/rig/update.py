@@ -317,6 +317,18 @@ class Measured:
     def has_shapes(self) -> bool:
         return bool(self.modes.dofs)
 
+    @property
+    def sees_angle(self) -> bool:
+        """True when the data hold the modes' direction across the bar: angles given (a
+        table), or shapes with an X and a Y at one node at least.  Shapes along one axis
+        alone look the same at every direction of the joint's axis (each is normalised)."""
+        if not self.has_shapes:
+            return bool(np.any(np.isfinite(self.angles_deg)))
+        axes = {}
+        for d in self.modes.dofs:
+            axes.setdefault(d.node, set()).add(d.axis)
+        return any({"X", "Y"} <= a for a in axes.values())
+
 
 def measured_from_table(frequencies_hz, angles_deg, *, damping_ratios=None, source: str = "table",
                         frequency_sd_hz=None, angle_sd_deg=None) -> Measured:
@@ -704,10 +716,18 @@ def fit_joint(measured: Measured, *, start: Joint, free: tuple[str, ...] = ("kr_
         raise InputError("no joint parameter to fit")
     for n in names:
         start.value(n)                       # names and planes checked before any work
+    if "angle" in names and not measured.sees_angle:
+        if not reduce:
+            raise UnidentifiableError(f"{measured.modes.source}: the data do not determine the joint's axis (angle): "
+                                      "the shapes need an X and a Y at one node at least")
+        names = tuple(n for n in names if n != "angle")
+        blind = [("angle", "the shapes have no node with both an X and a Y")]
+    else:
+        blind = []
     problem = _Problem.build(measured, joint_modes(start, bar=bar, layout=layout, n_modes=n_modes), bar=bar,
                              layout=layout, n_modes=n_modes)
     source = measured.modes.source
-    not_determined: list[tuple[str, str]] = []
+    not_determined: list[tuple[str, str]] = blind
     while True:
         if not names:
             raise UnidentifiableError(f"{source}: the data determine none of the joint parameters asked for "
