@@ -4,14 +4,14 @@ Two UFF files of time records, one per hammer direction: five hits in -x at the 
 (node 6), then five in -y, each record 1 s at 10240 Hz with the hit 50 ms in (a pre-trigger,
 as data-acquisition systems record it).  Each hit is written as one group of records (the
 force, then the accelerations 6-X and 6-Y), one group after the other; `boringbar frf` reads
-a file of repeated groups as separate hit records.  The bar's tool point has the two
+a file of repeated groups as separate hit records, and the two files (or both series in one
+file) as one test whose references were hit separately.  Estimating each file alone and
+joining the FRF files with `cat` gives the same FRFs.  The bar's tool point has the two
 fundamental modes of the report's setup 1 (526.7 Hz and 555.7 Hz, at -22.5 and -110.9
 degrees from +x), unit modal mass 1/1.43 kg; the sensors add a little noise.
 
     python examples/hammer_test.py hits_x.uff hits_y.uff
-    boringbar frf hits_x.uff -o frf_x.uff --window force:0.1 --response-window exponential:0.05
-    boringbar frf hits_y.uff -o frf_y.uff --window force:0.1 --response-window exponential:0.05
-    cat frf_x.uff frf_y.uff > frf.uff
+    boringbar frf hits_x.uff hits_y.uff -o frf.uff --window force:0.1 --response-window exponential:0.05
     boringbar identify frf.uff --band 450 650 --json > modes.json
     boringbar stability modes.json --tool-point 6 --kt 2e9 --kr 0.8e9 --rpm 300 1600
 

@@ -194,7 +194,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------------------- frf
 def _cmd_frf(args: argparse.Namespace) -> int:
-    from .io.uff import read_time_records
+    from .io.uff import read_time_files
     from .progress import Progress
     from .spectral.pipeline import frf_from_time, write_frf_file
     from .spectral.welch import NoReferenceError
@@ -203,8 +203,12 @@ def _cmd_frf(args: argparse.Namespace) -> int:
     plots = [f"{args.plot}_driving_points.png", f"{args.plot}_multiple_coherence.png"] if args.plot else []
     _check_outputs([args.output, *plots], force=args.force)
     split = args.workers is not None or args.scheduler is not None
+    inputs = ", ".join(args.time_file)
+    if split and len(args.time_file) > 1:
+        raise InputError(f"{inputs}: {len(args.time_file)} time files; --workers and --scheduler split one "
+                         "continuous record")
     # a split's workers read the file again: by its absolute path, not one relative to their own directory
-    records = read_time_records(Path(args.time_file).resolve() if split else args.time_file)
+    records = read_time_files([Path(p).resolve() if split else p for p in args.time_file])
     source = records[0] if len(records) == 1 else records
     nfft = args.nfft
     references = [Dof.parse(r) for r in args.references] if args.references else None
@@ -218,7 +222,7 @@ def _cmd_frf(args: argparse.Namespace) -> int:
             result = frf_from_time(source, nfft, progress=Progress("spectral estimation"), **options)
         else:
             if len(records) > 1:
-                raise InputError(f"{args.time_file}: {len(records)} separate records; --workers and --scheduler "
+                raise InputError(f"{inputs}: {len(records)} separate records; --workers and --scheduler "
                                  "split one continuous record")
             from .campaign.cluster import connect, mapper
 
@@ -227,24 +231,33 @@ def _cmd_frf(args: argparse.Namespace) -> int:
                 on_cluster = mapper(client, progress=Progress(f"spectral estimation in {parts} parts"))
                 result = frf_from_time(source, nfft, parts=parts, map=on_cluster, **options)
     except NoReferenceError as exc:
-        raise NoReferenceError(f"{args.time_file}: {exc} (--references NODE±DIR, e.g. 6-Y)") from None
+        raise NoReferenceError(f"{inputs}: {exc} (--references NODE±DIR, e.g. 6-Y)") from None
     zoom = tuple(args.plot_band) if args.plot_band else None
     if zoom is not None:
         _check_plot_band(zoom, result.spectra.frequencies)
+    s = result.spectra
+    if args.plot and result.multiple_coherence is None:     # references hit separately: no multiple coherence
+        plots[1] = f"{args.plot}_coherence.png"
+        _check_outputs(plots[1:], force=args.force)
     write_frf_file(result, args.output, binary=not args.ascii, overwrite=args.force)
-    summary = {"input": args.time_file, "output": args.output, "records": len(records), **result.summary()}
+    summary = {"input": args.time_file[0] if len(args.time_file) == 1 else list(args.time_file),
+               "output": args.output, "records": len(records), **result.summary()}
     if args.plot:
         from .report.plots import plot_driving_points, plot_multiple_coherence
 
-        s = result.spectra
-        summary["plots"] = [
-            str(plot_driving_points(result.frf, plots[0], band=zoom)),
-            str(plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses, plots[1], band=zoom)),
-        ]
+        if result.multiple_coherence is None:
+            labels = [f"{r.label}/{q.label}" for r in s.responses for q in s.references]
+            coherence = plot_multiple_coherence(s.frequencies, result.coherence.reshape(s.frequencies.size, -1),
+                                                labels, plots[1], band=zoom,
+                                                ylabel="Ordinary coherence γ² per FRF column")
+        else:
+            coherence = plot_multiple_coherence(s.frequencies, result.multiple_coherence, s.responses, plots[1],
+                                                band=zoom)
+        summary["plots"] = [str(plot_driving_points(result.frf, plots[0], band=zoom)), str(coherence)]
     if args.json:
         print(json.dumps(summary, indent=2))
         return 0
-    print(f"{args.time_file} -> {args.output}: {len(summary['references'])} references "
+    print(f"{inputs} -> {args.output}: {len(summary['references'])} references "
           f"({', '.join(summary['references'])}), {len(summary['responses'])} responses, {summary['kind']} "
           f"{summary['estimator']}")
     print(f"fs = {summary['fs_hz']:g} Hz, nfft = {summary['nfft']}, df = {summary['df_hz']:g} Hz, window "
@@ -255,8 +268,16 @@ def _cmd_frf(args: argparse.Namespace) -> int:
         starts = summary["hit_starts_s"]
         at = f"{min(starts):.6g} s" if min(starts) == max(starts) else f"{min(starts):.6g}-{max(starts):.6g} s"
         print(f"hammer test: {len(starts)} hit record(s), one block each; windows from the hit at {at}")
-    rows = [(label, f"{v['min']:.4f}", f"{v['at_hz']:g}") for label, v in summary["min_multiple_coherence"].items()]
-    print(format_table(("response", "min multiple coherence", "at [Hz]"), rows))
+    if summary["min_multiple_coherence"] is None:
+        print(f"no multiple coherence ({summary['multiple_coherence'].partition(': ')[2]}); the ordinary "
+              "coherence of each FRF column over its reference's hits:")
+        rows = [(*pair.split("/"), f"{v['min']:.4f}", f"{v['at_hz']:g}")
+                for pair, v in summary["min_coherence"].items()]
+        print(format_table(("response", "reference", "min coherence", "at [Hz]"), rows))
+    else:
+        rows = [(label, f"{v['min']:.4f}", f"{v['at_hz']:g}")
+                for label, v in summary["min_multiple_coherence"].items()]
+        print(format_table(("response", "min multiple coherence", "at [Hz]"), rows))
     for plot in summary.get("plots", []):
         print(f"wrote {plot}")
     return 0
@@ -1046,7 +1067,9 @@ def build_parser() -> argparse.ArgumentParser:
     clamp.set_defaults(func=_cmd_clamp)
 
     frf = sub.add_parser("frf", help="FRFs and multiple coherence from UFF time data")
-    frf.add_argument("time_file", metavar="TIME.uff", help="UFF 58/58b time records (function type 1)")
+    frf.add_argument("time_file", metavar="TIME.uff", nargs="+",
+                     help="UFF 58/58b time records (function type 1); several files are one test of their hit "
+                          "records (e.g. one file per hammer direction)")
     frf.add_argument("-o", "--output", required=True, metavar="FRF.uff")
     frf.add_argument("--nfft", type=_positive_int,
                      help="block length in samples (default: a hit record's own length; a stream's min(8192, record))")
@@ -1064,7 +1087,9 @@ def build_parser() -> argparse.ArgumentParser:
     frf.add_argument("--references", nargs="+", metavar="NODE±DIR",
                      help="reference DOFs, e.g. 6-Y 6-X (default: the force channels)")
     frf.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency band in Hz")
-    frf.add_argument("--plot", metavar="PREFIX", help="write PREFIX_driving_points.png and PREFIX_multiple_coherence.png")
+    frf.add_argument("--plot", metavar="PREFIX",
+                     help="write PREFIX_driving_points.png and PREFIX_multiple_coherence.png (references hit "
+                          "separately: PREFIX_coherence.png, the ordinary coherence of each FRF column)")
     frf.add_argument("--plot-band", type=float, nargs=2, metavar=("LO", "HI"), help="frequency range of the plots")
     split = frf.add_mutually_exclusive_group()
     split.add_argument("--workers", type=_positive_int,

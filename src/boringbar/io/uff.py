@@ -640,29 +640,58 @@ def read_time(path: str | Path) -> UffTimeSource:
     return UffTimeSource(tuple(funcs), str(path))
 
 
+def _groups(funcs: Sequence[Function58], channel, *, at_force: bool) -> list[list[Function58]]:
+    """``funcs`` split where a channel repeats within the current group, and (``at_force``) where
+    a force record follows a record of another quantity (each hit's records begin with its force)."""
+    groups: list[list[Function58]] = [[]]
+    for f in funcs:
+        repeats = any(channel(g) == channel(f) for g in groups[-1])
+        new_hit = (at_force and f.ordinate.quantity == "force" and bool(groups[-1])
+                   and groups[-1][-1].ordinate.quantity != "force")
+        if repeats or new_hit:
+            groups.append([])
+        groups[-1].append(f)
+    return groups
+
+
 def read_time_records(path: str | Path) -> list[UffTimeSource]:
     """Time records grouped into measurements: a file whose channels repeat (e.g. one group per
     hammer hit) gives one source per group, each in the first group's channel order, any other
     file one source (which may hold two channels of one DOF, such as an impedance head's force
-    and acceleration, or channels that repeat without forming groups of the same channels)."""
+    and acceleration, or channels that repeat without forming groups of the same channels).
+
+    Groups of other channels are hit groups when at least two of them hold a force channel
+    (hits in other directions, each with its own force: a file of two hammer directions):
+    split where a channel repeats and, if the file begins with a force record, where a force
+    record follows a response; each group keeps its own order (the spectral estimate matches
+    the channels of every hit and refuses a hit whose responses differ)."""
     funcs = [f for f in read_uff(path) if f.func_type == 1]
     if not funcs:
         raise InputError(f"{path}: no time records (dataset 58, function type 1)")
     # a channel is its DOF and its quantity: an impedance head gives force and acceleration
     # on one DOF, which is one measurement, not two hits
     channel = lambda f: (f.response, f.ordinate.quantity)  # noqa: E731
-    groups: list[list[Function58]] = [[]]
-    for f in funcs:
-        if any(channel(g) == channel(f) for g in groups[-1]):
-            groups.append([])
-        groups[-1].append(f)
+    groups = _groups(funcs, channel, at_force=False)
     if len(groups) == 1:
         return [UffTimeSource(tuple(funcs), str(path))]
     channels = [channel(f) for f in groups[0]]
     by_channel = [{channel(f): f for f in group} for group in groups]
-    if any(set(found) != set(channels) for found in by_channel):
-        return [UffTimeSource(tuple(funcs), str(path))]
-    return [UffTimeSource(tuple(found[c] for c in channels), str(path)) for found in by_channel]   # group 1's order
+    if all(set(found) == set(channels) for found in by_channel):
+        return [UffTimeSource(tuple(found[c] for c in channels), str(path)) for found in by_channel]  # group 1's order
+    hits = _groups(funcs, channel, at_force=funcs[0].ordinate.quantity == "force")
+    if sum(any(f.ordinate.quantity == "force" for f in group) for group in hits) >= 2:
+        return [UffTimeSource(tuple(group), str(path)) for group in hits]
+    return [UffTimeSource(tuple(funcs), str(path))]
+
+
+def read_time_files(paths: Sequence[str | Path]) -> list[UffTimeSource]:
+    """The time records of several files, in the files' order (:func:`read_time_records` of
+    each): one test, whose hit records are those of every file."""
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    if not paths:
+        raise InputError("no time file given")
+    return [source for path in paths for source in read_time_records(path)]
 
 
 def _stamp() -> str:
@@ -715,8 +744,10 @@ def coherence_functions(frequencies: np.ndarray, values: np.ndarray, responses: 
             func_type=26 if q is None else 6, response=rsp, reference=ref, n_points=frequencies.size,
             x0=float(frequencies[0]), dx=df, ordinate=AxisInfo(0, 0, 0, 0, name.capitalize(), "NONE"),
             abscissa=axis_for("frequency", label="Frequency", units="Hz"),
-            ids=(f"{description or name} {rsp.label}"[:80], "NONE", _stamp(), "NONE", "NONE"),
+            ids=(f"{description or name} {rsp.label}{'' if q is None else '/' + ref.label}"[:80], "NONE", _stamp(),
+                 "NONE", "NONE"),
             func_id=len(out) + 1, response_entity=rsp.label[:10],
+            reference_entity="NONE" if q is None else ref.label[:10],
             _values=np.asarray(data, dtype=float),
         ))
     return out

@@ -82,19 +82,21 @@ def plot_driving_points(frf: FRF, path: str | Path, *, band: tuple[float, float]
     return save_figure(fig, path)
 
 
-def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, responses: Sequence[Dof],
-                            path: str | Path, *, band: tuple[float, float] | None = None, title: str = "") -> Path:
-    """Multiple coherence of every response (Fig. 3.17 style)."""
+def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, responses: Sequence[Dof | str],
+                            path: str | Path, *, band: tuple[float, float] | None = None, title: str = "",
+                            ylabel: str = "Multiple coherence γ²(y:x)") -> Path:
+    """Multiple coherence of every response (Fig. 3.17 style), or any coherences (F, N) with a
+    label each (``responses`` as strings, e.g. "6-X/6-Y" for the columns of an FRF set)."""
     fig, ax = _subplots(figsize=(7.5, 4.2))
     f = frequencies
     keep = np.ones(f.size, bool) if band is None else (f >= band[0]) & (f <= band[1])
     for p, dof in enumerate(responses):
-        ax.plot(f[keep], coherence[keep, p], lw=0.8, label=dof.label)
+        ax.plot(f[keep], coherence[keep, p], lw=0.8, label=getattr(dof, "label", dof))
     lo = float(np.nanmin(coherence[keep])) if np.any(keep) else 0.0
     ax.set_ylim(max(0.0, lo - 0.05 * (1 - lo)), 1.0 + 0.05 * (1 - lo) + 1e-6)
     ax.set_xlim(f[keep][0], f[keep][-1])
     ax.set_xlabel("Frequency [Hz]")
-    ax.set_ylabel("Multiple coherence γ²(y:x)")
+    ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.4)
     if len(responses) <= 16:
         ax.legend(ncol=4, fontsize=7)

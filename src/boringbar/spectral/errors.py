@@ -2,6 +2,10 @@
 
 ``n`` is the number of uncorrelated averages (Welch's effective count), Q the number of
 references.  Each error is one standard deviation of the estimate, relative to its value.
+
+References hit separately (``spec.parts``): the FRF errors of each column are those of its
+part, with the part's own n and Q (a part of one reference: the SISO errors over its hits,
+with its ordinary coherence); the multiple coherence and its error do not exist (refused).
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ def conditioned_coherence(spec: SpectralMatrices) -> np.ndarray:
     denominator of Eq. 2.11 (Bendat & Piersol's gamma^2_{iy.(i-1)!} for the last input);
     for one reference it is the ordinary coherence.  Shape (F, P, Q).
     """
+    if spec.parts:
+        return spec.per_part(conditioned_coherence)
     h = h1(spec).values
     inv_diag = np.real(np.einsum("fqq->fq", np.linalg.inv(spec.gxx)))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -32,6 +38,8 @@ def conditioned_coherence(spec: SpectralMatrices) -> np.ndarray:
 
 def magnitude_error(spec: SpectralMatrices) -> np.ndarray:
     """eps(|H_pq|) ~ sqrt((1 - gamma^2_{p:x}) / (2 (n + 1 - Q) gamma^2_{qp.rest})), shape (F, P, Q)."""
+    if spec.parts:
+        return spec.per_part(magnitude_error)
     g_mult = multiple_coherence(spec)[:, :, None]
     g_cond = conditioned_coherence(spec)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -1,4 +1,7 @@
-"""FRF estimators as views of the spectral matrices, and FRF type conversion."""
+"""FRF estimators as views of the spectral matrices, and FRF type conversion.
+
+References hit separately (``spec.parts``): each estimator is that of each part, its
+columns side by side (H1 of a part of one reference: the SISO H1 over its hits)."""
 
 from __future__ import annotations
 
@@ -49,8 +52,20 @@ def check_references(spec: SpectralMatrices) -> None:
         )
 
 
+def _per_part(spec: SpectralMatrices, estimator) -> FRF:
+    """``estimator`` of each part of references hit separately, the columns side by side."""
+    def values(part: SpectralMatrices) -> np.ndarray:
+        try:
+            return estimator(part).values
+        except InputError as exc:
+            raise InputError(f"the hits of {', '.join(d.label for d in part.references)}: {exc}") from None
+    return FRF(spec.frequencies, spec.per_part(values), spec.responses, spec.references, _kind(spec))
+
+
 def h1(spec: SpectralMatrices) -> FRF:
     """H1 = Gyx Gxx^-1 (report Eq. 2.6): unbiased by output noise."""
+    if spec.parts:
+        return _per_part(spec, h1)
     check_references(spec)
     # H Gxx = Gyx  <=>  Gxx^T H^T = Gyx^T
     h = np.linalg.solve(spec.gxx.transpose(0, 2, 1), spec.gyx.transpose(0, 2, 1)).transpose(0, 2, 1)
@@ -58,7 +73,10 @@ def h1(spec: SpectralMatrices) -> FRF:
 
 
 def h2(spec: SpectralMatrices) -> FRF:
-    """H2 = Gyy / Gxy: unbiased by input noise.  Single reference only."""
+    """H2 = Gyy / Gxy: unbiased by input noise.  Single reference only (or references hit
+    separately, one in each hit)."""
+    if spec.parts:
+        return _per_part(spec, h2)
     if spec.n_references != 1:
         raise InputError(f"H2 needs one reference (it divides by a single cross spectrum); got "
                          f"{spec.n_references}: use H1 or Hv for MIMO data")
@@ -71,6 +89,8 @@ def h2(spec: SpectralMatrices) -> FRF:
 
 def hv(spec: SpectralMatrices) -> FRF:
     """Hv (total least squares): per response, the smallest eigenvector of [[Gxx, Gxy], [Gyx, Gyy]]."""
+    if spec.parts:
+        return _per_part(spec, hv)
     check_references(spec)
     f, p, q = spec.gyx.shape
     s = np.empty((f, p, q + 1, q + 1), dtype=complex)

@@ -13,39 +13,57 @@ import numpy as np
 from ..errors import InputError
 from ..io.uff import Function58, coherence_functions, frf_functions, read_frf, read_uff, write_uff
 from ..types import FRF, Dof, TimeSource
-from .coherence import multiple_coherence
+from .coherence import multiple_coherence, ordinary_coherence
 from .frf import estimate_frf
+from .hits import excitation_note, is_hit_test
+from .impact import DETECT_MAX_SAMPLES, is_impact_window
 from .split import estimate_split
-from .impact import hit_records
-from .welch import SpectralMatrices, _channel_order, estimate
+from .welch import SpectralMatrices, estimate
 from .windows import exponential_decay_time
+
+
+def _lowest(values: np.ndarray, frequencies: np.ndarray) -> dict:
+    k = int(np.nanargmin(values))
+    return {"min": float(values[k]), "at_hz": float(frequencies[k])}
 
 
 @dataclass(frozen=True)
 class FrfResult:
-    """Spectral matrices, FRFs and multiple coherence of one measurement (in the band)."""
+    """Spectral matrices, FRFs and multiple coherence of one measurement (in the band).
+
+    References hit separately (``spectra.parts``): ``multiple_coherence`` is None (it does
+    not exist) and ``coherence`` (F, P, Q) holds the ordinary coherence of each FRF column
+    over its own hits."""
 
     spectra: SpectralMatrices
     frf: FRF
-    multiple_coherence: np.ndarray   # (F, P)
+    multiple_coherence: np.ndarray | None   # (F, P)
     estimator: str
+    coherence: np.ndarray | None = None      # (F, P, Q), references hit separately
 
     def summary(self) -> dict:
-        """Channels, averages, resolution and the worst multiple coherence per response."""
+        """Channels, averages, resolution and the worst multiple coherence per response (for
+        references hit separately, the worst ordinary coherence per FRF column instead)."""
         s = self.spectra
-        worst = {}
-        for p, dof in enumerate(s.responses):
-            k = int(np.nanargmin(self.multiple_coherence[:, p]))
-            worst[dof.label] = {"min": float(self.multiple_coherence[k, p]), "at_hz": float(s.frequencies[k])}
-        return {
+        out = {
             "references": [d.label for d in s.references],
             "responses": [d.label for d in s.responses],
             "fs_hz": s.fs, "nfft": s.nfft, "df_hz": s.df, "window": s.window, "overlap": s.overlap,
             "estimator": self.estimator, "averages": s.n_averages, "effective_averages": s.effective_averages,
             "band_hz": [float(s.frequencies[0]), float(s.frequencies[-1])], "lines": int(s.frequencies.size),
-            "kind": self.frf.kind, "min_multiple_coherence": worst,
+            "kind": self.frf.kind, "min_multiple_coherence": None,
             "hit_starts_s": list(s.hit_starts),
         }
+        if self.multiple_coherence is not None:
+            out["min_multiple_coherence"] = {dof.label: _lowest(self.multiple_coherence[:, p], s.frequencies)
+                                             for p, dof in enumerate(s.responses)}
+            return out
+        out["multiple_coherence"] = f"does not exist: {excitation_note(s)}"
+        out["excitations"] = [{"references": [d.label for d in part.references], "hit_records": part.n_averages}
+                              for part in s.parts]
+        out["min_coherence"] = {f"{rsp.label}/{ref.label}": _lowest(self.coherence[:, p, q], s.frequencies)
+                                for p, rsp in enumerate(s.responses) for q, ref in enumerate(s.references)}
+        return out
 
 
 EXCITED_DB = 20.0  # a line is excited while every reference is within this of its median level
@@ -82,13 +100,11 @@ def default_block(records: Sequence[TimeSource], *, hits: bool) -> int:
 def hammer_test(records: Sequence[TimeSource], *, references: Sequence[Dof] | None = None,
                 window: str = "rectangular", response_window: str | None = None) -> bool:
     """Whether ``records`` are hit records (:func:`~boringbar.spectral.impact.hit_records`),
-    with the references named or the force channels."""
+    with the references named or the force channels (records of several channel layouts:
+    :func:`~boringbar.spectral.hits.is_hit_test`)."""
     if not records:
         raise InputError("no time data given")
-    ref_idx, _ = _channel_order(records[0], references)
-    order = ref_idx + [i for i in range(len(records[0].dofs)) if i not in ref_idx]
-    return hit_records(records, range(len(ref_idx)), window=window, response_window=response_window,
-                       take=lambda block: block[order])
+    return is_hit_test(records, references, window=window, response_window=response_window)
 
 
 def frf_from_time(
@@ -111,7 +127,10 @@ def frf_from_time(
 
     ``nfft`` (samples) defaults to :func:`default_block`.  Hit records (a hammer test, see
     :mod:`~boringbar.spectral.impact`) are one block each with the windows at each record's
-    hit, or at ``hit_at`` s from the record's start when given.
+    hit, or at ``hit_at`` s from the record's start when given; hits whose references differ
+    (a hammer moved between directions) give each reference's columns from its own hits
+    (:mod:`~boringbar.spectral.hits`), and no multiple coherence.  Records of several files
+    (their ``path``) are one test only as hit records.
 
     ``parts`` > 1: a continuous ``source``'s blocks in that many parts computed by ``map``
     (say, a Dask client's), whose sums add to the single pass's
@@ -119,7 +138,15 @@ def frf_from_time(
     split's ``map`` shows its own)."""
     options = dict(references=references, window=window, response_window=response_window, overlap=overlap)
     records = [source] if hasattr(source, "read") else list(source)
-    hits = hammer_test(records, references=references, window=window, response_window=response_window)
+    files = list(dict.fromkeys(getattr(rec, "path", "") for rec in records))
+    several = len(files) > 1
+    # a record longer than DETECT_MAX_SAMPLES is a stream unless the windows say otherwise: not read to look
+    streams = several and not (is_impact_window(window) or is_impact_window(response_window)) and any(
+        rec.n_samples > DETECT_MAX_SAMPLES for rec in records)
+    hits = not streams and hammer_test(records, references=references, window=window, response_window=response_window)
+    if several and not hits:
+        raise InputError(f"{', '.join(files)}: {len(files)} time files that are no hammer test: several files are "
+                         "one test only as hit records; estimate each file on its own")
     if nfft is None:
         nfft = default_block(records, hits=hits)
     if hits and parts != 1:
@@ -130,12 +157,17 @@ def frf_from_time(
         raise InputError(f"{len(source)} separate records: only one continuous record is split into parts")
     else:
         spec = estimate_split(source, nfft, parts=parts, map=map, **options)
-    if spec.n_averages <= spec.n_references:
-        warnings.warn(f"{spec.n_averages} average(s) for {spec.n_references} reference(s): coherence is 1 and "
-                      "the random errors are zero by construction, not by measurement; use shorter blocks "
-                      "or more data", stacklevel=2)
+    for part in spec.parts or (spec,):
+        if part.n_averages <= part.n_references:
+            whose = f" of {', '.join(d.label for d in part.references)}" if spec.parts else ""
+            warnings.warn(f"{part.n_averages} average(s){whose} for {part.n_references} reference(s): coherence is 1 "
+                          "and the random errors are zero by construction, not by measurement; use shorter blocks "
+                          "or more data", stacklevel=2)
     spec = spec.band(*band) if band is not None else excited(spec)
-    return FrfResult(spec, estimate_frf(spec, estimator=estimator), multiple_coherence(spec), estimator.upper())
+    frf = estimate_frf(spec, estimator=estimator)
+    if spec.parts:
+        return FrfResult(spec, frf, None, estimator.upper(), ordinary_coherence(spec))
+    return FrfResult(spec, frf, multiple_coherence(spec), estimator.upper())
 
 
 _WINDOW_NOTE = re.compile(r"^response window (\S+)(?:, exponential tau ([0-9.eE+-]+) s)?\s*$")
@@ -198,11 +230,14 @@ def read_imported_frf(path: str | Path) -> ImportedFrf:
 
 def write_frf_file(result: FrfResult | ImportedFrf, path: str | Path, *, binary: bool = True,
                    overwrite: bool = False) -> Path:
-    """One FRF record per (response, reference) pair and one multiple-coherence record per response.
+    """One FRF record per (response, reference) pair and one multiple-coherence record per response
+    (references hit separately: one ordinary-coherence record per pair, function type 6).
 
     ID line 4 of each FRF record notes the response window (:func:`window_note`), so that
-    identification can compensate an exponential window.  Imported FRFs are written as the
-    records they were read from (values unchanged, in double precision).
+    identification can compensate an exponential window, ID line 5 where the windows of its
+    hits began (:func:`hits_note`; references hit separately: its reference's hits).
+    Imported FRFs are written as the records they were read from (values unchanged, in
+    double precision).
     """
     if isinstance(result, ImportedFrf):
         return write_uff(path, result.records, binary=binary, overwrite=overwrite)
@@ -210,9 +245,13 @@ def write_frf_file(result: FrfResult | ImportedFrf, path: str | Path, *, binary:
     response_q = {"receptance": "displacement", "mobility": "velocity", "accelerance": "acceleration"}.get(
         result.frf.kind, s.response_quantities[0] if len(set(s.response_quantities)) == 1 else "general")
     reference_q = s.reference_quantities[0] if len(set(s.reference_quantities)) == 1 else "general"
-    note, hits = window_note(s), hits_note(s)
-    funcs = [replace(f, ids=(*f.ids[:3], note, hits))
+    note = window_note(s)
+    hits = {ref: hits_note(part) for part in s.parts or (s,) for ref in part.references}
+    funcs = [replace(f, ids=(*f.ids[:3], note, hits[f.reference]))
              for f in frf_functions(result.frf, response_quantity=response_q, reference_quantity=reference_q,
                                     description=f"boringbar {result.estimator}")]
-    funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)
+    if result.multiple_coherence is None:
+        funcs += coherence_functions(s.frequencies, result.coherence, s.responses, references=s.references)
+    else:
+        funcs += coherence_functions(s.frequencies, result.multiple_coherence, s.responses)
     return write_uff(path, funcs, binary=binary, overwrite=overwrite)

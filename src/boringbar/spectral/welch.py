@@ -2,21 +2,30 @@
 
 Blocks are windowed, Fourier transformed in batches and added into running sums, so any
 source can be consumed piece by piece: arrays, memory maps, file readers (``feed``) or
-separate records such as hammer hits (``add_record``).  Spectra are one-sided densities
-scaled like ``scipy.signal.csd`` (scaling="density"): G = 2 / (fs sum(w^2)) mean(X* Y),
-not doubled at 0 Hz and Nyquist.  Conventions, with X, Y the block spectra:
+separate records such as hammer hits (``add_record``, ``add_hit``; :mod:`.hits`).  Spectra
+are one-sided densities scaled like ``scipy.signal.csd`` (scaling="density"):
+G = 2 / (fs sum(w^2)) mean(X* Y), not doubled at 0 Hz and Nyquist.  Conventions, with X, Y the block spectra:
 
     Gxx[f, q, r] = E[X_q conj(X_r)],  Gyx[f, p, q] = E[Y_p conj(X_q)],  Gyy[f, p] = E[|Y_p|^2]
 
 so that H1 = Gyx Gxx^-1 (report Eq. 2.6).  With different reference and response
 windows every spectrum is scaled by the reference window, so ratios (FRFs, coherences)
 are those of the windowed signals.
+
+References hit separately (a hammer moved from one direction to the other: each hit
+excites some references, their forces then known to be zero) are estimated apart, one
+:class:`SpectralMatrices` per set of references hit together over its own hits (its
+``parts``).  The joined matrices hold them side by side: Gxx block diagonal (references
+never hit together have no cross spectrum, 0), Gyx the parts' columns, Gyy the response
+autospectra over all hits.  H1 of each column is then its part's H1; for a part of one
+reference the SISO H1 over its hits, sum conj(F_q) X / sum |F_q|^2.  FRFs, coherences and
+errors are taken per part (:meth:`SpectralMatrices.per_part`); multiple coherence does not
+exist (a response's power comes from different hits than any one reference's).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
@@ -26,8 +35,8 @@ import scipy.fft
 from ..errors import InputError
 from ..types import Dof, TimeSource
 from ._kernels import accumulate_pairs
-from .impact import DECAY_LEFT, hit_records, is_force_window, prepare_hit, warn_leakage
-from .windows import Window, exponential_decay_time, get_window
+from .impact import hit_records
+from .windows import Window, get_window
 
 # one worker accumulates the spectra of a batch while the caller transforms the next
 _WORKER = ThreadPoolExecutor(max_workers=1, thread_name_prefix="boringbar-spectra")
@@ -54,6 +63,10 @@ class SpectralMatrices:
     hit_starts : tuple of float
         Hit records (impact testing, :mod:`~boringbar.spectral.impact`): the time (s from each
         record's start) at which its windows begin, one per record; empty for streams.
+    parts : tuple of SpectralMatrices
+        References hit separately: one estimate per set of references hit together, over its
+        own hits, in the order of ``references`` (see the module docstring); empty when every
+        block excites every reference.
     """
 
     frequencies: np.ndarray
@@ -71,6 +84,7 @@ class SpectralMatrices:
     window: str = "rectangular"
     overlap: float = 0.0
     hit_starts: tuple[float, ...] = ()
+    parts: tuple["SpectralMatrices", ...] = ()
 
     def __post_init__(self) -> None:
         f, q, p = self.frequencies.size, len(self.references), len(self.responses)
@@ -79,6 +93,17 @@ class SpectralMatrices:
                 f"spectral matrices have inconsistent shapes {self.gxx.shape}, {self.gyx.shape}, {self.gyy.shape}"
                 f" for {f} lines, {q} references, {p} responses"
             )
+        if self.parts:
+            joined = tuple(d for part in self.parts for d in part.references)
+            if len(self.parts) < 2 or joined != self.references or any(
+                    part.responses != self.responses or part.frequencies.size != f or part.parts
+                    for part in self.parts):
+                raise InputError(f"spectral matrices of references {', '.join(d.label for d in self.references)} "
+                                 "cannot join parts of other references, responses or lines")
+
+    def per_part(self, view: Callable[["SpectralMatrices"], np.ndarray]) -> np.ndarray:
+        """``view`` of each part, arrays (F, P, Q_part), side by side: (F, P, Q)."""
+        return np.concatenate([view(part) for part in self.parts], axis=2)
 
     @property
     def n_references(self) -> int:
@@ -103,7 +128,7 @@ class SpectralMatrices:
                 f"band {lo}..{hi} Hz holds no line (lines are {self.frequencies[0]}..{self.frequencies[-1]} Hz)"
             )
         return replace(self, frequencies=self.frequencies[keep], gxx=self.gxx[keep], gyx=self.gyx[keep],
-                       gyy=self.gyy[keep])
+                       gyy=self.gyy[keep], parts=tuple(part.band(lo, hi) for part in self.parts))
 
 
 class NoReferenceError(InputError):
@@ -460,22 +485,26 @@ def estimate(
     ``hits``: True treats the records as hit records, False as streams, None (default)
     decides (impact windows, or a force pulse in every record).  ``hit_at``: the time in s
     from each record's start at which the windows begin (default: each record's detected
-    hit).
+    hit).  Records of other channels than the first's are one test only as hit records,
+    whose references may then differ from hit to hit (:mod:`.hits`).
     """
     records = [source] if hasattr(source, "read") else list(source)
     first = records[0] if records else None
     if first is None:
         raise InputError("no time data given")
+    if any(list(rec.dofs) != list(first.dofs) for rec in records):
+        return _estimate_layouts(records, nfft, references=references, window=window, response_window=response_window,
+                                 overlap=overlap, workers=workers, progress=progress, hits=hits, hit_at=hit_at)
     plan = _Plan(first, nfft, references, window, response_window, overlap, workers)
-    for rec in records:
-        if list(rec.dofs) != list(first.dofs) or abs(rec.dt - first.dt) > 1e-9 * first.dt:
-            raise InputError("all records must have the same channels and sampling interval")
+    _check_intervals(records)
     if hits is None:
         hits = hit_records(records, range(len(plan.ref_idx)), window=window, response_window=response_window,
                            take=plan.take)
     if hits:
-        return _estimate_hits(plan, records, nfft, window=window, response_window=response_window, overlap=overlap,
-                              hit_at=hit_at, progress=progress)
+        from .hits import estimate_hits
+
+        return estimate_hits(records, nfft, references=references, window=window, response_window=response_window,
+                             overlap=overlap, workers=workers, hit_at=hit_at, progress=progress)
     if hit_at is not None:
         raise InputError("hit_at places the windows of hit records; these records are no hammer test")
     est = plan.estimator()
@@ -493,50 +522,37 @@ def estimate(
     return plan.result(est)
 
 
-def _estimate_hits(plan: _Plan, records: Sequence[TimeSource], nfft: int, *, window: str,
-                   response_window: str | None, overlap: float, hit_at: float | None,
-                   progress: Callable[[int, int], None] | None) -> SpectralMatrices:
-    """Hit records: one block each, checked and windowed from each record's hit
-    (:func:`~boringbar.spectral.impact.prepare_hit`)."""
-    where = getattr(records[0], "path", "") or "time data"
-    if overlap:
-        raise InputError(f"overlap {overlap:g}: hit records are one block each, nothing overlaps")
-    fs = float(plan.settings["fs"])
-    lengths = [rec.n_samples for rec in records]
-    for k, n in enumerate(lengths):
-        if n < nfft:
-            raise InputError(f"{where}: hit record {k + 1} has {n} samples, fewer than the block length {nfft}")
-    if nfft < max(lengths):
-        cut = (f"hit records of {min(lengths)}-{max(lengths)} samples are cut to the shortest's {nfft}"
-               if nfft == min(lengths) else f"hit records of {max(lengths)} samples cut to blocks of {nfft}; the "
-               "default block is the whole record")
-        warnings.warn(f"{where}: {cut}: the response after {nfft / fs:.4g} s is dropped, which leaks",
-                      stacklevel=3)
-    start = None
-    if hit_at is not None:
-        if not (np.isfinite(hit_at) and 0 <= hit_at < nfft / fs):
-            raise InputError(f"hit at {hit_at!r} s lies outside the block of {nfft / fs:.4g} s")
-        start = int(round(hit_at * fs))
-    resolved = response_window or ("rectangular" if is_force_window(window) else window)
-    est = SpectralEstimator(fs, nfft, len(plan.ref_idx), len(plan.resp_idx), window=window,
-                            response_window=resolved, workers=int(plan.settings["workers"]))
-    labels = [plan.first.dofs[i].label for i in plan.order]
-    starts = []
-    worst = (0, 0, 0.0, 0)        # (record, response, share of its peak left at the block's end, hit start)
+def _estimate_layouts(records: Sequence[TimeSource], nfft: int, *, references, window: str,
+                      response_window: str | None, overlap: float, workers: int, progress, hits: bool | None,
+                      hit_at: float | None) -> SpectralMatrices:
+    """Records of several channel layouts: hit records whose references differ from hit to hit
+    (:mod:`.hits`), else refused."""
+    from .hits import estimate_hits, hit_labels, is_hit_test
+
+    first = records[0]
+    labels = hit_labels(records, "record")
+    _check_intervals(records)
+    if hits is None:
+        hits = is_hit_test(records, references, window=window, response_window=response_window)
+    if not hits:
+        k = next(i for i, rec in enumerate(records) if list(rec.dofs) != list(first.dofs))
+        name = lambda rec: ", ".join(d.label for d in rec.dofs)  # noqa: E731
+        raise InputError(f"{labels[k]} holds the channels {name(records[k])}, {labels[0]} {name(first)}: records "
+                         "of other channels are one test only as hit records (a hammer test); these are none")
+    return estimate_hits(records, nfft, references=references, window=window, response_window=response_window,
+                         overlap=overlap, workers=workers, hit_at=hit_at, progress=progress)
+
+
+def _check_intervals(records: Sequence[TimeSource]) -> None:
+    """Refuse records of another sampling interval than the first's, naming the record."""
+    from .hits import hit_labels
+
+    first = records[0]
+    if not (first.dt > 0 and np.isfinite(first.dt)):
+        raise InputError(f"{getattr(first, 'path', '') or 'time data'}: sampling interval must be positive, "
+                         f"got {first.dt!r} s")
     for k, rec in enumerate(records):
-        label = f"{where}: hit record {k + 1}" if len(records) > 1 else where
-        hit = prepare_hit(plan.take(np.asarray(rec.read(0, nfft), dtype=float)), len(plan.ref_idx), fs,
-                          window=window, response_window=response_window, start=start, labels=labels, where=label)
-        if hit.decay[1] > worst[2]:
-            worst = (k, *hit.decay, hit.hit.start)
-        est.add_hit(hit.block, hit.reference_weights, hit.response_weights)
-        starts.append(hit.hit.start / fs)
-        if progress:
-            progress(k + 1, len(records))
-    spec = replace(plan.result(est), hit_starts=tuple(starts))
-    if worst[2] > DECAY_LEFT:
-        warn_leakage(where, f"hit record {worst[0] + 1}" if len(records) > 1 else "the record",
-                     spec.responses[worst[1]].label, worst[2],
-                     exponential=exponential_decay_time(resolved, nfft, fs) is not None,
-                     seconds_left=(nfft - worst[3]) / fs)
-    return spec
+        if not abs(rec.dt - first.dt) <= 1e-9 * first.dt:
+            labels = hit_labels(records, "record")
+            raise InputError(f"{labels[k]}: sampling interval {rec.dt:g} s, {labels[0]}'s {first.dt:g} s: all "
+                             "records must have the same sampling interval")
