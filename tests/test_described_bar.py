@@ -341,3 +341,19 @@ def test_the_joints_axis_comes_out_folded_to_one_half_turn():
     from boringbar.rig.law_fit import fold_axis
 
     assert [fold_axis(a) for a in (30.0, -150.0, -100.0, 80.0, -180.0)] == [-150.0, -150.0, -100.0, -100.0, -180.0]
+
+
+def test_the_rigs_update_refuses_a_described_bars_nodes_at_other_stations(capsys, tmp_path):
+    """The example bar's node 1 (z = 130 mm) is not the rig's node 1 (125 mm): a UFF 55 file
+    with its geometry says so, and the rig's update refuses instead of mapping it."""
+    modes = tmp_path / "bar32.uff"
+    assert run(capsys, "rig", "modes", "--bar", EXAMPLE, "--torque", "30", "-o", modes)[0] == 0
+    line = refused(capsys, "update", modes)
+    assert "node 1 is recorded at z = 130.0 mm, but the model's node 1 is at 125.0 mm" in line
+
+
+def test_update_bar_refuses_the_rigs_modes(capsys, tmp_path):
+    modes = tmp_path / "setup1.uff"
+    assert run(capsys, "rig", "modes", "--torque", "30", "-o", modes)[0] == 0
+    line = refused(capsys, "update", "--bar", EXAMPLE, modes, "--torques", "30", "-o", tmp_path / "j.json")
+    assert "nodes 5, 6, 7 are not in the bar description's layout (nodes 1, 2, 3, 4)" in line

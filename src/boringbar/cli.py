@@ -518,7 +518,7 @@ def _rig_options(args: argparse.Namespace) -> None:
     if args.joint is not None and args.bar is None:
         raise InputError("--joint goes with --bar (the described bar whose joint it is)")
     for name, value in _RIG_DEFAULTS.items():
-        if getattr(args, name) is None and not (name == "setup" and args.bar is not None):
+        if getattr(args, name) is None and not (name in ("setup", "torque") and args.bar is not None):
             setattr(args, name, value)
     if args.action == "measure" and args.level is None:
         args.level = 1
@@ -605,9 +605,13 @@ def _twin_description(args: argparse.Namespace, no_output: str):
 
     if args.output is None:
         raise InputError(no_output)
-    check_torque(args.torque)
+    if args.torque is not None:
+        check_torque(args.torque)
     _check_outputs([args.output], force=args.force)
-    return twin_description(setup=args.setup, bar=args.bar, joint=args.joint)
+    described = twin_description(setup=args.setup, bar=args.bar, joint=args.joint)
+    if args.torque is None:       # a described bar: its holder's nominal torque
+        args.torque = described.holder.torque_nm
+    return described
 
 
 def _rig_modes(args: argparse.Namespace) -> int:
@@ -684,7 +688,8 @@ def _stability_modes(args: argparse.Namespace):
         from .description.twin import description_modes, twin_description
 
         described = twin_description(setup=None, bar=args.bar, joint=args.joint)
-        return description_modes(described.cutting(), torque=args.torque)
+        torque = described.holder.torque_nm if args.torque is None else args.torque
+        return description_modes(described.cutting(), torque=torque)
     if any(v is not None for v in (args.setup, args.torque, args.level, args.bar, args.joint)):
         raise InputError("--setup, --bar, --joint, --torque and --level are for --twin")
     modes = read_modes_file(args.modes_file, command="stability", accept_poor=args.accept_poor_fit)
@@ -709,7 +714,6 @@ def _cmd_stability(args: argparse.Namespace) -> int:
     if args.twin and args.bar is not None:
         if args.setup is not None or args.level is not None:
             raise InputError("--bar describes the bar: --setup and --level are for the report's rig")
-        args.torque = 30.0 if args.torque is None else args.torque
     elif args.joint is not None:
         raise InputError("--joint goes with --twin --bar")
     elif args.twin:   # the twin's defaults, so that --twin alone runs setup 1 at 30 N m, level 1
@@ -1303,7 +1307,8 @@ def build_parser() -> argparse.ArgumentParser:
     nlf.add_argument("--json", action="store_true")
     nlf.set_defaults(func=_cmd_nonlinear_fit)
 
-    rig = sub.add_parser("rig", help="the digital twin of the test rig")
+    rig = sub.add_parser("rig", aliases=["twin"], help="the digital twin: of the report's rig (--setup) or of a "
+                                                       "described bar (--bar)")
     rig.add_argument("action", choices=("calibrate", "show", "setups", "measure", "modes", "hammer"),
                      help="calibrate: fit the clamp joint to setup 1 now; show: the stored calibration; "
                           "setups: the six setups against Table 3.10; "
@@ -1315,7 +1320,8 @@ def build_parser() -> argparse.ArgumentParser:
     rig.add_argument("--bar", metavar="BAR.toml", help="measure, modes: a described bar instead of a setup")
     rig.add_argument("--joint", metavar="JOINT.json", help="with --bar: its fitted joint law (update --bar -o) "
                                                            "instead of the description's [joint]")
-    rig.add_argument("--torque", type=float, help="measure, modes: screw torque in N m (default 30)")
+    rig.add_argument("--torque", type=float, help="measure, modes, hammer: screw torque in N m (default 30, or the "
+                                                   "described holder's nominal torque)")
     rig.add_argument("--level", type=int, choices=(1, 2, 3, 4),
                      help="measure: excitation level (default 1); modes: the twin's equivalent linearisation at "
                           "that level (the fundamentals soften; default: the linear, small-motion modes)")

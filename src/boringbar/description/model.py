@@ -31,13 +31,15 @@ SEATINGS = ("top", "bottom", "-")     # which side the screws were tightened fir
 @dataclass(frozen=True)
 class Holder:
     """The holder: clamped length (m), screw planes z (m from the bar's clamped end),
-    screws per plane, their size, and which side was tightened first."""
+    screws per plane, their size, which side was tightened first, and the nominal torque
+    (N m) the screws are tightened to in production."""
 
     clamped_length: float
     screw_planes: tuple[float, ...]
     screws_per_plane: int = 2
     screw: str = "M8"
     seated_first: str = "top"
+    torque_nm: float = 30.0
 
     def __post_init__(self) -> None:
         if not (isinstance(self.clamped_length, (int, float)) and 0 < self.clamped_length):
@@ -53,6 +55,9 @@ class Holder:
         count = self.screws_per_plane
         if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 8:
             raise InputError(f"holder.screws_per_plane must be a whole number 1..8, got {count!r}")
+        t = self.torque_nm
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 < t <= 60:
+            raise InputError(f"holder.torque must lie in (0, 60] N m, got {t!r}")
         if self.seated_first not in SEATINGS:
             raise InputError(f"holder.seated_first must be one of {', '.join(SEATINGS)}, got {self.seated_first!r}")
         object.__setattr__(self, "screw", thread(self.screw).size if self.screw != "epoxy" else "epoxy")

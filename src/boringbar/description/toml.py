@@ -15,6 +15,7 @@
     screws_per_plane = 2
     screw = "M10"                  # ISO 261 coarse thread
     seated_first = "top"           # which side was tightened first: "top" or "bottom"
+    torque = 30.0                  # N m, the nominal torque (default 30): the twin's default, the prior's
 
     [layout]
     tool_point = 4                 # the node whose X and Y are the tool's
@@ -65,7 +66,7 @@ from ..types import Dof
 from .model import BarDescription, Holder, MeasurementLayout
 
 SECTIONS = {"name", "bar", "holder", "layout", "joint"}
-HOLDER_KEYS = {"clamped_length", "screw_planes", "screws_per_plane", "screw", "seated_first"}
+HOLDER_KEYS = {"clamped_length", "screw_planes", "screws_per_plane", "screw", "seated_first", "torque"}
 STATION_KEYS = {"node", "z", "mass", "transducers", "excitation"}
 # [joint] key -> ClampModel field
 JOINT_KEYS = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
@@ -100,11 +101,13 @@ def _holder(data: Any, where: str) -> Holder:
     if not isinstance(planes, list) or not planes:
         raise InputError(f"{where}.screw_planes must be a list of stations (m)")
     planes = tuple(_number(z, f"{where}.screw_planes", positive=False) for z in planes)
-    if not isinstance(h["screw"], str):
-        raise InputError(f"{where}.screw must be a size such as \"M10\", got {h['screw']!r}")
+    if not isinstance(h["screw"], str) or h["screw"] == "epoxy":
+        raise InputError(f"{where}.screw must be a size such as \"M10\", got {h['screw']!r} (a glued holder is "
+                         "the report's setup 6 alone)")
     try:
         return Holder(_number(h["clamped_length"], f"{where}.clamped_length"), planes,
-                      h.get("screws_per_plane", 2), h["screw"], h.get("seated_first", "top"))
+                      h.get("screws_per_plane", 2), h["screw"], h.get("seated_first", "top"),
+                      _number(h.get("torque", 30.0), f"{where}.torque"))
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
 

@@ -75,5 +75,6 @@ def update_joint(description_file: str | Path, modes_files: list[str], *, torque
         description.layout.check_nodes(measured.modes.dofs, where=str(path))
         measurements.append(TorqueMeasurement(measured, torque))
         used.append(torque)
-    fit = fit_law(measurements, start=default_clamp(description.holder), bar=description.bar, layout=description.layout.rig_layout())
+    fit = fit_law(measurements, start=default_clamp(description.holder), bar=description.bar,
+                  layout=description.layout.rig_layout(), nominal_torque=description.holder.torque_nm)
     return JointUpdate(description, str(description_file), fit, tuple(map(str, modes_files)), tuple(used))

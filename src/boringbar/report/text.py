@@ -56,7 +56,8 @@ def law_fit_text(fit) -> str:
     out.append(f"start: {fit.start}; chi^2 = {fit.chi2:.4g}, dof = {fit.dof}, standard errors from {fit.scale}; "
                f"damping chi^2 = {fit.damping_chi2:.3g}, dof = {fit.damping_dof}")
     if fit.estimate("preload_half").determined_by != "data":
-        out.append("one torque: F_half is the prior's (half locked at the 30 N m preload, within a factor of 3); "
+        out.append("one torque: F_half is the prior's (half locked at the nominal torque's preload, within a factor "
+                   "of 3); "
                    "predictions at other torques are extrapolations")
     for torque, comparison in zip(fit.torques_nm, fit.comparisons):
         body = [(r["mode"], f"{r['frequency_hz']:.2f}",

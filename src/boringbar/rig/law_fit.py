@@ -13,8 +13,8 @@ Stiffness: weighted least squares over every measurement at once
     The residuals are :func:`~boringbar.rig.update.fit_joint`'s (frequencies, and the unit
     shapes at the measured DOFs or the mode angles) of each measurement against the law's
     joint at its torque.  A weak prior ties F_half to the nominal torque: the joint is
-    half locked at the preload of ``PRIOR_TORQUE`` N m, within ``PRIOR_DECADES`` decades
-    (one standard deviation).  With one torque, F_half and kr_sat trade exactly and the
+    half locked at the preload of the holder's nominal torque (default ``PRIOR_TORQUE``
+    N m), within ``PRIOR_DECADES`` decades (one standard deviation).  With one torque, F_half and kr_sat trade exactly and the
     prior alone sets F_half (said as such, so predictions at other torques are marked as
     extrapolations and their bands carry the prior's width); with two or more the data
     decide.  kt needs the second bending pair; without it (a standard error over
@@ -181,9 +181,11 @@ def _closed_form_half(f1: float, f2: float, r: float) -> float | None:
     return half if np.isfinite(half) and half > 0 else None
 
 
-def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Bar, layout: Layout) -> LawFit:
+def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Bar, layout: Layout,
+            nominal_torque: float = PRIOR_TORQUE) -> LawFit:
     """Fit the joint law (module docstring) to ``measurements`` from ``start`` (whose screw
-    and planes are the holder's; its kt is held where the data do not determine it)."""
+    and planes are the holder's; its kt is held where the data do not determine it).  The
+    prior on F_half centres on the preload at ``nominal_torque`` (N m)."""
     if not measurements:
         raise InputError("no measurement to fit the joint to")
     if start.joint_loss_factor is None:
@@ -198,7 +200,7 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     order = np.argsort([m.torque_nm for m in measurements])
     first, last = singles[order[0]][0], singles[order[-1]][0]
     angle0 = float(np.mean([s[0].joint.angle_deg for s in singles]))
-    prior_half = float(np.log10(_preload(start, PRIOR_TORQUE)))
+    prior_half = float(np.log10(_preload(start, nominal_torque)))
     half0 = prior_half
     if len(measurements) > 1:
         f1, f2 = (_preload(start, measurements[order[i]].torque_nm) for i in (0, -1))

@@ -432,6 +432,23 @@ def combined(parts: list[Measured]) -> Measured:
 
 
 # ---------------------------------------------------------------------------- residuals
+POSITION_TOLERANCE = 1e-3    # m: a node whose recorded z differs more is another point
+
+
+def _check_positions(modes: Modes, layout: Layout) -> None:
+    """Refuse modes whose recorded node positions (a UFF 55 file with its geometry) are not
+    the layout's stations: a node number names the same point in both, or the fit would
+    take one transducer for another silently."""
+    if modes.positions is None:
+        return
+    z = {s.node: s.z for s in layout.sensors}
+    for dof, at in zip(modes.dofs, modes.positions):
+        if dof.node in z and np.isfinite(at) and abs(at - z[dof.node]) > POSITION_TOLERANCE:
+            raise InputError(f"{modes.source}: node {dof.node} is recorded at z = {1e3 * at:.1f} mm, but the model's "
+                             f"node {dof.node} is at {1e3 * z[dof.node]:.1f} mm: another point of the bar (describe "
+                             "the bar and its layout: update --bar)")
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=0, keepdims=True)
 
@@ -449,6 +466,7 @@ class _Problem:
 
     @classmethod
     def build(cls, measured: Measured, model: Modes, *, bar: Bar, layout: Layout, n_modes: int) -> "_Problem":
+        _check_positions(measured.modes, layout)
         comp = compare(model, measured.modes, tolerance=MATCH_TOLERANCE)
         pairs = tuple((i, int(j)) for i, j in enumerate(comp.index_a) if j >= 0)
         if not pairs:
