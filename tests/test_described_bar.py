@@ -357,3 +357,18 @@ def test_update_bar_refuses_the_rigs_modes(capsys, tmp_path):
     assert run(capsys, "rig", "modes", "--torque", "30", "-o", modes)[0] == 0
     line = refused(capsys, "update", "--bar", EXAMPLE, modes, "--torques", "30", "-o", tmp_path / "j.json")
     assert "nodes 5, 6, 7 are not in the bar description's layout (nodes 1, 2, 3, 4)" in line
+
+
+def test_identify_exports_modes_at_the_described_stations(capsys, chain, tmp_path):
+    from boringbar.modes import read_modes_file
+
+    out, _, _ = chain
+    exported = tmp_path / "modes30.uff"
+    code, _, _ = run(capsys, "identify", out / "frf30.uff", "--band", "300", "4000", "--export-modes", exported,
+                     "--bar", EXAMPLE)
+    assert code == 0
+    modes = read_modes_file(exported)
+    z = {s.node: s.z for s in load_description(EXAMPLE).layout.sensors}
+    keep = [k for k, d in enumerate(modes.dofs) if d.axis in ("X", "Y")]
+    assert all(abs(modes.positions[k] - z[modes.dofs[k].node]) < 1e-9 for k in keep)
+    assert "--export-modes" in refused(capsys, "identify", out / "frf30.uff", "--band", "300", "4000", "--bar", EXAMPLE)

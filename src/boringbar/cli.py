@@ -291,6 +291,8 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     from .spectral.pipeline import recorded_exponential_tau
 
     plots = [f"{args.plot}_{name}.png" for name in ("stability", "synthesis", "mac", "shapes")] if args.plot else []
+    if args.bar is not None and not args.export_modes:
+        raise InputError("--bar goes with --export-modes (the stations the exported nodes sit at)")
     _check_outputs(plots + ([args.export_modes] if args.export_modes else []), force=args.force)
     records = read_uff(args.frf_file)
     frf = read_frf(args.frf_file, records=records)
@@ -328,7 +330,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
                       PoorFitWarning)
     summary = {"input": args.frf_file, **result.as_dict()}
     if args.export_modes:
-        summary["modes_file"] = str(_export_modes(args.export_modes, result.modes, force=args.force))
+        summary["modes_file"] = str(_export_modes(args.export_modes, result.modes, force=args.force, bar=args.bar))
     if args.plot:
         from .modal.mac import mac
         from .report.plots import plot_mac, plot_mode_shapes, plot_stability, plot_synthesis
@@ -366,12 +368,20 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     return 0
 
 
-def _export_modes(path: str, modes, *, force: bool) -> Path:
-    """UFF 55 with the geometry; positions from the modes, else the rig layout's stations."""
+def _export_modes(path: str, modes, *, force: bool, bar: str | None = None) -> Path:
+    """UFF 55 of ``modes`` with node positions: the described bar's stations (``bar``; nodes
+    it does not name refused), else the rig layout's."""
     from .io.uff_modes import write_modes
     from .rig.layout import mode_positions
 
-    return write_modes(path, modes, positions=mode_positions(modes), overwrite=force)
+    layout = None
+    if bar is not None:
+        from .description.toml import load_description
+
+        described = load_description(bar)
+        described.layout.check_nodes(modes.dofs, where=str(modes.source or "the modes"))
+        layout = described.layout.rig_layout()
+    return write_modes(path, modes, positions=mode_positions(modes, layout), overwrite=force)
 
 
 # ---------------------------------------------------------------------------- simulate
@@ -1252,6 +1262,9 @@ def build_parser() -> argparse.ArgumentParser:
     ident.add_argument("--export-modes", metavar="FILE.uff",
                        help="write the modes as UFF 55 with the bar's nodes (15), centreline (82) and units (164); "
                             "the FRFs' DOFs must be the rig layout's")
+    ident.add_argument("--bar", metavar="BAR.toml",
+                       help="with --export-modes: the described bar whose stations give the nodes' positions "
+                            "(default: the report's rig layout)")
     ident.add_argument("--json", action="store_true")
     ident.add_argument("--force", action="store_true", help="replace existing plot and modes files")
     ident.set_defaults(func=_cmd_identify)
