@@ -97,8 +97,11 @@ class LawEstimate:
         return 10.0**self.value if self.log_scale else self.value
 
     def band(self, k: float = 2.0) -> tuple[float, float]:
+        """value -+ k standard errors, in SI units (a loss factor's band stops at 0)."""
         lo, hi = self.value - k * self.standard_error, self.value + k * self.standard_error
-        return (10.0**lo, 10.0**hi) if self.log_scale else (lo, hi)
+        if self.log_scale:
+            return 10.0**lo, 10.0**hi
+        return (max(lo, 0.0), hi) if self.name.endswith("loss_factor") else (lo, hi)
 
     def as_dict(self) -> dict:
         lo, hi = self.band(2.0)
