@@ -924,6 +924,48 @@ def _cmd_options(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---------------------------------------------------------------------------- report
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .chatter import CuttingProcess
+    from .progress import Progress
+    from .report.html import checks_summary
+    from .report.user import MeasurementFiles, user_report
+
+    measurements = []
+    for group in args.measurement:
+        if len(group) not in (2, 3):
+            raise InputError(f"--measurement takes FRF.uff MODES.json and optionally the torque in N m, got "
+                             f"{len(group)} value(s): {' '.join(group)}")
+        try:
+            torque = None if len(group) == 2 else float(group[2])
+        except ValueError:
+            raise InputError(f"--measurement {' '.join(group)}: the torque must be a number of N m, got "
+                             f"{group[2]!r}") from None
+        measurements.append(MeasurementFiles(group[0], group[1], torque))
+    stick_outs = None if args.stick_outs is None else [s / 1e3 for s in args.stick_outs]
+    progress = Progress("report: options", enabled=not args.json)
+    try:
+        result = user_report(args.bar, args.joint, measurements, process=CuttingProcess(args.kt, args.kr,
+                                                                                        args.lead_angle),
+                             rpm=tuple(args.rpm), out_dir=args.output, torques=args.torques, stick_outs=stick_outs,
+                             screws=args.screws, accept_poor=args.accept_poor_fit, overwrite=args.force,
+                             progress=progress)
+    finally:
+        progress.close()
+    passed = all(c.passed is not False for c in result.checks)
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=1))
+        return 0 if passed else 1
+    for line in result.answer():
+        print(line)
+    print(checks_summary(result.checks))
+    failed = [[c.check, "NO", c.evidence] for c in result.checks if c.passed is False]
+    if failed:
+        print(format_table(["check", "passed", "evidence"], failed))
+    print(f"wrote {result.path} ({len(result.figures)} figures in {result.path.parent / 'figures'})")
+    return 0 if passed else 1
+
+
 # ---------------------------------------------------------------------------- campaign, demo
 def _tls_options(parser: argparse.ArgumentParser) -> None:
     """--tls-ca-file, --tls-cert, --tls-key: this client's credentials for a tls:// scheduler."""
@@ -1361,6 +1403,33 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--force", action="store_true", help="replace an existing plot file")
     opt.add_argument("--json", action="store_true")
     opt.set_defaults(func=_cmd_options)
+
+    rpt = sub.add_parser("report", help="report.html for a described bar from its measurements: the answer "
+                                        "(minimum stable depth, the best clamping) first, then the evidence")
+    rpt.add_argument("--bar", required=True, metavar="BAR.toml", help="the described bar")
+    rpt.add_argument("--joint", required=True, metavar="JOINT.json", help="its joint law (update --bar -o)")
+    rpt.add_argument("--measurement", required=True, action="append", nargs="+", metavar="FRF.uff MODES.json [NM]",
+                     help="one measurement: its FRF file (frf -o), its modes file (identify --json) and, unless the "
+                          "modes file records it as 'torque_nm', its screw torque in N m; repeat per measurement")
+    rpt.add_argument("--kt", type=_coefficient, required=True, help="tangential cutting coefficient (as stability)")
+    rpt.add_argument("--kr", type=_coefficient, required=True, help="radial cutting coefficient (as stability)")
+    rpt.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG", help="lead angle (default 45)")
+    rpt.add_argument("--rpm", type=float, nargs=2, required=True, metavar=("LO", "HI"), help="spindle speeds")
+    rpt.add_argument("--torques", type=float, nargs="+", metavar="NM",
+                     help="options: screw torques (default: the measured)")
+    rpt.add_argument("--stick-outs", type=lambda t: _number(t, "a positive length in mm", lambda v: v > 0),
+                     nargs="+", metavar="MM", help="options: the bar's free lengths in mm (default: the description's)")
+    rpt.add_argument("--screws", nargs="+", metavar="SIZE", help="options: screw sizes (default: the holder's)")
+    rpt.add_argument("-o", "--output", required=True, metavar="DIR",
+                     help="the report's directory: DIR/report.html and DIR/figures/ (refused if it holds anything, "
+                          "unless --force)")
+    rpt.add_argument("--force", action="store_true",
+                     help="write into a directory that holds files: the report's own are replaced, nothing else "
+                          "is touched")
+    rpt.add_argument("--accept-poor-fit", action="store_true",
+                     help="take modes whose identification identify marked poor (refused by default)")
+    rpt.add_argument("--json", action="store_true", help="machine-readable output (exit code 1 when a check fails)")
+    rpt.set_defaults(func=_cmd_report)
 
     camp = sub.add_parser("campaign", help="run an experiment matrix on the twin or on measured files")
     camp.add_argument("action", choices=("run",), help="run: measure the campaign's matrix")

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -34,12 +34,15 @@ from .model import BarDescription
 
 KIND = "boringbar joint law"
 NAMES = LAW + ("joint_loss_factor", "material_loss_factor")
+RECORD = ("chi2", "dof", "standard_errors_from", "start", "damping", "measurements")
 
 
 @dataclass(frozen=True)
 class FittedJoint:
     """A joint law with its parameters' covariance, the torques that calibrate it and the
-    bar description it was fitted on."""
+    bar description it was fitted on.  ``record``: what the file says of the fit, for a
+    report (keys as written, where present: chi2, dof, standard_errors_from, start, damping,
+    measurements)."""
 
     law: ClampModel
     estimates: tuple[LawEstimate, ...]
@@ -47,6 +50,7 @@ class FittedJoint:
     calibrated_torques_nm: tuple[float, ...]
     bar_sha256: str
     source: str = "joint"
+    record: dict = field(default_factory=dict, compare=False)   # the file's account of the fit (below)
 
     @property
     def torque_range(self) -> tuple[float, float]:
@@ -110,4 +114,5 @@ def read_joint(path: str | Path) -> FittedJoint:
         raise InputError(f"{path}: the parameters must be {', '.join(NAMES)}")
     if not torques:
         raise InputError(f"{path}: no calibrated torque")
-    return FittedJoint(law, estimates, cov, torques, sha, source=str(path))
+    record = {k: doc[k] for k in RECORD if k in doc}
+    return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=record)

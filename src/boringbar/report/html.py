@@ -1,5 +1,11 @@
 """A self-contained HTML report: headings, paragraphs, tables and PNG figures embedded as
-base64, one file that opens in any browser with nothing beside it."""
+base64, one file that opens in any browser with nothing beside it.
+
+Every report is built in one order (:data:`PARTS`): the answer first (what the engineer came
+for), then the evidence behind it, then an appendix with the acceptance checks.
+:meth:`HtmlReport.part` opens each part, in that order, each once; its heading carries the
+part's name as its id (``<h2 id="answer">``), so a reader (or a browser test) finds it.
+"""
 
 from __future__ import annotations
 
@@ -7,19 +13,46 @@ import base64
 import html
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NamedTuple
 
 from ..io.atomic import write_atomic
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; line-height: 1.4; }
 h1 { font-size: 1.6em; } h2 { font-size: 1.25em; border-bottom: 1px solid #ccc; margin-top: 2em; }
+h3 { font-size: 1.08em; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.85em; }
 th, td { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
 th { background: #f0f0f0; text-align: center; } td.text { text-align: left; }
 figure { margin: 1em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 0.9em; color: #555; }
 .bad { background: #fdd; } .note { color: #555; font-size: 0.9em; }
+p.key { font-size: 1.1em; }
 """
+
+PARTS = ("answer", "evidence", "appendix")
+
+
+class Check(NamedTuple):
+    """An acceptance check: what is claimed, whether it held (None: not testable here, said
+    in the evidence), and the numbers that show it."""
+
+    check: str
+    passed: bool | None
+    evidence: str
+
+
+def checks_summary(checks: Sequence[Sequence]) -> str:
+    """One line for the answer: all checks pass, or which failed."""
+    failed = [c[0] for c in checks if c[1] is False]
+    untested = sum(1 for c in checks if c[1] is None)
+    tail = f" ({untested} not testable here)" if untested else ""
+    tested = len(checks) - untested
+    if not failed:
+        said = "The acceptance check passes" if tested == 1 else f"All {tested} acceptance checks pass"
+        return f"{said}{tail}: see the appendix."
+    return (f"{len(failed)} of {tested} acceptance checks FAIL{tail}: " + "; ".join(failed)
+            + ". See the appendix before trusting the answer.")
 
 
 # marks the body with how many embedded figures decoded, for a headless browser's check
@@ -34,13 +67,36 @@ class HtmlReport:
     def __init__(self, title: str) -> None:
         self.title = title
         self.parts: list[str] = [f"<h1>{html.escape(title)}</h1>"]
+        self._opened: tuple[str, ...] = ()
 
-    def heading(self, text: str) -> None:
-        self.parts.append(f"<h2>{html.escape(text)}</h2>")
+    def heading(self, text: str, *, level: int = 2) -> None:
+        if level not in (2, 3):
+            raise ValueError(f"heading level 2 or 3, got {level}")
+        self.parts.append(f"<h{level}>{html.escape(text)}</h{level}>")
 
-    def paragraph(self, text: str, *, note: bool = False) -> None:
-        cls = ' class="note"' if note else ""
+    def part(self, name: str, heading: str) -> None:
+        """Open the report's ``name`` part: :data:`PARTS` in that order, each once, the
+        answer first."""
+        if len(self._opened) == len(PARTS) or name != PARTS[len(self._opened)]:
+            raise ValueError(f"a report's parts come in the order {', '.join(PARTS)}, each once; got {name!r} "
+                             f"after {', '.join(self._opened) or 'none'}")
+        self._opened = (*self._opened, name)
+        self.parts.append(f'<h2 id="{name}">{html.escape(heading)}</h2>')
+
+    def paragraph(self, text: str, *, note: bool = False, key: bool = False) -> None:
+        cls = ' class="note"' if note else ' class="key"' if key else ""
         self.parts.append(f"<p{cls}>{html.escape(text)}</p>")
+
+    def items(self, texts: Sequence[str]) -> None:
+        """A bulleted list."""
+        self.parts.append("<ul>" + "".join(f"<li>{html.escape(t)}</li>" for t in texts) + "</ul>")
+
+    def checks(self, checks: Sequence[Sequence], *, caption: str = "") -> None:
+        """The acceptance checks (:class:`Check`, or (check, passed, evidence) tuples): a failed
+        one marked."""
+        self.table(["check", "passed", "evidence"],
+                   [[c[0], {True: "yes", False: "NO", None: "n/a"}[c[1]], c[2]] for c in checks],
+                   caption=caption, flagged=[[False, c[1] is False, False] for c in checks])
 
     def table(self, headers: Sequence[str], rows: Sequence[Sequence[object]], *, caption: str = "",
               flagged: Sequence[Sequence[bool]] | None = None) -> None:

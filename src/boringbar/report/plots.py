@@ -175,12 +175,14 @@ def plot_mac(matrix: np.ndarray, labels: Sequence[str], path: str | Path, *, tit
     return save_figure(fig, path)
 
 
-def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | None = None, title: str = "") -> Path:
+def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | None = None, title: str = "",
+                     bar_span: tuple[float, float] | None = None) -> Path:
     """Mode shapes of :class:`~boringbar.modes.Modes` in the zy and xy planes (Figs. 3.14-3.16 style).
 
     ``positions`` maps node -> z (m); by default the modes' own positions, else node
     numbers.  Shapes are made real (phase-rotated), signs of -x/-y sensors honoured, and
-    scaled to max deflection 1.
+    scaled to max deflection 1.  ``bar_span``: (the holder's face, the bar's end) z in m,
+    drawn as the zy panel's range with the holder shaded.
     """
     from ..modal.shapes import realify
 
@@ -212,9 +214,18 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
             ax_xy.plot([-np.cos(a), np.cos(a)], [-np.sin(a), np.sin(a)], "-", color=line.get_color(), lw=1.5,
                        label=label)
     ax_zy.set_xlabel("z [m]" if positions else "node")
+    if bar_span is not None and positions:
+        face, end = bar_span
+        pad = 0.04 * (end - face)
+        ax_zy.axvspan(face - pad, face, color="0.85", lw=0, label="holder")
+        ax_zy.axhline(0, color="0.6", lw=0.6)
+        ax_zy.set_xlim(face - pad, end + pad)
     ax_zy.set_ylabel("normalised deflection")
     ax_zy.grid(True, alpha=0.4)
-    if ax_zy.get_legend_handles_labels()[0]:   # no X and Y at any node (a Z hammer test): nothing drawn
+    handles = ax_zy.get_legend_handles_labels()[0]
+    if len(handles) > 5:      # many modes: beneath the panel, clear of the shapes
+        ax_zy.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
+    elif handles:             # none: no X and Y at any node (a Z hammer test), nothing drawn
         ax_zy.legend(fontsize=7)
     ax_xy.set_xlabel("x (cutting depth)")
     ax_xy.set_ylabel("y (reversed cutting speed)")
@@ -225,7 +236,7 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
     ax_xy.axvline(0, color="0.6", lw=0.6)
     ax_xy.grid(True, alpha=0.4)
     if ax_xy.get_legend_handles_labels()[0]:
-        ax_xy.legend(fontsize=7, loc="lower left")
+        ax_xy.legend(fontsize=7, loc="best")
     if title:
         fig.suptitle(title)
     return save_figure(fig, path)

@@ -33,11 +33,24 @@ def _is_number(value: object) -> bool:
         return False
 
 
-def law_fit_text(fit) -> str:
-    """A fitted joint law (:class:`~boringbar.rig.law_fit.LawFit`): its parameters with
-    standard errors and 2-sigma bands, then each measurement's modes against the law's."""
+PARAMETER_HEADERS = ("parameter", "value", "standard error", "2-sigma band", "from", "unit")
+PARAMETER_UNITS = {"kt": "N/m per plane", "kr_along": "N m/rad per plane, saturated",
+                   "kr_across": "N m/rad per plane, saturated",
+                   "preload_half": "N, one screw's preload half locking the joint", "angle": "deg from +x",
+                   "joint_loss_factor": "", "material_loss_factor": ""}
+LAW_TITLE = "joint law: kr(T) = kr_sat F/(F + F_half), F = preload(T); 2 zeta = eta_m (1 - e) + eta_j e"
+COMPARISON_HEADERS = ("mode", "f [Hz]", "law [Hz]", "dev", "zeta [%]", "law [%]", "MAC")
+OPTION_HEADERS = ("rank", "torque", "stick-out", "screw", "a_min [mm]", "2 sigma", "f1 [Hz]", "f2 [Hz]", "zeta1 [%]",
+                  "zeta2 [%]", "angle1", "angle2", "extrapolation")
+ONE_TORQUE = ("one torque: F_half is the prior's (half locked at the 30 N m preload, within a factor of 3); "
+              "predictions at other torques are extrapolations")
+
+
+def law_parameter_rows(estimates) -> list[tuple]:
+    """Rows of :data:`PARAMETER_HEADERS` for the law's estimates
+    (:class:`~boringbar.rig.law_fit.LawEstimate`)."""
     rows = []
-    for e in fit.estimates:
+    for e in estimates:
         lo, hi = e.band(2.0)
         if e.determined_by == "held":
             se = "held"
@@ -45,33 +58,38 @@ def law_fit_text(fit) -> str:
             se = f"± {100 * 2.302585092994046 * e.standard_error:.3g} %"
         else:
             se = f"± {e.standard_error:.3g}"
-        rows.append((e.name, f"{e.si:.4g}", se, f"{lo:.4g} .. {hi:.4g}", e.determined_by))
-    units = {"kt": "N/m per plane", "kr_along": "N m/rad per plane, saturated", "kr_across": "N m/rad per plane, "
-             "saturated", "preload_half": "N, one screw's preload half locking the joint", "angle": "deg from +x",
-             "joint_loss_factor": "", "material_loss_factor": ""}
-    rows = [r + (units[r[0]],) for r in rows]
-    out = [format_table(("parameter", "value", "standard error", "2-sigma band", "from", "unit"), rows,
-                        title="joint law: kr(T) = kr_sat F/(F + F_half), F = preload(T); "
-                              "2 zeta = eta_m (1 - e) + eta_j e")]
+        rows.append((e.name, f"{e.si:.4g}", se, f"{lo:.4g} .. {hi:.4g}", e.determined_by, PARAMETER_UNITS[e.name]))
+    return rows
+
+
+def law_comparison_rows(comparison: list[dict]) -> list[tuple]:
+    """Rows of :data:`COMPARISON_HEADERS`: one measurement's modes against the law's
+    (:attr:`~boringbar.rig.law_fit.LawFit.comparisons`)."""
+    return [(r["mode"], f"{r['frequency_hz']:.2f}",
+             "-" if "model_frequency_hz" not in r else f"{r['model_frequency_hz']:.2f}",
+             "-" if "frequency_deviation" not in r else f"{100 * r['frequency_deviation']:+.3f}%",
+             f"{100 * r['damping_ratio']:.3f}",
+             "-" if "model_damping_ratio" not in r else f"{100 * r['model_damping_ratio']:.3f}",
+             "-" if r.get("mac") is None else f"{r['mac']:.4f}") for r in comparison]
+
+
+def law_fit_text(fit) -> str:
+    """A fitted joint law (:class:`~boringbar.rig.law_fit.LawFit`): its parameters with
+    standard errors and 2-sigma bands, then each measurement's modes against the law's."""
+    out = [format_table(PARAMETER_HEADERS, law_parameter_rows(fit.estimates), title=LAW_TITLE)]
     out.append(f"start: {fit.start}; chi^2 = {fit.chi2:.4g}, dof = {fit.dof}, standard errors from {fit.scale}; "
                f"damping chi^2 = {fit.damping_chi2:.3g}, dof = {fit.damping_dof}")
     if fit.estimate("preload_half").determined_by != "data":
-        out.append("one torque: F_half is the prior's (half locked at the 30 N m preload, within a factor of 3); "
-                   "predictions at other torques are extrapolations")
+        out.append(ONE_TORQUE)
     for torque, comparison in zip(fit.torques_nm, fit.comparisons):
-        body = [(r["mode"], f"{r['frequency_hz']:.2f}",
-                 "-" if "model_frequency_hz" not in r else f"{r['model_frequency_hz']:.2f}",
-                 "-" if "frequency_deviation" not in r else f"{100 * r['frequency_deviation']:+.3f}%",
-                 f"{100 * r['damping_ratio']:.3f}",
-                 "-" if "model_damping_ratio" not in r else f"{100 * r['model_damping_ratio']:.3f}",
-                 "-" if r.get("mac") is None else f"{r['mac']:.4f}") for r in comparison]
-        out.append(format_table(("mode", "f [Hz]", "law [Hz]", "dev", "zeta [%]", "law [%]", "MAC"), body,
+        out.append(format_table(COMPARISON_HEADERS, law_comparison_rows(comparison),
                                 title=f"{torque:g} N m: measured modes against the law"))
     return "\n".join(out)
 
 
-def options_text(result, *, name: str) -> str:
-    """Ranked clamping options (:class:`~boringbar.description.options.OptionsResult`)."""
+def option_rows(result) -> list[tuple]:
+    """Rows of :data:`OPTION_HEADERS`: the ranked options of an
+    :class:`~boringbar.description.options.OptionsResult`."""
     rows = []
     for k, p in enumerate(result.ranked):
         b = p.bands
@@ -84,11 +102,20 @@ def options_text(result, *, name: str) -> str:
                      f"{100 * p.damping_ratios[1]:.3f}±{50 * (b['zeta2'][1] - b['zeta2'][0]):.2g}",
                      f"{p.angles_deg[0]:.1f}", f"{p.angles_deg[1]:.1f}",
                      "; ".join(p.extrapolation) or "-"))
-    heads = ("rank", "torque", "stick-out", "screw", "a_min [mm]", "2 sigma", "f1 [Hz]", "f2 [Hz]", "zeta1 [%]",
-             "zeta2 [%]", "angle1", "angle2", "extrapolation")
+    return rows
+
+
+def process_line(result, *, name: str) -> str:
+    """The process and speeds an :class:`~boringbar.description.options.OptionsResult` is for."""
     rpm = result.rpm
+    return (f"{name}: Kt {result.process.kt:.3g}, Kr {result.process.kr:.3g} N/m², lead angle "
+            f"{result.process.lead_angle_deg:g}°, {rpm[0]:g}-{rpm[1]:g} rpm; the bar as it cuts (transducers off)")
+
+
+def options_text(result, *, name: str) -> str:
+    """Ranked clamping options (:class:`~boringbar.description.options.OptionsResult`)."""
     return "\n".join([
-        f"{name}: Kt {result.process.kt:.3g}, Kr {result.process.kr:.3g} N/m², lead angle "
-        f"{result.process.lead_angle_deg:g}°, {rpm[0]:g}-{rpm[1]:g} rpm; the bar as it cuts (transducers off)",
-        format_table(heads, rows, title=f"clamping options, deepest stable cut first (bands: {result.bands})"),
+        process_line(result, name=name),
+        format_table(OPTION_HEADERS, option_rows(result),
+                     title=f"clamping options, deepest stable cut first (bands: {result.bands})"),
         result.recommendation])

@@ -1,0 +1,366 @@
+"""``boringbar report``: report.html for the user's own bar, from their measurements.
+
+Inputs
+    The bar's description (:mod:`~boringbar.description.toml`); its joint law fitted by
+    ``update --bar`` (:mod:`~boringbar.description.joint_file`: refused when fitted on
+    another description); per measurement its FRF file (``frf`` output: UFF 58 FRFs, with
+    the multiple coherence where the file holds it) and its modes file (``identify --json``
+    output or UFF 55) at its screw torque (given, or the modes file's own ``"torque_nm"``,
+    as ``update --bar`` takes them); the cutting process and speeds; the clamping options to
+    rank (:func:`~boringbar.description.options.options_grid`: torques, stick-outs, screws).
+    Every node of an FRF or modes file must be one of the description's stations.
+
+What it computes
+    * the options ranked with their 2-sigma bands and the clamping as measured
+      (:func:`~boringbar.description.options.rank_options`);
+    * per measurement, its modes against the law at its torque (frequency, damping, MAC:
+      :mod:`~boringbar.rig.law_fit`'s comparison), and the minimum stable depth of the bar
+      as measured (transducers on) from the identified modes and from the law's modes
+      matched to them (:func:`~boringbar.chatter.zoa.zoa_stability`);
+    * per measurement, the identification again on the FRF file, for its stability
+      diagram: with the settings the modes file records (``identify --json``: band, method,
+      highest order, exponential window), else identify's defaults over the modes' span
+      (0.8 f_min to 1.2 f_max, within the FRFs' lines), said as such.  Either way the
+      acceptance checks compare the re-run's modes with the file's.
+
+The report (:mod:`~boringbar.report.user_html`) opens with the answer, then the evidence,
+then the acceptance checks (:mod:`~boringbar.report.user_checks`) in an appendix.
+
+Output directory
+    ``DIR/report.html`` (self-contained: the figures embedded) and ``DIR/figures/*.png``.
+    A directory that holds anything is refused unless ``overwrite``; then only the report's
+    own files are replaced (each by temporary file and rename), nothing else is touched.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..chatter.oriented import tool_point
+from ..chatter.process import CuttingProcess
+from ..chatter.result import StabilityResult
+from ..chatter.zoa import zoa_stability
+from ..description.joint_file import FittedJoint, read_joint
+from ..description.model import BarDescription
+from ..description.options import OptionsResult, options_grid, rank_options
+from ..description.toml import load_description
+from ..description.twin import TORQUE_RANGE, twin_model
+from ..description.update import _torque_of
+from ..errors import InputError, OutputExistsError
+from ..modal.identify import ModalResult, PoorFitWarning, identify
+from ..modes import Modes, compare, is_uff, read_json_object
+from ..rig.law_fit import N_MODES, TorqueMeasurement, _rows
+from ..rig.update import MATCH_TOLERANCE, Measured, read_measured
+from ..spectral.pipeline import read_imported_frf, recorded_exponential_tau
+from ..types import FRF
+from .html import Check
+
+MAX_MEASUREMENTS = 12
+SPAN = (0.8, 1.2)          # the stability diagram's band about the modes, when the file records none
+DEPTH_POINTS, DEPTH_LOBES = 200, 20      # the depth's envelope (its minimum is found on the lobes, not the grid)
+LOBES_PER_LOBE = 8                       # the lobes figure: speeds per lobe at the lowest speed ...
+LOBES_FIGURE_POINTS = (400, 6000)        # ... within these many speeds
+FIGURES_DIR = "figures"
+REPORT = "report.html"
+
+
+@dataclass(frozen=True)
+class MeasurementFiles:
+    """One measurement: its FRF file, its modes file and its screw torque (N m; None: the
+    modes file's own ``"torque_nm"``)."""
+
+    frf: str
+    modes: str
+    torque_nm: float | None = None
+
+
+@dataclass(frozen=True)
+class Rerun:
+    """The identification run again on a measurement's FRF file: its result and settings,
+    ``recorded`` when they are the modes file's own."""
+
+    result: ModalResult
+    band: tuple[float, float]
+    method: str
+    max_order: int
+    exp_window_tau: float | None
+    recorded: bool
+
+    def settings(self) -> str:
+        tau = "" if self.exp_window_tau is None else f", exponential window tau {self.exp_window_tau:.4g} s"
+        said = "as the modes file records" if self.recorded else (
+            f"identify's defaults over the modes' span ({SPAN[0]:g}-{SPAN[1]:g} times): the modes file records no "
+            "settings")
+        return f"{self.method}, {self.band[0]:g}-{self.band[1]:g} Hz, orders up to {self.max_order}{tau} ({said})"
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """One measurement's evidence."""
+
+    files: MeasurementFiles
+    torque_nm: float
+    in_fit: bool                     # its torque is one the joint was calibrated at
+    frf: FRF
+    coherence: np.ndarray | None     # multiple coherence (F, P), where the file holds it
+    measured: Measured
+    rerun: Rerun
+    comparison: list[dict]           # its modes against the law's at its torque
+    law_modes: Modes                 # the law's modes of the bar as measured, matched to the measured ones
+    matched: np.ndarray              # indices of the measured modes the law matches
+    fundamentals_hz: tuple[float, float]   # the measured modes the law's two lowest match (NaN: none)
+    depth_identified: StabilityResult | None
+    depth_law: StabilityResult | None
+    depth_note: str = ""             # why there is no depth
+
+    @property
+    def label(self) -> str:
+        return f"{self.torque_nm:g} N m ({Path(self.files.frf).name}, {Path(self.files.modes).name})"
+
+
+@dataclass(frozen=True)
+class UserReport:
+    """What ``boringbar report`` made: the answer, its evidence, the checks and the files."""
+
+    description: BarDescription
+    description_file: str
+    joint: FittedJoint
+    options: OptionsResult
+    measurements: tuple[Measurement, ...]
+    lobes: tuple[tuple[str, StabilityResult], ...]      # the best options' envelopes, finely sampled
+    measured_lobes: StabilityResult                     # ... and the clamping as measured
+    law_curve: tuple[np.ndarray, np.ndarray]            # torques (N m), the law's fundamentals there (Hz)
+    checks: tuple[Check, ...]
+    path: Path | None = None
+    figures: tuple[Path, ...] = ()
+
+    def answer(self) -> list[str]:
+        """The answer's lines: the clamping as measured, the recommendation, the extrapolations."""
+        m = self.options.measured
+        if m.min_depth_mm is None:
+            depth = "no chatter at any depth in the speed range"
+        else:
+            lo, hi = m.bands["depth_mm"]
+            depth = (f"minimum stable depth of cut {m.min_depth_mm:.3g} mm (2 sigma {lo:.3g}-{hi:.3g} mm) at "
+                     f"{m.min_depth_rpm:.0f} rpm, chatter at {m.stability.min_chatter_hz:.0f} Hz")
+        p = self.options.process
+        lines = [f"The clamping as measured ({m.option.label}), the bar as it cuts: {depth}; Kt {p.kt:.3g} N/m², "
+                 f"Kr {p.kr:.3g} N/m², lead angle {p.lead_angle_deg:g}°, {self.options.rpm[0]:g}-"
+                 f"{self.options.rpm[1]:g} rpm.",
+                 f"Recommendation: {self.options.recommendation}."]
+        marked = [p for p in self.options.ranked if p.extrapolation]
+        if marked:
+            lines.append(f"{len(marked)} of {len(self.options.ranked)} options are extrapolations, their bands "
+                         "carry the parameters' uncertainty, not the law's form: " + "; ".join(
+                             f"{p.option.label} ({'; '.join(p.extrapolation)})" for p in marked) + ".")
+        return lines
+
+    def as_dict(self) -> dict:
+        return {"report": None if self.path is None else str(self.path), "bar": self.description_file,
+                "joint": self.joint.source, "answer": self.answer(), **self.options.as_dict(),
+                "measurements": [{"frf": m.files.frf, "modes": m.files.modes, "torque_nm": m.torque_nm,
+                                  "in_fit": m.in_fit, "identification": m.rerun.settings(),
+                                  "min_depth_identified_mm": None if m.depth_identified is None
+                                  else m.depth_identified.min_depth_mm,
+                                  "min_depth_law_mm": None if m.depth_law is None else m.depth_law.min_depth_mm,
+                                  "modes": m.comparison} for m in self.measurements],
+                "checks": [{"check": c.check, "passed": c.passed, "evidence": c.evidence} for c in self.checks],
+                "figures": [str(f) for f in self.figures]}
+
+
+def check_report_dir(out_dir: str | Path, *, overwrite: bool = False) -> Path:
+    """``out_dir`` as a report's directory: a new one (its parent must exist), an empty one,
+    or, with ``overwrite``, one that holds files (only the report's own are replaced)."""
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"{out} is a file; give a directory for the report")
+    if out.is_dir():
+        try:
+            held = next(out.iterdir(), None)
+        except OSError as exc:
+            raise InputError(f"{out}: cannot list ({exc.strerror})") from None
+        if held is not None and not overwrite:
+            raise OutputExistsError(f"{out} is not empty (it holds {held.name}); refusing to write a report there")
+    elif not out.parent.is_dir():
+        raise InputError(f"{out}: directory {out.parent} does not exist")
+    return out
+
+
+def _read_measurement(files: MeasurementFiles, description: BarDescription, *, accept_poor: bool):
+    """The FRFs (with their multiple coherence), the measured modes and the torque, every node
+    checked against the description's layout."""
+    imported = read_imported_frf(files.frf)
+    layout = description.layout
+    layout.check_nodes(imported.frf.responses + imported.frf.references, where=files.frf)
+    measured = read_measured(files.modes, accept_poor=accept_poor)
+    layout.check_nodes(measured.modes.dofs, where=files.modes)
+    torque = _torque_of(files.modes, files.torque_nm)
+    return imported, measured, torque
+
+
+def _settings(files: MeasurementFiles, frf: FRF, measured: Measured, records) -> dict:
+    """The identification's settings: the modes file's record, else the defaults over the
+    modes' span (module docstring)."""
+    doc = {} if is_uff(files.modes) else read_json_object(files.modes)
+    band, order, method = doc.get("band_hz"), doc.get("max_order"), doc.get("method")
+    _, tau = recorded_exponential_tau(records)
+    if "exp_window_tau_s" in doc:
+        tau = doc["exp_window_tau_s"]
+        if tau is not None and not (isinstance(tau, (int, float)) and not isinstance(tau, bool) and tau > 0):
+            raise InputError(f"{files.modes}: 'exp_window_tau_s' must be a positive number of seconds or null, "
+                             f"got {tau!r}")
+    if band is not None and order is not None and method is not None:
+        try:
+            lo, hi = (float(v) for v in band)
+            order = int(order)
+        except (TypeError, ValueError):
+            raise InputError(f"{files.modes}: 'band_hz' must be [LO, HI] in Hz and 'max_order' an integer, got "
+                             f"{band!r} and {order!r}") from None
+        if not (0 <= lo < hi and order >= 1):
+            raise InputError(f"{files.modes}: records band {band!r} Hz and max_order {order!r}; not identify's")
+        return {"band": (lo, hi), "max_order": order, "method": str(method), "tau": tau, "recorded": True}
+    f = measured.modes.frequencies_hz
+    lo = max(SPAN[0] * float(f.min()), float(frf.frequencies[frf.frequencies > 0][0]))
+    hi = min(SPAN[1] * float(f.max()), float(frf.frequencies[-1]))
+    return {"band": (lo, hi), "max_order": 40, "method": "polylsce", "tau": tau, "recorded": False}
+
+
+def _rerun(files: MeasurementFiles, imported, measured: Measured) -> Rerun:
+    s = _settings(files, imported.frf, measured, imported.records)
+    with warnings.catch_warnings():     # a poor fit is the checks' to say (the modes are the file's)
+        warnings.simplefilter("ignore", PoorFitWarning)
+        try:
+            result = identify(imported.frf, band=s["band"], max_order=s["max_order"], method=s["method"],
+                              exp_window_tau=s["tau"])
+        except InputError as exc:
+            raise InputError(f"{files.frf}: identifying it again for the stability diagram ({s['method']}, "
+                             f"{s['band'][0]:g}-{s['band'][1]:g} Hz): {exc}") from None
+    return Rerun(result, s["band"], s["method"], s["max_order"], s["tau"], s["recorded"])
+
+
+def _depths(description: BarDescription, joint: FittedJoint, measured: Measured, torque: float,
+            process: CuttingProcess, rpm) -> tuple:
+    """The law's modes of the bar as measured matched to the measured ones, and the minimum
+    stable depth of both sets at the tool point (None, with why, where the measured shapes
+    cannot give one)."""
+    model = twin_model(replace(description, clamp=joint.law), torque, n_modes=N_MODES).modes()
+    found = compare(model, measured.modes, tolerance=MATCH_TOLERANCE)
+    matched = np.flatnonzero(found.index_a >= 0)
+    law = model[found.index_a[matched]]
+    f = measured.modes.frequencies_hz
+    fundamentals = tuple(float(f[found.index_a == k][0]) if np.any(found.index_a == k) else np.nan for k in (0, 1))
+    if not matched.size:
+        return law, matched, fundamentals, None, None, "the law matches none of the measured modes"
+    node = description.layout.tool_node
+    try:
+        at_tool = tool_point(replace(measured.modes[matched], source=measured.modes.source), node)
+    except InputError as exc:
+        return law, matched, fundamentals, None, None, f"no depth from the measured modes: {exc}"
+    identified = zoa_stability(at_tool, process, rpm, points=DEPTH_POINTS, lobes=DEPTH_LOBES)
+    by_law = zoa_stability(tool_point(law, node), process, rpm, points=DEPTH_POINTS, lobes=DEPTH_LOBES)
+    return law, matched, fundamentals, identified, by_law, ""
+
+
+def figure_speeds(rpm: tuple[float, float], chatter_hz: float) -> int:
+    """Speeds for a lobes figure: :data:`LOBES_PER_LOBE` per lobe where the lobes are
+    narrowest, at the lowest speed n, where lobe k + 1 lies n^2 / (60 f_c) rpm below lobe k
+    (n = 60 f_c / (k + eps)), within :data:`LOBES_FIGURE_POINTS`."""
+    lo, hi = rpm
+    if not np.isfinite(chatter_hz) or chatter_hz <= 0:
+        return LOBES_FIGURE_POINTS[0]
+    spacing = lo**2 / (60.0 * chatter_hz)
+    return int(np.clip(np.ceil(LOBES_PER_LOBE * (hi - lo) / spacing), *LOBES_FIGURE_POINTS))
+
+
+def _fine_lobes(description: BarDescription, joint: FittedJoint, result: OptionsResult, process, rpm):
+    """The envelopes of the three best options and of the clamping as measured on
+    :func:`figure_speeds`, for the figure (the ranking's minima are the lobes' own, whatever
+    the speeds)."""
+    from ..description.options import _evaluate
+
+    values = np.array([e.value for e in joint.estimates])
+
+    def fine(p):
+        chatter = p.stability.chatter_hz
+        top = float(np.nanmax(chatter)) if np.any(np.isfinite(chatter)) else np.nan
+        return _evaluate(description, joint, p.option, values, process, rpm, figure_speeds(rpm, top))[1]
+
+    best = tuple((p.option.label + (" (extrapolation)" if p.extrapolation else ""), fine(p))
+                 for p in result.ranked[:3])
+    return best, fine(result.measured)
+
+
+def _law_curve(description: BarDescription, joint: FittedJoint, torques: list[float], *, points: int = 16):
+    """The law's two lowest modes of the bar as measured (transducers on), Hz, over the
+    torques of the report (half the lowest to 1.25 times the highest, within the twin's)."""
+    torques = torques + list(joint.calibrated_torques_nm)
+    lo, hi = max(0.5 * min(torques), 1.0), min(1.25 * max(torques), TORQUE_RANGE[1])
+    grid = np.geomspace(lo, hi, points)      # denser where the law bends, at low torque
+    bar = replace(description, clamp=joint.law)
+    return grid, np.array([twin_model(bar, float(t), n_modes=2).modes().frequencies_hz[:2] for t in grid])
+
+
+def user_report(bar: str | Path, joint: str | Path, measurements: Sequence[MeasurementFiles], *,
+                process: CuttingProcess, rpm: tuple[float, float], out_dir: str | Path,
+                torques: Sequence[float] | None = None, stick_outs: Sequence[float] | None = None,
+                screws: Sequence[str] | None = None, accept_poor: bool = False, overwrite: bool = False,
+                progress: Callable[[int, int], None] | None = None) -> UserReport:
+    """Write ``out_dir``/report.html for a described bar from its fitted joint and its
+    measurements (module docstring), and return what it says.
+
+    Parameters
+    ----------
+    bar, joint : path
+        The bar description (TOML) and its joint file (``update --bar -o``).
+    measurements : sequence of MeasurementFiles
+        FRF file, modes file and torque (N m) of each measurement, 1 to 12.
+    process : CuttingProcess
+        Cutting coefficients (N/m²) and lead angle.
+    rpm : (float, float)
+        Spindle speeds (rev/min).
+    out_dir : path
+        The report's directory (refused if it holds anything, unless ``overwrite``).
+    torques, stick_outs, screws : sequences, optional
+        The options: torques (N m; default the calibrated ones), stick-outs (m; default the
+        description's), screw sizes (default the holder's).
+    accept_poor : bool
+        Take modes whose identification identify marked poor.
+    progress : callable, optional
+        ``progress(done, total)`` as the options are predicted.
+    """
+    from .user_checks import acceptance_checks
+    from .user_html import write_report
+
+    out = check_report_dir(out_dir, overwrite=overwrite)
+    description = load_description(bar)
+    fitted = read_joint(joint)
+    fitted.check_bar(description, bar)
+    if not measurements:
+        raise InputError("report needs at least one measurement (its FRF file and modes file)")
+    if len(measurements) > MAX_MEASUREMENTS:
+        raise InputError(f"{len(measurements)} measurements; a report takes at most {MAX_MEASUREMENTS}")
+    read = [_read_measurement(m, description, accept_poor=accept_poor) for m in measurements]
+    grid = options_grid(description, fitted, torques=torques, stick_outs=stick_outs, screws=screws)
+    ranked = rank_options(description, fitted, grid, process=process, rpm=tuple(rpm), progress=progress)
+    found = []
+    for files, (imported, measured, torque) in zip(measurements, read):
+        comparison = _rows(fitted.law, TorqueMeasurement(measured, torque), description.bar,
+                           description.layout.rig_layout())
+        law, matched, fundamentals, identified, by_law, note = _depths(description, fitted, measured, torque,
+                                                                       process, rpm)
+        in_fit = any(abs(torque - t) < 1e-9 for t in fitted.calibrated_torques_nm)
+        found.append(Measurement(files, torque, in_fit, imported.frf, imported.multiple_coherence, measured,
+                                 _rerun(files, imported, measured), comparison, law, matched, fundamentals,
+                                 identified, by_law, note))
+    best, as_measured = _fine_lobes(description, fitted, ranked, process, tuple(rpm))
+    curve = _law_curve(description, fitted, [m.torque_nm for m in found] + [p.option.torque_nm for p in ranked.ranked])
+    result = UserReport(description, str(bar), fitted, ranked, tuple(found), best, as_measured, curve, ())
+    result = replace(result, checks=tuple(acceptance_checks(result)))
+    out.mkdir(exist_ok=True)
+    path, figures = write_report(result, out)
+    return replace(result, path=path, figures=tuple(figures))
