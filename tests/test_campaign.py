@@ -74,6 +74,12 @@ def test_report_is_self_contained(quick_demo):
     assert text.count("data:image/png;base64,") == 11
     assert "How deep can it cut?" in text and "Minimum stable depth of cut against torque and level" in text
     assert "src=\"http" not in text and "href=" not in text
+    # the answer first, then the evidence, the acceptance checks in an appendix
+    answer, evidence, appendix = (text.index(f'<h2 id="{part}">') for part in ("answer", "evidence", "appendix"))
+    assert text.index("<h2") == answer and text.index("<h3") > answer
+    assert answer < text.index("How deep can it cut?") < text.index("min depth [mm]") < evidence < appendix
+    assert evidence < text.index("Table 3.2 on the twin") < appendix < text.index("hydraulic tones show in the FRFs")
+    assert text.index("acceptance checks pass") < evidence          # the checks' verdict goes with the answer
 
 
 def _chromium():
@@ -95,6 +101,7 @@ def test_report_renders_in_headless_chromium(quick_demo, tmp_path):
     assert dom.returncode == 0, dom.stderr[-2000:]
     assert 'data-figures="11"' in dom.stdout          # every embedded figure decoded
     assert "How deep can it cut?" in dom.stdout and "min depth [mm]" in dom.stdout   # the engineer's answer
+    assert dom.stdout.index('id="answer"') < dom.stdout.index('id="evidence"') < dom.stdout.index('id="appendix"')
     assert "Uncaught" not in dom.stderr and "CONSOLE" not in dom.stderr, dom.stderr[-2000:]   # no script errors
     shot = tmp_path / "report.png"
     run = subprocess.run(base + ["--window-size=1200,2400", f"--screenshot={shot}", url], capture_output=True,

@@ -17,7 +17,7 @@ from ..beam.solver import natural_modes
 from ..modal.mac import mac
 from ..presets import beam_preset
 from ..report import plots
-from ..report.html import HtmlReport
+from ..report.html import HtmlReport, checks_summary
 from ..report.text import format_table
 from ..rig.acquisition import Acquisition
 from ..rig.layout import ACCELEROMETER_STATIONS, DRIVING_NODE, DRIVING_Z
@@ -293,22 +293,22 @@ def _demo(campaign: Campaign, out: Path, *, overwrite: bool, progress, workers: 
                      f"{acq.nfft}, {acq.averages} averages, H1, PolyLSCE up to order "
                      f"{campaign.identification.max_order} in {campaign.identification.band[0]:g}-"
                      f"{campaign.identification.band[1]:g} Hz. The truth is the twin's own best linear "
-                     "approximation of each fundamental at that level.")
-    report.heading("Checks")
-    report.table(["check", "passed", "evidence"], [[c, "yes" if ok else "NO", e] for c, ok, e in found],
-                 flagged=[[False, not ok, False] for _, ok, _ in found])
+                     "approximation of each fundamental at that level.", note=True)
+    depths.render(report, out / "figures", summary=checks_summary(found))          # the answer first
+    report.part("evidence", "The evidence: identified against the twin's truth and the report")
     for name, table in measured.items():
-        report.heading(table.title)
+        report.heading(table.title, level=3)
         report.table(table.headers, table.body, flagged=table.flagged)
         if name == "3.3":
             report.paragraph("The report's 0.26 % (10 N m, level 4, mode 2) is a misprint: its neighbours are "
                              "1.31-1.46 %.", note=True)
-    report.heading("Analytical models (Table 3.10, §4)")
+    report.heading("Analytical models (Table 3.10, §4)", level=3)
     report.table(ANALYTICAL_HEADERS, analytical)
-    depths.render(report, out / "figures")
-    report.heading("Figures")
+    report.heading("Figures", level=3)
     for png, caption in figs:
         report.figure(png, caption)
+    report.part("appendix", "Appendix: acceptance checks")
+    report.checks(found)
     path = report.write(out / "report.html", overwrite=True)    # listed in the run's manifest
     return DemoResult(results, rows, found, tables, path, depths.as_dict())
 
@@ -360,9 +360,25 @@ class CriticalDepths:
                 "levels": {str(lv): {"min_depth_mm": res.min_depth_mm, "min_depth_rpm": res.min_depth_rpm}
                            for lv, res in self.lobes.items()}}
 
-    def render(self, report: HtmlReport, figures: Path) -> None:
+    def answer(self) -> str:
+        """The answer in one line: setup 1's depth at its lowest and highest torque, and the
+        setup that cuts deepest."""
+        level = min(r.level for r in self.by_torque)
+        rows = sorted((r for r in self.by_torque if r.level == level), key=lambda r: r.torque_nm)
+        text = f"Setup 1 at level {level}: minimum stable depth " + ", ".join(
+            f"{_depth_mm(r.twin.min_depth_mm)} at {r.torque_nm:g} N m" for r in (rows[0], rows[-1])[:len(rows)])
+        best = max(self.by_setup, key=lambda r: np.inf if r.twin.min_depth_mm is None else r.twin.min_depth_mm)
+        s = cutting.SETUPS[best.setup]
+        return (text + f". Of the six setups at {best.torque_nm:g} N m, setup {best.setup} ({s.bar_name}, {s.screws}) "
+                f"cuts deepest: {_depth_mm(best.twin.min_depth_mm)}.")
+
+    def render(self, report: HtmlReport, figures: Path, *, summary: str = "") -> None:
+        """The report's answer part: the minimum stable depths, then ``summary`` (the checks')."""
         p = self.process
-        report.heading("How deep can it cut? Chatter stability of the boring operation")
+        report.part("answer", "How deep can it cut? Chatter stability of the boring operation")
+        report.paragraph(self.answer(), key=True)
+        if summary:
+            report.paragraph(summary, key=True)
         report.paragraph(f"Boring a carbon steel (Kt = {p.kt:.2g} N/m², Kr = {p.kr:.2g} N/m², lead angle "
                          f"{p.lead_angle_deg:g}°; round figures of the order of a plain carbon steel's, "
                          f"boringbar.chatter.process says why) at {self.rpm[0]:g}-{self.rpm[1]:g} rpm, the tool at the bar's "
@@ -390,3 +406,7 @@ class CriticalDepths:
                                              title=f"Setup 1, {self.lobes_torque:g} N m: the softening joint moves "
                                                    "the lobes"),
                       f"Stability envelopes at levels {levels[0]} and {levels[-1]} ({self.lobes_torque:g} N m): {text}.")
+
+
+def _depth_mm(depth: float | None) -> str:
+    return "no chatter" if depth is None else f"{depth:.4g} mm"

@@ -53,7 +53,7 @@ from ..description.twin import TORQUE_RANGE, twin_model
 from ..description.update import _torque_of
 from ..errors import InputError, OutputExistsError
 from ..modal.identify import ModalResult, PoorFitWarning, identify
-from ..modes import Modes, compare, is_uff, read_json_object
+from ..modes import Modes, compare, is_uff, read_json_object, read_modes_file
 from ..rig.law_fit import N_MODES, TorqueMeasurement, _rows
 from ..rig.update import MATCH_TOLERANCE, Measured, read_measured
 from ..spectral.pipeline import read_imported_frf, recorded_exponential_tau
@@ -197,6 +197,8 @@ def _read_measurement(files: MeasurementFiles, description: BarDescription, *, a
     imported = read_imported_frf(files.frf)
     layout = description.layout
     layout.check_nodes(imported.frf.responses + imported.frf.references, where=files.frf)
+    if is_uff(files.modes):
+        read_modes_file(files.modes, command="report")     # FRFs or time records: refused, saying what to run
     measured = read_measured(files.modes, accept_poor=accept_poor)
     layout.check_nodes(measured.modes.dofs, where=files.modes)
     torque = _torque_of(files.modes, files.torque_nm)

@@ -53,14 +53,16 @@ def rerun_check(measurements) -> Check:
     for m in measurements:
         mine, theirs = m.rerun.result.modes, m.measured.modes
         found = compare(mine, theirs, tolerance=0.01)
-        df = np.abs(found.frequency_deviation)
-        dz = np.abs(found.damping_deviation)
-        good = (len(mine) == len(theirs) and bool(np.all(found.matched)) and float(np.nanmax(df)) <= RERUN_FREQUENCY
-                and float(np.nanmax(dz, initial=0.0)) <= RERUN_DAMPING)
+        n = int(np.count_nonzero(found.matched))
+        df = np.abs(found.frequency_deviation[found.matched])
+        dz = np.abs(found.damping_deviation[found.matched])
+        dz = dz[np.isfinite(dz)]
+        worst_f = float(df.max()) if n else np.inf
+        worst_z = float(dz.max()) if dz.size else 0.0
+        good = len(mine) == len(theirs) == n and worst_f <= RERUN_FREQUENCY and worst_z <= RERUN_DAMPING
         ok &= good
-        worst = (f"frequency {100 * np.nanmax(df):.2g} %, damping {100 * np.nanmax(dz, initial=0.0):.2g} %"
-                 if np.any(found.matched) else "none matched")
-        said.append(f"{_name(m)}: {len(mine)} modes for the file's {len(theirs)}, worst {worst}"
+        worst = f"worst frequency {100 * worst_f:.2g} %, damping {100 * worst_z:.2g} %" if n else "none"
+        said.append(f"{_name(m)}: {len(mine)} modes for the file's {len(theirs)}, {n} within 1 %, {worst}"
                     + ("" if m.rerun.recorded else " (identify's defaults: the file records no settings)"))
     return Check(f"the stability diagrams' identification reproduces each modes file (frequency within "
                  f"{100 * RERUN_FREQUENCY:g} %, damping within {100 * RERUN_DAMPING:g} %)", ok, "; ".join(said))
