@@ -52,6 +52,7 @@ from ..description.toml import load_description
 from ..description.twin import TORQUE_RANGE, twin_model
 from ..description.update import _torque_of
 from ..errors import InputError, OutputExistsError
+from ..io.atomic import check_target
 from ..modal.identify import ModalResult, PoorFitWarning, identify
 from ..modes import Modes, compare, is_uff, read_json_object, read_modes_file
 from ..rig.law_fit import N_MODES, TorqueMeasurement, _rows
@@ -84,12 +85,13 @@ class Rerun:
     """The identification run again on a measurement's FRF file: its result and settings,
     ``recorded`` when they are the modes file's own."""
 
-    result: ModalResult
+    result: ModalResult | None      # None: identification failed (``error`` says why)
     band: tuple[float, float]
     method: str
     max_order: int
     exp_window_tau: float | None
     recorded: bool
+    error: str = ""
 
     def settings(self) -> str:
         tau = "" if self.exp_window_tau is None else f", exponential window tau {self.exp_window_tau:.4g} s"
@@ -186,9 +188,20 @@ def check_report_dir(out_dir: str | Path, *, overwrite: bool = False) -> Path:
             raise InputError(f"{out}: cannot list ({exc.strerror})") from None
         if held is not None and not overwrite:
             raise OutputExistsError(f"{out} is not empty (it holds {held.name}); refusing to write a report there")
-    elif not out.parent.is_dir():
-        raise InputError(f"{out}: directory {out.parent} does not exist")
+        figures = out / FIGURES_DIR
+        if figures.exists() and not figures.is_dir():
+            raise InputError(f"{figures} is a file; the report's figures go in a directory of that name")
+        check_target(out / REPORT, overwrite=True)     # the directory takes files (tried, not guessed)
+    else:
+        check_target(out)                               # its parent exists and takes a new entry
     return out
+
+
+def _make_dirs(out: Path) -> None:
+    try:
+        (out / FIGURES_DIR).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"{out}: cannot make the report's directory ({exc.strerror})") from None
 
 
 def _read_measurement(files: MeasurementFiles, description: BarDescription, *, accept_poor: bool):
@@ -237,12 +250,12 @@ def _rerun(files: MeasurementFiles, imported, measured: Measured) -> Rerun:
     with warnings.catch_warnings():     # a poor fit is the checks' to say (the modes are the file's)
         warnings.simplefilter("ignore", PoorFitWarning)
         try:
-            result = identify(imported.frf, band=s["band"], max_order=s["max_order"], method=s["method"],
-                              exp_window_tau=s["tau"])
-        except InputError as exc:
-            raise InputError(f"{files.frf}: identifying it again for the stability diagram ({s['method']}, "
-                             f"{s['band'][0]:g}-{s['band'][1]:g} Hz): {exc}") from None
-    return Rerun(result, s["band"], s["method"], s["max_order"], s["tau"], s["recorded"])
+            result, error = identify(imported.frf, band=s["band"], max_order=s["max_order"], method=s["method"],
+                                     exp_window_tau=s["tau"]), ""
+        except InputError as exc:     # the diagram is evidence, not the answer: said, and the check fails
+            result, error = None, f"{files.frf}: identified again ({s['method']}, {s['band'][0]:g}-{s['band'][1]:g} " \
+                                  f"Hz): {exc}"
+    return Rerun(result, s["band"], s["method"], s["max_order"], s["tau"], s["recorded"], error)
 
 
 def _depths(description: BarDescription, joint: FittedJoint, measured: Measured, torque: float,
@@ -363,6 +376,6 @@ def user_report(bar: str | Path, joint: str | Path, measurements: Sequence[Measu
     curve = _law_curve(description, fitted, [m.torque_nm for m in found] + [p.option.torque_nm for p in ranked.ranked])
     result = UserReport(description, str(bar), fitted, ranked, tuple(found), best, as_measured, curve, ())
     result = replace(result, checks=tuple(acceptance_checks(result)))
-    out.mkdir(exist_ok=True)
+    _make_dirs(out)
     path, figures = write_report(result, out)
     return replace(result, path=path, figures=tuple(figures))

@@ -51,6 +51,10 @@ def _name(m) -> str:
 def rerun_check(measurements) -> Check:
     said, ok = [], True
     for m in measurements:
+        if m.rerun.result is None:
+            ok = False
+            said.append(f"{_name(m)}: {m.rerun.error}")
+            continue
         mine, theirs = m.rerun.result.modes, m.measured.modes
         found = compare(mine, theirs, tolerance=0.01)
         n = int(np.count_nonzero(found.matched))

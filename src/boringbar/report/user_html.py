@@ -22,7 +22,6 @@ def write_report(report, out: Path) -> tuple[Path, list[Path]]:
     from .user import FIGURES_DIR, REPORT
 
     figures = out / FIGURES_DIR
-    figures.mkdir(exist_ok=True)
     made: list[Path] = []
     d = report.description
     html = HtmlReport(f"boringbar report: {d.name}")
@@ -114,10 +113,14 @@ def _measurement(html: HtmlReport, report, k: int, m, figures: Path, made: list[
         html.paragraph(f"{m.files.frf} holds no multiple coherence (function type 26) for every response: none "
                        "drawn.", note=True)
     r = m.rerun.result
-    png = plots.plot_stability(r.diagram, r.mif, r.frf.frequencies, figures / f"{stem}_stability.png",
-                               selected=list(r.fit.poles), title=f"Stability diagram and MvMIF, {m.torque_nm:g} N m")
-    made.append(png)
-    html.figure(png, f"Stability diagram: {m.rerun.settings()}.")
+    if r is not None:
+        png = plots.plot_stability(r.diagram, r.mif, r.frf.frequencies, figures / f"{stem}_stability.png",
+                                   selected=list(r.fit.poles),
+                                   title=f"Stability diagram and MvMIF, {m.torque_nm:g} N m")
+        made.append(png)
+        html.figure(png, f"Stability diagram: {m.rerun.settings()}.")
+    else:
+        html.paragraph(f"No stability diagram: {m.rerun.error}.", note=True)
     modes = m.measured.modes
     law = {int(i): j for j, i in enumerate(m.matched)}
     rows = []
