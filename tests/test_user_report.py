@@ -114,7 +114,7 @@ def test_each_measurements_depth_is_the_stability_commands(capsys, inputs, repor
 def test_report_renders_in_headless_chromium(report, tmp_path):
     """Opened in Chromium: the answer is the first section, every figure decodes."""
     browser = _chromium()
-    target, doc = report
+    target, _ = report
     base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={tmp_path}",
             "--enable-logging=stderr", "--v=0"]
     dom = subprocess.run(base + ["--dump-dom", (target / "report.html").as_uri()], capture_output=True, text=True,
@@ -200,8 +200,8 @@ def test_a_measurement_needs_its_files_and_torque(capsys, inputs, tmp_path, extr
 
 
 def test_every_figure_is_a_drawn_png(report):
-    """Every figure is a PNG of a real size (the Chromium test decodes them in a browser)."""
-    target, doc = report
+    """Every figure is a PNG of a real size, not blank (the Chromium test decodes them in a browser)."""
+    _, doc = report
     import matplotlib.image
 
     for png in doc["figures"]:

@@ -369,8 +369,8 @@ class CriticalDepths:
             f"{_depth_mm(r.twin.min_depth_mm)} at {r.torque_nm:g} N m" for r in (rows[0], rows[-1])[:len(rows)])
         best = max(self.by_setup, key=lambda r: np.inf if r.twin.min_depth_mm is None else r.twin.min_depth_mm)
         s = cutting.SETUPS[best.setup]
-        return (text + f". Of the six setups at {best.torque_nm:g} N m, setup {best.setup} ({s.bar_name}, {s.screws}) "
-                f"cuts deepest: {_depth_mm(best.twin.min_depth_mm)}.")
+        return (text + f". Of the six setups at {best.torque_nm:g} N m, level {best.level}, setup {best.setup} "
+                f"({s.bar_name}, {s.screws}) cuts deepest: {_depth_mm(best.twin.min_depth_mm)}.")
 
     def render(self, report: HtmlReport, figures: Path, *, summary: str = "") -> None:
         """The report's answer part: the minimum stable depths, then ``summary`` (the checks')."""

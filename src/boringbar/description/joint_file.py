@@ -34,7 +34,6 @@ from .model import BarDescription
 
 KIND = "boringbar joint law"
 NAMES = LAW + ("joint_loss_factor", "material_loss_factor")
-RECORD = ("chi2", "dof", "standard_errors_from", "start", "damping", "measurements")
 
 
 @dataclass(frozen=True)
@@ -114,5 +113,26 @@ def read_joint(path: str | Path) -> FittedJoint:
         raise InputError(f"{path}: the parameters must be {', '.join(NAMES)}")
     if not torques:
         raise InputError(f"{path}: no calibrated torque")
-    record = {k: doc[k] for k in RECORD if k in doc}
-    return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=record)
+    return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=_record(doc))
+
+
+def _record(doc: dict) -> dict:
+    """The file's account of the fit, each entry kept only when of its type (a report
+    prints them; a hand-edited file's odd entry is left out, not printed as a number)."""
+    def number(v):
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+
+    def count(v):
+        return isinstance(v, int) and not isinstance(v, bool) and v >= 0
+
+    def text(v):
+        return isinstance(v, str)
+
+    kinds = {"chi2": number, "dof": count, "standard_errors_from": text, "start": text}
+    out = {k: doc[k] for k, ok in kinds.items() if k in doc and ok(doc[k])}
+    damping = doc.get("damping")
+    if isinstance(damping, dict) and number(damping.get("chi2")) and count(damping.get("dof")):
+        out["damping"] = {"chi2": damping["chi2"], "dof": damping["dof"]}
+    if isinstance(doc.get("measurements"), list):
+        out["measurements"] = doc["measurements"]
+    return out

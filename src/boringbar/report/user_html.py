@@ -11,6 +11,7 @@ from ..chatter.plot import plot_envelopes
 from . import plots
 from .html import HtmlReport, checks_summary
 from .joint_plot import plot_joint_law
+from .user_checks import FREQUENCY_BAR, MAC_BAR
 from .text import (COMPARISON_HEADERS, LAW_TITLE, ONE_TORQUE, OPTION_HEADERS, PARAMETER_HEADERS, law_comparison_rows,
                    law_parameter_rows, option_rows, process_line)
 
@@ -90,8 +91,9 @@ def _joint(html: HtmlReport, report, figures: Path, made: list[Path]) -> None:
         html.heading(f"Measured modes against the law at {m.label}"
                      + ("" if m.in_fit else ": not in the fit (a validation)"), level=3)
         html.table(COMPARISON_HEADERS, law_comparison_rows(m.comparison),
-                   flagged=[[False, False, False, "frequency_deviation" in r and abs(r["frequency_deviation"]) > 0.005,
-                             False, False, r.get("mac") is not None and r["mac"] < 0.9] for r in m.comparison])
+                   flagged=[[False, False, False,
+                             "frequency_deviation" in r and abs(r["frequency_deviation"]) > FREQUENCY_BAR,
+                             False, False, r.get("mac") is not None and r["mac"] < MAC_BAR] for r in m.comparison])
 
 
 def _measurement(html: HtmlReport, report, k: int, m, figures: Path, made: list[Path]) -> None:
