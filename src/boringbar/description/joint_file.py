@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import hashlib
 import json
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +39,9 @@ NAMES = LAW + ("joint_loss_factor", "material_loss_factor")
 @dataclass(frozen=True)
 class FittedJoint:
     """A joint law with its parameters' covariance, the torques that calibrate it and the
-    bar description it was fitted on."""
+    bar description it was fitted on.  ``record``: what the file says of the fit, for a
+    report (keys as written, where present: chi2, dof, standard_errors_from, start, damping,
+    measurements)."""
 
     law: ClampModel
     estimates: tuple[LawEstimate, ...]
@@ -47,6 +49,7 @@ class FittedJoint:
     calibrated_torques_nm: tuple[float, ...]
     bar_sha256: str
     source: str = "joint"
+    record: dict = field(default_factory=dict, compare=False)   # the file's account of the fit (below)
 
     @property
     def torque_range(self) -> tuple[float, float]:
@@ -110,4 +113,26 @@ def read_joint(path: str | Path) -> FittedJoint:
         raise InputError(f"{path}: the parameters must be {', '.join(NAMES)}")
     if not torques:
         raise InputError(f"{path}: no calibrated torque")
-    return FittedJoint(law, estimates, cov, torques, sha, source=str(path))
+    return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=_record(doc))
+
+
+def _record(doc: dict) -> dict:
+    """The file's account of the fit, each entry kept only when of its type (a report
+    prints them; a hand-edited file's odd entry is left out, not printed as a number)."""
+    def number(v):
+        return isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v)
+
+    def count(v):
+        return isinstance(v, int) and not isinstance(v, bool) and v >= 0
+
+    def text(v):
+        return isinstance(v, str)
+
+    kinds = {"chi2": number, "dof": count, "standard_errors_from": text, "start": text}
+    out = {k: doc[k] for k, ok in kinds.items() if k in doc and ok(doc[k])}
+    damping = doc.get("damping")
+    if isinstance(damping, dict) and number(damping.get("chi2")) and count(damping.get("dof")):
+        out["damping"] = {"chi2": damping["chi2"], "dof": damping["dof"]}
+    if isinstance(doc.get("measurements"), list):
+        out["measurements"] = doc["measurements"]
+    return out
