@@ -172,7 +172,7 @@ def test_a_measured_file_without_force_channels_is_refused_by_name(data_dir, tmp
     config = tmp_path / "c.toml"
     config.write_text(f'[[measurement]]\nfile = "{name}"\n[acquisition]\nnfft = 1024\n')
     with pytest.raises(FailedMeasurements, match=r"^1 of 1 measurements failed \(0 stored in .*\): measurement 1 "
-                       r"\(setup 0, 0 N m, level 0, file\): .*MPSTD_short.*no force channel") as caught:
+                       r"\(file MPSTD_short.uff\): .*MPSTD_short.*no force channel") as caught:
         run_campaign(load_campaign(config), tmp_path / "out", workers=1)
     assert list(caught.value.failed) == [0]
     summary = json.loads((tmp_path / "out" / "results.json").read_text())       # recorded, not dropped

@@ -98,7 +98,7 @@ def test_a_failed_measurement_on_the_cluster_is_recorded_and_named(cluster, tmp_
         code, _, err = run("campaign", "run", config, "-o", out, "--scheduler", address, *again)
         assert code == 2 and err.count("\n") == 1, err
         assert err.startswith(f"boringbar: error: 1 of 2 measurements failed (1 stored in {out}): measurement 2 "
-                              f"(setup 0, 0 N m, level 0, file): {tmp_path / 'bad.uff'}"), err
+                              f"(file bad.uff): {tmp_path / 'bad.uff'}"), err
         assert err.endswith("; run the same command with --resume to measure them again\n")
         summary = json.loads((out / "results.json").read_text())
         assert [m["index"] for m in summary["measurements"]] == [0]

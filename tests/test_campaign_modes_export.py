@@ -124,9 +124,9 @@ def test_a_measured_file_of_no_known_setup_gets_no_modes_file_and_says_why(tmp_p
     code, printed, err = run("campaign", "run", config, "-o", out, "--workers", 1)
     assert code == 0, err
     [record] = records(out)
-    assert record["modes"] == {"file": None, "skipped": "setup 0 is not one of Table 3.10's: where its transducers "
-                                                        "sit is unknown"}
-    assert "1 measurement without a modes file (measurement 1: setup 0 is not one of Table 3.10's" in printed
+    assert record["modes"] == {"file": None, "skipped": "the campaign names no setup or bar description (bar = "
+                                                        "\"BAR.toml\") for it: where its transducers sit is unknown"}
+    assert "1 measurement without a modes file (measurement 1: the campaign names no setup or bar" in printed
 
 
 def test_load_gives_the_modes_files_beside_the_frf_files(reference):
@@ -163,13 +163,13 @@ def test_imported_frfs_get_modes_at_the_layouts_stations_or_none_and_say_why(tmp
     code, printed, err = run("campaign", "run", config, "-o", out, "--workers", 1)
     assert code == 0, err
     placed, foreign = records(out)
-    assert placed["modes"]["file"] == "modes/00001_setup1_30Nm_level0_measured.uff"
+    assert placed["modes"]["file"] == "modes/00001_setup1_30Nm_measured.uff"
     got = sets(out / placed["modes"]["file"])
     assert [s["type"] for s in got] == [164, 15, 82, 55, 55]
     assert dict(zip(np.asarray(got[1]["node_nums"]).astype(int).tolist(), got[1]["z"])) == {
         s.node: s.z for s in report_layout().sensors}
     # no geometry is better than a wrong one: no file, and the reason
-    assert foreign["modes"]["file"] is None and not (out / "modes" / "00002_setup1_30Nm_level0_foreign.uff").exists()
+    assert foreign["modes"]["file"] is None and not (out / "modes" / "00002_setup1_30Nm_foreign.uff").exists()
     assert foreign["modes"]["skipped"].startswith("DOF 17-Y, 17-X, 11-Y") and "has no coordinate" in foreign["modes"][
         "skipped"]
     assert "1 measurement without a modes file (measurement 2: DOF 17-Y, 17-X" in printed
@@ -179,7 +179,7 @@ def test_imported_frfs_get_modes_at_the_layouts_stations_or_none_and_say_why(tmp
     assert df.drop_duplicates("index")["modes"].tolist() == [placed["modes"]["file"], ""]
     # --force removes the run's files, modes/ with them
     assert run("campaign", "run", config, "-o", out, "--force", "--workers", 1)[0] == 0
-    assert sorted(p.name for p in (out / "modes").iterdir()) == ["00001_setup1_30Nm_level0_measured.uff"]
+    assert sorted(p.name for p in (out / "modes").iterdir()) == ["00001_setup1_30Nm_measured.uff"]
 
 
 def test_a_measurement_without_modes_fails_and_writes_no_modes_file(tmp_path):
@@ -191,7 +191,7 @@ def test_a_measurement_without_modes_fails_and_writes_no_modes_file(tmp_path):
     out = tmp_path / "out"
     code, _, err = run("campaign", "run", config, "-o", out, "--workers", 1)
     assert code == 2 and "1 of 2 measurements failed" in err and "no physical mode" in err
-    assert sorted(p.name for p in (out / "modes").iterdir()) == ["00002_setup1_30Nm_level0_measured.uff"]
+    assert sorted(p.name for p in (out / "modes").iterdir()) == ["00002_setup1_30Nm_measured.uff"]
     assert [r["index"] for r in records(out)] == [1]
     assert [f["index"] for f in json.loads((out / "results.json").read_text())["failed"]] == [0]
 

@@ -938,36 +938,63 @@ def _security(args: argparse.Namespace):
     return credentials(ca_file=args.tls_ca_file, cert=args.tls_cert, key=args.tls_key)
 
 
+# what names a campaign's measurement: (heading, row key, format), each shown where a row has it
+_CAMPAIGN_NAMES = [("setup", "setup", "{}"), ("bar", "bar", "{}"), ("file", "source", "{}"),
+                   ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"), ("overhang [m]", "overhang_m", "{:g}"),
+                   ("stick-out [m]", "stick_out_m", "{:g}"), ("screw", "screw_size", "{}"),
+                   ("screws", "screws", "{}")]
+
+
+def _named_columns(rows: list[dict]) -> list[tuple[str, str, str]]:
+    """The columns of :data:`_CAMPAIGN_NAMES` that some row fills (a measured file's "file"
+    column: its name; the twin's rows show "-" there)."""
+    def filled(key):
+        if key == "source":
+            return any(r.get(key) not in ("twin", "", None) for r in rows)
+        if key in ("torque_nm", "level"):     # always shown: "-" where a measured file gives none
+            return True
+        return any(r.get(key) not in ("", None) and not (isinstance(r.get(key), float) and r[key] != r[key])
+                   for r in rows)
+
+    return [c for c in _CAMPAIGN_NAMES if filled(c[1])]
+
+
+def _cell(value, key: str, fmt: str) -> str:
+    if value in ("", None) or (isinstance(value, float) and value != value):
+        return "-"
+    if key == "source":
+        return "-" if value == "twin" else Path(value).name
+    if key in ("setup", "level", "screws") and isinstance(value, float):
+        value = int(value)
+    return fmt.format(value)
+
+
 def _print_campaign(rows: list[dict]) -> None:
-    columns = [("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
-               ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz", "{:.2f}"), ("zeta [%]", "damping_pct", "{:.3f}"),
-               ("angle", "angle_deg", "{:.1f}")]
+    columns = _named_columns(rows) + [
+        ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz", "{:.2f}"), ("zeta [%]", "damping_pct", "{:.3f}"),
+        ("angle", "angle_deg", "{:.1f}")]
     if any("truth_frequency_hz" in r for r in rows):
         columns += [("truth f", "truth_frequency_hz", "{:.2f}"), ("dev %", "frequency_error_pct", "{:+.3f}"),
                     ("truth zeta", "truth_damping_pct", "{:.3f}"), ("dev %", "damping_error_pct", "{:+.2f}"),
                     ("truth angle", "truth_angle_deg", "{:.1f}"), ("dev deg", "angle_error_deg", "{:+.2f}")]
-    body = [["-" if r.get(key) in ("", None) else fmt.format(r[key]) for _, key, fmt in columns] for r in rows]
+    body = [[_cell(r.get(key), key, fmt) for _, key, fmt in columns] for r in rows]
     print(format_table([head for head, _, _ in columns], body))
 
 
 def _print_study(records: list[dict]) -> None:
     """Mean and spread over seeds per point (campaign.summary)."""
-    import pandas as pd
-
     from .campaign.results import results_frame
     from .campaign.summary import seed_summary
 
-    table = seed_summary(results_frame(records))
-    columns = [(head, key, fmt) for head, key, fmt in (
-        ("setup", "setup", "{}"), ("torque", "torque_nm", "{:g}"), ("level", "level", "{}"),
-        ("overhang [m]", "overhang_m", "{:g}"), ("screw", "screw_size", "{}"), ("screws", "screws", "{}"),
-        ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz_mean", "{:.3f}"), ("std", "frequency_hz_std", "{:.3f}"),
-        ("zeta [%]", "damping_pct_mean", "{:.4f}"), ("std", "damping_pct_std", "{:.4f}"),
-        ("angle", "angle_deg_mean", "{:.2f}"), ("std", "angle_deg_std", "{:.2f}"),
-        ("f dev %", "frequency_error_pct_mean", "{:+.4f}"), ("std", "frequency_error_pct_std", "{:.4f}"))
-        if key in table.columns]
-    body = [["-" if pd.isna(r[key]) else fmt.format(r[key]) for _, key, fmt in columns] + [f"{r['n']}/{r['seeds']}"]
-            for r in table.to_dict("records")]
+    table = seed_summary(results_frame(records)).to_dict("records")
+    columns = [c for c in _named_columns(table) if c[1] != "source"] + [
+        (head, key, fmt) for head, key, fmt in (
+            ("mode", "mode", "{}"), ("f [Hz]", "frequency_hz_mean", "{:.3f}"), ("std", "frequency_hz_std", "{:.3f}"),
+            ("zeta [%]", "damping_pct_mean", "{:.4f}"), ("std", "damping_pct_std", "{:.4f}"),
+            ("angle", "angle_deg_mean", "{:.2f}"), ("std", "angle_deg_std", "{:.2f}"),
+            ("f dev %", "frequency_error_pct_mean", "{:+.4f}"), ("std", "frequency_error_pct_std", "{:.4f}"))
+        if table and key in table[0]]
+    body = [[_cell(r.get(key), key, fmt) for _, key, fmt in columns] + [f"{r['n']}/{r['seeds']}"] for r in table]
     print(format_table([head for head, _, _ in columns] + ["seeds"], body,
                        title="mean and standard deviation over seeds (identified/measured)"))
 

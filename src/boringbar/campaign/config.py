@@ -26,20 +26,37 @@
     screw_counts = [4, 6]           # the house's two or three screw planes
     seeds = 5                       # five repeats (seeds 1..5), or a list: [1, 2, 7]
 
+    [[bar]]                  # a described bar (boringbar.description) on its twin
+    file = "bar-32.toml"     # relative to the campaign file
+    joint = "joint.json"     # optional: a joint fitted by `update --bar` instead of its [joint]
+    torques = [10, 20, 30]   # required
+    levels = [1]             # default [1, 2, 3, 4]
+    stick_outs = [0.14, 0.16]       # m beyond the holder (the bar slides; the joint stays)
+    screw_sizes = ["M8", "M10"]     # and seeds, as for a [[setup]]
+
     [[measurement]]          # or a measured UFF file of time records
     file = "s1_30Nm_l1.uff"  # relative to the campaign file
-    setup = 1
+    setup = 1                # optional, each: what the file is, printed and stored as given
     torque_nm = 30
     level = 1
 
     [[measurement]]          # or FRFs measured elsewhere (UFF 58, function type 4)
     frf = "impact_test.uff"  # straight to identification
+    bar = "bar-32.toml"      # optional: its nodes are this description's layout nodes
+    torque_nm = 20
 
-``seeds`` may also stand at the top, for every ``[[setup]]`` that names none.  A parameter
-that one ``[[setup]]`` sweeps is listed for every twin measurement of the campaign (the
-setup's own value where its table names none): it becomes a column of the results and a
-dimension of :func:`~boringbar.campaign.load`'s Dataset.  A study's points are checked
-before anything runs: the twin's linear fundamentals must lie in the identification band.
+``seeds`` may also stand at the top, for every ``[[setup]]`` and ``[[bar]]`` that names none.
+A parameter that one table sweeps is listed for every twin measurement of the campaign (the
+setup's or bar's own value where its table names none): it becomes a column of the results
+and a dimension of :func:`~boringbar.campaign.load`'s Dataset.  A described bar is named in
+the results by its ``bar`` column (the file as given, `` with JOINT`` for a joint file), and
+the campaign's fingerprint holds both files' content.  A measurement's setup, bar, torque and
+level are each left empty where it gives none.
+
+Before anything runs, the twin's linear fundamentals must lie in the identification band
+(and the excitation band): for every described bar's point, and every study point of a setup
+(a setup's own are the report's, in the default band).  A measurement that names a bar is
+refused when its file holds a DOF at a node the description's layout does not name.
 """
 
 from __future__ import annotations
@@ -51,13 +68,17 @@ from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 from ..errors import InputError
+from ..io.uff import read_uff
 from ..rig.acquisition import SECONDS_PER_SAMPLE, Acquisition, duration
 from ..rig.setups import SETUPS
-from ..rig.twin import FUNDAMENTALS, modal_model
+from ..rig.twin import FUNDAMENTALS
+from .bars import DescribedBar, described_bar
 from .run import STUDY, Identification, Point
 
 # [[setup]] key -> Point field of a parameter study
 SWEEPS = {"overhangs": "overhang_m", "screw_sizes": "screw_size", "screw_counts": "screws", "seeds": "seed"}
+# [[bar]] key -> Point field
+BAR_SWEEPS = {"stick_outs": "stick_out_m", "screw_sizes": "screw_size", "seeds": "seed"}
 # measurements a campaign may hold: 100 000 of Table 2.3's take 5 days on one core (4.5 s
 # each), 1.3 h on 100 workers; each takes some 300 bytes of the manifest (30 MB at the limit)
 MAX_POINTS = 100_000
@@ -135,10 +156,11 @@ def _seeds(value, where: str, acq: Acquisition | None = None) -> list[int]:
     return seeds
 
 
-def _study(table: dict, where: str, seeds, acq: Acquisition) -> dict[str, list]:
-    """The [[setup]] table's sweeps: Point field -> its values (checked on the setup)."""
+def _study(table: dict, where: str, seeds, acq: Acquisition, sweeps: dict[str, str], check) -> dict[str, list]:
+    """A [[setup]] or [[bar]] table's sweeps (``sweeps``: key -> Point field): Point field ->
+    its values, each checked by ``check(field, value)``."""
     out = {}
-    for key, field in SWEEPS.items():
+    for key, field in sweeps.items():
         if key == "seeds":
             value = table.get(key, seeds)
             if value is not None:
@@ -149,45 +171,89 @@ def _study(table: dict, where: str, seeds, acq: Acquisition) -> dict[str, list]:
         values = _list(table, key, [], where)
         if len(set(map(repr, values))) < len(values):
             raise InputError(f"{where}: {key} lists a value twice: {values!r}")
-        setup = SETUPS[table["number"]]
         for v in values:
             try:
-                Point(setup.number, 30.0, 1, **{field: v}).bench(setup)
+                check(field, v)
             except InputError as exc:
                 raise InputError(f"{where}: {key}: {exc}") from None
-        out[field] = [float(v) if field == "overhang_m" else v for v in values]
+        out[field] = [float(v) if field in ("overhang_m", "stick_out_m") else v for v in values]
     return out
 
 
+def _setup_value(setup):
+    """A study value checked on ``setup``."""
+    return lambda field, v: Point(setup.number, 30.0, 1, **{field: v}).bench(setup)
+
+
+def _bar_value(bar: DescribedBar):
+    """A study value checked on the described ``bar``."""
+    def check(field, v):
+        if field == "stick_out_m":
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise InputError(f"stick-out must be a length in m, got {v!r}")
+            v = float(v)
+        Point(None, 30.0, 1, bar=bar, **{field: v}).described()
+    return check
+
+
 def _own(point: Point, field: str):
-    """The setup's own value of a study field (None for a measured file)."""
+    """The setup's or described bar's own value of a study field (None where it has none:
+    a measured file; a setup's stick-out, a bar's overhang)."""
     if point.source != "twin":
         return None
+    if point.bar is not None:
+        d = point.bar.description
+        return {"overhang_m": None, "stick_out_m": round(d.stick_out, 12), "screw_size": d.holder.screw,
+                "screws": d.holder.screw_count, "seed": None}[field]
     setup = SETUPS[point.setup]
-    return {"overhang_m": round(setup.overhang, 12), "screw_size": setup.screw_size, "screws": setup.screw_count,
-            "seed": None}[field]
+    return {"overhang_m": round(setup.overhang, 12), "stick_out_m": None, "screw_size": setup.screw_size,
+            "screws": setup.screw_count, "seed": None}[field]
+
+
+def _suggested_band(freqs: list[float], acq: Acquisition) -> str:
+    """A band around ``freqs`` (Hz): 10 % beyond the lowest and highest, to 10 Hz, within the excitation."""
+    lo = max(acq.band[0], 10 * math.floor(0.09 * min(freqs)))
+    hi = min(acq.band[1], 10 * math.ceil(0.11 * max(freqs)))
+    return f"[{lo:g}, {hi:g}]"
 
 
 def _check_bands(points: list[Point], acq: Acquisition, ident: Identification, source: str) -> None:
-    """The twin's linear fundamentals of each study point lie in the identification band and
-    the excitation band: a study cannot move the modes out of what is measured."""
-    seen = set()
+    """The twin's linear fundamentals of each described bar's point and of each study point of
+    a setup lie in the identification band and the excitation band: a campaign cannot
+    identify modes outside what it measures."""
+    checked = {}
     for p in points:
-        key = (p.setup, p.torque_nm, p.overhang_m, p.screw_size, p.screws)
-        if p.source != "twin" or not any(v is not None for v in key[2:]) or key in seen:
+        key = (p.setup, p.bar, p.torque_nm, p.overhang_m, p.stick_out_m, p.screw_size, p.screws)
+        studied = any(v is not None for v in key[3:])
+        if p.source != "twin" or not (p.bar is not None or studied) or key in checked:
             continue
-        seen.add(key)
-        bench = p.bench(SETUPS[p.setup])
-        freqs = modal_model(bench.clamp, p.torque_nm, bar=bench.bar, layout=bench.layout).frequencies_hz[:FUNDAMENTALS]
-        lo, hi = max(ident.band[0], acq.band[0]), min(ident.band[1], acq.band[1])
-        if not (lo < freqs.min() and freqs.max() < hi):
-            what = ", ".join(text for text, value in ((f"overhang {p.overhang_m} m", p.overhang_m),
-                                                      (f"screw size {p.screw_size}", p.screw_size),
-                                                      (f"{p.screws} screws", p.screws)) if value is not None)
-            raise InputError(f"{source}: setup {p.setup} at {p.torque_nm:g} N m, {what}: the twin's fundamentals "
-                             f"({', '.join(f'{f:.1f}' for f in freqs)} Hz) lie outside the identification band "
-                             f"[{ident.band[0]:g}, {ident.band[1]:g}] Hz (excitation [{acq.band[0]:g}, "
-                             f"{acq.band[1]:g}] Hz); set [identification] band to cover them")
+        checked[key] = (p, p.twin().frequencies_hz[:FUNDAMENTALS])
+    lo, hi = max(ident.band[0], acq.band[0]), min(ident.band[1], acq.band[1])
+    for p, freqs in checked.values():
+        if lo < freqs.min() and freqs.max() < hi:
+            continue
+        what = ", ".join(text for text, value in ((f"overhang {p.overhang_m} m", p.overhang_m),
+                                                  (f"stick-out {p.stick_out_m} m", p.stick_out_m),
+                                                  (f"screw size {p.screw_size}", p.screw_size),
+                                                  (f"{p.screws} screws", p.screws)) if value is not None)
+        name = f"bar {p.bar.label}" if p.bar is not None else f"setup {p.setup}"
+        hint = ""
+        if p.bar is not None:
+            every = [f for q, fs in checked.values() if q.bar is not None for f in fs]
+            hint = f", e.g. band = {_suggested_band(every, acq)} for every bar point of the campaign"
+        raise InputError(f"{source}: {name} at {p.torque_nm:g} N m{', ' + what if what else ''}: the twin's "
+                         f"fundamentals ({', '.join(f'{f:.1f}' for f in freqs)} Hz) lie outside the identification "
+                         f"band [{ident.band[0]:g}, {ident.band[1]:g}] Hz (excitation [{acq.band[0]:g}, "
+                         f"{acq.band[1]:g}] Hz); set [identification] band to cover them{hint}")
+
+
+def _file_nodes(path: Path, kind: str, bar: DescribedBar, where: str) -> None:
+    """Every DOF of a measured file's records (time: its channels; FRF: responses and
+    references) is at a node of ``bar``'s layout (read from the records' headers)."""
+    records = [f for f in read_uff(path) if f.func_type == (4 if kind == "frf" else 1)]
+    dofs = [f.response for f in records] + ([f.reference for f in records] if kind == "frf" else [])
+    bar.description.layout.check_nodes(dofs, where=f"{where}: {kind if kind == 'frf' else 'file'} {path} "
+                                                   f"(bar {bar.label})")
 
 
 def _tables(data: dict, key: str, source: str) -> list[dict]:
@@ -197,9 +263,51 @@ def _tables(data: dict, key: str, source: str) -> list[dict]:
     return value
 
 
+def _matrix(where: str, study: dict, torques: list, levels: list, count: int, acq: Acquisition,
+            source: str, **fixed) -> list[Point]:
+    """Every torque x level x study combination of one [[setup]] or [[bar]] table."""
+    count += len(torques) * len(levels) * math.prod(map(len, study.values()))
+    if count > MAX_POINTS:                   # counted before the points are made
+        raise _too_many(count, acq, source)
+    return [Point(torque_nm=_torque(torque, where), level=_level(level, where), **fixed, **dict(zip(study, values)))
+            for torque in torques for level in levels for values in itertools.product(*study.values())]
+
+
+def _measurement(m: dict, where: str, base: Path) -> Point:
+    """One [[measurement]]: a measured file and what the campaign says it is."""
+    extra = set(m) - {"file", "frf", "setup", "bar", "torque_nm", "level"}
+    if extra:
+        raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
+    given = [key for key in ("file", "frf") if key in m]
+    if len(given) != 1 or not isinstance(m[given[0]], str):
+        raise InputError(f"{where}: 'file' (a path) is required (time records), or 'frf' (FRF records); "
+                         "give one of them")
+    path = (base / m[given[0]]).resolve()
+    if not path.is_file():
+        what = ("is a directory" if path.is_dir() else "is not a regular file (a device, pipe or socket)"
+                if path.exists() else "does not exist")
+        raise InputError(f"{where}: {given[0]} {path} {what}; give a UFF file")
+    if "setup" in m and "bar" in m:
+        raise InputError(f"{where}: give its setup or its bar description, not both")
+    setup = m.get("setup")
+    if setup is not None and (not isinstance(setup, int) or isinstance(setup, bool)):
+        raise InputError(f"{where}: setup must be an integer, got {setup!r}")
+    torque = _torque(m["torque_nm"], where) if "torque_nm" in m else None
+    level = m.get("level")
+    if level is not None and (isinstance(level, bool) or not isinstance(level, int) or level < 1):
+        raise InputError(f"{where}: level must be a whole number >= 1, got {level!r}")
+    kind = "frf" if given[0] == "frf" else "time"
+    bar = None
+    if "bar" in m:
+        bar = described_bar(m["bar"], base=base, where=where, key="bar")
+        _file_nodes(path, kind, bar, where)
+    return Point(setup, torque, level, str(path), kind=kind, bar=bar)
+
+
 def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Campaign:
-    """Validate a parsed campaign file (``source`` names it in errors)."""
-    allowed = {"name", "seed", "seeds", "acquisition", "identification", "setup", "measurement"}
+    """Validate a parsed campaign file (``source`` names it in errors; paths in it are
+    relative to ``base``)."""
+    allowed = {"name", "seed", "seeds", "acquisition", "identification", "setup", "bar", "measurement"}
     unknown = set(data) - allowed
     if unknown:
         raise InputError(f"{source}: unknown key(s) {', '.join(sorted(unknown))}")
@@ -216,14 +324,13 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
     if seeds is not None:
         _seeds(seeds, source, acq)
     points = []
-    setups = _tables(data, "setup", source)
-    if setups:
+    setups, bars = _tables(data, "setup", source), _tables(data, "bar", source)
+    if setups or bars:
         try:
             acq.check_size()           # the twin's measurements fit in memory
         except InputError as exc:
             raise InputError(f"{source}: [acquisition]: {exc}") from None
     measurements = _tables(data, "measurement", source)
-    count = len(measurements)
     for i, s in enumerate(setups):
         where = f"{source}: [[setup]] #{i + 1}"
         extra = set(s) - {"number", "torques", "levels", *SWEEPS}
@@ -232,38 +339,27 @@ def campaign_from_dict(data: dict, source: str, *, base: Path = Path(".")) -> Ca
         number = s.get("number")
         if not isinstance(number, int) or isinstance(number, bool) or number not in SETUPS:
             raise InputError(f"{where}: number must be one of {sorted(SETUPS)} (Table 3.1), got {number!r}")
-        study = _study(s, where, seeds, acq)
-        torques, levels = _list(s, "torques", [30.0], where), _list(s, "levels", [1, 2, 3, 4], where)
-        count += len(torques) * len(levels) * math.prod(map(len, study.values()))
-        if count > MAX_POINTS:                   # counted before the points are made
-            raise _too_many(count, acq, source)
-        for torque in torques:
-            for level in levels:
-                for values in itertools.product(*study.values()):
-                    points.append(Point(int(number), _torque(torque, where), _level(level, where),
-                                        **dict(zip(study, values))))
-    for i, m in enumerate(measurements):
-        where = f"{source}: [[measurement]] #{i + 1}"
-        extra = set(m) - {"file", "frf", "setup", "torque_nm", "level"}
+        study = _study(s, where, seeds, acq, SWEEPS, _setup_value(SETUPS[number]))
+        points += _matrix(where, study, _list(s, "torques", [30.0], where), _list(s, "levels", [1, 2, 3, 4], where),
+                          len(points) + len(measurements), acq, source, setup=int(number))
+    for i, b in enumerate(bars):
+        where = f"{source}: [[bar]] #{i + 1}"
+        extra = set(b) - {"file", "joint", "torques", "levels", *BAR_SWEEPS}
         if extra:
-            raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}")
-        given = [key for key in ("file", "frf") if key in m]
-        if len(given) != 1 or not isinstance(m[given[0]], str):
-            raise InputError(f"{where}: 'file' (a path) is required (time records), or 'frf' (FRF records); "
-                             "give one of them")
-        path = (base / m[given[0]]).resolve()
-        if not path.is_file():
-            what = ("is a directory" if path.is_dir() else "is not a regular file (a device, pipe or socket)"
-                    if path.exists() else "does not exist")
-            raise InputError(f"{where}: {given[0]} {path} {what}; give a UFF file")
-        setup = m.get("setup", 0)
-        if not isinstance(setup, int) or isinstance(setup, bool):
-            raise InputError(f"{where}: setup must be an integer, got {setup!r}")
-        torque = _torque(m["torque_nm"], where) if "torque_nm" in m else 0.0
-        level = _level(m["level"], where) if "level" in m else 0
-        points.append(Point(setup, torque, level, str(path), kind="frf" if given[0] == "frf" else "time"))
+            raise InputError(f"{where}: unknown key(s) {', '.join(sorted(extra))}; known: file, joint, torques, "
+                             f"levels, {', '.join(BAR_SWEEPS)}")
+        if "file" not in b:
+            raise InputError(f"{where}: file (the bar description, TOML) is required")
+        if "torques" not in b:
+            raise InputError(f"{where}: torques (N m) is required: the torques to measure the bar at")
+        bar = described_bar(b["file"], joint=b.get("joint"), base=base, where=where)
+        study = _study(b, where, seeds, acq, BAR_SWEEPS, _bar_value(bar))
+        points += _matrix(where, study, _list(b, "torques", [], where), _list(b, "levels", [1, 2, 3, 4], where),
+                          len(points) + len(measurements), acq, source, setup=None, bar=bar)
+    for i, m in enumerate(measurements):
+        points.append(_measurement(m, f"{source}: [[measurement]] #{i + 1}", base))
     if not points:
-        raise InputError(f"{source}: no [[setup]] or [[measurement]]: nothing to run")
+        raise InputError(f"{source}: no [[setup]], [[bar]] or [[measurement]]: nothing to run")
     swept = [name for name in STUDY if any(getattr(p, name) is not None for p in points)]
     points = [replace(p, **{name: _own(p, name) for name in swept if getattr(p, name) is None}) for p in points]
     _check_bands(points, acq, ident, source)

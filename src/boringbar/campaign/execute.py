@@ -30,7 +30,6 @@ from pathlib import Path
 from .. import __version__
 from ..errors import BoringBarError, ConvergenceError, InputError
 from ..cores import available_cores, one_blas_thread
-from ..rig.setups import SETUPS
 from . import store
 from .config import Campaign
 from .run import MeasurementResult, Point, run_file, run_twin
@@ -57,9 +56,12 @@ def _file_digest(path: str) -> str:
 def fingerprint(campaign: Campaign) -> str:
     """A short hash of everything that decides a campaign's numbers: the boringbar version, the
     campaign's name, seed, acquisition and identification settings and points, a measured file
-    by its content (so that a run resumed where the file has another path keeps its results)."""
+    by its content (so that a run resumed where the file has another path keeps its results),
+    a described bar by its label and the content of its description and joint files (as read
+    when the campaign was loaded)."""
     points = [(p.setup, p.torque_nm, p.level, p.source if p.source == "twin" else _file_digest(p.source),
-               *p.study.items()) for p in campaign.points]
+               *p.study.items(), *(() if p.bar is None else (("bar", p.bar.label, p.bar.sha256, p.bar.joint_sha256),)))
+              for p in campaign.points]
     text = repr((__version__, campaign.name, campaign.seed, points, campaign.acquisition, campaign.identification))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -68,14 +70,14 @@ def manifest(campaign: Campaign, *, extra: tuple[str, ...] = ()) -> store.Manife
     """What a run of ``campaign`` writes (``extra``: further files of the job)."""
     frf = {i: store.frf_file(i, p) for i, p in enumerate(campaign.points)}
     modes = {i: store.modes_file(i, p) for i, p in enumerate(campaign.points)}
-    return store.Manifest(fingerprint(campaign), campaign.name, len(campaign.points), frf, modes, tuple(extra))
+    inputs = {name: sha for p in campaign.points if p.bar is not None for name, sha in p.bar.files.items()}
+    return store.Manifest(fingerprint(campaign), campaign.name, len(campaign.points), frf, modes, tuple(extra),
+                          inputs=inputs)
 
 
 def where(campaign: Campaign, index: int) -> str:
     """``measurement 3 (setup 1, 10 N m, level 4, twin)``: a measurement named in messages."""
-    point = campaign.points[index]
-    origin = "twin" if point.source == "twin" else "file"
-    return f"measurement {index + 1} (setup {point.setup}, {point.torque_nm:g} N m, level {point.level}, {origin})"
+    return f"measurement {index + 1} ({campaign.points[index].title()})"
 
 
 def measure(campaign: Campaign, index: int) -> MeasurementResult:
@@ -96,7 +98,7 @@ def measure(campaign: Campaign, index: int) -> MeasurementResult:
 
 def _measure(campaign: Campaign, point: Point, index: int) -> MeasurementResult:
     if point.source == "twin":
-        return run_twin(point, SETUPS[point.setup], campaign.acquisition, campaign.identification,
+        return run_twin(point, campaign.acquisition, campaign.identification,
                         seed=point.noise_seed(campaign.seed, index))
     return run_file(point, campaign.acquisition.nfft, campaign.identification)
 

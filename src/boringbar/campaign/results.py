@@ -6,9 +6,10 @@
     res = bc.load("campaign-output")
     res.dataset.frequency.sel(mode=1).plot.line(x="torque", hue="level")
 
-``res.dataset`` has one dimension per parameter of the matrix (``setup``, ``torque`` in N m,
-``level``, and ``overhang`` in m, ``screw_size``, ``screws``, ``seed`` where the campaign
-sweeps them) and ``mode`` (the fundamental, 1 or 2).  A parameter that takes one value in
+``res.dataset`` has one dimension per parameter of the matrix (``setup``, or ``bar`` for a
+described bar: its description file as the campaign names it; ``torque`` in N m, ``level``,
+and ``overhang`` or ``stick_out`` in m, ``screw_size``, ``screws``, ``seed`` where the
+campaign sweeps them) and ``mode`` (the fundamental, 1 or 2).  A parameter that takes one value in
 the directory is kept as a scalar coordinate (``squeeze=False`` keeps it as a dimension).
 Its variables are the columns of ``measurements.csv`` (the attribute ``column`` names each
 one's column, ``units`` its unit): frequency, damping, angle, mpc; truth_frequency,
@@ -19,9 +20,10 @@ that was not measured (its coordinate ``frf`` is ""); ``frf`` names each measure
 58b file relative to the directory, ``modes`` its modes file (UFF 55 with the geometry; ""
 where it has none: the result file says why), ``index`` its 0-based place in the matrix.  When the
 parameters do not tell the measurements apart (two measured files at one setup, torque and
-level), or some measurements lack one (a measured file has no overhang; a ``[[setup]]``
-without seeds beside one with them), the dataset keeps a ``measurement`` dimension (the
-1-based number) instead, with the parameters as coordinates along it.
+level), or some measurements lack one (a measured file has no overhang, or gives no torque;
+a ``[[setup]]`` beside a ``[[bar]]``; a ``[[setup]]`` without seeds beside one with them), the
+dataset keeps a ``measurement`` dimension (the 1-based number) instead, with the parameters
+as coordinates along it (NaN or "" where a measurement has none).
 
 ``res.frame`` is the tidy table: one row per measurement and mode, the CSV's columns (and
 ``frf``, ``modes``), NaN where the CSV holds "".  Both come from the per-measurement result
@@ -44,9 +46,9 @@ from ..errors import InputError
 from . import store
 
 # CSV column -> (coordinate name, units) of the matrix's parameters, in dimension order
-PARAMETERS = {"setup": ("setup", ""), "torque_nm": ("torque", "N m"), "level": ("level", ""),
-              "overhang_m": ("overhang", "m"), "screw_size": ("screw_size", ""), "screws": ("screws", ""),
-              "seed": ("seed", "")}
+PARAMETERS = {"setup": ("setup", ""), "bar": ("bar", ""), "torque_nm": ("torque", "N m"), "level": ("level", ""),
+              "overhang_m": ("overhang", "m"), "stick_out_m": ("stick_out", "m"), "screw_size": ("screw_size", ""),
+              "screws": ("screws", ""), "seed": ("seed", "")}
 # variable -> (CSV column, units, description)
 VARIABLES = {
     "frequency": ("frequency_hz", "Hz", "identified natural frequency"),
@@ -102,15 +104,15 @@ def results_frame(records: list[dict]) -> pd.DataFrame:
     """Stored result files (``points/NNNNN.json`` as read) as a tidy table: their rows with the
     CSV's columns in its order, "" -> NaN, then ``frf`` and ``modes`` (the files)."""
     rows = [{**row, **{name: r[name]["file"] or "" for name in FILES}} for r in records for row in r["rows"]]
-    columns = list(dict.fromkeys(k for row in rows for k in row if k not in FILES)) + list(FILES)
+    columns = [k for k in store.row_columns(rows) if k not in FILES] + list(FILES)
     frame = pd.DataFrame(rows, columns=columns)
     for name in columns:
         if name in TEXT_COLUMNS:
             frame[name] = frame[name].fillna("").astype(object)
-        elif name in INTEGER_COLUMNS and frame[name].notna().all():
-            frame[name] = frame[name].astype(np.int64)
-        else:
-            frame[name] = pd.to_numeric(frame[name].replace("", np.nan)).astype(float)
+            continue
+        values = pd.to_numeric(frame[name].replace("", np.nan).astype(object))
+        frame[name] = values.astype(np.int64) if name in INTEGER_COLUMNS and values.notna().all() else \
+            values.astype(float)
     return frame
 
 

@@ -39,7 +39,7 @@ import os
 import threading
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
 import numpy as np
@@ -50,7 +50,7 @@ from ..io.uff import read_frf
 from ..io.uff_modes import format_modes, read_modes, write_formatted
 from ..rig.layout import mode_positions
 from ..spectral.pipeline import write_frf_file
-from .run import MeasurementResult, Point, tidy_rows
+from .run import STUDY, MeasurementResult, Point, tidy_rows
 
 MANIFEST = "campaign.json"
 SUMMARY = ("measurements.csv", "results.json")
@@ -58,8 +58,16 @@ FORMAT = 2        # of the manifest and the result files (1: without modes files
 SUBDIRS = ("points", "frf", "modes")
 LOCK = ".boringbar.lock"     # held (flock) by the run writing the directory, removed after it
 _LOCK_TEXT = "boringbar campaign run, process "
-ROW_TEXT = ("source", "screw_size")                               # a result row's text columns
+ROW_TEXT = ("source", "screw_size", "bar")                        # a result row's text columns
 ROW_INTEGERS = ("index", "setup", "level", "mode", "screws", "seed")  # ... and its integer ones
+
+
+def row_columns(rows: list[dict]) -> list[str]:
+    """The columns of result rows in the CSV's order: the index and the parameters that name a
+    point (setup, bar, torque, level, the study's) first, the others as they come."""
+    order = ("index", "setup", "bar", "torque_nm", "level", *STUDY, "mode")
+    found = list(dict.fromkeys(k for r in rows for k in r))
+    return [k for k in order if k in found] + [k for k in found if k not in order]
 
 
 def point_file(index: int) -> str:
@@ -77,17 +85,25 @@ def modes_file(index: int, point: Point) -> str:
     return f"modes/{_stem(index, point)}.uff"
 
 
+def _printable(text: str) -> str:
+    return "".join(c if c.isprintable() and c not in "/\\" else "_" for c in text)
+
+
 def _stem(index: int, point: Point) -> str:
     """``00017_setup1_30Nm_level1[_overhang190mm][_M10][_6screws][_seed2]_twin``: the study's
-    parameters where the point sets them, so that a file says which point it is."""
-    origin = "twin" if point.source == "twin" else "".join(c if c.isprintable() else "_"
-                                                           for c in Path(point.source).stem)
-    study = "".join(part for part, given in (
-        (f"_overhang{1e3 * (point.overhang_m or 0):.4g}mm", point.overhang_m is not None),
-        (f"_{point.screw_size}", point.screw_size is not None),
-        (f"_{point.screws}screws", point.screws is not None),
-        (f"_seed{point.seed}", point.seed is not None)) if given)
-    return f"{index + 1:05d}_setup{point.setup}_{point.torque_nm:g}Nm_level{point.level}{study}_{origin}"
+    parameters where the point sets them, so that a file says which point it is.  A described
+    bar stands for the setup by its file's stem (``00003_bar-32_10Nm_level1_stickout140mm_twin``);
+    what a measured file does not give is left out (``00001_impact``)."""
+    origin = "twin" if point.source == "twin" else _printable(Path(point.source).stem)
+    bar = None if point.bar is None else Path(point.bar.label.partition(" with ")[0]).stem
+    p = point
+    parts = (f"_setup{p.setup}" if p.setup is not None else "", f"_{_printable(bar)}" if bar is not None else "",
+             f"_{p.torque_nm:g}Nm" if p.torque_nm is not None else "", f"_level{p.level}" if p.level is not None else "",
+             f"_overhang{1e3 * p.overhang_m:.4g}mm" if p.overhang_m is not None else "",
+             f"_stickout{1e3 * p.stick_out_m:.4g}mm" if p.stick_out_m is not None else "",
+             f"_{p.screw_size}" if p.screw_size is not None else "", f"_{p.screws}screws" if p.screws is not None else "",
+             f"_seed{p.seed}" if p.seed is not None else "")
+    return f"{index + 1:05d}{''.join(parts)}_{origin}"
 
 
 class ExistingRun(InputError):
@@ -113,6 +129,7 @@ class Manifest:
     modes: dict[int, str]            # matrix index -> modes file (none in format 1)
     extra: tuple[str, ...] = ()      # other files the job writes (the demo's report and figures)
     format: int = FORMAT             # of the directory: an older one is another run's
+    inputs: dict[str, str] = field(default_factory=dict)   # bar description and joint files -> SHA-256
 
     @property
     def indices(self) -> list[int]:
@@ -131,7 +148,8 @@ class Manifest:
                 "points": self.points,
                 "measurements": [{"index": i, "frf": self.frf[i], **{"modes": m for m in self._modes(i)}}
                                  for i in self.indices],
-                "extra": list(self.extra), "files": self.files()}
+                "extra": list(self.extra), "files": self.files(),
+                **({"inputs": dict(self.inputs)} if self.inputs else {})}
 
     @classmethod
     def from_dict(cls, doc: dict, where: str) -> Manifest:
@@ -145,8 +163,11 @@ class Manifest:
             if set(modes) != set(frf) and doc["format"] != 1:
                 raise ValueError("its measurements do not all name a modes file")
             # an older boringbar's "shard" [K, N] needs nothing: its measurements say which points it has
+            inputs = doc.get("inputs", {})
+            if not isinstance(inputs, dict) or not all(isinstance(v, str) for v in inputs.values()):
+                raise ValueError("its inputs are not file -> SHA-256")
             out = cls(str(doc["fingerprint"]), str(doc["campaign"]), int(doc["points"]), frf, modes,
-                      tuple(str(e) for e in doc["extra"]), int(doc["format"]))
+                      tuple(str(e) for e in doc["extra"]), int(doc["format"]), dict(inputs))
             for name in out.files():
                 _check_name(name)
             if doc["files"] != out.files():
@@ -221,6 +242,9 @@ def _write_modes(out: Path, name: str, result: MeasurementResult) -> dict:
     found = result.modal.modes
     try:
         layout = result.point.transducers()
+        if layout is None and result.point.setup is None:
+            raise InputError("the campaign names no setup or bar description (bar = \"BAR.toml\") for it: where its "
+                             "transducers sit is unknown")
         if layout is None:
             raise InputError(f"setup {result.point.setup} is not one of Table 3.10's: where its transducers sit is "
                              "unknown")
@@ -436,6 +460,10 @@ def _describe(out: Path, old: Manifest, new: Manifest, found: dict[int, dict] | 
                     "former name to resume")
         elif old.fingerprint == new.fingerprint:
             what = f"another job on campaign {old.campaign!r}"
+        elif changed := [name for name, sha in new.inputs.items() if old.inputs.get(name, sha) != sha]:
+            what = (f"a run of campaign {old.campaign!r} on another content of {changed[0]} (SHA-256 "
+                    f"{old.inputs[changed[0]][:12]}... there, {new.inputs[changed[0]][:12]}... now): the results "
+                    "do not describe the bar as it is described now")
         else:
             what = (f"a run of another campaign ({old.campaign!r}, fingerprint {old.fingerprint}; this one is "
                     f"{new.fingerprint})")
@@ -643,7 +671,7 @@ def write_summary(out: str | Path, manifest: Manifest, records: list[dict], *,
     rows = [row for r in records for row in r["rows"]]
     buf = io.StringIO()
     if rows:
-        writer = csv.DictWriter(buf, fieldnames=list(dict.fromkeys(k for r in rows for k in r)), lineterminator="\n")
+        writer = csv.DictWriter(buf, fieldnames=row_columns(rows), lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
     doc = {"campaign": manifest.campaign, "fingerprint": manifest.fingerprint, "points": manifest.points,

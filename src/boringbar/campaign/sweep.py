@@ -1,7 +1,7 @@
 """A level sweep of one twin mode from a campaign's result directory.
 
 The directory's stored measurements (checked whole, :func:`~boringbar.campaign.store.complete`)
-at one setup and torque give the identified frequency and damping of fundamental ``mode``
+at one setup (or described bar) and torque give the identified frequency and damping of fundamental ``mode``
 against level.  Its modal scaling is the twin's: unit modal mass, the linear mode's
 frequency and damping, and the modal force's PSD at each level, (level x level_rms)^2 over
 the burst band during the burst (the response follows the burst-on level: a burst lasts
@@ -20,8 +20,7 @@ import numpy as np
 from ..errors import InputError
 from ..nonlinear.fit import Drive, LevelSweep
 from ..nonlinear.linearisation import equivalent_stiffness, linear_hold_gain, response_std
-from ..rig.setups import SETUPS
-from ..rig.twin import FUNDAMENTALS, modal_model
+from ..rig.twin import FUNDAMENTALS
 from . import store
 from .config import Campaign
 from .execute import fingerprint
@@ -44,6 +43,19 @@ def _campaign_of(directory: Path, manifest: store.Manifest, campaign: Campaign |
                      "the force that drove them: give the campaign file it was run from")
 
 
+def _name(measurement: dict) -> str:
+    """``setup 1``, ``bar bar-32.toml`` or ``file NAME``: what a stored measurement is of."""
+    if "bar" in measurement:
+        return f"bar {measurement['bar']}"
+    if measurement.get("setup") is not None:
+        return f"setup {measurement['setup']}"
+    return f"file {Path(measurement['source']).name}"
+
+
+def _order(group: tuple[str, float | None]) -> tuple:
+    return group[0], -np.inf if group[1] is None else group[1]
+
+
 def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, setup: int | None = None,
                    torque: float | None = None, mode: int = 1) -> LevelSweep:
     """The level sweep of fundamental ``mode`` (1 or 2) at ``setup`` and ``torque`` (N m;
@@ -54,25 +66,30 @@ def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, s
         raise InputError(f"{directory}: not a campaign result directory (no {store.MANIFEST})")
     if mode not in range(1, FUNDAMENTALS + 1):
         raise InputError(f"mode must be 1..{FUNDAMENTALS} (a fundamental), got {mode!r}")
-    acq = _campaign_of(directory, manifest, campaign).acquisition
+    camp = _campaign_of(directory, manifest, campaign)
+    acq = camp.acquisition
     records = [r["measurement"] for r in store.complete(directory, manifest)]
     studied = sorted({name for m in records for name in STUDY if name in m})
     if studied:
         raise InputError(f"{directory}: a parameter study (over {', '.join(studied)}): a level sweep here is not "
                          "chosen by setup and torque alone, nor scaled by the standard setups' modes")
-    groups = sorted({(m["setup"], m["torque_nm"]) for m in records
-                     if (setup is None or m["setup"] == setup) and (torque is None or m["torque_nm"] == torque)})
+    picked = [m for m in records if (setup is None or m.get("setup") == setup)
+              and (torque is None or m["torque_nm"] == torque)]
+    groups = sorted({(_name(m), m["torque_nm"]) for m in picked}, key=_order)
     if len(groups) != 1:
-        have = ", ".join(f"setup {s} at {t:g} N m" for s, t in sorted({(m["setup"], m["torque_nm"]) for m in records}))
+        have = ", ".join(f"{n}{'' if t is None else f' at {t:g} N m'}"
+                         for n, t in sorted({(_name(m), m["torque_nm"]) for m in records}, key=_order))
         what = "no measurements" if not groups else f"{len(groups)} sweeps"
         raise InputError(f"{directory}: {what} match setup {setup or 'any'}, torque {torque or 'any'} "
                          f"(the directory holds {have}); name one setup and torque")
-    s, t = groups[0]
-    chosen = sorted((m for m in records if (m["setup"], m["torque_nm"]) == (s, t)), key=lambda m: m["level"])
+    name, t = groups[0]
+    chosen = [m for m in picked if (_name(m), m["torque_nm"]) == (name, t)]
     for m in chosen:
         if m["source"] != "twin":
             raise InputError(f"{directory}: measurement {m['index'] + 1} is a measured file ({m['source']}): its "
                              "modal scaling is unknown; give its sweep as a table with its own linear system")
+    chosen.sort(key=lambda m: m["level"])
+    for m in chosen:
         if m["modes"][mode - 1]["identified"] is None:
             raise InputError(f"{directory}: measurement {m['index'] + 1} (level {m['level']}): mode {mode} was not "
                              "identified")
@@ -80,8 +97,7 @@ def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, s
     levels = np.array([m["level"] for m in chosen], dtype=float)
     freqs = np.array([i["frequency_hz"] for i in ident])
     r = mode - 1
-    bench = SETUPS[s]
-    model = modal_model(bench.clamp, t, bar=bench.bar)
+    model = camp.points[chosen[0]["index"]].twin()      # the setup's, or the described bar's
     w = 2 * np.pi * model.frequencies_hz[r]
     c = 2 * model.damping_ratios[r] * w
     on = np.array([acq.force_psd(level) / acq.burst_fraction for level in levels])      # during the burst
@@ -96,5 +112,5 @@ def campaign_sweep(directory: str | Path, *, campaign: Campaign | None = None, s
              "best_linear_frequency_hz": [m["modes"][r]["truth"]["frequency_hz"] for m in chosen]}
     return LevelSweep(levels, freqs, np.array([i["damping_ratio"] for i in ident]), psd, 1.0, c, w * w,
                       Drive(tuple(np.sqrt(white * acq.fs / 2).tolist()), "std", acq.fs),
-                      source=f"{directory}: setup {s}, {t:g} N m, mode {mode}",
+                      source=f"{directory}: {name}, {t:g} N m, mode {mode}",
                       level_name=f"twin level (x {acq.level_rms:g} N rms per shaker)", truth=truth)
