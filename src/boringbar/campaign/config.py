@@ -53,9 +53,9 @@ the results by its ``bar`` column (the file as given, `` with JOINT`` for a join
 the campaign's fingerprint holds both files' content.  A measurement's setup, bar, torque and
 level are each left empty where it gives none.
 
-Before anything runs, the twin's linear fundamentals must lie in the identification band
-(and the excitation band): for every described bar's point, and every study point of a setup
-(a setup's own are the report's, in the default band).  A measurement that names a bar is
+Before anything runs, the twin's linear fundamentals at every twin point must lie in the
+identification band (and the excitation band): the default band is setup 1's (a
+setup's, a described bar's, another stick-out's need their own).  A measurement that names a bar is
 refused when its file holds a DOF at a node the description's layout does not name.
 """
 
@@ -218,33 +218,29 @@ def _suggested_band(freqs: list[float], acq: Acquisition) -> str:
 
 
 def _check_bands(points: list[Point], acq: Acquisition, ident: Identification, source: str) -> None:
-    """The twin's linear fundamentals of each described bar's point and of each study point of
-    a setup lie in the identification band and the excitation band: a campaign cannot
-    identify modes outside what it measures."""
+    """The twin's linear fundamentals of every twin point (its setup's or described bar's, at
+    its torque, overhang or stick-out and screws) lie in the identification band and the
+    excitation band: a campaign cannot identify modes outside what it measures."""
     checked = {}
     for p in points:
         key = (p.setup, p.bar, p.torque_nm, p.overhang_m, p.stick_out_m, p.screw_size, p.screws)
-        studied = any(v is not None for v in key[3:])
-        if p.source != "twin" or not (p.bar is not None or studied) or key in checked:
-            continue
-        checked[key] = (p, p.twin().frequencies_hz[:FUNDAMENTALS])
+        if p.source == "twin" and key not in checked:
+            checked[key] = (p, p.twin().frequencies_hz[:FUNDAMENTALS])
     lo, hi = max(ident.band[0], acq.band[0]), min(ident.band[1], acq.band[1])
     for p, freqs in checked.values():
         if lo < freqs.min() and freqs.max() < hi:
             continue
-        what = ", ".join(text for text, value in ((f"overhang {p.overhang_m} m", p.overhang_m),
-                                                  (f"stick-out {p.stick_out_m} m", p.stick_out_m),
-                                                  (f"screw size {p.screw_size}", p.screw_size),
-                                                  (f"{p.screws} screws", p.screws)) if value is not None)
+        what = "".join(f", {text}" for text, value in ((f"overhang {p.overhang_m} m", p.overhang_m),
+                                                       (f"stick-out {p.stick_out_m} m", p.stick_out_m),
+                                                       (f"screw size {p.screw_size}", p.screw_size),
+                                                       (f"{p.screws} screws", p.screws)) if value is not None)
         name = f"bar {p.bar.label}" if p.bar is not None else f"setup {p.setup}"
-        hint = ""
-        if p.bar is not None:
-            every = [f for q, fs in checked.values() if q.bar is not None for f in fs]
-            hint = f", e.g. band = {_suggested_band(every, acq)} for every bar point of the campaign"
-        raise InputError(f"{source}: {name} at {p.torque_nm:g} N m{', ' + what if what else ''}: the twin's "
-                         f"fundamentals ({', '.join(f'{f:.1f}' for f in freqs)} Hz) lie outside the identification "
-                         f"band [{ident.band[0]:g}, {ident.band[1]:g}] Hz (excitation [{acq.band[0]:g}, "
-                         f"{acq.band[1]:g}] Hz); set [identification] band to cover them{hint}")
+        every = [f for _, fs in checked.values() for f in fs]
+        raise InputError(f"{source}: {name} at {p.torque_nm:g} N m{what}: the twin's fundamentals "
+                         f"({', '.join(f'{f:.1f}' for f in freqs)} Hz) lie outside the identification band "
+                         f"[{ident.band[0]:g}, {ident.band[1]:g}] Hz (excitation [{acq.band[0]:g}, "
+                         f"{acq.band[1]:g}] Hz); set [identification] band to cover them, e.g. band = "
+                         f"{_suggested_band(every, acq)} for every twin point of the campaign")
 
 
 def _file_nodes(path: Path, kind: str, bar: DescribedBar, where: str) -> None:
