@@ -259,3 +259,31 @@ def test_the_readme_example_campaign_is_a_stick_out_and_torque_study_of_the_exam
     campaign = load_campaign(EXAMPLE.parent / "campaign-bar-32.toml")
     assert [(p.bar.label, p.torque_nm, p.stick_out_m) for p in campaign.points] == [
         ("bar-32.toml", t, s) for t in (10.0, 20.0, 30.0) for s in (0.14, 0.16)]
+
+
+def test_a_bar_whose_layout_names_no_excitation_is_refused_for_the_twin(tmp_path, capsys):
+    config = _folder(tmp_path)
+    bar = tmp_path / "bar-32.toml"
+    bar.write_text(bar.read_text().replace('excitation = ["-Y", "-X"]', ""))
+    assert refused(capsys, "campaign", "run", config, "-o", tmp_path / "out") == (
+        f"boringbar: error: {config}: [[bar]] #1: {bar}: its layout names no excitation (a station's excitation = "
+        '["-Y", "-X"]): nothing drives the bar\'s twin')
+
+
+def test_a_level_sweep_of_a_described_bar_is_scaled_by_its_own_twin(tmp_path):
+    """``nonlinear-fit``'s source: the bar's three levels at one torque, its modal scaling the
+    description's twin (the example's joint does not soften: its law is the linear spring)."""
+    from boringbar.campaign.execute import run_campaign
+    from boringbar.campaign.sweep import campaign_sweep
+
+    config = _folder(tmp_path, CAMPAIGN.replace("averages = 20", "averages = 4").replace(
+        "torques = [10, 30]\nlevels = [1]", "torques = [30]\nlevels = [1, 2, 4]"))
+    campaign = load_campaign(config)
+    run_campaign(campaign, tmp_path / "out", workers=1)
+    sweep = campaign_sweep(tmp_path / "out", campaign=campaign, mode=1)
+    truth = twin_model(load_description(EXAMPLE), 30.0)
+    assert sweep.source == f"{tmp_path / 'out'}: bar bar-32.toml, 30 N m, mode 1"
+    assert sweep.levels.tolist() == [1.0, 2.0, 4.0]
+    assert sweep.stiffness == pytest.approx((2 * np.pi * truth.frequencies_hz[0]) ** 2, rel=1e-12)
+    assert sweep.truth["k_loss"] == 0.0 and sweep.truth["kc_small_motion"] == 0.0
+    np.testing.assert_allclose(sweep.frequencies_hz, truth.frequencies_hz[0], rtol=2e-4)

@@ -295,7 +295,7 @@ def _measurement(m: dict, where: str, base: Path) -> Point:
     kind = "frf" if given[0] == "frf" else "time"
     bar = None
     if "bar" in m:
-        bar = described_bar(m["bar"], base=base, where=where, key="bar")
+        bar = described_bar(m["bar"], base=base, where=where, key="bar", twin=False)
         _file_nodes(path, kind, bar, where)
     return Point(setup, torque, level, str(path), kind=kind, bar=bar)
 
