@@ -180,8 +180,12 @@ def plane_stations(description: BarDescription, count: int) -> tuple[float, ...]
     return (last,) if n == 1 else tuple(float(z) for z in np.linspace(first, last, n))
 
 
-def _evaluate(description: BarDescription, joint: FittedJoint, option: ClampingOption, values: np.ndarray,
-              process: CuttingProcess, rpm, points: int):
+def evaluate_option(description: BarDescription, joint: FittedJoint, option: ClampingOption, values: np.ndarray,
+                    process: CuttingProcess, rpm, points: int):
+    """``option``'s outputs (:data:`OUTPUTS`: the fundamentals' frequencies, damping ratios,
+    angles and the log of the minimum stable depth, mm) and its stability result, with the
+    law's parameters at ``values`` (fit units, :data:`~boringbar.description.joint_file.NAMES`)
+    and the envelope at ``points`` speeds."""
     law = with_law_values(joint.law, dict(zip(NAMES, values)))
     bar = description.with_stick_out(option.stick_out_m)
     if option.screw != bar.holder.screw:
@@ -227,7 +231,7 @@ def predict(description: BarDescription, joint: FittedJoint, option: ClampingOpt
             process: CuttingProcess, rpm: tuple[float, float], points: int = 200) -> Prediction:
     """One option's prediction with its linearised 2-sigma bands (module docstring)."""
     p0 = np.array([e.value for e in joint.estimates])
-    y0, result = _evaluate(description, joint, option, p0, process, rpm, points)
+    y0, result = evaluate_option(description, joint, option, p0, process, rpm, points)
     grads = np.zeros((len(OUTPUTS), len(NAMES)))
     for k, name in enumerate(NAMES):
         if joint.covariance[k, k] <= 0:
@@ -235,7 +239,7 @@ def predict(description: BarDescription, joint: FittedJoint, option: ClampingOpt
         h = STEPS.get(name, LOSS_STEP * max(abs(p0[k]), 1e-6))
         p = p0.copy()
         p[k] += h
-        grads[:, k] = (_evaluate(description, joint, option, p, process, rpm, points)[0] - y0) / h
+        grads[:, k] = (evaluate_option(description, joint, option, p, process, rpm, points)[0] - y0) / h
     sd = np.sqrt(np.maximum(np.einsum("ik,kl,il->i", grads, joint.covariance, grads), 0.0))
     bands = {name: (float(y0[i] - 2 * sd[i]), float(y0[i] + 2 * sd[i])) for i, name in enumerate(OUTPUTS[:-1])}
     finite = np.isfinite(y0[-1])

@@ -37,7 +37,9 @@ class JointUpdate:
         return [{"file": f, "torque_nm": t} for f, t in zip(self.files, self.torques_nm)]
 
 
-def _torque_of(path: str, given: float | None) -> float:
+def torque_of(path: str, given: float | None) -> float:
+    """The torque (N m) of the measurement in ``path``: ``given``, or the file's own
+    top-level ``"torque_nm"``; both and different, or neither, is refused."""
     recorded = None
     if not is_uff(path):
         doc = read_json_object(path)
@@ -70,7 +72,7 @@ def update_joint(description_file: str | Path, modes_files: list[str], *, torque
         raise InputError(f"--torques gives {len(torques)} torque(s) for {len(modes_files)} modes file(s): one each")
     measurements, used = [], []
     for k, path in enumerate(modes_files):
-        torque = _torque_of(path, None if torques is None else float(torques[k]))
+        torque = torque_of(path, None if torques is None else float(torques[k]))
         measured = read_measured(path, accept_poor=accept_poor, **uncertainties)
         description.layout.check_nodes(measured.modes.dofs, where=str(path))
         measurements.append(TorqueMeasurement(measured, torque))

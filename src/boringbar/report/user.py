@@ -50,12 +50,12 @@ from ..description.model import BarDescription
 from ..description.options import OptionsResult, options_grid, rank_options
 from ..description.toml import load_description
 from ..description.twin import TORQUE_RANGE, twin_model
-from ..description.update import _torque_of
+from ..description.update import torque_of
 from ..errors import InputError, OutputExistsError
 from ..io.atomic import check_target
 from ..modal.identify import ModalResult, PoorFitWarning, identify
 from ..modes import Modes, compare, is_uff, read_json_object, read_modes_file
-from ..rig.law_fit import N_MODES, TorqueMeasurement, _rows
+from ..rig.law_fit import N_MODES, TorqueMeasurement, law_comparison
 from ..rig.update import MATCH_TOLERANCE, Measured, read_measured
 from ..spectral.pipeline import read_imported_frf, recorded_exponential_tau
 from ..types import FRF
@@ -214,7 +214,7 @@ def _read_measurement(files: MeasurementFiles, description: BarDescription, *, a
         read_modes_file(files.modes, command="report")     # FRFs or time records: refused, saying what to run
     measured = read_measured(files.modes, accept_poor=accept_poor)
     layout.check_nodes(measured.modes.dofs, where=files.modes)
-    torque = _torque_of(files.modes, files.torque_nm)
+    torque = torque_of(files.modes, files.torque_nm)
     return imported, measured, torque
 
 
@@ -296,14 +296,14 @@ def _fine_lobes(description: BarDescription, joint: FittedJoint, result: Options
     """The envelopes of the three best options and of the clamping as measured on
     :func:`figure_speeds`, for the figure (the ranking's minima are the lobes' own, whatever
     the speeds)."""
-    from ..description.options import _evaluate
+    from ..description.options import evaluate_option
 
     values = np.array([e.value for e in joint.estimates])
 
     def fine(p):
         chatter = p.stability.chatter_hz
         top = float(np.nanmax(chatter)) if np.any(np.isfinite(chatter)) else np.nan
-        return _evaluate(description, joint, p.option, values, process, rpm, figure_speeds(rpm, top))[1]
+        return evaluate_option(description, joint, p.option, values, process, rpm, figure_speeds(rpm, top))[1]
 
     best = tuple((p.option.label + (" (extrapolation)" if p.extrapolation else ""), fine(p))
                  for p in result.ranked[:3])
@@ -364,7 +364,7 @@ def user_report(bar: str | Path, joint: str | Path, measurements: Sequence[Measu
     ranked = rank_options(description, fitted, grid, process=process, rpm=tuple(rpm), progress=progress)
     found = []
     for files, (imported, measured, torque) in zip(measurements, read):
-        comparison = _rows(fitted.law, TorqueMeasurement(measured, torque), description.bar,
+        comparison = law_comparison(fitted.law, TorqueMeasurement(measured, torque), description.bar,
                            description.layout.rig_layout())
         law, matched, fundamentals, identified, by_law, note = _depths(description, fitted, measured, torque,
                                                                        process, rpm)

@@ -147,7 +147,7 @@ def sampled_log_depths(report, prediction, *, samples: int = SAMPLES, seed: int 
     """Log minimum stable depths (ln mm) of ``prediction``'s option for ``samples`` draws of
     the law's parameters from the joint's covariance, and how many draws the model refused
     (a loss factor drawn negative, say)."""
-    from ..description.options import _evaluate
+    from ..description.options import evaluate_option
 
     joint = report.joint
     p0 = np.array([e.value for e in joint.estimates])
@@ -155,7 +155,7 @@ def sampled_log_depths(report, prediction, *, samples: int = SAMPLES, seed: int 
     out, refused = [], 0
     for values in draws:
         try:
-            y, _ = _evaluate(report.description, joint, prediction.option, values, report.options.process,
+            y, _ = evaluate_option(report.description, joint, prediction.option, values, report.options.process,
                              report.options.rpm, 200)
         except BoringBarError:
             refused += 1

@@ -290,7 +290,7 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     for k, n in enumerate(("joint_loss_factor", "material_loss_factor")):
         estimates.append(LawEstimate(n, float(damping[k]), float(np.sqrt(d_cov[k, k])), "data"))
     full_cov[len(LAW):, len(LAW):] = d_cov
-    comparisons = tuple(_rows(law, m, bar, layout) for m in measurements)
+    comparisons = tuple(law_comparison(law, m, bar, layout) for m in measurements)
     return LawFit(law, tuple(estimates), full_cov, tuple(float(m.torque_nm) for m in measurements), chi2, dof,
                   "residuals" if residual else "stated uncertainties", start_label, comparisons, d_chi2, d_dof)
 
@@ -363,7 +363,9 @@ def _fit_damping(measurements, problems, law: ClampModel, bar: Bar, layout: Layo
     return np.maximum(x, 0.0), cov, chi2, dof
 
 
-def _rows(law: ClampModel, m: TorqueMeasurement, bar: Bar, layout: Layout) -> list[dict]:
+def law_comparison(law: ClampModel, m: TorqueMeasurement, bar: Bar, layout: Layout) -> list[dict]:
+    """Per measured mode of ``m``: its frequency and damping beside the law's at its torque,
+    the deviation and the MAC (rows of :attr:`LawFit.comparisons`)."""
     joint = Joint.from_clamp(law, m.torque_nm)
     model = joint_modes(joint, bar=bar, layout=layout, n_modes=N_MODES)
     zeta = law.damping(m.torque_nm, N_MODES, shares=joint_shares(joint, bar=bar, layout=layout, n_modes=N_MODES))
