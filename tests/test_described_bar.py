@@ -133,31 +133,11 @@ def test_one_torque_leaves_f_half_to_the_prior_and_says_so(bar):
 
 # ---------------------------------------------------------------------------- the user's commands
 @pytest.fixture(scope="module")
-def chain(tmp_path_factory):
-    """Twin time data at 10 and 30 N m (40 averages of the burst period), frf, identify,
-    update --bar: the user's commands."""
-    from boringbar.cli import main
-
-    out = tmp_path_factory.mktemp("described")
-    modes = []
-    for torque in (10, 30):
-        time_file, frf_file, modes_file = (out / f"{k}{torque}.uff" for k in ("time", "frf", "modes"))
-        assert main(["rig", "measure", "--bar", str(EXAMPLE), "--torque", str(torque), "--averages", "40",
-                     "-o", str(time_file)]) == 0
-        assert main(["frf", str(time_file), "-o", str(frf_file), "--nfft", "20480"]) == 0
-        modes_file = out / f"modes{torque}.json"
-        import contextlib
-        import io
-
-        buffer = io.StringIO()
-        with contextlib.redirect_stdout(buffer):
-            assert main(["identify", str(frf_file), "--band", "300", "4000", "--json"]) == 0
-        modes_file.write_text(buffer.getvalue())
-        modes.append(modes_file)
-    joint = out / "joint.json"
-    with contextlib.redirect_stdout(io.StringIO()):
-        assert main(["update", "--bar", str(EXAMPLE), *map(str, modes), "--torques", "10", "30", "-o", str(joint)]) == 0
-    return out, modes, joint
+def chain(example_bar_measurements):
+    """Twin time data at 10 and 30 N m, frf, identify, update --bar: the user's commands
+    (conftest's example_bar_measurements): (directory, the modes files, the joint file)."""
+    m = example_bar_measurements
+    return m.dir, [m.modes[10], m.modes[30]], m.joint
 
 
 @pytest.mark.parametrize("torque, stick_out", [(20.0, 0.160), (20.0, 0.140)])

@@ -47,7 +47,9 @@ def _run(command: str) -> str:
 
 
 @pytest.mark.parametrize("measurement", ["hammer", "shaker"])
-def test_the_readme_path_runs_as_printed(tmp_path, measurement):
+def test_the_readme_path_runs_as_printed(tmp_path, example_bar_measurements, measurement):
+    """The measurements (the twin's hits or shaker records, conftest's example_bar_measurements)
+    in a directory with the description; then the README's commands there, as printed."""
     commands = readme_commands()
     assert len(commands) == 4 and [c.split()[1] for c in commands] == ["frf", "identify", "update", "options"]
     shutil.copy(ROOT / "examples" / "bar-32.toml", tmp_path / "bar-32.toml")
@@ -56,10 +58,10 @@ def test_the_readme_path_runs_as_printed(tmp_path, measurement):
     try:
         for torque in (10, 30):
             if measurement == "hammer":
-                _run(f"boringbar rig hammer --bar bar-32.toml --torque {torque} --hits 3 -o hits{torque}.uff")
+                shutil.copy(example_bar_measurements.hits[torque], f"hits{torque}.uff")
                 frf = commands[0]
             else:
-                _run(f"boringbar rig measure --bar bar-32.toml --torque {torque} --averages 20 -o time{torque}.uff")
+                shutil.copy(example_bar_measurements.time[torque], f"time{torque}.uff")
                 frf = shaker_frf_command()
             _run(frf.replace("10", str(torque)))
             _run(commands[1].replace("10", str(torque)))

@@ -40,19 +40,13 @@ def _quiet(*argv) -> str:
 
 
 @pytest.fixture(scope="module")
-def inputs(tmp_path_factory):
-    """The user's files: FRFs and modes at 10 and 30 N m (20 averages), the fitted joint."""
-    out = tmp_path_factory.mktemp("user")
-    files = []
-    for torque in (10, 30):
-        time_file, frf_file, modes_file = out / f"time{torque}.uff", out / f"frf{torque}.uff", out / f"modes{torque}.json"
-        _quiet("rig", "measure", "--bar", EXAMPLE, "--torque", torque, "--averages", 20, "-o", time_file)
-        _quiet("frf", time_file, "-o", frf_file, "--nfft", 20480)
-        modes_file.write_text(_quiet("identify", frf_file, "--band", 300, 4000, "--json"))
-        files.append((frf_file, modes_file, torque))
-    joint = out / "joint.json"
-    _quiet("update", "--bar", EXAMPLE, files[0][1], files[1][1], "--torques", 10, 30, "-o", joint)
-    return out, files, joint
+def inputs(example_bar_measurements):
+    """The user's files: FRFs and modes at 10 and 30 N m (20 averages), the fitted joint
+    (conftest's example_bar_measurements), in a directory of this module's."""
+    m = example_bar_measurements
+    out = m.dir / "user"
+    out.mkdir(exist_ok=True)
+    return out, [(m.frf[t], m.modes[t], t) for t in (10, 30)], m.joint
 
 
 def _measurements(files):

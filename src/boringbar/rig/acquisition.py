@@ -151,6 +151,8 @@ def measure(model: ModalModel, acquisition: Acquisition, level: float, *,
     int or a tuple of ints (a campaign passes (campaign seed, matrix index)).  One that would
     need more memory than this process may have is refused (:meth:`Acquisition.check_size`)."""
     acquisition.check_size()
+    if not model.layout.references:
+        raise InputError("the layout has no excitation DOF (a shaker's force channel): nothing drives the bar")
     model = model.below(0.5 * acquisition.fs)
     rng = np.random.default_rng(seed)
     force = shaker_forces(model, acquisition, level, rng)

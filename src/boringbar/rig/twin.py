@@ -157,7 +157,12 @@ def best_linear_truth(model: ModalModel, response: ModalResponse, nfft: int, fs:
                       *, skip: int = 0) -> Modes:
     """The fundamentals as the records saw them: per mode, the SDOF fit of H1 = G(p, eta) /
     G(p, p) over blocks of ``nfft`` (rectangular window, the bursts make it leakage free) of
-    the noise-free modal records, with the mode's linear shape."""
+    the noise-free modal records, with the mode's linear shape.  A twin without softening
+    is linear: its modes are returned as they are."""
+    if not np.any(model.softening):
+        # a linear twin: its modes are the truth exactly (the SDOF fit below would see the
+        # leakage of a response that outlasts the burst's silent tail)
+        return replace(model.modes(count=FUNDAMENTALS), source="twin: linear modes (a linear joint)")
     fitted, zetas = [], []
     n_blocks = (response.coordinates.shape[1] - skip) // nfft
     freqs = np.fft.rfftfreq(nfft, 1 / fs)
