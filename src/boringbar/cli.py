@@ -264,6 +264,8 @@ def _cmd_frf(args: argparse.Namespace) -> int:
           f"{summary['window']}, overlap {summary['overlap']:.0%}, {summary['averages']} averages "
           f"({summary['effective_averages']:.1f} effective), band {summary['band_hz'][0]:g}-"
           f"{summary['band_hz'][1]:g} Hz")
+    if "block" in summary:
+        print(f"block of {summary['block']['nfft']} samples: {summary['block']['reason']}")
     if summary["hit_starts_s"]:
         starts = summary["hit_starts_s"]
         at = f"{min(starts):.6g} s" if min(starts) == max(starts) else f"{min(starts):.6g}-{max(starts):.6g} s"
@@ -1181,7 +1183,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "records (e.g. one file per hammer direction)")
     frf.add_argument("-o", "--output", required=True, metavar="FRF.uff")
     frf.add_argument("--nfft", type=_positive_int,
-                     help="block length in samples (default: a hit record's own length; a stream's min(8192, record))")
+                     help="block length in samples (default: a hit record's own length; a burst stream's period, blocks "
+                          "from a burst's start; a random stream's min(8192, record))")
     frf.add_argument("--window", default="rectangular",
                      help="rectangular, hann, flattop, force:WIDTH, exponential:END (default rectangular); on hit "
                           "records force:WIDTH windows the references from the hit")

@@ -618,11 +618,18 @@ class UffTimeSource:
 
         Non-finite samples are refused, and so are samples beyond 1e150 in magnitude: spectra
         square them, which overflows double precision."""
-        block = np.vstack([f.read(start, stop) for f in self.functions])
+        return self.read_channels(range(len(self.functions)), start, stop)
+
+    def read_channels(self, channels: Sequence[int], start: int, stop: int) -> np.ndarray:
+        """Samples [start, stop) of the channels numbered ``channels`` (0-based, in this
+        source's order), (len(channels), n), checked as :meth:`read` checks them; the other
+        channels are not read."""
+        functions = [self.functions[c] for c in channels]
+        block = np.vstack([f.read(start, stop) for f in functions])
         bad = ~(np.abs(block) <= _LARGEST_SAMPLE)
         if bad.any():
             c, i = np.argwhere(bad)[0]
-            f = self.functions[c]
+            f = functions[c]
             k = max(0, start) + int(i)
             what = "too large for spectra in double precision" if np.isfinite(block[c, i]) else "not finite"
             raise InputError(f"{self.path}: record {f.record} (time, {f.dofs}): sample {k} (t = {f.x0 + k * f.dx:g} s) "

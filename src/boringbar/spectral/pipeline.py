@@ -13,12 +13,13 @@ import numpy as np
 from ..errors import InputError
 from ..io.uff import Function58, coherence_functions, frf_functions, read_frf, read_uff, write_uff
 from ..types import FRF, Dof, TimeSource
+from .burst import burst_pattern, follows, leakage_note, refusal
 from .coherence import multiple_coherence, ordinary_coherence
 from .frf import estimate_frf
 from .hits import excitation_note, is_hit_test
 from .impact import DETECT_MAX_SAMPLES, is_impact_window
 from .split import estimate_split
-from .welch import SpectralMatrices, estimate
+from .welch import SpectralMatrices, _channel_order, estimate
 from .windows import exponential_decay_time
 
 
@@ -40,6 +41,7 @@ class FrfResult:
     multiple_coherence: np.ndarray | None   # (F, P)
     estimator: str
     coherence: np.ndarray | None = None      # (F, P, Q), references hit separately
+    block: "Block | None" = None             # the block used and why
 
     def summary(self) -> dict:
         """Channels, averages, resolution and the worst multiple coherence per response (for
@@ -54,6 +56,8 @@ class FrfResult:
             "kind": self.frf.kind, "min_multiple_coherence": None,
             "hit_starts_s": list(s.hit_starts),
         }
+        if self.block is not None:
+            out["block"] = self.block.as_dict()
         if self.multiple_coherence is not None:
             out["min_multiple_coherence"] = {dof.label: _lowest(self.multiple_coherence[:, p], s.frequencies)
                                              for p, dof in enumerate(s.responses)}
@@ -87,14 +91,70 @@ def excited(spec: SpectralMatrices) -> SpectralMatrices:
     return spec.band(f[idx[0]], f[idx[-1]]) if (idx[0] > 0 or idx[-1] < f.size - 1) else spec
 
 
-STREAM_BLOCK = 8192   # default block of a stream (samples); a hit record is one block of its own length
+STREAM_BLOCK = 8192   # default block of a random stream (samples); a hit record is one block of its own length
 
 
 def default_block(records: Sequence[TimeSource], *, hits: bool) -> int:
-    """The default block length: a hit record's own length (the shortest record's), else
-    ``STREAM_BLOCK`` samples or the record if shorter."""
+    """The default block length without burst excitation: a hit record's own length (the
+    shortest record's), else ``STREAM_BLOCK`` samples or the record if shorter."""
     shortest = min(r.n_samples for r in records)
     return shortest if hits else min(STREAM_BLOCK, shortest)
+
+
+@dataclass(frozen=True)
+class Block:
+    """The block a measurement is estimated with, and why.
+
+    ``nfft`` samples per block, the first from sample ``start`` of a continuous record (a
+    burst's start); ``burst_period`` in samples when the references show periodic bursts."""
+
+    nfft: int
+    reason: str
+    start: int = 0
+    burst_period: int | None = None
+
+    def as_dict(self) -> dict:
+        return {"nfft": self.nfft, "reason": self.reason, "first_sample": self.start,
+                "burst_period_samples": self.burst_period}
+
+
+def choose_block(records: Sequence[TimeSource], nfft: int | None, *, hits: bool,
+                 references: Sequence[Dof] | None = None, overlap: float = 0.0) -> Block:
+    """The block of a measurement: ``nfft`` if given, else a hit record's own length, the
+    bursts' period for burst excitation (:mod:`~boringbar.spectral.burst`: blocks aligned to
+    the bursts' starts), or :data:`STREAM_BLOCK` samples (the record if shorter) for a random
+    stream.
+
+    Bursts with no period get no default block (refused: any block cuts them); a given
+    ``nfft`` (or ``overlap``) whose blocks do not follow the bursts is warned about (leakage:
+    identified damping high)."""
+    if hits:
+        return Block(nfft, "given") if nfft is not None else Block(
+            default_block(records, hits=True), "a hit record's own length")
+    where = getattr(records[0], "path", "") or "time data"
+    ref_idx, _ = _channel_order(records[0], references)
+    pattern = burst_pattern(records, ref_idx, where=where)
+    if pattern is None:
+        if nfft is not None:
+            return Block(nfft, "given")
+        return Block(default_block(records, hits=False),
+                     f"no burst excitation (the references never fall silent): min({STREAM_BLOCK}, record)")
+    if nfft is None and not pattern.periodic:
+        raise refusal(pattern)
+    size = pattern.period if nfft is None else nfft
+    hop = max(1, int(round(size * (1.0 - overlap)))) if 0.0 <= overlap < 1.0 else size
+    aligned = pattern.periodic and size % pattern.period == 0
+    if not follows(pattern, size, hop):
+        warnings.warn(leakage_note(pattern, size, hop), stacklevel=3)
+    start = pattern.start if aligned else 0
+    if not pattern.periodic:
+        return Block(size, "given; bursts without a period")
+    said = f"burst period {pattern.period} samples detected"
+    said = said if nfft is None else f"given; {said}"
+    if aligned:
+        said += (", the record starts at a burst's start" if start == 0 else
+                 f", blocks from sample {start}, the first burst's start (the record begins mid-period)")
+    return Block(size, said, start, pattern.period)
 
 
 def hammer_test(records: Sequence[TimeSource], *, references: Sequence[Dof] | None = None,
@@ -125,7 +185,8 @@ def frf_from_time(
     """Spectral estimation, FRF estimator and multiple coherence in ``band`` (default: the
     excited band, see :func:`excited`).
 
-    ``nfft`` (samples) defaults to :func:`default_block`.  Hit records (a hammer test, see
+    ``nfft`` (samples) defaults to :func:`choose_block`'s: a stream of burst excitation is
+    estimated in blocks of its bursts' period aligned to their starts.  Hit records (a hammer test, see
     :mod:`~boringbar.spectral.impact`) are one block each with the windows at each record's
     hit, or at ``hit_at`` s from the record's start when given; hits whose references differ
     (a hammer moved between directions) give each reference's columns from its own hits
@@ -147,16 +208,16 @@ def frf_from_time(
     if several and not hits:
         raise InputError(f"{', '.join(files)}: {len(files)} time files that are no hammer test: several files are "
                          "one test only as hit records; estimate each file on its own")
-    if nfft is None:
-        nfft = default_block(records, hits=hits)
+    block = choose_block(records, nfft, hits=hits, references=references, overlap=overlap)
+    nfft = block.nfft
     if hits and parts != 1:
         raise InputError(f"{len(records)} hit record(s): each is one block, nothing to split into parts")
     if parts == 1:
-        spec = estimate(source, nfft, progress=progress, hits=hits, hit_at=hit_at, **options)
+        spec = estimate(source, nfft, progress=progress, hits=hits, hit_at=hit_at, start=block.start, **options)
     elif not hasattr(source, "read"):
         raise InputError(f"{len(source)} separate records: only one continuous record is split into parts")
     else:
-        spec = estimate_split(source, nfft, parts=parts, map=map, **options)
+        spec = estimate_split(source, nfft, parts=parts, map=map, start=block.start, **options)
     for part in spec.parts or (spec,):
         if part.n_averages <= part.n_references:
             whose = f" of {', '.join(d.label for d in part.references)}" if spec.parts else ""
@@ -166,8 +227,8 @@ def frf_from_time(
     spec = spec.band(*band) if band is not None else excited(spec)
     frf = estimate_frf(spec, estimator=estimator)
     if spec.parts:
-        return FrfResult(spec, frf, None, estimator.upper(), ordinary_coherence(spec))
-    return FrfResult(spec, frf, multiple_coherence(spec), estimator.upper())
+        return FrfResult(spec, frf, None, estimator.upper(), ordinary_coherence(spec), block)
+    return FrfResult(spec, frf, multiple_coherence(spec), estimator.upper(), block=block)
 
 
 _WINDOW_NOTE = re.compile(r"^response window (\S+)(?:, exponential tau ([0-9.eE+-]+) s)?\s*$")

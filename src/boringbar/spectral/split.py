@@ -52,16 +52,19 @@ def _part(source: TimeSource, start: int, stop: int, nfft: int, options: dict) -
 
 def estimate_split(source: TimeSource, nfft: int, *, parts: int, map: Callable = map,
                    references: Sequence[Dof] | None = None, window: str = "rectangular",
-                   response_window: str | None = None, overlap: float = 0.0, chunk_blocks: int = 8
-                   ) -> SpectralMatrices:
+                   response_window: str | None = None, overlap: float = 0.0, chunk_blocks: int = 8,
+                   start: int = 0) -> SpectralMatrices:
     """Spectral matrices of a continuous ``source`` from ``parts`` pieces computed by ``map``.
 
-    The options are those of :func:`~boringbar.spectral.welch.estimate`; the result is the
-    same as its single pass (to rounding, ~1e-15 relative).
+    The options are those of :func:`~boringbar.spectral.welch.estimate` (``start``: the
+    first block's first sample); the result is the same as its single pass (to rounding,
+    ~1e-15 relative).
     """
     plan = _Plan(source, nfft, references, window, response_window, overlap, 1)
     est = plan.estimator()
-    ranges = block_ranges(source.n_samples, nfft, est.hop, parts)
+    if not 0 <= start < source.n_samples:
+        raise InputError(f"blocks from sample {start}: the record holds {source.n_samples} samples")
+    ranges = [(a + start, b + start) for a, b in block_ranges(source.n_samples - start, nfft, est.hop, parts)]
     options = {"references": references, "window": window, "response_window": response_window, "overlap": overlap,
                "chunk_blocks": chunk_blocks}
     n = len(ranges)

@@ -474,6 +474,7 @@ def estimate(
     progress: Callable[[int, int], None] | None = None,
     hits: bool | None = None,
     hit_at: float | None = None,
+    start: int = 0,
 ) -> SpectralMatrices:
     """Spectral matrices of a continuous source, or of separate records (an iterable).
 
@@ -487,6 +488,9 @@ def estimate(
     from each record's start at which the windows begin (default: each record's detected
     hit).  Records of other channels than the first's are one test only as hit records,
     whose references may then differ from hit to hit (:mod:`.hits`).
+
+    ``start``: the first block of a continuous source begins at this sample (blocks aligned
+    to bursts, :mod:`.burst`); the samples before it are not used.
     """
     records = [source] if hasattr(source, "read") else list(source)
     first = records[0] if records else None
@@ -509,11 +513,12 @@ def estimate(
         raise InputError("hit_at places the windows of hit records; these records are no hammer test")
     est = plan.estimator()
     continuous = len(records) == 1
-    total = sum(r.n_samples for r in records)
+    _check_start(start, records, continuous)
+    total = sum(r.n_samples for r in records) - start
     done = 0
     for rec in records:
         if continuous:
-            plan.feed(est, rec, 0, rec.n_samples, chunk_blocks, progress, done, total)
+            plan.feed(est, rec, start, rec.n_samples, chunk_blocks, progress, done, total)
         else:
             est.add_record(plan.take(rec.read(0, rec.n_samples)))
             done += rec.n_samples
@@ -541,6 +546,17 @@ def _estimate_layouts(records: Sequence[TimeSource], nfft: int, *, references, w
                          "of other channels are one test only as hit records (a hammer test); these are none")
     return estimate_hits(records, nfft, references=references, window=window, response_window=response_window,
                          overlap=overlap, workers=workers, hit_at=hit_at, progress=progress)
+
+
+def _check_start(start: int, records: Sequence[TimeSource], continuous: bool) -> None:
+    """Refuse a first-block sample outside one continuous record."""
+    if start == 0:
+        return
+    if not continuous:
+        raise InputError(f"blocks from sample {start}: only one continuous record's blocks start later than its "
+                         f"first sample, not {len(records)} separate records'")
+    if not 0 <= start < records[0].n_samples:
+        raise InputError(f"blocks from sample {start}: the record holds {records[0].n_samples} samples")
 
 
 def _check_intervals(records: Sequence[TimeSource]) -> None:
