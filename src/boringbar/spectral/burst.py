@@ -28,8 +28,8 @@ of its frame means (an amplifier's offset):
    start is found late where a burst's first samples lie under the threshold, as 4 % of a
    Gaussian burst's samples do: the earliest gives phi; a burst off by up to 8 samples still
    lies whole in its block), no period in between lacks its start and none holds two, at
-   least ``MIN_STARTS`` = 3 starts are timed (two periods checked), and every block ends in
-   64 quiet samples or more.
+   least ``MIN_STARTS`` = 3 bursts are timed (two periods checked; the record's first burst
+   counts when the record begins with it), and every block ends in 64 quiet samples or more.
 
 The blocks then begin at the first burst's start (phi, or phi - P when the record begins with
 that burst, as a twin record does after its lead-in block): a record that begins mid-period
@@ -107,11 +107,16 @@ class BurstPattern:
     start: int = 0
     problem: str = ""
     silences: int = 0
-    timed: int = 0            # burst starts timed after a silence
+    timed: int = 0            # burst starts timed
 
     @property
     def periodic(self) -> bool:
         return self.period is not None
+
+    @property
+    def bursts(self) -> bool:
+        """Burst excitation: periodic, or silent ``MIN_SILENCES`` times or more."""
+        return self.periodic or self.silences >= MIN_SILENCES
 
 
 def _reader(source: TimeSource, channels: Sequence[int]) -> Callable[[int, int], np.ndarray]:
@@ -125,12 +130,12 @@ def _reader(source: TimeSource, channels: Sequence[int]) -> Callable[[int, int],
 
 def burst_timing(source: TimeSource, channels: Sequence[int]) -> BurstTiming | None:
     """Steps 1-4 of the module's rule on ``source``'s reference ``channels``: None when the
-    references do not fall silent ``MIN_SILENCES`` times (or hold non-finite samples, which
-    the spectral estimate refuses naming them)."""
+    references never fall silent (or hold non-finite samples, which the spectral estimate
+    refuses naming them)."""
     read = _reader(source, channels)
     n = int(source.n_samples)
     q, frames = len(channels), n // FRAME
-    if frames < MIN_SILENCES * RUN_FRAMES:
+    if frames <= RUN_FRAMES:
         return None
     means, squares = np.empty((q, frames)), np.empty((q, frames))
     for j0 in range(0, frames, CHUNK_FRAMES):
@@ -152,7 +157,7 @@ def burst_timing(source: TimeSource, channels: Sequence[int]) -> BurstTiming | N
     edges = np.flatnonzero(np.diff(np.concatenate([[0], quiet.astype(np.int8), [0]])))
     runs = edges.reshape(-1, 2)
     runs = runs[runs[:, 1] - runs[:, 0] >= RUN_FRAMES]
-    if runs.shape[0] < MIN_SILENCES:
+    if runs.shape[0] == 0:
         return None
 
     starts, floor = [], 0.0
@@ -175,14 +180,16 @@ def burst_timing(source: TimeSource, channels: Sequence[int]) -> BurstTiming | N
     return BurstTiming(n, quiet, runs * FRAME, tuple(starts), first_loud, floor)
 
 
-def _period(t: BurstTiming) -> tuple[int, int] | str:
-    """Step 5 of the module's rule: (period, first block's start), or why the bursts are not periodic."""
+def _period(t: BurstTiming) -> tuple[int, int, int] | str:
+    """Step 5 of the module's rule: (period, first block's start, bursts timed), or why the
+    bursts are not periodic."""
     o = np.asarray(t.starts, dtype=np.int64)
     if t.floor >= FLOOR:
         return (f"the quiet before the bursts peaks at {100 * t.floor:.2g} % of their rms, too near the "
                 f"{100 * QUIET:g} % threshold to time their starts")
-    if o.size < MIN_STARTS:
-        return f"{o.size} burst start(s) follow a silence, fewer than {MIN_STARTS} to check a period"
+    few = f"{o.size} burst start(s) follow a silence, fewer than {MIN_STARTS} to check a period"
+    if o.size < 2:
+        return few
     values, counts = np.unique(np.diff(o), return_counts=True)
     period = int(values[np.argmax(counts)])
     k = np.rint((o - o[0]) / period).astype(np.int64)
@@ -206,11 +213,14 @@ def _period(t: BurstTiming) -> tuple[int, int] | str:
         c = phi - period
         if c < period and t.first_loud is not None and c <= t.first_loud <= c + JITTER:
             start = c
+    timed = o.size + (start < phi)
+    if timed < MIN_STARTS:
+        return few
     for e in range(start + period, t.n_samples + 1, period):
         if not t.quiet_before(e):
             return (f"the block of {period} samples that ends at sample {e} does not end in "
                     f"{FLOOR_FRAMES * FRAME} quiet samples")
-    return period, start
+    return period, start, timed
 
 
 def _one_burst(t: BurstTiming) -> int | None:
@@ -224,18 +234,19 @@ def _one_burst(t: BurstTiming) -> int | None:
 
 def burst_pattern(records: Sequence[TimeSource], channels: Sequence[int], *, where: str) -> BurstPattern | None:
     """The bursts of a continuous record, or of separate records of one layout (module
-    docstring); None when the references never fall silent (no burst excitation).
+    docstring); None when the references never fall silent.  Fewer than ``MIN_SILENCES``
+    silences are no period (:attr:`BurstPattern.bursts` False: perhaps dropouts).
 
     ``channels``: the references' channel numbers in each record; ``where`` names the data."""
     timings = [burst_timing(rec, channels) for rec in records]
-    if all(t is None for t in timings):
+    silences = sum(len(t.silences) for t in timings if t is not None)
+    if silences == 0:
         return None
     if len(records) == 1:
-        t = timings[0]
-        found = _period(t)
+        found = _period(timings[0])
         if isinstance(found, str):
-            return BurstPattern(where, None, problem=found, silences=len(t.silences), timed=len(t.starts))
-        return BurstPattern(where, found[0], found[1], silences=len(t.silences), timed=len(t.starts))
+            return BurstPattern(where, None, problem=found, silences=silences)
+        return BurstPattern(where, found[0], found[1], silences=silences, timed=found[2])
     shortest = min(rec.n_samples for rec in records)
     ends = [None if t is None else _one_burst(t) for t in timings]
     if all(e is not None for e in ends):
@@ -243,20 +254,19 @@ def burst_pattern(records: Sequence[TimeSource], channels: Sequence[int], *, whe
         if ends[late] + FLOOR_FRAMES * FRAME > shortest:
             return BurstPattern(where, None, problem=f"record {late + 1}'s burst ends at sample {ends[late]}, beyond "
                                 f"the shortest record ({shortest} samples) less {FLOOR_FRAMES * FRAME} quiet samples",
-                                silences=len(records))
-        return BurstPattern(where, shortest, 0, silences=len(records), timed=len(records))
+                                silences=silences)
+        return BurstPattern(where, shortest, 0, silences=silences, timed=len(records))
     periods = set()
     for i, t in enumerate(timings):
         found = "no silence" if t is None else _period(t)
         if isinstance(found, str) or found[1] != 0:
             why = found if isinstance(found, str) else f"its first burst starts at sample {found[1]}"
-            return BurstPattern(where, None, problem=f"record {i + 1} of {len(records)}: {why}",
-                                silences=sum(len(t.silences) for t in timings if t is not None))
+            return BurstPattern(where, None, problem=f"record {i + 1} of {len(records)}: {why}", silences=silences)
         periods.add(found[0])
     if len(periods) > 1:
-        return BurstPattern(where, None, problem=f"the records' bursts have periods of {sorted(periods)} samples")
-    return BurstPattern(where, periods.pop(), 0, silences=sum(len(t.silences) for t in timings),
-                        timed=sum(len(t.starts) for t in timings))
+        return BurstPattern(where, None, problem=f"the records' bursts have periods of {sorted(periods)} samples",
+                            silences=silences)
+    return BurstPattern(where, periods.pop(), 0, silences=silences, timed=sum(len(t.starts) for t in timings))
 
 
 def follows(pattern: BurstPattern, nfft: int, hop: int) -> bool:
@@ -274,6 +284,13 @@ def leakage_note(pattern: BurstPattern, nfft: int, hop: int) -> str:
     return (f"{pattern.where}: burst excitation (the references fall silent {pattern.silences} times) with no "
             f"period: {pattern.problem}; {given} cut the bursts, so leakage widens the peaks and identified "
             "damping comes out high")
+
+
+def few_silences_note(pattern: BurstPattern, block: int) -> str:
+    """One line: silences too few to take as bursts, the random stream's block used."""
+    return (f"{pattern.where}: the references fall silent (below {100 * QUIET:g} % of their burst rms) "
+            f"{pattern.silences} time(s), too few to time bursts by ({MIN_SILENCES} at least): blocks of {block} "
+            "samples as for random excitation; if this is burst excitation, give its period (--nfft)")
 
 
 def refusal(pattern: BurstPattern) -> InputError:

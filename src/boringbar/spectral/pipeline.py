@@ -13,7 +13,7 @@ import numpy as np
 from ..errors import InputError
 from ..io.uff import Function58, coherence_functions, frf_functions, read_frf, read_uff, write_uff
 from ..types import FRF, Dof, TimeSource
-from .burst import burst_pattern, follows, leakage_note, refusal
+from .burst import burst_pattern, few_silences_note, follows, leakage_note, refusal
 from .coherence import multiple_coherence, ordinary_coherence
 from .frf import estimate_frf
 from .hits import excitation_note, is_hit_test
@@ -134,11 +134,14 @@ def choose_block(records: Sequence[TimeSource], nfft: int | None, *, hits: bool,
     where = getattr(records[0], "path", "") or "time data"
     ref_idx, _ = _channel_order(records[0], references)
     pattern = burst_pattern(records, ref_idx, where=where)
-    if pattern is None:
+    if pattern is None or not pattern.bursts:
         if nfft is not None:
             return Block(nfft, "given")
-        return Block(default_block(records, hits=False),
-                     f"no burst excitation (the references never fall silent): min({STREAM_BLOCK}, record)")
+        size = default_block(records, hits=False)
+        if pattern is not None:
+            warnings.warn(few_silences_note(pattern, size), stacklevel=3)
+            return Block(size, f"too few silences to take as bursts: min({STREAM_BLOCK}, record)")
+        return Block(size, f"no burst excitation (the references never fall silent): min({STREAM_BLOCK}, record)")
     if nfft is None and not pattern.periodic:
         raise refusal(pattern)
     size = pattern.period if nfft is None else nfft
