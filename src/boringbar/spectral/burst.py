@@ -5,8 +5,8 @@ each shaker for a share of every period and leaves it silent for the rest, so th
 response dies away before the next burst.  A rectangular block of one period that starts at a
 burst's start holds that burst whole and ends in its silence, which is why the rectangular
 window is (nearly) leakage free there.  Blocks of another length cut bursts and their
-responses: leakage widens the peaks, and identified damping comes out high (9-35 % on the
-twin's record with blocks of 8192 samples instead of 20480).  So the stream's default block
+responses: leakage widens the peaks, and identified damping comes out high (3-33 % for the
+twin's four modes at 30 N m, 40 averages, with blocks of 8192 samples instead of 20480).  So the stream's default block
 is the bursts' period, found here from the reference (force) channels alone, read in chunks.
 
 The rule, on the reference channels x_q of one continuous record, each taken about the median
@@ -16,13 +16,14 @@ of its frame means (an amplifier's offset):
 2. each reference's burst rms L_q: the rms over its frames with m_q[j] at least a tenth of
    its mean over all frames (the bursts' frames, for any burst share above ~1 %);
 3. a frame is quiet when every reference's frame rms lies below ``QUIET`` = 5 % (-26 dB) of
-   its L_q, a silence is ``RUN_FRAMES`` = 8 or more quiet frames in a row (128 samples);
-   fewer than ``MIN_SILENCES`` = 3 silences: no burst excitation (a random stream);
+   its L_q, a silence is ``RUN_FRAMES`` = 8 or more quiet frames in a row (128 samples).
+   No silence: a random stream; one or two: too few to take as bursts (perhaps dropouts;
+   the random stream's block, warned about); ``MIN_SILENCES`` = 3 or more: burst excitation;
 4. a burst starts, after a silence, at the first sample where some reference's |x_q| exceeds
-   ``QUIET`` L_q.  The quiet before each start (its last 64 samples) must peak below ``FLOOR``
-   = 2.5 % of L_q, half the threshold, or the starts cannot be timed (the twin's sensor noise,
-   0.002 N rms, and the hydraulic tones its armature mass adds to the forces peak near 1.5 %
-   of the burst rms at level 1, the lowest);
+   ``QUIET`` L_q.  The quiet before each start (its silence's last 96 samples, up to the
+   start) must peak below ``FLOOR`` = 2.5 % of L_q, half the threshold, or the starts cannot
+   be timed (the twin's sensor noise, 0.002 N rms, and the hydraulic tones its armature mass
+   adds to the forces peak near 1.5 % of the burst rms at level 1, the lowest);
 5. the period P is the most common difference between successive starts.  The bursts are
    periodic when every start lies at phi + k P + d with 0 <= d <= ``JITTER`` = 8 samples (a
    start is found late where a burst's first samples lie under the threshold, as 4 % of a
@@ -38,6 +39,12 @@ the start, silent to the end; the block is the shortest record, which must end e
 or each periodic from its first sample with one period.  A recorder's bursts are whole-sample
 periodic; a signal generator on its own clock drifts, and such bursts are not taken as
 periodic (no block length follows them).
+
+Burst excitation without a period (a burst shifted, a drifting clock, starts that cannot be
+timed) gets no default block: refused, not the random stream's block, since every block
+length then cuts bursts and the damping it gives is high without a sign of it.  A block given
+anyway, or one that does not follow periodic bursts (not a whole number of periods, or
+overlapped), is warned about in one line naming the period.
 """
 
 from __future__ import annotations
