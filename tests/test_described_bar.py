@@ -287,7 +287,9 @@ def test_other_seating_applies_the_reports_setup_3_effect_and_says_so(bar, two_t
 @pytest.mark.parametrize("kwargs, message", [
     ({"counts": [5]}, "5 screws do not fill planes of 2"),
     ({"seatings": ["left"]}, "seating must be 'top' or 'bottom'"),
-    ({"stick_outs": [0.05]}, "inside the holder"),
+    ({"stick_outs": [0.004]}, "inside the holder"),      # the tool point, 5 mm from the tip
+    ({"stick_outs": [0.40]}, "over 2 times the described 160 mm"),
+    ({"torques": [60], "screws": ["M4"]}, "proof load"),
     ({"screws": ["M7"]}, "M7"),
     ({"torques": [10, 20, 30], "stick_outs": [0.12 + 0.001 * k for k in range(40)], "counts": [2, 4]},
      "240 clamping options asked for; at most 200"),

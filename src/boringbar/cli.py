@@ -700,6 +700,9 @@ def _stability_modes(args: argparse.Namespace):
         from .description.twin import description_modes, twin_description
 
         described = twin_description(setup=None, bar=args.bar, joint=args.joint)
+        if described.joint_source == "default":
+            raise InputError(f"{args.bar} has no [joint] and no --joint was given: the holder's default law is a start "
+                             "for update --bar, not a prediction; fit the joint (update --bar ... -o JOINT.json)")
         torque = described.holder.torque_nm if args.torque is None else args.torque
         return description_modes(described.cutting(), torque=torque)
     if any(v is not None for v in (args.setup, args.torque, args.level, args.bar, args.joint)):

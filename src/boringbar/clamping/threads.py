@@ -82,3 +82,22 @@ def thread(size: str) -> Thread:
     except KeyError:
         raise InputError(f"unknown screw size {size!r}; known sizes: {', '.join(SCREW_SIZES)}") from None
     return Thread(key, d_mm * 1e-3, p_mm * 1e-3)
+
+
+# ISO 898-1 property class 12.9, the strongest: proof stress S_p (Pa).  The report's M8 screws
+# reach 28.9 kN at 30 N m (Table 2.6), over class 8.8's proof load (21.2 kN): only a 12.9
+# screw takes them, so 12.9 bounds what a torque can ask of a screw.
+PROOF_STRESS_12_9 = 970e6
+
+
+def proof_load(size: str) -> float:
+    """The proof load (N) of a class 12.9 screw of ``size``: S_p times the stress area (ISO
+    898-1), the largest axial force the strongest standard screw takes without lasting
+    stretch.
+
+    Examples
+    --------
+    >>> round(proof_load("M8") / 1e3, 1)   # kN: 970 N/mm^2 x 36.6 mm^2
+    35.5
+    """
+    return PROOF_STRESS_12_9 * thread(size).stress_area

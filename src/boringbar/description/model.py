@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from ..beam.model import Bar
 from ..clamping.preload import preload
 from ..clamping.threads import thread
@@ -60,6 +62,9 @@ class Holder:
             raise InputError(f"holder.torque must lie in (0, 60] N m, got {t!r}")
         if self.seated_first not in SEATINGS:
             raise InputError(f"holder.seated_first must be one of {', '.join(SEATINGS)}, got {self.seated_first!r}")
+        if (self.seated_first == "-") != (self.screw == "epoxy"):
+            raise InputError("holder.seated_first must be 'top' or 'bottom' for a screw holder ('-' is for the glued "
+                             f"joint alone), got {self.seated_first!r}")
         object.__setattr__(self, "screw", thread(self.screw).size if self.screw != "epoxy" else "epoxy")
         object.__setattr__(self, "screw_planes", tuple(sorted(planes)))
         object.__setattr__(self, "clamped_length", float(self.clamped_length))
@@ -87,6 +92,9 @@ class MeasurementLayout:
 
     def __post_init__(self) -> None:
         nodes = [s.node for s in self.sensors]
+        for s in self.sensors:
+            if not (np.isfinite(s.mass) and s.mass >= 0):
+                raise InputError(f"layout: node {s.node}'s mass must be 0 or more (kg), got {s.mass!r}")
         if len(set(nodes)) != len(nodes):
             raise InputError(f"layout: node {next(n for n in nodes if nodes.count(n) > 1)} is listed twice")
         for what, dofs in (("excitation", self.references), ("transducer", self.responses)):
@@ -116,13 +124,19 @@ class MeasurementLayout:
         return Layout(self.sensors, self.references, self.responses)
 
     def check_nodes(self, dofs, *, where: str) -> None:
-        """Refuse DOFs at nodes this layout does not name (one line naming them): no node of
-        a file is ever mapped onto another silently."""
+        """Refuse DOFs at nodes this layout does not name, or along an axis no transducer of
+        its node measures (one line naming them): no node or axis of a file is ever mapped
+        onto another silently."""
         foreign = sorted({d.node for d in dofs} - set(self.nodes))
         if foreign:
             raise InputError(f"{where}: node{'s' if len(foreign) > 1 else ''} {', '.join(map(str, foreign))} "
                              f"{'are' if len(foreign) > 1 else 'is'} not in the bar description's layout "
                              f"(nodes {', '.join(map(str, self.nodes))}); describe every transducer's node")
+        measured = {(d.node, d.axis) for d in self.responses + self.references}
+        stray = [d.label for d in dofs if d.axis and (d.node, d.axis) not in measured]
+        if stray:
+            raise InputError(f"{where}: DOF {', '.join(stray)}: the bar description's layout has no transducer along "
+                             "that axis at that node; describe it (transducers = [...])")
 
 
 @dataclass(frozen=True)
@@ -137,8 +151,11 @@ class BarDescription:
     clamp: ClampModel
     source: str = ""
     tool_mass: float = 0.0    # kg at the tool point when cutting (the insert and its screw)
+    joint_source: str = "[joint]"   # where ``clamp`` comes from: "[joint]", "default" (a start) or a joint file
 
     def __post_init__(self) -> None:
+        if not (np.isfinite(self.tool_mass) and self.tool_mass >= 0):
+            raise InputError(f"{self.where}: layout.tool_mass must be 0 or more (kg), got {self.tool_mass!r}")
         if self.holder.clamped_length >= self.bar.length:
             raise InputError(f"{self.where}: the clamped length ({self.holder.clamped_length:g} m) must be shorter "
                              f"than the bar ({self.bar.length:g} m)")

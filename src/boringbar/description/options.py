@@ -47,7 +47,8 @@ from ..chatter.oriented import tool_point
 from ..chatter.process import CuttingProcess
 from ..chatter.result import StabilityResult
 from ..chatter.zoa import zoa_stability
-from ..clamping.threads import thread
+from ..clamping.preload import preload
+from ..clamping.threads import proof_load, thread
 from ..errors import InputError
 from ..rig.setups import SETUPS
 from ..rig.law_fit import with_law_values
@@ -59,6 +60,8 @@ STEPS = {"kt": 0.01, "kr_along": 0.01, "kr_across": 0.01, "preload_half": 0.01, 
 LOSS_STEP = 0.01            # relative, for the loss factors
 N_MODES = 4                 # the fundamentals and the second bending pair
 MAX_OPTIONS = 200
+SECONDS_PER_OPTION = 1.2    # measured on one core: the option and its 7 derivatives, 200 speeds each
+MAX_STICK_OUT_FACTOR = 2.0  # options up to twice the described stick-out
 OUTPUTS = ("f1_hz", "f2_hz", "zeta1", "zeta2", "angle1_deg", "angle2_deg", "log_depth")
 
 
@@ -143,20 +146,31 @@ def options_grid(description: BarDescription, joint: FittedJoint, *, torques=Non
     counts = [holder.screw_count] if counts is None else list(counts)
     given_seatings = seatings is not None
     seatings = [holder.seated_first] if seatings is None else list(seatings)
+    cutting = description.cutting()
     for s in stick_outs:
-        description.with_stick_out(s)           # refuses a stick-out that puts a transducer in the holder
+        if not s <= MAX_STICK_OUT_FACTOR * description.stick_out:
+            raise InputError(f"a stick-out of {1e3 * s:g} mm is over {MAX_STICK_OUT_FACTOR:g} times the described "
+                             f"{1e3 * description.stick_out:g} mm: describe that bar")
+        cutting.with_stick_out(s)               # refuses a stick-out that puts the tool point in the holder
     for c in counts:
         plane_stations(description, c)
     for s in seatings if given_seatings else ():
         if s not in ("top", "bottom"):
             raise InputError(f"seating must be 'top' or 'bottom' (the side tightened first), got {s!r}")
+    for size in screws:
+        for torque in torques:
+            force, proof = float(preload(torque, size)), proof_load(size)
+            if force > proof:
+                raise InputError(f"{torque:g} N m on an {size} screw gives a preload of {force / 1e3:.3g} kN, over its "
+                                 f"proof load of {proof / 1e3:.3g} kN even in class 12.9 (ISO 898-1): the screw would yield")
     if holder.screw == "epoxy" and (screws != [holder.screw] or counts != [0]):
         raise InputError(f"{description.where}: the joint is glued; it has no screws to change")
     n = len(torques) * len(stick_outs) * len(screws) * len(counts) * len(seatings)
     if not n:
         raise InputError("no clamping option to predict")
     if n > MAX_OPTIONS:
-        raise InputError(f"{n} clamping options asked for; at most {MAX_OPTIONS} (each takes some 0.1 s)")
+        raise InputError(f"{n} clamping options asked for; at most {MAX_OPTIONS} (each takes about "
+                         f"{SECONDS_PER_OPTION:g} s: {n * SECONDS_PER_OPTION / 60:.0f} min)")
     return [ClampingOption(float(t), float(s), str(w), int(c), str(e))
             for t, s, w, c, e in itertools.product(torques, stick_outs, screws, counts, seatings)]
 
@@ -176,6 +190,9 @@ def plane_stations(description: BarDescription, count: int) -> tuple[float, ...]
     n = count // per
     if n > 8:
         raise InputError(f"{count} screws would need {n} planes; at most 8")
+    if len(holder.screw_planes) == 1 and n > 1:
+        raise InputError(f"the holder has one screw plane (at {1e3 * holder.screw_planes[0]:g} mm): it has no room "
+                         f"for the {n} planes {count} screws need")
     first, last = holder.screw_planes[0], holder.screw_planes[-1]
     return (last,) if n == 1 else tuple(float(z) for z in np.linspace(first, last, n))
 
@@ -187,7 +204,7 @@ def evaluate_option(description: BarDescription, joint: FittedJoint, option: Cla
     law's parameters at ``values`` (fit units, :data:`~boringbar.description.joint_file.NAMES`)
     and the envelope at ``points`` speeds."""
     law = with_law_values(joint.law, dict(zip(NAMES, values)))
-    bar = description.with_stick_out(option.stick_out_m)
+    bar = description.cutting().with_stick_out(option.stick_out_m)
     if option.screw != bar.holder.screw:
         bar = bar.with_screw(option.screw)
     planes = plane_stations(description, option.screws)
@@ -197,7 +214,7 @@ def evaluate_option(description: BarDescription, joint: FittedJoint, option: Cla
         law = replace(law, kr_major=law.kr_major * SEATING_EFFECT["kr_major"] ** sign,
                       kr_minor=law.kr_minor * SEATING_EFFECT["kr_minor"] ** sign,
                       angle_deg=law.angle_deg + sign * SEATING_EFFECT["angle_deg"])
-    bar = replace(bar, holder=replace(bar.holder, screw_planes=planes), clamp=law).cutting()
+    bar = replace(bar, holder=replace(bar.holder, screw_planes=planes), clamp=law)
     model = twin_model(bar, option.torque_nm, n_modes=N_MODES)
     modes = tool_point(replace(model.modes(), source=option.label), bar.layout.tool_node)
     result = zoa_stability(modes, process, rpm, points=points, lobes=20)
@@ -210,10 +227,19 @@ def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOp
     out = []
     lo, hi = joint.torque_range
     measured = any(abs(option.torque_nm - t) < 1e-9 for t in joint.calibrated_torques_nm)
-    if not joint.torque_law_from_data and not measured:
-        out.append(f"the torque law rests on one torque ({lo:g} N m): F_half is the prior's")
+    half = next(e for e in joint.estimates if e.name == "preload_half").determined_by
+    if half == "prior" and not measured:
+        out.append(f"the torque law rests on one torque ({lo:g} N m): F_half is the prior's"
+                   if len(joint.calibrated_torques_nm) == 1 else
+                   f"the stiffness hardly changes between the measured {lo:g}-{hi:g} N m: F_half is the prior's")
+    elif half == "upper bound" and option.torque_nm < lo - 1e-9:
+        out.append(f"the joint was all but locked at every measured torque ({lo:g}-{hi:g} N m): below them the "
+                   "data only bound F_half from above")
     elif not lo - 1e-9 <= option.torque_nm <= hi + 1e-9:
         out.append(f"torque beyond the measured {lo:g}-{hi:g} N m")
+    if option.stick_out_m > description.stick_out + 1e-12:
+        out.append(f"a longer stick-out than described ({1e3 * description.stick_out:g} mm): a bar of "
+                   f"{1e3 * (description.holder.clamped_length + option.stick_out_m):g} mm in the same holder")
     if option.screw != description.holder.screw:
         out.append(f"another screw ({option.screw}; measured with {description.holder.screw}): the law's "
                    "dependence on the preload alone is untested")

@@ -75,11 +75,14 @@ JOINT_KEYS = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "prel
 DEFAULT_LOSS_FACTORS = (0.05, 2e-4)   # joint, material: a start for `update`, which fits both
 
 
-def _number(value, where: str, *, positive: bool = True) -> float:
+def _number(value, where: str, *, positive: bool = True, signed: bool = False) -> float:
+    """A finite number: positive (default), >= 0 (``positive=False``) or of any sign (``signed``)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not value == value or abs(value) == float("inf"):
         raise InputError(f"{where} must be a finite number, got {value!r}")
     if positive and not value > 0:
         raise InputError(f"{where} must be positive, got {value!r}")
+    if not positive and not signed and value < 0:
+        raise InputError(f"{where} must be 0 or more, got {value!r}")
     return float(value)
 
 
@@ -146,7 +149,10 @@ def _layout(data: Any, where: str) -> MeasurementLayout:
     tool = lay["tool_point"]
     if isinstance(tool, bool) or not isinstance(tool, int):
         raise InputError(f"{where}.tool_point must be a node number, got {tool!r}")
-    return MeasurementLayout(tuple(sensors), tuple(refs), tuple(resp), tool)
+    try:
+        return MeasurementLayout(tuple(sensors), tuple(refs), tuple(resp), tool)
+    except InputError as exc:
+        raise InputError(f"{where}: {str(exc).removeprefix('layout: ').removeprefix('layout.')}") from None
 
 
 def default_clamp(holder: Holder) -> ClampModel:
@@ -170,7 +176,7 @@ def _joint(data: Any, where: str, holder: Holder) -> ClampModel:
     for key, name in JOINT_KEYS.items():
         if key in j:
             positive = key not in ("angle_deg", "material_loss_factor")
-            values[name] = _number(j[key], f"{where}.{key}", positive=positive)
+            values[name] = _number(j[key], f"{where}.{key}", positive=positive, signed=key == "angle_deg")
     try:
         return replace(clamp, **values)
     except InputError as exc:
@@ -190,11 +196,16 @@ def description_from_dict(data: dict, *, source: str = "bar description") -> Bar
     holder = _holder(data["holder"], f"{source}: [holder]")
     layout = _layout(data["layout"], f"{source}: [layout]")
     clamp = _joint(data.get("joint"), f"{source}: [joint]", holder)
+    joint_source = "[joint]" if "joint" in data else "default"
     tool_mass = _number(data["layout"].get("tool_mass", 0.0), f"{source}: [layout].tool_mass", positive=False)
     name = data.get("name", "")
     if not isinstance(name, str):
         raise InputError(f"{source}: name must be a string")
-    return BarDescription(name or Path(source).stem, bar, holder, layout, clamp, source=source, tool_mass=tool_mass)
+    try:
+        return BarDescription(name or Path(source).stem, bar, holder, layout, clamp, source=source,
+                              tool_mass=tool_mass, joint_source=joint_source)
+    except InputError as exc:
+        raise InputError(str(exc) if str(exc).startswith(source) else f"{source}: {exc}") from None
 
 
 def _read(path: str | Path) -> dict:
@@ -228,4 +239,4 @@ def beam_model(path: str | Path) -> BeamModel:
     kt, kr = plane_stiffness(ScrewSpring(d.holder.screw), screws_per_plane=d.holder.screws_per_plane)
     supports = tuple(Support(z, "elastic", kt, kr) for z in d.holder.screw_planes)
     masses = tuple(PointMass(s.z, s.mass) for s in d.layout.sensors if s.mass > 0)
-    return BeamModel(d.bar, supports, masses, name=d.name)
+    return BeamModel(d.bar, supports, masses, name=f"{d.name} (the screws' analytical springs, not its [joint])")

@@ -104,4 +104,4 @@ def twin_description(*, setup: int | None = None, bar: str | None = None, joint:
         return described
     fitted = read_joint(joint)
     fitted.check_bar(described, bar)
-    return replace(described, clamp=fitted.law, source=f"{described.source} with {joint}")
+    return replace(described, clamp=fitted.law, source=f"{described.source} with {joint}", joint_source=str(joint))

@@ -136,7 +136,10 @@ def record(model: ModalModel, acquisition: Acquisition, force: np.ndarray, acc: 
             weights[:, 2 * k + 1] = amplitude * reach * np.sin(phase)
         acc += weights @ waves
         for q, ref in enumerate(lay.references):        # the armature follows its driving point
-            force[q] -= acq.armature_mass * (weights[lay.responses.index(ref)] @ waves)
+            at = [k for k, d in enumerate(lay.responses) if d.node == ref.node and d.axis == ref.axis]
+            if at:                                      # (with no transducer there, the tones reach no force)
+                sign = lay.responses[at[0]].sign * ref.sign
+                force[q] -= sign * acq.armature_mass * (weights[at[0]] @ waves)
     acc += acq.acceleration_noise * rng.standard_normal(acc.shape)
     force += acq.force_noise * rng.standard_normal(force.shape)
     skip = acq.nfft

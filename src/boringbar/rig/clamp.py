@@ -66,7 +66,7 @@ class ClampModel:
         for name in ("joint_loss_factor", "material_loss_factor"):
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool) and 0 <= v < 1):
-                raise InputError(f"joint {name} must be a number in [0, 1), got {v!r}")
+                raise InputError(f"{name} must be a number in [0, 1), got {v!r}")
 
     def locking(self, torque: float) -> float:
         """s = F / (F + F_half) in [0, 1): how far the joint is locked at ``torque`` (N m)."""

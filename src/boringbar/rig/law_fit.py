@@ -14,12 +14,24 @@ Stiffness: weighted least squares over every measurement at once
     shapes at the measured DOFs or the mode angles) of each measurement against the law's
     joint at its torque.  A weak prior ties F_half to the nominal torque: the joint is
     half locked at the preload of the holder's nominal torque (default ``PRIOR_TORQUE``
-    N m), within ``PRIOR_DECADES`` decades (one standard deviation).  With one torque, F_half and kr_sat trade exactly and the
-    prior alone sets F_half (said as such, so predictions at other torques are marked as
-    extrapolations and their bands carry the prior's width); with two or more the data
-    decide.  kt needs the second bending pair; without it (a standard error over
-    :data:`~boringbar.rig.update.LOG10_SE_LIMIT` decades) it is held at the start (the
-    screws' analytical kT) and said so.
+    N m), within ``PRIOR_DECADES`` decades (one standard deviation).  With one torque,
+    F_half and kr_sat trade exactly and the prior alone sets F_half (said as such, so
+    predictions at other torques are marked as extrapolations and their bands carry the
+    prior's width); with two or more the data decide, unless the joint was all but locked
+    (s > ``LOCKED``) at every measured torque: then the data only bound F_half from above
+    ("upper bound").  kt needs the second bending pair; a second weak prior (the screws'
+    analytical kT within ``KT_PRIOR_DECADES`` decades) carries it where the data do not,
+    so its uncertainty reaches every band.  A parameter is the prior's when the prior holds
+    more than half its information.  The errors come from a central-difference Jacobian at
+    the solution.
+
+Refusals
+    chi^2 more than ``MISFIT_SIGMAS`` standard deviations above its degrees of freedom
+    (stiffness or damping): the law does not describe the measurements, typically a wrong
+    description, and its predictions would look precise and be wrong.  A parameter other
+    than kt and F_half that the data do not determine (rank, standard error, bound).
+    kr along the axis is the larger one by definition (a fit with the two crossed is the
+    same joint turned by 90 degrees).
 
 Not a lucky start
     Each measurement is first fitted alone (kr along, across and the angle at its torque)
@@ -61,6 +73,9 @@ UNITS = {"kt": "N/m", "kr_along": "N m/rad", "kr_across": "N m/rad", "preload_ha
          "joint_loss_factor": "1", "material_loss_factor": "1"}
 PRIOR_TORQUE = 30.0       # N m: the joint is half locked near the nominal torque ...
 PRIOR_DECADES = 0.5       # ... within a factor of 3 (one standard deviation)
+KT_PRIOR_DECADES = 0.5    # kt: the screws' analytical kT within a factor of 3 (contact adds compliance)
+LOCKED = 0.9              # locking s above which a joint shows no more torque dependence
+MISFIT_SIGMAS = 5.0       # chi^2 above dof + this many sqrt(2 dof): the law does not describe the data
 DAMPING_SD = 0.05         # relative uncertainty of an identified damping ratio
 N_MODES = 6
 
@@ -81,7 +96,9 @@ class TorqueMeasurement:
 @dataclass(frozen=True)
 class LawEstimate:
     """A fitted law parameter in fit units (log10 of SI, or degrees; loss factors as they
-    are) with its standard error, and what determined it: "data", "prior" or "held"."""
+    are) with its standard error, and what determined it: "data", "prior" (a weak prior
+    holds more than half its information) or "upper bound" (F_half of a joint locked at
+    every measured torque)."""
 
     name: str
     value: float
@@ -121,7 +138,7 @@ class LawFit:
 
     law: ClampModel
     estimates: tuple[LawEstimate, ...]
-    covariance: np.ndarray          # over ``estimates``, fit units (held ones: zero rows)
+    covariance: np.ndarray          # over ``estimates``, fit units
     torques_nm: tuple[float, ...]
     chi2: float
     dof: int
@@ -187,8 +204,8 @@ def _closed_form_half(f1: float, f2: float, r: float) -> float | None:
 def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Bar, layout: Layout,
             nominal_torque: float = PRIOR_TORQUE) -> LawFit:
     """Fit the joint law (module docstring) to ``measurements`` from ``start`` (whose screw
-    and planes are the holder's; its kt is held where the data do not determine it).  The
-    prior on F_half centres on the preload at ``nominal_torque`` (N m)."""
+    and planes are the holder's; its kt, the screws' analytical kT, centres kt's prior).
+    The prior on F_half centres on the preload at ``nominal_torque`` (N m)."""
     if not measurements:
         raise InputError("no measurement to fit the joint to")
     if start.joint_loss_factor is None:
@@ -215,77 +232,81 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     law0 = replace(start, kr_major=last.joint.kr_along[0] / s_last, kr_minor=last.joint.kr_across[0] / s_last,
                    preload_half=10.0**half0, angle_deg=angle0)
     start_label = "; ".join(f"{m.torque_nm:g} N m: {label}" for m, (_, label) in zip(measurements, singles))
-    # 2. every measurement at once
+    # 2. every measurement at once, with the weak priors on kt and F_half
     problems = [_Problem.build(m.measured, joint_modes(Joint.from_clamp(law0, m.torque_nm), bar=bar, layout=layout,
                                                        n_modes=N_MODES), bar=bar, layout=layout, n_modes=N_MODES)
                 for m in measurements]
     names = list(LAW)
-    held: list[str] = []
-    while True:
-        p0 = np.array([law_value(law0, n) for n in names])
+    priors = {"kt": (float(np.log10(start.kt)), KT_PRIOR_DECADES), "preload_half": (prior_half, PRIOR_DECADES)}
+    p0 = np.array([law_value(law0, n) for n in names])
 
-        def residuals(p, names=tuple(names)):
-            law = with_law_values(law0, dict(zip(names, p)))
-            out = [pr.residuals(Joint.from_clamp(law, m.torque_nm)) for pr, m in zip(problems, measurements)]
-            if "preload_half" in names:
-                out.append(np.array([(np.log10(law.preload_half) - prior_half) / PRIOR_DECADES]))
-            return np.concatenate(out)
+    def residuals(p):
+        law = with_law_values(law0, dict(zip(names, p)))
+        out = [pr.residuals(Joint.from_clamp(law, m.torque_nm)) for pr, m in zip(problems, measurements)]
+        out.append(np.array([(p[names.index(n)] - c) / sd for n, (c, sd) in priors.items()]))
+        return np.concatenate(out)
 
-        span = np.array([90.0 if n == "angle" else LOG10_SPAN for n in names])
-        try:
-            sol = least_squares(residuals, p0, bounds=(p0 - span, p0 + span), x_scale="jac", diff_step=1e-5,
-                                max_nfev=60 * len(names))
-        except (ValueError, np.linalg.LinAlgError) as exc:
-            raise ConvergenceError(f"joint law fit failed ({exc})") from None
-        n_data = sum(pr.n_data for pr in problems)
-        dof = max(n_data - len(names) + ("preload_half" in names), 0)
-        chi2 = float(sol.fun @ sol.fun)
-        residual = dof >= MIN_DOF_FOR_RESIDUAL_SCALE and chi2 > dof
-        s2 = chi2 / dof if residual else 1.0
-        cov = s2 * np.linalg.pinv(sol.jac.T @ sol.jac, hermitian=True)
-        se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        kt = names.index("kt") if "kt" in names else None
-        if kt is not None and (se[kt] > LOG10_SE_LIMIT or sol.active_mask[kt] != 0):
-            names.remove("kt")
-            held.append("kt")
-            continue
-        break
+    span = np.array([90.0 if n == "angle" else LOG10_SPAN for n in names])
+    try:
+        sol = least_squares(residuals, p0, bounds=(p0 - span, p0 + span), x_scale="jac", diff_step=1e-5,
+                            max_nfev=60 * len(names))
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise ConvergenceError(f"joint law fit failed ({exc})") from None
     if sol.status <= 0:
         raise ConvergenceError(f"joint law fit did not converge: {sol.message}")
-    # determined by the data given F_half (which the prior bounds): its column out, the prior's row with it
-    given = [k for k, n in enumerate(names) if n != "preload_half"]
-    rows = slice(None, -1) if "preload_half" in names else slice(None)
-    jac_given = sol.jac[rows][:, given]
+    x = _canonical(sol.x, names)
+    n_data = sum(pr.n_data for pr in problems)
+    dof = max(n_data - len(names) + len(priors), 0)
+    chi2 = float(sol.fun @ sol.fun)
+    _check_fit(chi2, dof, "stiffness", measurements, problems, with_law_values(law0, dict(zip(names, x))), bar,
+               layout)
+    residual = dof >= MIN_DOF_FOR_RESIDUAL_SCALE and chi2 > dof
+    s2 = chi2 / dof if residual else 1.0
+    # errors from a central-difference Jacobian (steps of 1e-3 decade, 0.05 degree): the solver's
+    # forward steps of 1e-5 see a kink (two modes trading places) as a huge, fake-precise slope
+    jac = np.empty((sol.fun.size, len(names)))
+    for k, name in enumerate(names):
+        h = 0.05 if name == "angle" else 1e-3
+        up, down = x.copy(), x.copy()
+        up[k] += h
+        down[k] -= h
+        jac[:, k] = (residuals(up) - residuals(down)) / (2 * h)
+    cov = s2 * np.linalg.pinv(jac.T @ jac, hermitian=True)
+    se = np.sqrt(np.maximum(np.diag(cov), 0.0))
+    # determined by the data given kt and F_half (the priors bound both): their columns and rows out
+    given = [k for k, n in enumerate(names) if n not in priors]
+    jac_given = jac[:-len(priors)][:, given]
     cov_given = s2 * np.linalg.pinv(jac_given.T @ jac_given, hermitian=True)
     _check_determined(jac_given, [names[k] for k in given], np.sqrt(np.maximum(np.diag(cov_given), 0.0)),
                       cov_given, sol.active_mask[given])
-    values = dict(zip(names, sol.x))
+    values = dict(zip(names, x))
     values["angle"] = fold_axis(values["angle"])
+    x[names.index("angle")] = values["angle"]
     law = with_law_values(law0, values)
-    sol.x[names.index("angle")] = values["angle"]
     for pr, m in zip(problems, measurements):
         model = joint_modes(Joint.from_clamp(law, m.torque_nm), bar=bar, layout=layout, n_modes=N_MODES)
         check = compare(model, m.measured.modes, tolerance=MATCH_TOLERANCE)
         if any(check.index_a[i] != j for i, j in pr.pairs):
             raise ConvergenceError(f"{m.measured.modes.source}: the fitted law pairs the measured modes with other "
                                    "model modes than its start did (the fit swapped modes)")
-    # the prior's share: with the data alone, how well is F_half known?
+    # what determined each: a prior-bounded parameter is the prior's when the prior holds more than
+    # half its information; F_half is only bounded (from above) when the joint was all but locked
+    # at every measured torque
+    lowest = min(m.torque_nm for m in measurements)
+    locked = _locking(_preload(law, lowest), law.preload_half) > LOCKED
     estimates, full_cov = [], np.zeros((len(LAW) + 2, len(LAW) + 2))
-    for n in LAW:
-        if n in names:
-            k = names.index(n)
-            by = "data"
-            if n == "preload_half":
-                info_prior = 1.0 / PRIOR_DECADES**2
-                info_total = 1.0 / max(cov[k, k], 1e-300)
-                by = "prior" if info_prior > 0.5 * info_total else "data"
-            estimates.append(LawEstimate(n, float(sol.x[k]), float(se[k]), by))
-        else:
-            estimates.append(LawEstimate(n, law_value(law, n), 0.0, "held"))
-    idx = [LAW.index(n) for n in names]
-    full_cov[np.ix_(idx, idx)] = cov
+    for k, n in enumerate(LAW):
+        by = "data"
+        if n in priors:
+            by = "prior" if 1.0 / priors[n][1] ** 2 > 0.5 / max(cov[k, k], 1e-300) else "data"
+            if n == "preload_half" and by == "data" and locked:
+                by = "upper bound"
+        estimates.append(LawEstimate(n, float(x[k]), float(se[k]), by))
+    full_cov[:len(LAW), :len(LAW)] = cov
     # 3. damping
     damping, d_cov, d_chi2, d_dof = _fit_damping(measurements, problems, law, bar, layout)
+    _check_fit(d_chi2, d_dof, "damping", measurements, problems,
+               replace(law, joint_loss_factor=float(damping[0]), material_loss_factor=float(damping[1])), bar, layout)
     law = replace(law, joint_loss_factor=float(damping[0]), material_loss_factor=float(damping[1]))
     for k, n in enumerate(("joint_loss_factor", "material_loss_factor")):
         estimates.append(LawEstimate(n, float(damping[k]), float(np.sqrt(d_cov[k, k])), "data"))
@@ -293,6 +314,46 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     comparisons = tuple(law_comparison(law, m, bar, layout) for m in measurements)
     return LawFit(law, tuple(estimates), full_cov, tuple(float(m.torque_nm) for m in measurements), chi2, dof,
                   "residuals" if residual else "stated uncertainties", start_label, comparisons, d_chi2, d_dof)
+
+
+def _canonical(x: np.ndarray, names: list[str]) -> np.ndarray:
+    """kr along the axis is the larger by definition: a fit that ends with kr_across above
+    kr_along is the same joint with the two swapped and the axis turned by 90 degrees."""
+    x = x.copy()
+    a, c, g = names.index("kr_along"), names.index("kr_across"), names.index("angle")
+    if x[c] > x[a]:
+        x[a], x[c] = x[c], x[a]
+        x[g] += 90.0
+    return x
+
+
+def _check_fit(chi2: float, dof: int, what: str, measurements, problems, law: ClampModel, bar: Bar,
+               layout: Layout) -> None:
+    """Refuse a law that does not describe the measurements: chi^2 more than
+    :data:`MISFIT_SIGMAS` standard deviations over its degrees of freedom, naming the worst
+    measured mode.  A wrong description (another diameter, a station misplaced) fits the
+    frequencies by bending the joint, and then predicts a cut that chatters."""
+    if chi2 <= dof + MISFIT_SIGMAS * np.sqrt(2.0 * max(dof, 1)):
+        return
+    worst = None
+    for m in measurements:
+        for row in law_comparison(law, m, bar, layout):
+            if "model_frequency_hz" not in row:
+                continue
+            key = abs(row["frequency_deviation"]) if what == "stiffness" else abs(
+                row["model_damping_ratio"] / row["damping_ratio"] - 1.0)
+            if worst is None or key > worst[0]:
+                worst = (key, m, row)
+    detail = ""
+    if worst is not None:
+        key, m, row = worst
+        detail = (f"; worst: mode {row['mode']} at {m.torque_nm:g} N m, {row['frequency_hz']:.2f} Hz against the law's "
+                  f"{row['model_frequency_hz']:.2f} Hz" if what == "stiffness" else
+                  f"; worst: mode {row['mode']} at {m.torque_nm:g} N m, damping {100 * row['damping_ratio']:.3f} % "
+                  f"against the law's {100 * row['model_damping_ratio']:.3f} %")
+    raise ConvergenceError(f"the joint law does not describe these measurements' {what} (chi^2 = {chi2:.4g} for "
+                           f"{dof} degrees of freedom){detail}: check the bar description (section, material, "
+                           "holder, stations) and the torques, or state larger uncertainties (--sigma-frequency)")
 
 
 def fold_axis(angle_deg: float) -> float:
