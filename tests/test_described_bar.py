@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -354,3 +355,106 @@ def test_identify_exports_modes_at_the_described_stations(capsys, chain, tmp_pat
     keep = [k for k, d in enumerate(modes.dofs) if d.axis in ("X", "Y")]
     assert all(abs(modes.positions[k] - z[modes.dofs[k].node]) < 1e-9 for k in keep)
     assert "--export-modes" in refused(capsys, "identify", out / "frf30.uff", "--band", "300", "4000", "--bar", EXAMPLE)
+
+
+# ---------------------------------------------------------------------------- hostile inputs (red team)
+def _fit_from(bar_text: str, tmp_path, chain, capsys, *torques):
+    other = tmp_path / "bar.toml"
+    other.write_text(bar_text)
+    _, modes, _ = chain
+    return refused(capsys, "update", "--bar", other, *modes, "--torques", *map(str, torques), "-o", tmp_path / "j.json")
+
+
+def test_a_wrong_description_is_refused_not_fitted(capsys, chain, tmp_path):
+    """The example's modes with a 34 mm bar described: the law bends the joint to the
+    frequencies and cannot hold them with the damping; refused (it predicted a cut 4.8 x
+    too deep)."""
+    line = _fit_from(EXAMPLE.read_text().replace("diameter = 0.032", "diameter = 0.034"), tmp_path, chain, capsys,
+                     10, 30)
+    assert "the joint law does not describe these measurements" in line and "worst: mode" in line
+
+
+def test_torques_given_the_wrong_way_round_are_refused(capsys, chain, tmp_path):
+    line = _fit_from(EXAMPLE.read_text(), tmp_path, chain, capsys, 30, 10)
+    assert "does not describe these measurements" in line
+
+
+def test_kt_from_its_prior_carries_its_uncertainty_into_the_bands(bar):
+    """Fundamentals only (kt unseen), and a true kt 3 x softer than the screws' analytical
+    kT: kt is the prior's, and the bands of a prediction at another stick-out cover the truth."""
+    truth_bar = replace(bar, clamp=replace(bar.clamp, kt=bar.clamp.kt / 3))
+    measurements = []
+    for torque in (10.0, 30.0):
+        modes = twin_model(truth_bar, torque, n_modes=2).modes()
+        measurements.append(TorqueMeasurement(measured_from_dict(modes.as_dict(), source="fundamentals"), torque))
+    fit = fit_law(measurements, start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())
+    assert fit.estimate("kt").determined_by == "prior"
+    joint = FittedJoint(fit.law, fit.estimates, fit.covariance, fit.torques_nm, "")
+    p = predict(bar, joint, ClampingOption(20.0, 0.120, "M10", 4, "top"), process=PROCESS, rpm=RPM)
+    truth = description_modes(truth_bar.cutting().with_stick_out(0.120), torque=20.0)
+    for k in range(2):
+        assert p.bands[f"f{k + 1}_hz"][0] <= truth.frequencies_hz[k] <= p.bands[f"f{k + 1}_hz"][1]
+    depth = zoa_stability(truth, PROCESS, RPM, points=200, lobes=20).min_depth_mm
+    assert p.bands["depth_mm"][0] <= depth <= p.bands["depth_mm"][1]
+
+
+def test_a_joint_locked_at_every_torque_bounds_f_half_from_above(bar):
+    locked = replace(bar, clamp=replace(bar.clamp, preload_half=10.0))
+    measurements = [_exact(locked, t) for t in (10.0, 30.0)]
+    fit = fit_law(measurements, start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())
+    assert fit.estimate("preload_half").determined_by in ("upper bound", "prior")
+    joint = FittedJoint(fit.law, fit.estimates, fit.covariance, fit.torques_nm, "")
+    p = predict(bar, joint, ClampingOption(2.0, bar.stick_out, "M10", 4, "top"), process=PROCESS, rpm=RPM)
+    assert p.extrapolation
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["layout"]["station"][0].update(mass=-0.01), "mass must be 0 or more"),
+    (lambda d: d["layout"].update(tool_mass=-1.0), "tool_mass must be 0 or more"),
+    (lambda d: d["holder"].update(seated_first="-"), "seated_first must be 'top' or 'bottom'"),
+    (lambda d: d["layout"]["station"][1].update(node=1), "bar.toml: [layout]: node 1 is listed twice"),
+])
+def test_hostile_descriptions_are_refused_naming_the_file(edit, message):
+    data = _description()
+    edit(data)
+    with pytest.raises(InputError) as info:
+        description_from_dict(data, source="bar.toml")
+    assert message in str(info.value) and str(info.value).startswith("bar.toml")
+
+
+def test_stability_of_a_description_without_a_joint_is_refused(capsys, tmp_path):
+    import tomllib
+
+    text = EXAMPLE.read_text()
+    bare = tmp_path / "bare.toml"
+    bare.write_text(text[:text.index("\n[joint]")])
+    assert "joint" not in tomllib.loads(bare.read_text())
+    line = refused(capsys, "stability", "--twin", "--bar", bare, "--kt", "2e9", "--kr", "0.8e9", "--rpm", "300", "1600")
+    assert "no [joint] and no --joint" in line
+
+
+def test_a_modes_axis_the_layout_does_not_measure_is_refused(capsys, chain, tmp_path):
+    other = tmp_path / "bar.toml"
+    other.write_text(EXAMPLE.read_text().replace('transducers = ["-Y", "-X"]', 'transducers = ["-Y"]', 1))
+    _, modes, _ = chain
+    line = refused(capsys, "update", "--bar", other, modes[0], "--torques", "10", "-o", tmp_path / "j.json")
+    assert "DOF 1-X" in line and "no transducer along that axis" in line
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda d: d["law"].update(kt=-1e10), "law kt must be a positive number"),
+    (lambda d: d["law"].update(colour="red"), "unknown law field 'colour'"),
+    (lambda d: d["parameters"][1].update(value=d["parameters"][1]["value"] * 10,
+                                         log10_value=d["parameters"][1]["log10_value"] + 1), "is not the law's"),
+    (lambda d: d["covariance"]["matrix"][0].__setitem__(1, 1.0), "not symmetric"),
+    (lambda d: d["parameters"][3].update(determined_by="magic"), "determined_by must be one of"),
+    (lambda d: d.update(calibrated_torques_nm=[200.0]), "outside (0, 60]"),
+])
+def test_a_hand_edited_joint_file_is_refused(chain, tmp_path, edit, message):
+    _, _, joint = chain
+    doc = json.loads(Path(joint).read_text())
+    edit(doc)
+    edited = tmp_path / "edited.json"
+    edited.write_text(json.dumps(doc))
+    with pytest.raises(InputError, match=re.escape(message)):
+        read_joint(edited)

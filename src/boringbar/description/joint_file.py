@@ -31,6 +31,7 @@ from ..modes import read_json_object
 from ..rig.clamp import ClampModel
 from ..rig.law_fit import LAW, LawEstimate, LawFit
 from .model import BarDescription
+from .twin import TORQUE_RANGE
 
 KIND = "boringbar joint law"
 NAMES = LAW + ("joint_loss_factor", "material_loss_factor")
@@ -105,6 +106,8 @@ def read_joint(path: str | Path) -> FittedJoint:
         cov = np.array(doc["covariance"]["matrix"], dtype=float)
         torques = tuple(float(t) for t in doc["calibrated_torques_nm"])
         sha = str(doc["bar"]["sha256"])
+    except InputError as exc:
+        raise InputError(f"{path}: law: {exc}") from None
     except (KeyError, TypeError, ValueError) as exc:
         raise InputError(f"{path}: malformed joint file ({type(exc).__name__}: {exc})") from None
     if tuple(names) != NAMES or cov.shape != (len(NAMES),) * 2 or not np.all(np.isfinite(cov)):
@@ -113,7 +116,57 @@ def read_joint(path: str | Path) -> FittedJoint:
         raise InputError(f"{path}: the parameters must be {', '.join(NAMES)}")
     if not torques:
         raise InputError(f"{path}: no calibrated torque")
+    bad = [x for x in torques if not (np.isfinite(x) and TORQUE_RANGE[0] < x <= TORQUE_RANGE[1])]
+    if bad:
+        raise InputError(f"{path}: calibrated torque {bad[0]:g} N m outside ({TORQUE_RANGE[0]:g}, {TORQUE_RANGE[1]:g}]")
+    _check_consistent(path, raw, law, estimates, cov)
     return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=_record(doc))
+
+
+DETERMINED_BY = ("data", "prior", "upper bound")
+MAX_SE = 2.0     # decades (or degrees, or loss factor units x 1): beyond, a parameter carries no prediction
+LAW_POSITIVE = ("kt", "kr_major", "kr_minor", "preload_half")
+
+
+def _check_consistent(path, raw: dict, law: ClampModel, estimates, cov: np.ndarray) -> None:
+    """Refuse a joint file that a hand or a tool has made inconsistent: unknown law fields,
+    non-numbers, non-positive stiffness, parameters that are not the law's values, a
+    covariance that is not symmetric positive semi-definite or whose standard errors are
+    not the parameters', an unknown source of a parameter."""
+    known = {f.name for f in fields(ClampModel)}
+    unknown = sorted(set(raw) - known)
+    if unknown:
+        raise InputError(f"{path}: unknown law field {unknown[0]!r}")
+    for name in LAW_POSITIVE:
+        v = getattr(law, name)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not (np.isfinite(v) and v > 0):
+            raise InputError(f"{path}: law {name} must be a positive number, got {v!r}")
+    if isinstance(law.angle_deg, bool) or not isinstance(law.angle_deg, (int, float)) or not np.isfinite(law.angle_deg):
+        raise InputError(f"{path}: law angle_deg must be a number, got {law.angle_deg!r}")
+    if law.joint_loss_factor is None:
+        raise InputError(f"{path}: the law has no joint_loss_factor (damping by strain energy)")
+    for k, e in enumerate(estimates):
+        if e.determined_by not in DETERMINED_BY:
+            raise InputError(f"{path}: parameter {e.name}: determined_by must be one of {', '.join(DETERMINED_BY)}, "
+                             f"got {e.determined_by!r}")
+        if not (np.isfinite(e.value) and np.isfinite(e.standard_error) and e.standard_error >= 0):
+            raise InputError(f"{path}: parameter {e.name} has no finite value and standard error")
+        field = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
+                 "angle": "angle_deg"}.get(e.name, e.name)
+        v = getattr(law, field)
+        expected = np.log10(v) if e.log_scale else v
+        if not abs(e.value - expected) <= 1e-9 * max(1.0, abs(expected)):
+            raise InputError(f"{path}: parameter {e.name} ({e.si:.6g}) is not the law's {field} ({v:.6g})")
+        if e.standard_error > MAX_SE:
+            raise InputError(f"{path}: parameter {e.name}'s standard error {e.standard_error:.3g} is too large for "
+                             "any prediction to stand on")
+        if not abs(np.sqrt(max(cov[k, k], 0.0)) - e.standard_error) <= 1e-6 * max(e.standard_error, 1e-12):
+            raise InputError(f"{path}: the covariance's variance of {e.name} is not its standard error squared")
+    if not np.allclose(cov, cov.T, rtol=1e-9, atol=1e-15 * max(1.0, np.abs(cov).max())):
+        raise InputError(f"{path}: the covariance is not symmetric")
+    eig = np.linalg.eigvalsh(cov)
+    if eig.min() < -1e-9 * max(eig.max(), 1e-300):
+        raise InputError(f"{path}: the covariance is not positive semi-definite (eigenvalue {eig.min():.3g})")
 
 
 def _record(doc: dict) -> dict:
