@@ -458,3 +458,15 @@ def test_a_hand_edited_joint_file_is_refused(chain, tmp_path, edit, message):
     edited.write_text(json.dumps(doc))
     with pytest.raises(InputError, match=re.escape(message)):
         read_joint(edited)
+
+
+def test_fundamentals_closer_than_their_uncertainty_are_refused(bar):
+    """Two fundamentals 0.1 % apart with a 0.1 % frequency uncertainty each: the joint's
+    anisotropy and axis would rest on noise."""
+    modes = twin_model(bar, 30.0, n_modes=4).modes()
+    f = modes.frequencies_hz.copy()
+    f[1] = f[0] * 1.001
+    close = replace(modes, frequencies_hz=f)
+    measured = TorqueMeasurement(measured_from_dict(close.as_dict(), source="close pair"), 30.0)
+    with pytest.raises(InputError, match="within 3 standard deviations of their difference"):
+        fit_law([measured], start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())

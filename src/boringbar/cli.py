@@ -512,14 +512,14 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
 _RIG_OPTIONS = {"calibrate": {"json"}, "show": {"json"}, "setups": {"fit", "json"},
                 "measure": {"setup", "bar", "joint", "torque", "level", "averages", "seed", "output", "force"},
                 "modes": {"setup", "bar", "joint", "torque", "level", "output", "force", "json"},
-                "hammer": {"setup", "bar", "joint", "torque", "hits", "seed", "output", "force"}}
+                "hammer": {"setup", "bar", "joint", "torque", "hits", "record", "seed", "output", "force"}}
 _RIG_DEFAULTS = {"setup": 1, "torque": 30.0, "averages": 200, "seed": 1}
 
 
 def _rig_options(args: argparse.Namespace) -> None:
     """Refuse an option the action does not use, then fill in the defaults of those it does."""
-    for name in ("fit", "setup", "bar", "joint", "torque", "level", "averages", "hits", "seed", "output", "force",
-                 "json"):
+    for name in ("fit", "setup", "bar", "joint", "torque", "level", "averages", "hits", "record", "seed", "output",
+                 "force", "json"):
         value = getattr(args, name)
         if value is not None and value is not False and name not in _RIG_OPTIONS[args.action]:
             users = [a for a, names in _RIG_OPTIONS.items() if name in names]
@@ -656,7 +656,7 @@ def _rig_hammer(args: argparse.Namespace) -> int:
     from .rig.hammer import HammerTest, hammer_records
 
     described = _twin_description(args, "rig hammer needs -o FILE.uff for the hit records")
-    test = HammerTest(hits=5 if args.hits is None else args.hits)
+    test = HammerTest(hits=5 if args.hits is None else args.hits, record_s=1.0 if args.record is None else args.record)
     records = hammer_records(twin_model(described, args.torque), test, seed=args.seed)
     description = f"boringbar twin {described.source} {args.torque:g} Nm hammer"
     path = write_uff(args.output, [f for rec in records for f in time_functions(rec, description=description)],
@@ -1415,6 +1415,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "that level (the fundamentals soften; default: the linear, small-motion modes)")
     rig.add_argument("--averages", type=_positive_int, help="measure: blocks of 20480 samples (default 200)")
     rig.add_argument("--hits", type=_positive_int, help="hammer: hits per direction (default 5)")
+    rig.add_argument("--record", type=_seconds, metavar="SECONDS",
+                     help="hammer: each hit record's length (default 1 s; a lightly damped bar rings longer)")
     rig.add_argument("--seed", type=_seed, help="measure, hammer: the noise's seed (default 1)")
     rig.add_argument("-o", "--output", help="UFF file to write (measure, modes)")
     rig.add_argument("--force", action="store_true", help="measure, modes: replace an existing output file")

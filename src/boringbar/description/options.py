@@ -59,6 +59,8 @@ from .twin import check_torque, twin_model
 STEPS = {"kt": 0.01, "kr_along": 0.01, "kr_across": 0.01, "preload_half": 0.01, "angle": 0.2}
 LOSS_STEP = 0.01            # relative, for the loss factors
 N_MODES = 4                 # the fundamentals and the second bending pair
+CALIBRATED_BANDS = "the fit's parameters"
+EXTRAPOLATED_BANDS = "the fit's parameters only, not the extrapolation's own error"
 MAX_OPTIONS = 200
 SECONDS_PER_OPTION = 1.2    # measured on one core: the option and its 7 derivatives, 200 speeds each
 MAX_STICK_OUT_FACTOR = 2.0  # options up to twice the described stick-out
@@ -111,7 +113,8 @@ class Prediction:
                                  for k in range(2)],
                 "min_depth_mm": self.min_depth_mm, "min_depth_rpm": self.min_depth_rpm,
                 "min_depth_band_2sigma_mm": None if self.min_depth_mm is None else list(b["depth_mm"]),
-                "extrapolation": list(self.extrapolation)}
+                "extrapolation": list(self.extrapolation),
+                "bands_cover": EXTRAPOLATED_BANDS if self.extrapolation else CALIBRATED_BANDS}
 
 
 @dataclass(frozen=True)

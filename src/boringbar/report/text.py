@@ -95,6 +95,7 @@ def option_rows(result) -> list[tuple]:
         b = p.bands
         depth = "none" if p.min_depth_mm is None else f"{p.min_depth_mm:.4g}"
         band = "" if p.min_depth_mm is None else f"{b['depth_mm'][0]:.4g}..{b['depth_mm'][1]:.4g}"
+        band += "*" if p.extrapolation and band else ""
         rows.append((k + 1, f"{p.option.torque_nm:g}", f"{1e3 * p.option.stick_out_m:g}",
                      f"{p.option.screws} x {p.option.screw}", p.option.seating, depth, band,
                      f"{p.frequencies_hz[0]:.1f}±{(b['f1_hz'][1] - b['f1_hz'][0]) / 2:.2g}",
@@ -119,4 +120,6 @@ def options_text(result, *, name: str) -> str:
         process_line(result, name=name),
         format_table(OPTION_HEADERS, option_rows(result),
                      title=f"clamping options, deepest stable cut first (bands: {result.bands})"),
+        *(["* an extrapolation: its band carries the fit's parameters only, not the extrapolation's own error"]
+          if any(p.extrapolation for p in result.ranked) else []),
         result.recommendation])

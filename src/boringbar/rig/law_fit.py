@@ -215,6 +215,8 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
         raise UnidentifiableError(f"{measurements[0].measured.modes.source}: the measurements do not determine the "
                                   "joint's axis (angle), on which the stable depth depends: measure X and Y at one "
                                   "station at least (the tool point's)")
+    for m in measurements:
+        _check_split(m)
     # 1. each measurement alone, from several starts
     singles = [_joint_fit(m, start, bar, layout) for m in measurements]
     order = np.argsort([m.torque_nm for m in measurements])
@@ -314,6 +316,23 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     comparisons = tuple(law_comparison(law, m, bar, layout) for m in measurements)
     return LawFit(law, tuple(estimates), full_cov, tuple(float(m.torque_nm) for m in measurements), chi2, dof,
                   "residuals" if residual else "stated uncertainties", start_label, comparisons, d_chi2, d_dof)
+
+
+def _check_split(m: TorqueMeasurement) -> None:
+    """Refuse fundamentals closer than 3 standard deviations of their difference: the joint's
+    anisotropy (kr along against across) and its axis then rest on noise, and the stable
+    depth depends on both."""
+    f, sd = m.measured.modes.frequencies_hz, m.measured.frequency_sd_hz
+    order = np.argsort(f)[:2]
+    if order.size < 2:
+        return
+    i, j = order
+    gap, limit = abs(f[j] - f[i]), 3.0 * np.hypot(sd[i], sd[j])
+    if gap < limit:
+        raise UnidentifiableError(f"{m.measured.modes.source}: the fundamentals ({f[i]:.2f} and {f[j]:.2f} Hz) are "
+                                  f"{gap:.3g} Hz apart, within 3 standard deviations of their difference ({limit:.3g} "
+                                  "Hz): the joint's anisotropy and axis are not determined; if the identification "
+                                  "knows the frequencies better, say so (--sigma-frequency)")
 
 
 def _canonical(x: np.ndarray, names: list[str]) -> np.ndarray:
