@@ -123,7 +123,7 @@ def read_joint(path: str | Path) -> FittedJoint:
     return FittedJoint(law, estimates, cov, torques, sha, source=str(path), record=_record(doc))
 
 
-DETERMINED_BY = ("data", "prior", "upper bound")
+DETERMINED_BY = ("data", "prior", "upper bound", "lower bound")
 MAX_SE = 2.0     # decades (or degrees, or loss factor units x 1): beyond, a parameter carries no prediction
 LAW_POSITIVE = ("kt", "kr_major", "kr_minor", "preload_half")
 

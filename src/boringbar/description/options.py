@@ -238,6 +238,9 @@ def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOp
     elif half == "upper bound" and option.torque_nm < lo - 1e-9:
         out.append(f"the joint was all but locked at every measured torque ({lo:g}-{hi:g} N m): below them the "
                    "data only bound F_half from above")
+    elif half == "lower bound" and option.torque_nm > hi + 1e-9:
+        out.append(f"the joint was far from locked at every measured torque ({lo:g}-{hi:g} N m): above them the "
+                   "data only bound F_half from below")
     elif not lo - 1e-9 <= option.torque_nm <= hi + 1e-9:
         out.append(f"torque beyond the measured {lo:g}-{hi:g} N m")
     if option.stick_out_m > description.stick_out + 1e-12:

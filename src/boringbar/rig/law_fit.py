@@ -19,7 +19,9 @@ Stiffness: weighted least squares over every measurement at once
     predictions at other torques are marked as extrapolations and their bands carry the
     prior's width); with two or more the data decide, unless the joint was all but locked
     (s > ``LOCKED``) at every measured torque: then the data only bound F_half from above
-    ("upper bound").  kt needs the second bending pair; a second weak prior (the screws'
+    ("upper bound"), or far from locked (s < 1 - ``LOCKED``) at every one: then they bound
+    it from below ("lower bound"; the stiffness grows in proportion to the preload there).
+    kt needs the second bending pair; a second weak prior (the screws'
     analytical kT within ``KT_PRIOR_DECADES`` decades) carries it where the data do not,
     so its uncertainty reaches every band.  A parameter is the prior's when the prior holds
     more than half its information.  The errors come from a central-difference Jacobian at
@@ -97,8 +99,8 @@ class TorqueMeasurement:
 class LawEstimate:
     """A fitted law parameter in fit units (log10 of SI, or degrees; loss factors as they
     are) with its standard error, and what determined it: "data", "prior" (a weak prior
-    holds more than half its information) or "upper bound" (F_half of a joint locked at
-    every measured torque)."""
+    holds more than half its information), "upper bound" (F_half of a joint locked at every
+    measured torque) or "lower bound" (of a joint far from locked at every one)."""
 
     name: str
     value: float
@@ -294,8 +296,9 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
     # what determined each: a prior-bounded parameter is the prior's when the prior holds more than
     # half its information; F_half is only bounded (from above) when the joint was all but locked
     # at every measured torque
-    lowest = min(m.torque_nm for m in measurements)
+    lowest, highest = min(m.torque_nm for m in measurements), max(m.torque_nm for m in measurements)
     locked = _locking(_preload(law, lowest), law.preload_half) > LOCKED
+    loose = _locking(_preload(law, highest), law.preload_half) < 1.0 - LOCKED
     estimates, full_cov = [], np.zeros((len(LAW) + 2, len(LAW) + 2))
     for k, n in enumerate(LAW):
         by = "data"
@@ -303,6 +306,8 @@ def fit_law(measurements: list[TorqueMeasurement], *, start: ClampModel, bar: Ba
             by = "prior" if 1.0 / priors[n][1] ** 2 > 0.5 / max(cov[k, k], 1e-300) else "data"
             if n == "preload_half" and by == "data" and locked:
                 by = "upper bound"
+            elif n == "preload_half" and by == "data" and loose:
+                by = "lower bound"
         estimates.append(LawEstimate(n, float(x[k]), float(se[k]), by))
     full_cov[:len(LAW), :len(LAW)] = cov
     # 3. damping
