@@ -972,10 +972,10 @@ def _cmd_options(args: argparse.Namespace) -> int:
         progress.close()
     if args.plot:
         from .chatter.plot import plot_envelopes
+        from .description.options import figure_envelopes
 
-        plot_envelopes([(p.option.label + (" (extrapolation)" if p.extrapolation else ""), p.stability)
-                        for p in result.ranked[:3]], args.plot, title=f"{description.name}: the best options",
-                       reference=(f"as measured: {result.measured.option.label}", result.measured.stability))
+        curves, measured = figure_envelopes(description, joint, result)
+        plot_envelopes(curves, args.plot, title=f"{description.name}: the best options", reference=measured)
     if args.json:
         print(json.dumps(result.as_dict(), indent=1))
         return 0

@@ -300,6 +300,38 @@ def rank_options(description: BarDescription, joint: FittedJoint, options: list[
     return OptionsResult(ranked, measured, _recommend(ranked, measured), process, tuple(rpm))
 
 
+LOBES_PER_LOBE = 8                    # figure speeds per lobe where the lobes are narrowest
+LOBES_FIGURE_POINTS = (400, 6000)      # speeds of a figure's envelope: at least, at most
+
+
+def figure_speeds(rpm: tuple[float, float], chatter_hz: float) -> int:
+    """Speeds for a lobes figure: :data:`LOBES_PER_LOBE` per lobe where the lobes are
+    narrowest, at the lowest speed n, where lobe k + 1 lies n^2 / (60 f_c) rpm below lobe k
+    (n = 60 f_c / (k + eps)), within :data:`LOBES_FIGURE_POINTS`."""
+    lo, hi = rpm
+    if not np.isfinite(chatter_hz) or chatter_hz <= 0:
+        return LOBES_FIGURE_POINTS[0]
+    spacing = lo**2 / (60.0 * chatter_hz)
+    return int(np.clip(np.ceil(LOBES_PER_LOBE * (hi - lo) / spacing), *LOBES_FIGURE_POINTS))
+
+
+def figure_envelopes(description: BarDescription, joint: FittedJoint, result: OptionsResult, *, best: int = 3):
+    """For a figure: the envelopes of the ``best`` options and of the clamping as measured on
+    :func:`figure_speeds` (the ranking's minima are the lobes' own, whatever the speeds; a
+    figure at the ranking's speeds aliases the lobes).  Returns ([(label, result)], (label,
+    result))."""
+    values = np.array([e.value for e in joint.estimates])
+
+    def fine(p):
+        chatter = p.stability.chatter_hz
+        top = float(np.nanmax(chatter)) if np.any(np.isfinite(chatter)) else np.nan
+        return evaluate_option(description, joint, p.option, values, result.process, result.rpm,
+                               figure_speeds(result.rpm, top))[1]
+
+    curves = [(p.option.label + (" (extrapolation)" if p.extrapolation else ""), fine(p)) for p in result.ranked[:best]]
+    return curves, (f"as measured: {result.measured.option.label}", fine(result.measured))
+
+
 def _depth_text(p: Prediction) -> str:
     if p.min_depth_mm is None:
         return "no chatter in the speed range"
