@@ -470,3 +470,18 @@ def test_fundamentals_closer_than_their_uncertainty_are_refused(bar):
     measured = TorqueMeasurement(measured_from_dict(close.as_dict(), source="close pair"), 30.0)
     with pytest.raises(InputError, match="within 3 standard deviations of their difference"):
         fit_law([measured], start=default_clamp(bar.holder), bar=bar.bar, layout=bar.layout.rig_layout())
+
+
+def test_the_users_chain_recovers_the_twins_joint(bar, chain):
+    """Through twin time data, frf, identify and update --bar: every law parameter within
+    2 standard errors of the twin's joint, the joint's loss factor within 10 %."""
+    _, _, joint_file = chain
+    joint = read_joint(joint_file)
+    truth = bar.clamp
+    values = {"kt": truth.kt, "kr_along": truth.kr_major, "kr_across": truth.kr_minor,
+              "preload_half": truth.preload_half, "angle": truth.angle_deg,
+              "joint_loss_factor": truth.joint_loss_factor, "material_loss_factor": truth.material_loss_factor}
+    for e in joint.estimates:
+        true = np.log10(values[e.name]) if e.log_scale else values[e.name]
+        assert abs(e.value - true) <= 2 * e.standard_error, (e.name, e.si, values[e.name], e.standard_error)
+    assert joint.law.joint_loss_factor == pytest.approx(truth.joint_loss_factor, rel=0.10)
