@@ -994,8 +994,24 @@ def _cmd_report(args: argparse.Namespace) -> int:
     from .report.html import checks_summary
     from .report.user import MeasurementFiles, user_report
 
+    own = {"--bar": args.bar, "--joint": args.joint, "--measurement": args.measurement}
+    if args.campaign is not None:
+        given = [name for name, value in own.items() if value is not None]
+        if given:
+            raise InputError(f"--campaign reports a campaign's own measurements and fits their joint: give it without "
+                             f"{', '.join(given)}")
+        if args.campaign_file is None:
+            raise InputError("--campaign DIR needs --campaign-file CAMPAIGN.toml, the file it was run from: the "
+                             "directory records neither the bar's description file nor the identification's settings")
+    else:
+        missing = [name for name, value in own.items() if value is None]
+        if args.campaign_file is not None:
+            raise InputError("--campaign-file goes with --campaign DIR")
+        if missing:
+            raise InputError(f"report needs {', '.join(missing)} (a described bar, its joint and its measurements), "
+                             "or --campaign DIR --campaign-file CAMPAIGN.toml (a campaign's)")
     measurements = []
-    for group in args.measurement:
+    for group in args.measurement or ():
         if len(group) not in (2, 3):
             raise InputError(f"--measurement takes FRF.uff MODES.json and optionally the torque in N m, got "
                              f"{len(group)} value(s): {' '.join(group)}")
@@ -1007,12 +1023,17 @@ def _cmd_report(args: argparse.Namespace) -> int:
         measurements.append(MeasurementFiles(group[0], group[1], torque))
     stick_outs = None if args.stick_outs is None else [s / 1e3 for s in args.stick_outs]
     progress = Progress("report: options", enabled=not args.json)
+    common = dict(process=CuttingProcess(args.kt, args.kr, args.lead_angle), rpm=tuple(args.rpm),
+                  out_dir=args.output, torques=args.torques, stick_outs=stick_outs, screws=args.screws,
+                  counts=args.screw_counts, seatings=args.seatings, accept_poor=args.accept_poor_fit,
+                  overwrite=args.force, progress=progress)
     try:
-        result = user_report(args.bar, args.joint, measurements, process=CuttingProcess(args.kt, args.kr,
-                                                                                        args.lead_angle),
-                             rpm=tuple(args.rpm), out_dir=args.output, torques=args.torques, stick_outs=stick_outs,
-                             screws=args.screws, accept_poor=args.accept_poor_fit, overwrite=args.force,
-                             progress=progress)
+        if args.campaign is not None:
+            from .report.campaign_report import campaign_report
+
+            result = campaign_report(args.campaign, args.campaign_file, **common)
+        else:
+            result = user_report(args.bar, args.joint, measurements, **common)
     finally:
         progress.close()
     passed = all(c.passed is not False for c in result.checks)
@@ -1025,7 +1046,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
     failed = [[c.check, "NO", c.evidence] for c in result.checks if c.passed is False]
     if failed:
         print(format_table(["check", "passed", "evidence"], failed))
-    print(f"wrote {result.path} ({len(result.figures)} figures in {result.path.parent / 'figures'})")
+    joint = f"; the fitted joint: {result.origin['joint']}" if result.origin else ""
+    print(f"wrote {result.path} ({len(result.figures)} figures in {result.path.parent / 'figures'}){joint}")
     return 0 if passed else 1
 
 
@@ -1512,13 +1534,22 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--json", action="store_true")
     opt.set_defaults(func=_cmd_options)
 
-    rpt = sub.add_parser("report", help="report.html for a described bar from its measurements: the answer "
-                                        "(minimum stable depth, the best clamping) first, then the evidence")
-    rpt.add_argument("--bar", required=True, metavar="BAR.toml", help="the described bar")
-    rpt.add_argument("--joint", required=True, metavar="JOINT.json", help="its joint law (update --bar -o)")
-    rpt.add_argument("--measurement", required=True, action="append", nargs="+", metavar="FRF.uff MODES.json [NM]",
+    rpt = sub.add_parser("report", help="report.html for a described bar from its measurements, or from a campaign "
+                                        "on it: the answer (minimum stable depth, the best clamping) first, then the "
+                                        "evidence")
+    rpt.add_argument("--bar", metavar="BAR.toml", help="the described bar")
+    rpt.add_argument("--joint", metavar="JOINT.json", help="its joint law (update --bar -o)")
+    rpt.add_argument("--measurement", action="append", nargs="+", metavar="FRF.uff MODES.json [NM]",
                      help="one measurement: its FRF file (frf -o), its modes file (identify --json) and, unless the "
                           "modes file records it as 'torque_nm', its screw torque in N m; repeat per measurement")
+    rpt.add_argument("--campaign", metavar="DIR",
+                     help="instead of --bar, --joint and --measurement: a finished campaign's result directory "
+                          "(campaign run -o DIR) on one described bar; its joint is fitted to the measurements at the "
+                          "described stick-out and screws (written to the report's joint.json), the others validate "
+                          "its predictions")
+    rpt.add_argument("--campaign-file", metavar="CAMPAIGN.toml",
+                     help="with --campaign: the campaign file it was run from (its bar description and "
+                          "identification settings; matched by the directory's fingerprint)")
     rpt.add_argument("--kt", type=_coefficient, required=True, help="tangential cutting coefficient (as stability)")
     rpt.add_argument("--kr", type=_coefficient, required=True, help="radial cutting coefficient (as stability)")
     rpt.add_argument("--lead-angle", type=float, default=45.0, metavar="DEG", help="lead angle (default 45)")
@@ -1526,8 +1557,14 @@ def build_parser() -> argparse.ArgumentParser:
     rpt.add_argument("--torques", type=float, nargs="+", metavar="NM",
                      help="options: screw torques (default: the measured)")
     rpt.add_argument("--stick-outs", type=lambda t: _number(t, "a positive length in mm", lambda v: v > 0),
-                     nargs="+", metavar="MM", help="options: the bar's free lengths in mm (default: the description's)")
-    rpt.add_argument("--screws", nargs="+", metavar="SIZE", help="options: screw sizes (default: the holder's)")
+                     nargs="+", metavar="MM", help="options: the bar's free lengths in mm (default: the description's; "
+                                                   "with --campaign, those it measured)")
+    rpt.add_argument("--screws", nargs="+", metavar="SIZE",
+                     help="options: screw sizes (default: the holder's; with --campaign, those it measured)")
+    rpt.add_argument("--screw-counts", type=_positive_int, nargs="+", metavar="N",
+                     help="options: screws in the holder, a multiple of its screws per plane (default: the holder's)")
+    rpt.add_argument("--seatings", nargs="+", choices=("top", "bottom"),
+                     help="options: the side tightened first (default: the holder's; the other: the report's effect)")
     rpt.add_argument("-o", "--output", required=True, metavar="DIR",
                      help="the report's directory: DIR/report.html and DIR/figures/ (refused if it holds anything, "
                           "unless --force)")

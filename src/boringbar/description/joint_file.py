@@ -80,19 +80,31 @@ def file_sha256(path: str | Path) -> str:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
 
 
-def write_joint(path: str | Path, fit: LawFit, *, description: BarDescription, description_file: str | Path,
-                measurements: list[dict], overwrite: bool = False) -> Path:
-    """Write ``fit`` (module docstring) to ``path`` atomically."""
+def joint_text(fit: LawFit, *, description: BarDescription, description_file: str | Path,
+               measurements: list[dict]) -> str:
+    """The joint file's text of ``fit`` (module docstring)."""
     law = {f.name: (list(v) if isinstance(v := getattr(fit.law, f.name), tuple) else v) for f in fields(ClampModel)}
     doc = {"kind": KIND, "version": 1,
            "bar": {"file": str(description_file), "name": description.name, "sha256": file_sha256(description_file)},
            "law": law, **fit.as_dict(), "measurements": measurements}
-    return write_text(path, json.dumps(doc, indent=1) + "\n", overwrite=overwrite)
+    return json.dumps(doc, indent=1) + "\n"
+
+
+def write_joint(path: str | Path, fit: LawFit, *, description: BarDescription, description_file: str | Path,
+                measurements: list[dict], overwrite: bool = False) -> Path:
+    """Write ``fit`` (module docstring) to ``path`` atomically."""
+    return write_text(path, joint_text(fit, description=description, description_file=description_file,
+                                       measurements=measurements), overwrite=overwrite)
 
 
 def read_joint(path: str | Path) -> FittedJoint:
     """A joint file written by ``update --bar``; anything else is refused in one line."""
-    doc = read_json_object(path)
+    return parse_joint(read_json_object(path), path)
+
+
+def parse_joint(doc: dict, path: str | Path) -> FittedJoint:
+    """A joint file's parsed JSON object (``path`` names it in errors and is the joint's
+    ``source``), checked as :func:`read_joint` checks the file."""
     if doc.get("kind") != KIND:
         raise InputError(f"{path}: not a joint file of `boringbar update --bar` (kind {doc.get('kind')!r})")
     try:

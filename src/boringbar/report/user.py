@@ -7,8 +7,11 @@ Inputs
     the multiple coherence where the file holds it) and its modes file (``identify --json``
     output or UFF 55) at its screw torque (given, or the modes file's own ``"torque_nm"``,
     as ``update --bar`` takes them); the cutting process and speeds; the clamping options to
-    rank (:func:`~boringbar.description.options.options_grid`: torques, stick-outs, screws).
-    Every node of an FRF or modes file must be one of the description's stations.
+    rank (:func:`~boringbar.description.options.options_grid`: torques, stick-outs, screw
+    sizes and counts, seatings).  Every node of an FRF or modes file must be one of the
+    description's stations.  A measurement may be of the bar at another stick-out or with
+    other screws than described (a campaign's study): the law is compared with it there, as
+    a validation (it is not in the fit, which is at the description's).
 
 What it computes
     * the options ranked with their 2-sigma bands and the clamping as measured
@@ -18,18 +21,23 @@ What it computes
       as measured (transducers on) from the identified modes and from the law's modes
       matched to them (:func:`~boringbar.chatter.zoa.zoa_stability`);
     * per measurement, the identification again on the FRF file, for its stability
-      diagram: with the settings the modes file records (``identify --json``: band, method,
-      highest order, exponential window), else identify's defaults over the modes' span
-      (0.8 f_min to 1.2 f_max, within the FRFs' lines), said as such.  Either way the
-      acceptance checks compare the re-run's modes with the file's.
+      diagram: with the settings the caller knows (a campaign's), else those the modes file
+      records (``identify --json``: band, method, highest order, exponential window), else
+      identify's defaults over the modes' span (0.8 f_min to 1.2 f_max, within the FRFs'
+      lines), said as such.  Either way the acceptance checks compare the re-run's modes
+      with the file's.
 
 The report (:mod:`~boringbar.report.user_html`) opens with the answer, then the evidence,
 then the acceptance checks (:mod:`~boringbar.report.user_checks`) in an appendix.
+:func:`user_report` reads the files; :func:`assemble_report` takes inputs already read
+(a campaign's report, :mod:`~boringbar.report.campaign`, fits its joint first) and
+:func:`write_user_report` writes what it made.
 
 Output directory
     ``DIR/report.html`` (self-contained: the figures embedded) and ``DIR/figures/*.png``.
     A directory that holds anything is refused unless ``overwrite``; then only the report's
     own files are replaced (each by temporary file and rename), nothing else is touched.
+    (A campaign's report adds ``DIR/joint.json``, the joint it fitted.)
 """
 
 from __future__ import annotations
@@ -71,13 +79,31 @@ REPORT = "report.html"
 
 
 @dataclass(frozen=True)
+class IdentifiedWith:
+    """The settings that identified a modes file, as its maker records them (``by``: "the
+    campaign 'NAME'"): band (Hz), highest model order, method, exponential window (s; None:
+    none)."""
+
+    band: tuple[float, float]
+    max_order: int
+    method: str
+    exp_window_tau: float | None = None
+    by: str = "the modes file"
+
+
+@dataclass(frozen=True)
 class MeasurementFiles:
     """One measurement: its FRF file, its modes file and its screw torque (N m; None: the
-    modes file's own ``"torque_nm"``)."""
+    modes file's own ``"torque_nm"``); the bar's stick-out (m) and screw size when not the
+    description's (None: the description's); the identification's settings when the caller
+    knows them (None: the modes file's record, else the defaults)."""
 
     frf: str
     modes: str
     torque_nm: float | None = None
+    stick_out_m: float | None = None
+    screw: str | None = None
+    identified_with: IdentifiedWith | None = None
 
 
 @dataclass(frozen=True)
@@ -92,10 +118,11 @@ class Rerun:
     exp_window_tau: float | None
     recorded: bool
     error: str = ""
+    by: str = "the modes file"       # who records the settings
 
     def settings(self) -> str:
         tau = "" if self.exp_window_tau is None else f", exponential window tau {self.exp_window_tau:.4g} s"
-        said = "as the modes file records" if self.recorded else (
+        said = f"as {self.by} records" if self.recorded else (
             f"identify's defaults over the modes' span ({SPAN[0]:g}-{SPAN[1]:g} times): the modes file records no "
             "settings")
         return f"{self.method}, {self.band[0]:g}-{self.band[1]:g} Hz, orders up to {self.max_order}{tau} ({said})"
@@ -107,7 +134,9 @@ class Measurement:
 
     files: MeasurementFiles
     torque_nm: float
-    in_fit: bool                     # its torque is one the joint was calibrated at
+    in_fit: bool                     # the description's stick-out and screws, at a torque the joint was calibrated at
+    bar: BarDescription              # the bar as measured: the description at the measurement's stick-out and screws
+    variant: str                     # "" or how it differs from the description: ", 140 mm stick-out, M12 screws"
     frf: FRF
     coherence: np.ndarray | None     # multiple coherence (F, P), where the file holds it
     measured: Measured
@@ -121,8 +150,13 @@ class Measurement:
     depth_note: str = ""             # why there is no depth
 
     @property
+    def name(self) -> str:
+        """``10 N m`` or ``10 N m, 140 mm stick-out``."""
+        return f"{self.torque_nm:g} N m{self.variant}"
+
+    @property
     def label(self) -> str:
-        return f"{self.torque_nm:g} N m ({Path(self.files.frf).name}, {Path(self.files.modes).name})"
+        return f"{self.name} ({Path(self.files.frf).name}, {Path(self.files.modes).name})"
 
 
 @dataclass(frozen=True)
@@ -140,6 +174,7 @@ class UserReport:
     checks: tuple[Check, ...]
     path: Path | None = None
     figures: tuple[Path, ...] = ()
+    origin: dict | None = None       # a campaign's report: where its measurements and joint come from
 
     def answer(self) -> list[str]:
         """The answer's lines: the clamping as measured, the recommendation, the extrapolations."""
@@ -164,8 +199,10 @@ class UserReport:
 
     def as_dict(self) -> dict:
         return {"report": None if self.path is None else str(self.path), "bar": self.description_file,
-                "joint": self.joint.source, "answer": self.answer(), **self.options.as_dict(),
+                "joint": self.joint.source, **({"campaign": self.origin} if self.origin else {}),
+                "answer": self.answer(), **self.options.as_dict(),
                 "measurements": [{"frf": m.files.frf, "modes": m.files.modes, "torque_nm": m.torque_nm,
+                                  "stick_out_m": m.bar.stick_out, "screw": m.bar.holder.screw,
                                   "in_fit": m.in_fit, "identification": m.rerun.settings(),
                                   "min_depth_identified_mm": None if m.depth_identified is None
                                   else m.depth_identified.min_depth_mm,
@@ -204,6 +241,25 @@ def _make_dirs(out: Path) -> None:
         raise InputError(f"{out}: cannot make the report's directory ({exc.strerror})") from None
 
 
+def measured_bar(description: BarDescription, files: MeasurementFiles) -> tuple[BarDescription, str]:
+    """The bar as ``files`` measured it (the description at its stick-out and screw size) and
+    how that differs from the description ("" or ``", 140 mm stick-out, M12 screws"``)."""
+    bar, said = description, ""
+    if files.stick_out_m is not None and abs(files.stick_out_m - description.stick_out) > 1e-9:
+        try:
+            bar = bar.with_stick_out(files.stick_out_m)
+        except InputError as exc:
+            raise InputError(f"{files.modes}: {exc}") from None
+        said += f", {1e3 * files.stick_out_m:g} mm stick-out"
+    if files.screw is not None and files.screw != description.holder.screw:
+        try:
+            bar = bar.with_screw(files.screw)
+        except InputError as exc:
+            raise InputError(f"{files.modes}: {exc}") from None
+        said += f", {bar.holder.screw} screws"
+    return bar, said
+
+
 def _read_measurement(files: MeasurementFiles, description: BarDescription, *, accept_poor: bool):
     """The FRFs (with their multiple coherence), the measured modes and the torque, every node
     checked against the description's layout."""
@@ -219,8 +275,12 @@ def _read_measurement(files: MeasurementFiles, description: BarDescription, *, a
 
 
 def _settings(files: MeasurementFiles, frf: FRF, measured: Measured, records) -> dict:
-    """The identification's settings: the modes file's record, else the defaults over the
-    modes' span (module docstring)."""
+    """The identification's settings: the caller's, else the modes file's record, else the
+    defaults over the modes' span (module docstring)."""
+    given = files.identified_with
+    if given is not None:
+        return {"band": tuple(given.band), "max_order": given.max_order, "method": given.method,
+                "tau": given.exp_window_tau, "recorded": True, "by": given.by}
     doc = {} if is_uff(files.modes) else read_json_object(files.modes)
     band, order, method = doc.get("band_hz"), doc.get("max_order"), doc.get("method")
     _, tau = recorded_exponential_tau(records)
@@ -255,15 +315,21 @@ def _rerun(files: MeasurementFiles, imported, measured: Measured) -> Rerun:
         except InputError as exc:     # the diagram is evidence, not the answer: said, and the check fails
             result, error = None, f"{files.frf}: identified again ({s['method']}, {s['band'][0]:g}-{s['band'][1]:g} " \
                                   f"Hz): {exc}"
-    return Rerun(result, s["band"], s["method"], s["max_order"], s["tau"], s["recorded"], error)
+    return Rerun(result, s["band"], s["method"], s["max_order"], s["tau"], s["recorded"], error,
+                 s.get("by", "the modes file"))
+
+
+def law_of(joint: FittedJoint, bar: BarDescription):
+    """The fitted law on ``bar``'s screws (a torque gives their preload)."""
+    return replace(joint.law, screw=bar.holder.screw)
 
 
 def _depths(description: BarDescription, joint: FittedJoint, measured: Measured, torque: float,
             process: CuttingProcess, rpm) -> tuple:
-    """The law's modes of the bar as measured matched to the measured ones, and the minimum
-    stable depth of both sets at the tool point (None, with why, where the measured shapes
-    cannot give one)."""
-    model = twin_model(replace(description, clamp=joint.law), torque, n_modes=N_MODES).modes()
+    """The law's modes of the bar as measured (``description``: at the measurement's
+    stick-out and screws) matched to the measured ones, and the minimum stable depth of both
+    sets at the tool point (None, with why, where the measured shapes cannot give one)."""
+    model = twin_model(replace(description, clamp=law_of(joint, description)), torque, n_modes=N_MODES).modes()
     found = compare(model, measured.modes, tolerance=MATCH_TOLERANCE)
     matched = np.flatnonzero(found.index_a >= 0)
     law = model[found.index_a[matched]]
@@ -323,7 +389,8 @@ def _law_curve(description: BarDescription, joint: FittedJoint, torques: list[fl
 def user_report(bar: str | Path, joint: str | Path, measurements: Sequence[MeasurementFiles], *,
                 process: CuttingProcess, rpm: tuple[float, float], out_dir: str | Path,
                 torques: Sequence[float] | None = None, stick_outs: Sequence[float] | None = None,
-                screws: Sequence[str] | None = None, accept_poor: bool = False, overwrite: bool = False,
+                screws: Sequence[str] | None = None, counts: Sequence[int] | None = None,
+                seatings: Sequence[str] | None = None, accept_poor: bool = False, overwrite: bool = False,
                 progress: Callable[[int, int], None] | None = None) -> UserReport:
     """Write ``out_dir``/report.html for a described bar from its fitted joint and its
     measurements (module docstring), and return what it says.
@@ -340,42 +407,68 @@ def user_report(bar: str | Path, joint: str | Path, measurements: Sequence[Measu
         Spindle speeds (rev/min).
     out_dir : path
         The report's directory (refused if it holds anything, unless ``overwrite``).
-    torques, stick_outs, screws : sequences, optional
-        The options: torques (N m; default the calibrated ones), stick-outs (m; default the
-        description's), screw sizes (default the holder's).
+    torques, stick_outs, screws, counts, seatings : sequences, optional
+        The options (:func:`~boringbar.description.options.options_grid`): torques (N m;
+        default the calibrated ones), stick-outs (m; default the description's), screw
+        sizes, screw counts and seatings (default the holder's).
     accept_poor : bool
         Take modes whose identification identify marked poor.
     progress : callable, optional
         ``progress(done, total)`` as the options are predicted.
     """
-    from .user_checks import acceptance_checks
-    from .user_html import write_report
-
     out = check_report_dir(out_dir, overwrite=overwrite)
     description = load_description(bar)
     fitted = read_joint(joint)
     fitted.check_bar(description, bar)
+    report = assemble_report(description, str(bar), fitted, measurements, process=process, rpm=rpm,
+                             torques=torques, stick_outs=stick_outs, screws=screws, counts=counts,
+                             seatings=seatings, accept_poor=accept_poor, progress=progress)
+    return write_user_report(report, out)
+
+
+def assemble_report(description: BarDescription, description_file: str, fitted: FittedJoint,
+                    measurements: Sequence[MeasurementFiles], *, process: CuttingProcess,
+                    rpm: tuple[float, float], torques: Sequence[float] | None = None,
+                    stick_outs: Sequence[float] | None = None, screws: Sequence[str] | None = None,
+                    counts: Sequence[int] | None = None, seatings: Sequence[str] | None = None,
+                    accept_poor: bool = False, progress: Callable[[int, int], None] | None = None,
+                    origin: dict | None = None) -> UserReport:
+    """What :func:`user_report` computes, from a description and joint already read and
+    checked against each other (``description_file`` names the description), writing
+    nothing; ``origin``: what a caller says of where the inputs come from (a campaign's
+    report), shown at the report's head and in :meth:`UserReport.as_dict`."""
+    from .user_checks import acceptance_checks
+
     if not measurements:
         raise InputError("report needs at least one measurement (its FRF file and modes file)")
     if len(measurements) > MAX_MEASUREMENTS:
         raise InputError(f"{len(measurements)} measurements; a report takes at most {MAX_MEASUREMENTS}")
-    read = [_read_measurement(m, description, accept_poor=accept_poor) for m in measurements]
-    grid = options_grid(description, fitted, torques=torques, stick_outs=stick_outs, screws=screws)
+    bars = [measured_bar(description, m) for m in measurements]
+    read = [_read_measurement(m, bar, accept_poor=accept_poor) for m, (bar, _) in zip(measurements, bars)]
+    grid = options_grid(description, fitted, torques=torques, stick_outs=stick_outs, screws=screws, counts=counts,
+                        seatings=seatings)
     ranked = rank_options(description, fitted, grid, process=process, rpm=tuple(rpm), progress=progress)
     found = []
-    for files, (imported, measured, torque) in zip(measurements, read):
-        comparison = law_comparison(fitted.law, TorqueMeasurement(measured, torque), description.bar,
-                           description.layout.rig_layout())
-        law, matched, fundamentals, identified, by_law, note = _depths(description, fitted, measured, torque,
-                                                                       process, rpm)
-        in_fit = any(abs(torque - t) < 1e-9 for t in fitted.calibrated_torques_nm)
-        found.append(Measurement(files, torque, in_fit, imported.frf, imported.multiple_coherence, measured,
-                                 _rerun(files, imported, measured), comparison, law, matched, fundamentals,
+    for files, (bar, variant), (imported, measured, torque) in zip(measurements, bars, read):
+        comparison = law_comparison(law_of(fitted, bar), TorqueMeasurement(measured, torque), bar.bar,
+                                    bar.layout.rig_layout())
+        law, matched, fundamentals, identified, by_law, note = _depths(bar, fitted, measured, torque, process, rpm)
+        in_fit = not variant and any(abs(torque - t) < 1e-9 for t in fitted.calibrated_torques_nm)
+        found.append(Measurement(files, torque, in_fit, bar, variant, imported.frf, imported.multiple_coherence,
+                                 measured, _rerun(files, imported, measured), comparison, law, matched, fundamentals,
                                  identified, by_law, note))
     best, as_measured = _fine_lobes(description, fitted, ranked, process, tuple(rpm))
     curve = _law_curve(description, fitted, [m.torque_nm for m in found] + [p.option.torque_nm for p in ranked.ranked])
-    result = UserReport(description, str(bar), fitted, ranked, tuple(found), best, as_measured, curve, ())
-    result = replace(result, checks=tuple(acceptance_checks(result)))
+    result = UserReport(description, description_file, fitted, ranked, tuple(found), best, as_measured, curve, (),
+                        origin=origin)
+    return replace(result, checks=tuple(acceptance_checks(result)))
+
+
+def write_user_report(report: UserReport, out: Path) -> UserReport:
+    """Write ``report`` into ``out`` (checked by :func:`check_report_dir`): report.html and its
+    figures; returns it with their paths."""
+    from .user_html import write_report
+
     _make_dirs(out)
-    path, figures = write_report(result, out)
-    return replace(result, path=path, figures=tuple(figures))
+    path, figures = write_report(report, out)
+    return replace(report, path=path, figures=tuple(figures))

@@ -7,7 +7,10 @@
   (``--modes``, tolerances, ``--refine``) or from other FRFs than the ones given with it.
 * The law matches every measured mode: frequency within :data:`FREQUENCY_BAR` (the issue's
   0.5 %), mode shape MAC at least :data:`MAC_BAR`, damping within :data:`DAMPING_BAR`
-  (three times the 5 % the damping fit assumes of an identified damping ratio).
+  (three times the 5 % the damping fit assumes of an identified damping ratio).  The
+  measurements not in the fit (another torque, stick-out or screw size than the joint was
+  calibrated at) are held to the same bars in checks of their own: the validation of the
+  law's predictions.
 * The fits are consistent with the stated uncertainties: chi^2 <= dof + 3 sqrt(2 dof) (a
   chi^2 variable's mean plus three standard deviations), for the stiffness and the damping.
 * The law gives each measurement's minimum stable depth (the bar as measured, transducers
@@ -40,12 +43,15 @@ SPREAD_RATIO = (0.7, 1.4)
 
 def acceptance_checks(report) -> list[Check]:
     """The checks (module docstring) of a :class:`~boringbar.report.user.UserReport`."""
-    return [rerun_check(report.measurements), *law_checks(report.measurements), *chi2_checks(report.joint),
+    fit = [m for m in report.measurements if m.in_fit]
+    validation = [m for m in report.measurements if not m.in_fit]
+    return [rerun_check(report.measurements), *(law_checks(fit) if fit or not validation else []),
+            *(law_checks(validation, validation=True) if validation else []), *chi2_checks(report.joint),
             depth_check(report.measurements), band_check(report)]
 
 
 def _name(m) -> str:
-    return f"{m.torque_nm:g} N m" + ("" if m.in_fit else " (not in the fit)")
+    return f"{m.torque_nm:g} N m{getattr(m, 'variant', '')}" + ("" if m.in_fit else " (not in the fit)")
 
 
 def rerun_check(measurements) -> Check:
@@ -72,8 +78,19 @@ def rerun_check(measurements) -> Check:
                  f"{100 * RERUN_FREQUENCY:g} %, damping within {100 * RERUN_DAMPING:g} %)", ok, "; ".join(said))
 
 
-def law_checks(measurements) -> list[Check]:
+def law_checks(measurements, *, validation: bool = False) -> list[Check]:
+    """The law against the measured modes of ``measurements``; ``validation``: they are not
+    in the fit, the law predicts them (its claims say so)."""
     rows = [(m, r) for m in measurements for r in m.comparison]
+    frequency, shapes, damping = (
+        (f"validation: the law predicts every mode of the measurements not in the fit within "
+         f"{100 * FREQUENCY_BAR:g} % in frequency",
+         f"validation: the law's predicted mode shapes match those measurements' (MAC >= {MAC_BAR:g})",
+         f"validation: the law's predicted damping matches those measurements' within {100 * DAMPING_BAR:g} %")
+        if validation else
+        (f"the law matches every measured mode within {100 * FREQUENCY_BAR:g} % in frequency",
+         f"the law's mode shapes match the measured ones (MAC >= {MAC_BAR:g})",
+         f"the law's damping matches every measured mode within {100 * DAMPING_BAR:g} %"))
     unmatched = [f"{_name(m)} mode {r['mode']}" for m, r in rows if "model_frequency_hz" not in r]
     matched = [(m, r) for m, r in rows if "model_frequency_hz" in r]
 
@@ -84,22 +101,22 @@ def law_checks(measurements) -> list[Check]:
         return f"worst {fmt.format(v)} at {_name(m)}, mode {r['mode']} ({r['frequency_hz']:.1f} Hz)"
 
     f = [(abs(r["frequency_deviation"]), m, r) for m, r in matched]
-    out = [Check(f"the law matches every measured mode within {100 * FREQUENCY_BAR:g} % in frequency",
+    out = [Check(frequency,
                  not unmatched and bool(f) and max(v for v, _, _ in f) <= FREQUENCY_BAR,
                  worst([(100 * v, m, r) for v, m, r in f], "{:.3f} %") + ", over " + str(len(matched)) + " modes"
                  + (f"; unmatched: {', '.join(unmatched)}" if unmatched else ""))]
     macs = [(1 - r["mac"], m, r) for m, r in matched if r.get("mac") is not None]
     if macs:
         low = max(macs, key=lambda x: x[0])
-        out.append(Check(f"the law's mode shapes match the measured ones (MAC >= {MAC_BAR:g})",
+        out.append(Check(shapes,
                          1 - low[0] >= MAC_BAR,
                          f"lowest MAC {1 - low[0]:.4f} at {_name(low[1])}, mode {low[2]['mode']}, over "
                          f"{len(macs)} modes"))
     else:
-        out.append(Check(f"the law's mode shapes match the measured ones (MAC >= {MAC_BAR:g})", None,
+        out.append(Check(shapes, None,
                          "the modes files give no shapes at the description's DOFs"))
     z = [(abs(r["model_damping_ratio"] / r["damping_ratio"] - 1), m, r) for m, r in matched if r["damping_ratio"] > 0]
-    out.append(Check(f"the law's damping matches every measured mode within {100 * DAMPING_BAR:g} %",
+    out.append(Check(damping,
                      bool(z) and max(v for v, _, _ in z) <= DAMPING_BAR,
                      worst([(100 * v, m, r) for v, m, r in z], "{:.1f} %")))
     return out

@@ -30,6 +30,8 @@ def write_report(report, out: Path) -> tuple[Path, list[Path]]:
                    f"on {len(d.holder.screw_planes)} planes; joint {report.joint.source} fitted at "
                    f"{', '.join(f'{t:g}' for t in report.joint.calibrated_torques_nm)} N m; "
                    f"{len(report.measurements)} measurement(s).", note=True)
+    if report.origin:
+        html.paragraph(report.origin["said"], note=True)
     # ------------------------------------------------------------------ the answer
     html.part("answer", "The answer: how deep can it cut?")
     for k, line in enumerate(report.answer()):
@@ -80,16 +82,19 @@ def _joint(html: HtmlReport, report, figures: Path, made: list[Path]) -> None:
     if not joint.torque_law_from_data:
         html.paragraph(ONE_TORQUE + ".", note=True)
     grid, law_f = report.law_curve
-    measured = [(m.torque_nm, list(m.fundamentals_hz)) for m in report.measurements]
+    measured = [(m.torque_nm, list(m.fundamentals_hz)) for m in report.measurements if not m.variant]
     png = plot_joint_law(joint, grid, law_f, measured, figures / "joint_law.png",
                          title=f"{d.name}: the fitted joint")
     made.append(png)
     html.figure(png, "Left: the fitted law's rotational stiffness per screw plane against torque with its 2-sigma "
                      "band. Right: the fundamentals of the bar as measured (transducers on) by the law, and as "
-                     "identified from each measurement.")
+                     "identified from each measurement" + (
+                         f" at the described {1e3 * d.stick_out:g} mm stick-out and {d.holder.screw} screws (the "
+                         "others are compared with the law in their tables below)"
+                         if any(m.variant for m in report.measurements) else "") + ".")
     for m in report.measurements:
         html.heading(f"Measured modes against the law at {m.label}"
-                     + ("" if m.in_fit else ": not in the fit (a validation)"), level=3)
+                     + ("" if m.in_fit else ": not in the fit, the law's prediction (a validation)"), level=3)
         html.table(COMPARISON_HEADERS, law_comparison_rows(m.comparison),
                    flagged=[[False, False, False,
                              "frequency_deviation" in r and abs(r["frequency_deviation"]) > FREQUENCY_BAR,
@@ -97,18 +102,18 @@ def _joint(html: HtmlReport, report, figures: Path, made: list[Path]) -> None:
 
 
 def _measurement(html: HtmlReport, report, k: int, m, figures: Path, made: list[Path]) -> None:
-    d = report.description
+    d = m.bar
     stem = f"m{k + 1}"
     band = m.rerun.band
     html.heading(f"Measurement {k + 1}: {m.label}", level=3)
     png = plots.plot_driving_points(m.frf, figures / f"{stem}_driving_points.png", band=band,
-                                    title=f"Driving points, {m.torque_nm:g} N m")
+                                    title=f"Driving points, {m.name}")
     made.append(png)
     html.figure(png, f"Driving-point FRFs of {m.files.frf} over the identification band.")
     if m.coherence is not None:
         png = plots.plot_multiple_coherence(m.frf.frequencies, m.coherence, m.frf.responses,
                                             figures / f"{stem}_coherence.png", band=band,
-                                            title=f"Multiple coherence, {m.torque_nm:g} N m")
+                                            title=f"Multiple coherence, {m.name}")
         made.append(png)
         html.figure(png, "Multiple coherence of every response over the identification band.")
     else:
@@ -118,7 +123,7 @@ def _measurement(html: HtmlReport, report, k: int, m, figures: Path, made: list[
     if r is not None:
         png = plots.plot_stability(r.diagram, r.mif, r.frf.frequencies, figures / f"{stem}_stability.png",
                                    selected=list(r.fit.poles),
-                                   title=f"Stability diagram and MvMIF, {m.torque_nm:g} N m")
+                                   title=f"Stability diagram and MvMIF, {m.name}")
         made.append(png)
         html.figure(png, f"Stability diagram: {m.rerun.settings()}.")
     else:
@@ -137,14 +142,14 @@ def _measurement(html: HtmlReport, report, k: int, m, figures: Path, made: list[
     if m.depth_identified is not None and m.depth_law is not None:
         a, b = m.depth_identified, m.depth_law
         html.paragraph(f"The bar as measured (transducers on), from these modes: minimum stable depth "
-                       f"{_mm(a.min_depth_mm)} at {_rpm(a.min_depth_rpm)}; from the law's at {m.torque_nm:g} N m: "
+                       f"{_mm(a.min_depth_mm)} at {_rpm(a.min_depth_rpm)}; from the law's at {m.name}: "
                        f"{_mm(b.min_depth_mm)} at {_rpm(b.min_depth_rpm)}.", note=True)
     elif m.depth_note:
         html.paragraph(m.depth_note, note=True)
     if modes.dofs:
         positions = {s.node: s.z for s in d.layout.sensors}
         png = plots.plot_mode_shapes(modes, figures / f"{stem}_mode_shapes.png", positions=positions,
-                                     title=f"Mode shapes along the bar, {m.torque_nm:g} N m",
+                                     title=f"Mode shapes along the bar, {m.name}",
                                      bar_span=(d.holder.clamped_length, d.bar.length))
         made.append(png)
         html.figure(png, "Identified mode shapes at the description's stations (z from the bar's clamped end; "
