@@ -105,22 +105,29 @@ def test_each_measurements_depth_is_the_stability_commands(capsys, inputs, repor
         assert "as the modes file records" in m["identification"]
 
 
-def test_report_renders_in_headless_chromium(report, tmp_path):
-    """Opened in Chromium: the answer is the first section, every figure decodes."""
+def opened_in_chromium(report_html: Path, profile: Path, *, figures: int) -> str:
+    """The DOM of ``report_html`` opened in headless Chromium, checked: it loads without a
+    script error, holds ``figures`` images that all decode (naturalWidth > 0), opens with the
+    answer (the minimum stable depth and the recommendation) and ends with the appendix."""
     browser = _chromium()
-    target, _ = report
-    base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={tmp_path}",
+    base = [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--user-data-dir={profile}",
             "--enable-logging=stderr", "--v=0"]
-    dom = subprocess.run(base + ["--dump-dom", (target / "report.html").as_uri()], capture_output=True, text=True,
-                         timeout=120)
+    dom = subprocess.run(base + ["--dump-dom", report_html.as_uri()], capture_output=True, text=True, timeout=120)
     assert dom.returncode == 0, dom.stderr[-2000:]
     images = len(re.findall(r"<img ", dom.stdout))
-    assert images == 10 and f'data-figures="{images}"' in dom.stdout     # naturalWidth > 0 for every <img>
+    assert images == figures and f'data-figures="{images}"' in dom.stdout     # naturalWidth > 0 for every <img>
     headings = re.findall(r"<h2[^>]*>([^<]*)</h2>", dom.stdout)
     assert headings[0] == "The answer: how deep can it cut?" and headings[-1].startswith("Appendix")
     first = dom.stdout[dom.stdout.index('id="answer"'):dom.stdout.index('id="evidence"')]
     assert "minimum stable depth of cut" in first and "Recommendation: best:" in first
     assert "Uncaught" not in dom.stderr and "CONSOLE" not in dom.stderr, dom.stderr[-2000:]
+    return dom.stdout
+
+
+def test_report_renders_in_headless_chromium(report, tmp_path):
+    """Opened in Chromium: the answer is the first section, every figure decodes."""
+    target, _ = report
+    opened_in_chromium(target / "report.html", tmp_path, figures=10)
 
 
 def test_a_modes_file_of_other_frfs_fails_the_reproduction_check(inputs):

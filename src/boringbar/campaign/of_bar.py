@@ -166,14 +166,14 @@ def bar_campaign(directory: str | Path, campaign_file: str | Path) -> BarCampaig
     """The finished measurements of one described bar in ``directory``, run from
     ``campaign_file`` (module docstring); anything else is refused in one line."""
     directory, campaign_file = Path(directory), Path(campaign_file)
+    campaign = load_campaign(campaign_file)
+    label = _scope(campaign.points, str(campaign_file), campaign.name)
     plan = store.read_manifest(directory) if directory.is_dir() else None
     if plan is None:
         what = "does not exist" if not directory.exists() else f"holds no {store.MANIFEST}" if directory.is_dir() \
             else "is a file"
         raise InputError(f"{directory}: not a campaign result directory (it {what}); give the -o DIR of "
-                         "`boringbar campaign run`")
-    campaign = load_campaign(campaign_file)
-    label = _scope(campaign.points, str(campaign_file), campaign.name)
+                         f"`boringbar campaign run {campaign_file}`")
     ours = manifest(campaign)
     if plan.fingerprint != ours.fingerprint:
         changed = [f for f, sha in ours.inputs.items() if f in plan.inputs and plan.inputs[f] != sha]

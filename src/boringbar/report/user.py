@@ -201,7 +201,7 @@ class UserReport:
         return {"report": None if self.path is None else str(self.path), "bar": self.description_file,
                 "joint": self.joint.source, **({"campaign": self.origin} if self.origin else {}),
                 "answer": self.answer(), **self.options.as_dict(),
-                "measurements": [{"frf": m.files.frf, "modes": m.files.modes, "torque_nm": m.torque_nm,
+                "measurements": [{"frf": m.files.frf, "modes_file": m.files.modes, "torque_nm": m.torque_nm,
                                   "stick_out_m": m.bar.stick_out, "screw": m.bar.holder.screw,
                                   "in_fit": m.in_fit, "identification": m.rerun.settings(),
                                   "min_depth_identified_mm": None if m.depth_identified is None
