@@ -148,6 +148,16 @@ def test_an_unfinished_campaign_is_refused_naming_what_is_missing(campaign, caps
     (copy / "results.json").write_text(json.dumps(summary))
     line = refused(capsys, "report", "--campaign", copy, "--campaign-file", config, *CUT, "-o", tmp_path / "r")
     assert "1 of 4 measurements failed (measurement 2 (...): the fit swapped modes); a report needs them all" in line
+    summary["failed"] = {"index": 1}
+    (copy / "results.json").write_text(json.dumps(summary))
+    line = refused(capsys, "report", "--campaign", copy, "--campaign-file", config, *CUT, "-o", tmp_path / "r")
+    assert line.endswith("results.json: 'failed' must be a list of measurements, got {'index': 1}")
+    manifest = json.loads((copy / "campaign.json").read_text())          # an older boringbar's: no modes files
+    manifest["format"], manifest["files"] = 1, [f for f in manifest["files"] if not f.startswith("modes/")]
+    (copy / "campaign.json").write_text(json.dumps(manifest))
+    line = refused(capsys, "report", "--campaign", copy, "--campaign-file", config, *CUT, "-o", tmp_path / "r")
+    assert line == (f"boringbar: error: {copy}: written by an older boringbar (format 1, without modes files); run "
+                    f"the campaign again: `boringbar campaign run {config} -o {copy} --force`")
 
 
 def test_a_campaign_of_the_rigs_setups_or_of_two_bars_is_refused_saying_what_the_report_covers(campaign, capsys,

@@ -142,12 +142,17 @@ def _finished(directory: Path, plan: store.Manifest, campaign_file: Path) -> dic
     """Every stored result of the run, or the refusal naming what is missing."""
     resume = f"finish it with `boringbar campaign run {campaign_file} -o {directory} --resume`"
     summary = directory / store.SUMMARY[-1]
+    if plan.format != store.FORMAT:
+        raise InputError(f"{directory}: written by an older boringbar (format {plan.format}, without modes files); "
+                         f"run the campaign again: `boringbar campaign run {campaign_file} -o {directory} --force`")
     failed = []
     if summary.is_file():
         try:
             failed = json.loads(summary.read_text("utf-8")).get("failed", [])
         except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError) as exc:
             raise InputError(f"{summary}: unreadable ({exc})") from None
+        if not isinstance(failed, list):
+            raise InputError(f"{summary}: 'failed' must be a list of measurements, got {failed!r}")
     if failed:
         first = failed[0] if isinstance(failed[0], dict) else {}
         raise InputError(f"{directory}: campaign {plan.campaign!r}: {len(failed)} of {plan.points} measurements "
