@@ -33,7 +33,7 @@ from ..description.toml import load_description
 from ..errors import InputError
 from . import store
 from .config import load_campaign
-from .execute import fingerprint, manifest
+from .execute import manifest
 from .run import Identification, Point
 
 SAME_LENGTH = 1e-9      # m: stick-outs closer are one

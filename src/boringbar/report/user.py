@@ -30,7 +30,7 @@ What it computes
 The report (:mod:`~boringbar.report.user_html`) opens with the answer, then the evidence,
 then the acceptance checks (:mod:`~boringbar.report.user_checks`) in an appendix.
 :func:`user_report` reads the files; :func:`assemble_report` takes inputs already read
-(a campaign's report, :mod:`~boringbar.report.campaign`, fits its joint first) and
+(a campaign's report, :mod:`~boringbar.report.campaign_report`, fits its joint first) and
 :func:`write_user_report` writes what it made.
 
 Output directory
