@@ -55,7 +55,7 @@ from ..chatter.result import StabilityResult
 from ..chatter.zoa import zoa_stability
 from ..description.joint_file import FittedJoint, read_joint
 from ..description.model import BarDescription
-from ..description.options import OptionsResult, options_grid, rank_options
+from ..description.options import OptionsResult, figure_envelopes, options_grid, rank_options
 from ..description.toml import load_description
 from ..description.twin import TORQUE_RANGE, twin_model
 from ..description.update import torque_of
@@ -72,8 +72,6 @@ from .html import Check
 MAX_MEASUREMENTS = 12
 SPAN = (0.8, 1.2)          # the stability diagram's band about the modes, when the file records none
 DEPTH_POINTS, DEPTH_LOBES = 200, 20      # the depth's envelope (its minimum is found on the lobes, not the grid)
-LOBES_PER_LOBE = 8                       # the lobes figure: speeds per lobe at the lowest speed ...
-LOBES_FIGURE_POINTS = (400, 6000)        # ... within these many speeds
 FIGURES_DIR = "figures"
 REPORT = "report.html"
 
@@ -347,35 +345,6 @@ def _depths(description: BarDescription, joint: FittedJoint, measured: Measured,
     return law, matched, fundamentals, identified, by_law, ""
 
 
-def figure_speeds(rpm: tuple[float, float], chatter_hz: float) -> int:
-    """Speeds for a lobes figure: :data:`LOBES_PER_LOBE` per lobe where the lobes are
-    narrowest, at the lowest speed n, where lobe k + 1 lies n^2 / (60 f_c) rpm below lobe k
-    (n = 60 f_c / (k + eps)), within :data:`LOBES_FIGURE_POINTS`."""
-    lo, hi = rpm
-    if not np.isfinite(chatter_hz) or chatter_hz <= 0:
-        return LOBES_FIGURE_POINTS[0]
-    spacing = lo**2 / (60.0 * chatter_hz)
-    return int(np.clip(np.ceil(LOBES_PER_LOBE * (hi - lo) / spacing), *LOBES_FIGURE_POINTS))
-
-
-def _fine_lobes(description: BarDescription, joint: FittedJoint, result: OptionsResult, process, rpm):
-    """The envelopes of the three best options and of the clamping as measured on
-    :func:`figure_speeds`, for the figure (the ranking's minima are the lobes' own, whatever
-    the speeds)."""
-    from ..description.options import evaluate_option
-
-    values = np.array([e.value for e in joint.estimates])
-
-    def fine(p):
-        chatter = p.stability.chatter_hz
-        top = float(np.nanmax(chatter)) if np.any(np.isfinite(chatter)) else np.nan
-        return evaluate_option(description, joint, p.option, values, process, rpm, figure_speeds(rpm, top))[1]
-
-    best = tuple((p.option.label + (" (extrapolation)" if p.extrapolation else ""), fine(p))
-                 for p in result.ranked[:3])
-    return best, fine(result.measured)
-
-
 def _law_curve(description: BarDescription, joint: FittedJoint, torques: list[float], *, points: int = 16):
     """The law's two lowest modes of the bar as measured (transducers on), Hz, over the
     torques of the report (half the lowest to 1.25 times the highest, within the twin's)."""
@@ -457,7 +426,8 @@ def assemble_report(description: BarDescription, description_file: str, fitted: 
         found.append(Measurement(files, torque, in_fit, bar, variant, imported.frf, imported.multiple_coherence,
                                  measured, _rerun(files, imported, measured), comparison, law, matched, fundamentals,
                                  identified, by_law, note))
-    best, as_measured = _fine_lobes(description, fitted, ranked, process, tuple(rpm))
+    curves, (_, as_measured) = figure_envelopes(description, fitted, ranked)
+    best = tuple(curves)
     curve = _law_curve(description, fitted, [m.torque_nm for m in found] + [p.option.torque_nm for p in ranked.ranked])
     result = UserReport(description, description_file, fitted, ranked, tuple(found), best, as_measured, curve, (),
                         origin=origin)
