@@ -8,22 +8,18 @@ description's ``tool_mass`` (:meth:`BarDescription.cutting`).  From its modes co
 fundamentals (frequency, damping, angle at the tool) and the minimum stable depth of cut
 over the speed range by the zero-order solution (:func:`~boringbar.chatter.zoa.zoa_stability`).
 
-Bands (2 sigma): linearised
-    Every output y is differentiated with respect to the law's parameters p (forward
-    differences: 0.01 decade for a stiffness or F_half, 0.2 degree for the angle, 1 % for
-    a loss factor) and var y = g C g^T with the fit's covariance C.  The depth's band is
-    taken on log depth (it stays positive).  The bands carry the parameters' uncertainty
-    (with one torque, the prior's on F_half), not the law's form: an extrapolated option
-    says so in its ``extrapolation`` reasons.
-
-Screw count and seating
-    Another count of screws (a multiple of the holder's screws per plane) puts that many
-    planes evenly between the holder's first and last plane (one plane: the front one), each
-    with the law's per-plane joint.  Tightening from the other side first applies the
-    report's measured effect of seating (setup 3 against setup 2, the same six-screw house:
-    rotational stiffness along the screws x0.22, across x0.35, the axis turned +12.1
-    degrees; the inverse for the other way round): no law predicts it, so it is evidence
-    from the report's rig, not from this bar.
+Bands (2 sigma): sigma points
+    The law's parameters p are moved 2 standard deviations either way along each principal
+    direction of the fit's covariance C (its eigenvectors: p0 +- 2 sqrt(lambda_k) v_k), and
+    every output y is evaluated there.  The band's upper half-width is the root sum of
+    squares of the rises, the lower of the falls: y0 - sqrt(sum falls^2) .. y0 +
+    sqrt(sum rises^2).  To first order this is y0 +- 2 sqrt(g C g^T), the linearised band;
+    it also follows an output that bends within the band (the minimum depth against a kt
+    that only a prior bounds rises far more on the soft side than it falls on the stiff
+    one).  A loss factor's sigma point stops at 0.  The depth is taken on log depth (it
+    stays positive).  The bands carry the
+    parameters' uncertainty (with one torque, the prior's on F_half), not the law's form:
+    an extrapolated option says so in its ``extrapolation`` reasons.
 
 Extrapolations
     A torque outside the calibrated ones; any torque but the one measured when the torque
@@ -56,13 +52,12 @@ from .joint_file import NAMES, FittedJoint
 from .model import BarDescription
 from .twin import check_torque, twin_model
 
-STEPS = {"kt": 0.01, "kr_along": 0.01, "kr_across": 0.01, "preload_half": 0.01, "angle": 0.2}
-LOSS_STEP = 0.01            # relative, for the loss factors
+SIGMAS = 2.0                # the sigma points: this many standard deviations along each principal direction
 N_MODES = 4                 # the fundamentals and the second bending pair
 CALIBRATED_BANDS = "the fit's parameters"
 EXTRAPOLATED_BANDS = "the fit's parameters only, not the extrapolation's own error"
 MAX_OPTIONS = 200
-SECONDS_PER_OPTION = 1.2    # measured on one core: the option and its 7 derivatives, 200 speeds each
+SECONDS_PER_OPTION = 2.0    # measured on one core: the option and its 14 sigma points, 200 speeds each
 MAX_STICK_OUT_FACTOR = 2.0  # options up to twice the described stick-out
 OUTPUTS = ("f1_hz", "f2_hz", "zeta1", "zeta2", "angle1_deg", "angle2_deg", "log_depth")
 
@@ -127,7 +122,7 @@ class OptionsResult:
     recommendation: str
     process: CuttingProcess
     rpm: tuple[float, float]
-    bands: str = "linearised: first order in the joint law's parameters, with the fit's covariance"
+    bands: str = "2 sigma: the joint law's parameters moved 2 sd along each principal direction of the fit's covariance"
 
     def as_dict(self) -> dict:
         return {"recommendation": self.recommendation, "bands": self.bands,
@@ -206,7 +201,10 @@ def evaluate_option(description: BarDescription, joint: FittedJoint, option: Cla
     angles and the log of the minimum stable depth, mm) and its stability result, with the
     law's parameters at ``values`` (fit units, :data:`~boringbar.description.joint_file.NAMES`)
     and the envelope at ``points`` speeds."""
-    law = with_law_values(joint.law, dict(zip(NAMES, values)))
+    values = dict(zip(NAMES, values))
+    for name in ("joint_loss_factor", "material_loss_factor"):     # a sigma point stops at no damping
+        values[name] = max(values[name], 0.0)
+    law = with_law_values(joint.law, values)
     bar = description.cutting().with_stick_out(option.stick_out_m)
     if option.screw != bar.holder.screw:
         bar = bar.with_screw(option.screw)
@@ -261,22 +259,22 @@ def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOp
 
 def predict(description: BarDescription, joint: FittedJoint, option: ClampingOption, *,
             process: CuttingProcess, rpm: tuple[float, float], points: int = 200) -> Prediction:
-    """One option's prediction with its linearised 2-sigma bands (module docstring)."""
+    """One option's prediction with its 2-sigma bands from sigma points (module docstring)."""
     p0 = np.array([e.value for e in joint.estimates])
     y0, result = evaluate_option(description, joint, option, p0, process, rpm, points)
-    grads = np.zeros((len(OUTPUTS), len(NAMES)))
-    for k, name in enumerate(NAMES):
-        if joint.covariance[k, k] <= 0:
-            continue
-        h = STEPS.get(name, LOSS_STEP * max(abs(p0[k]), 1e-6))
-        p = p0.copy()
-        p[k] += h
-        grads[:, k] = (evaluate_option(description, joint, option, p, process, rpm, points)[0] - y0) / h
-    sd = np.sqrt(np.maximum(np.einsum("ik,kl,il->i", grads, joint.covariance, grads), 0.0))
-    bands = {name: (float(y0[i] - 2 * sd[i]), float(y0[i] + 2 * sd[i])) for i, name in enumerate(OUTPUTS[:-1])}
+    lam, vec = np.linalg.eigh(joint.covariance)
+    up, down = np.zeros(len(OUTPUTS)), np.zeros(len(OUTPUTS))
+    for k in np.flatnonzero(lam > 1e-12 * max(lam.max(), 1e-300)):
+        step = SIGMAS * np.sqrt(lam[k]) * vec[:, k]
+        for sign in (1.0, -1.0):
+            dy = evaluate_option(description, joint, option, p0 + sign * step, process, rpm, points)[0] - y0
+            dy = np.where(np.isfinite(dy), dy, 0.0)
+            up += np.maximum(dy, 0.0) ** 2
+            down += np.maximum(-dy, 0.0) ** 2
+    hi, lo = y0 + np.sqrt(up), y0 - np.sqrt(down)
+    bands = {name: (float(lo[i]), float(hi[i])) for i, name in enumerate(OUTPUTS[:-1])}
     finite = np.isfinite(y0[-1])
-    bands["depth_mm"] = ((float(np.exp(y0[-1] - 2 * sd[-1])), float(np.exp(y0[-1] + 2 * sd[-1]))) if finite
-                         else (None, None))
+    bands["depth_mm"] = (float(np.exp(lo[-1])), float(np.exp(hi[-1]))) if finite else (None, None)
     return Prediction(option, (float(y0[0]), float(y0[1])), (float(y0[2]), float(y0[3])),
                       (float(y0[4]), float(y0[5])), result.min_depth_mm, result.min_depth_rpm, bands,
                       _reasons(description, joint, option), result)

@@ -15,10 +15,11 @@
   chi^2 variable's mean plus three standard deviations), for the stiffness and the damping.
 * The law gives each measurement's minimum stable depth (the bar as measured, transducers
   on, the modes both have) within :data:`DEPTH_BAR` of the identified modes'.
-* The bands' method: the 2-sigma band of the best option's depth is linearised
+* The bands' method: the 2-sigma band of the best option's depth comes from sigma points
   (:mod:`~boringbar.description.options`); :data:`SAMPLES` draws of the law's parameters
   from the fit's covariance (seeded) give the depth's spread on log depth, which must lie
-  within :data:`SPREAD_RATIO` of the linearised standard deviation (40 draws estimate a
+  within :data:`SPREAD_RATIO` of the band's standard deviation (a quarter of its width on log
+  depth; 40 draws estimate a
   standard deviation within 11 %, one sigma).
 """
 
@@ -183,7 +184,7 @@ def sampled_log_depths(report, prediction, *, samples: int = SAMPLES, seed: int 
 
 def band_check(report) -> Check:
     best = report.options.ranked[0]
-    claim = (f"the best option's linearised 2-sigma depth band agrees with {SAMPLES} draws from the fit's "
+    claim = (f"the best option's 2-sigma depth band agrees with {SAMPLES} draws from the fit's "
              f"covariance (spread within {SPREAD_RATIO[0]:g}-{SPREAD_RATIO[1]:g} times)")
     if best.min_depth_mm is None:
         return Check(claim, None, f"{best.option.label}: no chatter in the speed range, no depth band")
@@ -192,14 +193,14 @@ def band_check(report) -> Check:
     lo, hi = best.bands["depth_mm"]
     linear = (np.log(hi) - np.log(lo)) / 4
     if logs.size < 2 or not linear > 0:
-        return Check(claim, None, f"{best.option.label}: {logs.size} usable draws, linearised sd {linear:.3g}")
+        return Check(claim, None, f"{best.option.label}: {logs.size} usable draws, band sd {linear:.3g}")
     spread = float(np.std(logs, ddof=1))
     ratio = spread / linear
     inside = float(np.mean((np.exp(logs) >= lo) & (np.exp(logs) <= hi)))
     ok = SPREAD_RATIO[0] <= ratio <= SPREAD_RATIO[1] and refused <= SAMPLES // 10
     q = np.exp(np.percentile(logs, [2.5, 97.5]))
     return Check(claim, bool(ok),
-                 f"{best.option.label}: sd of ln depth {spread:.4f} sampled, {linear:.4f} linearised (ratio "
+                 f"{best.option.label}: sd of ln depth {spread:.4f} sampled, {linear:.4f} from the band (ratio "
                  f"{ratio:.2f}); {100 * inside:.0f} % of the draws inside the band {lo:.4g}-{hi:.4g} mm; sampled "
                  f"2.5-97.5 % {q[0]:.4g}-{q[1]:.4g} mm" + (f"; {refused} draws refused by the model" if refused
                                                             else ""))
