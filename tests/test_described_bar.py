@@ -127,9 +127,25 @@ def test_one_torque_leaves_f_half_to_the_prior_and_says_so(bar):
     joint = FittedJoint(fit.law, fit.estimates, fit.covariance, fit.torques_nm, "")
     p = predict(bar, joint, ClampingOption(10.0, bar.stick_out, "M10", 4, "top"), process=PROCESS, rpm=RPM)
     assert any("one torque" in r for r in p.extrapolation)
-    truth = zoa_stability(description_modes(bar.cutting(), torque=10.0), PROCESS, RPM, points=200, lobes=20)
+    modes = description_modes(bar.cutting(), torque=10.0)
+    truth = zoa_stability(modes, PROCESS, RPM, points=200, lobes=20)
     lo, hi = p.bands["depth_mm"]
     assert lo <= truth.min_depth_mm <= hi
+    for k in range(2):      # the bands follow the F_half-kr_sat ridge (ridge coordinates)
+        assert p.bands[f"f{k + 1}_hz"][0] <= modes.frequencies_hz[k] <= p.bands[f"f{k + 1}_hz"][1]
+
+
+def test_ridge_coordinates_round_trip_and_their_jacobian(two_torque_fit):
+    from boringbar.description.options import ridge_coordinates
+
+    joint = FittedJoint(two_torque_fit.law, two_torque_fit.estimates, two_torque_fit.covariance,
+                        two_torque_fit.torques_nm, "")
+    to, back, jac = ridge_coordinates(joint)
+    p0 = np.array([e.value for e in joint.estimates])
+    np.testing.assert_allclose(back(to(p0)), p0, rtol=0, atol=1e-12)
+    h = 1e-6
+    numeric = np.array([(to(p0 + h * e) - to(p0 - h * e)) / (2 * h) for e in np.eye(p0.size)]).T
+    np.testing.assert_allclose(jac, numeric, atol=1e-6)
 
 
 # ---------------------------------------------------------------------------- the user's commands

@@ -9,17 +9,19 @@ fundamentals (frequency, damping, angle at the tool) and the minimum stable dept
 over the speed range by the zero-order solution (:func:`~boringbar.chatter.zoa.zoa_stability`).
 
 Bands (2 sigma): sigma points
-    The law's parameters p are moved 2 standard deviations either way along each principal
-    direction of the fit's covariance C (its eigenvectors: p0 +- 2 sqrt(lambda_k) v_k), and
-    every output y is evaluated there.  The band's upper half-width is the root sum of
-    squares of the rises, the lower of the falls: y0 - sqrt(sum falls^2) .. y0 +
-    sqrt(sum rises^2).  To first order this is y0 +- 2 sqrt(g C g^T), the linearised band;
-    it also follows an output that bends within the band (the minimum depth against a kt
-    that only a prior bounds rises far more on the soft side than it falls on the stiff
-    one).  A loss factor's sigma point stops at 0.  The depth is taken on log depth (it
-    stays positive).  The bands carry the
-    parameters' uncertainty (with one torque, the prior's on F_half), not the law's form:
-    an extrapolated option says so in its ``extrapolation`` reasons.
+    The law's parameters are moved 2 standard deviations either way along each principal
+    direction of the fit's covariance, and every output y is evaluated there.  The
+    covariance is taken in coordinates where it is nearly Gaussian (:func:`ridge_coordinates`:
+    the rotational stiffness at the calibrated torques in place of the saturated one, since
+    the data fix the first and F_half and kr_sat trade along a curved ridge).  The band's
+    upper half-width is the root sum of squares of the rises, the lower of the falls:
+    y0 - sqrt(sum falls^2) .. y0 + sqrt(sum rises^2).  To first order this is
+    y0 +- 2 sqrt(g C g^T), the linearised band; it also follows an output that bends within
+    the band (the minimum depth against a kt that only a prior bounds rises far more on the
+    soft side than it falls on the stiff one).  A loss factor's sigma point stops at 0.
+    The depth is taken on log depth (it stays positive).  The bands carry the parameters'
+    uncertainty (with one torque, the prior's on F_half), not the law's form: an
+    extrapolated option says so in its ``extrapolation`` reasons.
 
 Extrapolations
     A torque outside the calibrated ones; any torque but the one measured when the torque
@@ -257,17 +259,50 @@ def _reasons(description: BarDescription, joint: FittedJoint, option: ClampingOp
     return tuple(out)
 
 
+def ridge_coordinates(joint: FittedJoint):
+    """Coordinates in which the law's uncertainty is nearly Gaussian: the rotational
+    stiffness at the calibrated torques' geometric mean T_ref, log10 kr(T_ref) = log10 kr_sat
+    + log10 s(T_ref), in place of the saturated kr_sat.  The data fix kr near the measured
+    torques; F_half and kr_sat trade along a curved ridge (exactly so from one torque), which
+    a straight step in (kr_sat, F_half) leaves.  Returns (to, back, J): the maps between the
+    law's fit units and these, and J = d(to)/dp at the fit (for the covariance J C J^T)."""
+    ref = float(np.exp(np.mean(np.log(joint.calibrated_torques_nm))))
+    force = float(preload(ref, joint.law.screw))
+    i_half, kr = NAMES.index("preload_half"), [NAMES.index("kr_along"), NAMES.index("kr_across")]
+
+    def log_s(log_half):
+        return np.log10(force) - np.log10(force + 10.0**log_half)
+
+    def to(p):
+        q = np.array(p, dtype=float)
+        q[kr] = q[kr] + log_s(q[i_half])
+        return q
+
+    def back(q):
+        p = np.array(q, dtype=float)
+        p[kr] = p[kr] - log_s(p[i_half])
+        return p
+
+    half = 10.0 ** joint.estimates[i_half].value
+    jac = np.eye(len(NAMES))
+    jac[kr, i_half] = -half / (force + half)            # d log10 s / d log10 F_half
+    return to, back, jac
+
+
 def predict(description: BarDescription, joint: FittedJoint, option: ClampingOption, *,
             process: CuttingProcess, rpm: tuple[float, float], points: int = 200) -> Prediction:
     """One option's prediction with its 2-sigma bands from sigma points (module docstring)."""
     p0 = np.array([e.value for e in joint.estimates])
     y0, result = evaluate_option(description, joint, option, p0, process, rpm, points)
-    lam, vec = np.linalg.eigh(joint.covariance)
+    to_ridge, from_ridge, jac = ridge_coordinates(joint)
+    q0 = to_ridge(p0)
+    lam, vec = np.linalg.eigh(jac @ joint.covariance @ jac.T)
     up, down = np.zeros(len(OUTPUTS)), np.zeros(len(OUTPUTS))
     for k in np.flatnonzero(lam > 1e-12 * max(lam.max(), 1e-300)):
         step = SIGMAS * np.sqrt(lam[k]) * vec[:, k]
         for sign in (1.0, -1.0):
-            dy = evaluate_option(description, joint, option, p0 + sign * step, process, rpm, points)[0] - y0
+            point = from_ridge(q0 + sign * step)
+            dy = evaluate_option(description, joint, option, point, process, rpm, points)[0] - y0
             dy = np.where(np.isfinite(dy), dy, 0.0)
             up += np.maximum(dy, 0.0) ** 2
             down += np.maximum(-dy, 0.0) ** 2
