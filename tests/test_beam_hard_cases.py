@@ -64,8 +64,9 @@ def rigid_modes_by_hand(model: BeamModel) -> int:
 MODELS = [hard_model(np.random.default_rng([2026, 12, k])) for k in range(N_DRAWS)]
 
 
-@pytest.mark.parametrize("chunk", range(8))
+@pytest.mark.parametrize("chunk", [*range(4), *(pytest.param(k, marks=pytest.mark.slow) for k in range(4, 8))])
 def test_hard_cases_agree_with_fe(chunk):
+    """Every eighth draw per chunk: chunks 0-3 (160 draws) in the fast suite, 4-7 with -m slow."""
     for model in MODELS[chunk::8]:
         solver = DynamicStiffnessSolver(model, "y")
         w2 = solver.roots(N_MODES)
