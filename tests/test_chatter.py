@@ -180,7 +180,8 @@ def test_refusals():
 
 
 def test_twin_tool_point_is_the_bars_tip_and_the_level_softens_it():
-    from boringbar.description.twin import TOOL_NODE, twin_modes
+    from boringbar.description.presets import TOOL_NODE
+    from boringbar.description.twin import twin_modes
     from boringbar.presets import STANDARD_BAR
     from boringbar.rig.layout import ACCELEROMETER_STATIONS
     from boringbar.rig.setups import SETUPS

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..chatter import STEEL_BORING, STEEL_BORING_RPM, CuttingProcess, StabilityResult, tool_point, zoa_stability
-from ..description.twin import TOOL_NODE, twin_modes
+from ..description.presets import TOOL_NODE
+from ..description.twin import twin_modes
 from ..modes import compare
 from ..rig.setups import SETUPS
 from .run import MeasurementResult

@@ -19,7 +19,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ..beam.model import Bar
-from ..clamping.preload import preload
 from ..clamping.threads import thread
 from ..errors import InputError
 from ..rig.bar_xy import Sensor
@@ -73,10 +72,6 @@ class Holder:
     def screw_count(self) -> int:
         """Screws in the holder (0 for a glued joint)."""
         return 0 if self.screw == "epoxy" else self.screws_per_plane * len(self.screw_planes)
-
-    def preload(self, torque: float) -> float:
-        """One screw's preload (N) at ``torque`` (N m)."""
-        return float(preload(torque, self.screw))
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from ..rig.acquisition import Acquisition
 from ..rig.calibration import linearised_modes
 from ..rig.twin import ModalModel, modal_model
 from .model import BarDescription
-from .presets import TOOL_NODE, setup_description
+from .presets import setup_description
 
 TORQUE_RANGE = (0.0, 60.0)    # N m: (exclusive, inclusive)
 
