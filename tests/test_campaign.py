@@ -55,17 +55,19 @@ def test_quick_demo_json_contract_and_acceptance_bars(quick_demo):
     assert {"hydraulic tones show in the coherence", "hydraulic tones show in the FRFs"} <= names
 
 
-def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo):
+def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo, monkeypatch):
     out, data, _ = quick_demo
     with open(out / "measurements.csv") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 8 and {"frequency_error_pct", "truth_frequency_hz", "angle_deg"} <= set(rows[0])
     assert len(list((out / "frf").glob("*.uff"))) == 4
-    import time
+    import boringbar.campaign.demo as demo
 
-    t0 = time.perf_counter()
-    assert main(["demo", "--quick", "-o", str(out)]) == 2          # results there: refused without --force
-    assert time.perf_counter() - t0 < 2.0                         # before any measurement is made
+    def no_run(*args, **kwargs):
+        raise AssertionError("the refused demo started measuring")
+
+    monkeypatch.setattr(demo, "run_campaign", no_run)
+    assert main(["demo", "--quick", "-o", str(out)]) == 2          # results there: refused before any measurement
 
 
 def test_report_is_self_contained(quick_demo):

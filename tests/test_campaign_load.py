@@ -12,6 +12,7 @@ from boringbar.campaign.config import load_campaign
 from boringbar.campaign.execute import run_campaign
 from boringbar.campaign.results import PARAMETERS, VARIABLES
 from boringbar.errors import InputError
+from figure_check import assert_figure
 
 CAMPAIGN = """name = "load twin"
 seed = 3
@@ -95,7 +96,7 @@ def test_trend_plot_in_two_lines(twin_run, tmp_path):
     np.testing.assert_array_equal(lines[0].get_xdata(), [10.0, 30.0])
     np.testing.assert_array_equal(lines[1].get_ydata(), ds.frequency.sel(mode=1, level=4).values)
     fig.savefig(tmp_path / "trend.png")
-    assert (tmp_path / "trend.png").stat().st_size > 5000
+    assert_figure(tmp_path / "trend.png")
 
 
 def test_an_unfinished_run_loads_what_is_there_and_says_what_is_missing(twin_run, tmp_path):

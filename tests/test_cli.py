@@ -9,6 +9,7 @@ import pytest
 
 from boringbar import reference
 from boringbar.cli import main
+from figure_check import assert_figure
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -124,7 +125,7 @@ def test_beam_plot_writes_the_mode_shapes(capsys, tmp_path):
     path = tmp_path / "shapes.png"
     assert main(["beam", "--preset", "pinned-6", "--plot", str(path)]) == 0
     assert f"wrote {path}" in capsys.readouterr().out
-    assert path.stat().st_size > 20000
+    assert_figure(path)
 
 
 def test_importing_the_plots_leaves_matplotlibs_backend_alone():

@@ -5,6 +5,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from figure_check import assert_figure
+
+from boringbar.io.uff import read_time_records
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
@@ -29,5 +32,10 @@ def test_example_runs(script, tmp_path):
     assert done.returncode == 0, done.stderr
     assert "Traceback" not in done.stderr
     for name in outputs:
-        assert (tmp_path / name).stat().st_size > 0
+        written = tmp_path / name
+        if written.suffix == ".png":
+            assert_figure(written)
+        else:                                   # time records a command can read
+            source = read_time_records(written)
+            assert source and all(rec.n_samples > 0 for rec in source), name
     assert said in done.stdout

@@ -10,6 +10,7 @@ from boringbar.io.uff import read_uff, time_functions, write_uff
 from boringbar.signals import burst_random
 from boringbar.types import Dof, TimeData
 from systems import two_input_system
+from figure_check import assert_figure
 
 
 @pytest.fixture
@@ -46,7 +47,7 @@ def test_frf_command_writes_records_and_summary(tmp_path, capsys, measurement):
     exact = system.frf(frfs[0].x)
     np.testing.assert_allclose(frfs[5].values, exact[:, 2, 1], rtol=2e-2, atol=1e-3 * np.abs(exact).max())
     for name in ("m_driving_points.png", "m_multiple_coherence.png"):
-        assert (tmp_path / name).stat().st_size > 10000
+        assert_figure(tmp_path / name)
 
 
 def test_frf_command_refuses_to_overwrite_and_names_bad_references(tmp_path, capsys, measurement):

@@ -14,6 +14,7 @@ from boringbar.modal.sdof import sdof_fit
 from boringbar.modal.shapes import mode_angle, mpc
 from boringbar.types import FRF, Dof
 from modal_models import BAND, FREQS, IN_BAND, ZETAS, band, bar_dofs, modal_frf
+from figure_check import assert_figure
 
 TRUE_F, TRUE_Z = FREQS[IN_BAND], ZETAS[IN_BAND]
 
@@ -191,7 +192,7 @@ def test_identify_cli_json(tmp_path, capsys):
     assert len(data["modes"][0]["shape"]["real"]) == 14
     assert abs(data["modes"][2]["angle_deg"] - truth["angles"][3]) < 0.01
     for name in ("id_stability.png", "id_synthesis.png", "id_mac.png"):
-        assert (tmp_path / name).stat().st_size > 10000
+        assert_figure(tmp_path / name)
     assert main(["identify", str(path), "--modes", "521", "--band", "400", "800"]) == 0
     assert "520.000" in capsys.readouterr().out
     assert main(["identify", str(path), "--modes", "610", "--band", "400", "800"]) == 2

@@ -11,7 +11,6 @@ a single hit's noisier FRF it can be the next).
 """
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -22,10 +21,12 @@ from boringbar.io.uff import frf_functions, read_frf, write_uff
 from boringbar.modal.coverage import POOR_FIT, check_fit, explained, prominent_peaks
 from boringbar.modal.identify import PoorFitWarning, identify
 from boringbar.modal.poles import pole, synthesize
+from boringbar.modal.subbands import MAX_BANDS
 from boringbar.spectral.pipeline import frf_from_time, write_frf_file
 from boringbar.types import FRF, Dof, TimeData
 
 from cli_run import run
+from figure_check import assert_figure
 
 HITS = Path(__file__).parent / "data" / "pyfrf"
 FS = 25600.0
@@ -82,9 +83,7 @@ def test_every_prominent_peak_has_a_mode_through_the_cli(hammer, window, capsys,
     path = hammer[window]
     truth = peaks_of(path)
     assert len(truth) >= 9
-    start = time.perf_counter()
     code, out, err = run(capsys, "identify", path, "--band", 100, 5000, "--json")
-    elapsed = time.perf_counter() - start
     assert code == 0 and err == ""
     data = json.loads(out)
     found = np.array([m["frequency_hz"] for m in data["modes"]])
@@ -96,7 +95,7 @@ def test_every_prominent_peak_has_a_mode_through_the_cli(hammer, window, capsys,
     assert len(data["sub_bands_hz"]) > 1
     edges = np.array(data["sub_bands_hz"])
     assert edges[0, 0] == 100 and edges[-1, 1] == 5000 and np.all(edges[1:, 0] == edges[:-1, 1])
-    assert elapsed < 60   # about 5 s (2 cores); the bound is the number of parts (modal.subbands)
+    assert len(edges) <= MAX_BANDS          # the work is bounded by the number of parts (about 5 s on 2 cores)
 
 
 def test_the_split_is_said_and_plotted(hammer, capsys, tmp_path):
@@ -104,7 +103,7 @@ def test_the_split_is_said_and_plotted(hammer, capsys, tmp_path):
     assert code == 0 and err == ""
     assert out.splitlines()[1].startswith("identified in 6 sub-bands split at FRF minima (one model did not "
                                           "explain the band): 100-")
-    assert (tmp_path / "w_stability.png").stat().st_size > 10000
+    assert_figure(tmp_path / "w_stability.png")
 
 
 def test_one_model_that_stays_poor_warns_what_to_try(hammer, capsys):

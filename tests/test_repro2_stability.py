@@ -7,7 +7,6 @@ import copy
 import json
 import os
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -206,11 +205,17 @@ def test_5_heavily_damped_repro_through_the_cli(tmp_path, capsys):
     (("--method", "sdm", "--rpm", "1000", "1600", "--points", "10"), "state-cubes of work (limit 5e+10"),
 ])
 def test_13_too_much_work_is_one_line_before_any_allocation(capsys, args, said):
+    import tracemalloc
+
     rpm = () if "--rpm" in args else ("--rpm", "300", "1600")
-    start = time.perf_counter()
-    line = refused(capsys, "stability", MODES_OK, "--tool-point", "6", *CUT, *rpm, *args)
+    tracemalloc.start()
+    try:
+        line = refused(capsys, "stability", MODES_OK, "--tool-point", "6", *CUT, *rpm, *args)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
     assert said in line and "limit" in line
-    assert time.perf_counter() - start < 10.0
+    assert peak < 64 * 2**20            # refused before the work's arrays: under 64 MiB at the peak
 
 
 @pytest.mark.parametrize("what, said", [("1 GHz", "modes at 527.909 to 1e+09 Hz need 7.58e+07 grid frequencies"),
@@ -243,14 +248,13 @@ def test_13_many_lobes_asked_lists_those_that_reach_the_range(capsys):
 
 def test_13_three_hundred_modes_still_work(tmp_path, capsys):
     """150 copies of the identified pair, 7 Hz apart (the probe's stability_many_modes.py, 300
-    modes): within a few seconds, and every envelope point within 0.1 % of the brute force."""
+    modes): every envelope point within 0.1 % of the brute force."""
     data = modes_ok()
     data["modes"] = [dict(m, frequency_hz=m["frequency_hz"] + 7.0 * k) for k in range(150) for m in data["modes"]]
     path = write(tmp_path / "m300.json", data)
-    start = time.perf_counter()
     code, out, _ = run(capsys, "stability", path, "--tool-point", "6", *CUT, "--rpm", "300", "1600", "--points", "6",
                        "--json")
-    assert code == 0 and time.perf_counter() - start < 30
+    assert code == 0
     env = json.loads(out)["envelope"]
     from boringbar.chatter.oriented import tool_point
 

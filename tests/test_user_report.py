@@ -162,16 +162,18 @@ def test_a_joint_fitted_on_another_bar_is_refused(capsys, inputs, tmp_path):
     assert "fitted on another bar description" in line
 
 
-def test_a_report_directory_that_holds_files_is_refused_before_any_work(capsys, inputs, tmp_path):
+def test_a_report_directory_that_holds_files_is_refused_before_any_work(capsys, inputs, tmp_path, monkeypatch):
     _, files, joint = inputs
     (tmp_path / "r").mkdir()
     (tmp_path / "r" / "keep.txt").write_text("mine")
-    import time
+    import boringbar.report.user as user
 
-    t0 = time.perf_counter()
+    def no_work(*args, **kwargs):
+        raise AssertionError("the refused report started its work")
+
+    monkeypatch.setattr(user, "assemble_report", no_work)
     line = refused(capsys, "report", "--bar", EXAMPLE, "--joint", joint, *_measurements(files), *CUT,
                    "-o", tmp_path / "r")
-    assert time.perf_counter() - t0 < 2.0
     assert "is not empty" in line and "--force" in line
     assert [p.name for p in (tmp_path / "r").iterdir()] == ["keep.txt"]
 
