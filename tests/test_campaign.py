@@ -61,12 +61,14 @@ def test_demo_writes_tidy_results_and_refuses_to_overwrite(quick_demo, monkeypat
         rows = list(csv.DictReader(fh))
     assert len(rows) == 8 and {"frequency_error_pct", "truth_frequency_hz", "angle_deg"} <= set(rows[0])
     assert len(list((out / "frf").glob("*.uff"))) == 4
-    import boringbar.campaign.demo as demo
+    import boringbar.campaign.cluster as cluster
+    import boringbar.campaign.execute as execute
 
-    def no_run(*args, **kwargs):
-        raise AssertionError("the refused demo started measuring")
+    def no_work(*args, **kwargs):
+        raise AssertionError("the refused demo started a cluster or a measurement")
 
-    monkeypatch.setattr(demo, "run_campaign", no_run)
+    monkeypatch.setattr(cluster, "connect", no_work)
+    monkeypatch.setattr(execute, "run_twin", no_work)
     assert main(["demo", "--quick", "-o", str(out)]) == 2          # results there: refused before any measurement
 
 
