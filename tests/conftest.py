@@ -34,20 +34,12 @@ def example_bar_measurements(tmp_path_factory):
     N m, the shaker data's FRFs and modes, and the joint fitted to both (update --bar).
     Returns a namespace of paths: ``bar``, ``time[t]``, ``hits[t]``, ``frf[t]``, ``modes[t]``,
     ``joint``."""
-    import contextlib
-    import io
     from types import SimpleNamespace
 
-    from boringbar.cli import main
+    from cli_run import quiet
 
     out = tmp_path_factory.mktemp("example-bar")
     bar = Path(__file__).resolve().parents[1] / "examples" / "bar-32.toml"
-
-    def quiet(*argv) -> str:
-        buffer = io.StringIO()
-        with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(io.StringIO()):
-            assert main([str(a) for a in argv]) == 0, argv
-        return buffer.getvalue()
 
     paths = SimpleNamespace(bar=bar, dir=out, time={}, hits={}, frf={}, modes={}, joint=out / "joint.json")
     for torque in (10, 30):

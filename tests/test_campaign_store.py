@@ -1,8 +1,6 @@
 """Campaigns keep their work: one stored result per measurement, kill and resume, --force that
 removes only its own files, resume that checks every file (issue 10, repro 17, 18, 19)."""
 
-import contextlib
-import io
 import json
 import os
 import re
@@ -17,8 +15,8 @@ import pytest
 
 from boringbar.campaign import cluster, execute
 from boringbar.campaign.store import MANIFEST, complete, read_manifest, stored
-from boringbar.cli import main
 from boringbar.errors import InputError
+from cli_run import captured
 
 REPRO = Path(__file__).parent / "data" / "repro"
 BORINGBAR = [sys.executable, "-m", "boringbar"]
@@ -41,11 +39,7 @@ def small(tmp_path: Path, name: str = "campaign_6.toml") -> Path:
     return path
 
 
-def run(*argv) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main([str(a) for a in argv])
-    return code, out.getvalue(), err.getvalue()
+run = captured
 
 
 def points(out: Path) -> list[Path]:
@@ -228,8 +222,7 @@ def test_resume_refuses_another_campaign(tmp_path, reference, monkeypatch):
     assert code == 2 and "holds a run of another campaign ('kill test', fingerprint" in err and "--force" in err
     code, _, err = run("campaign", "run", small(tmp_path), "-o", copy)
     assert code == 2 and "holds the finished results of campaign 'kill test'; add --force to replace it" in err
-    with pytest.raises(SystemExit, match="2"):                                                   # exclusive
-        run("campaign", "run", small(tmp_path), "-o", copy, "--resume", "--force")
+    assert run("campaign", "run", small(tmp_path), "-o", copy, "--resume", "--force")[0] == 2   # exclusive
     assert ran == [] and before == {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}
 
 
@@ -254,8 +247,7 @@ def test_workers_default_to_the_cpus_available(tmp_path, monkeypatch):
     assert run("campaign", "run", REPRO / "campaign_6.toml", "-o", tmp_path / "a")[0] == 0
     assert run("campaign", "run", REPRO / "campaign_6.toml", "-o", tmp_path / "a", "--workers", 1)[0] == 0
     assert seen == [len(os.sched_getaffinity(0)), 1] and execute.available_cores() == seen[0]
-    with pytest.raises(SystemExit, match="2"):
-        run("campaign", "run", REPRO / "campaign_6.toml", "--workers", 0)
+    assert run("campaign", "run", REPRO / "campaign_6.toml", "--workers", 0)[0] == 2       # a usage error
 
 
 def test_repro_17_results_json_means_every_frf_is_there_and_resume_checks_them(tmp_path, reference, monkeypatch):

@@ -10,14 +10,11 @@ import pytest
 from boringbar import reference
 from boringbar.cli import main
 from figure_check import assert_figure
+from cli_run import run
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_beam_preset_json_contract(capsys):

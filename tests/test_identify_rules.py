@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from boringbar.cli import main
 from boringbar.errors import InputError
 from boringbar.io.uff import read_frf
 from boringbar.modal.identify import NoModeError, identify
@@ -19,6 +18,7 @@ from boringbar.modal.poles import damping_ratio, inside_band, natural_frequency_
 from boringbar.modal.stability import StabilityCriteria
 from boringbar.types import FRF
 from modal_models import modal_frf
+import cli_run
 
 REPRO = Path(__file__).parent / "data" / "repro"
 TWO_MODES = REPRO / "identify_frf_400_700Hz.uff"
@@ -28,12 +28,8 @@ MODES = [527.9, 552.6]
 
 
 def run(capsys, *argv):
-    try:
-        code = main(["identify", *map(str, argv)])
-    except SystemExit as exc:      # argparse: usage errors
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
+    """``boringbar identify ARGV``."""
+    return cli_run.run(capsys, "identify", *argv)
 
 
 @pytest.fixture(scope="module")

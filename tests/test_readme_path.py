@@ -4,8 +4,6 @@ whose prediction at 20 N m is the twin's truth within the issue's 5 %."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import os
 import re
@@ -16,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from boringbar.chatter import CuttingProcess, zoa_stability
-from boringbar.cli import main
+from cli_run import quiet
 from boringbar.description.toml import load_description
 from boringbar.description.twin import description_modes
 
@@ -35,15 +33,14 @@ def shaker_frf_command() -> str:
 
 
 def _run(command: str) -> str:
+    """A shell line ``boringbar ARGS [> FILE]`` run in-process."""
     argv = shlex.split(command)
     assert argv[0] == "boringbar"
     argv, target = (argv[1:argv.index(">")], argv[argv.index(">") + 1]) if ">" in argv else (argv[1:], None)
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        assert main(argv) == 0, command
+    out = quiet(*argv)
     if target:
-        Path(target).write_text(out.getvalue())
-    return out.getvalue()
+        Path(target).write_text(out)
+    return out
 
 
 @pytest.mark.parametrize("measurement", ["hammer", "shaker"])

@@ -350,9 +350,8 @@ def test_kt_with_units_and_unit_slips(capsys):
     line = refused(capsys, *base, "--kt", "2e9", "--kr", "800")
     assert "kr = 800 N/m^2 is 4e-07 times kt" in line and "800N/mm2" in line
     assert "kN/mm^2 (GPa)" in refused(capsys, *base, "--kt", "2", "--kr", "0.8e9")
-    with pytest.raises(SystemExit) as exit_:     # argparse's own one-line usage error
-        run(capsys, *base, "--kt", "5_0MPa", "--kr", "0.8e9")
-    assert exit_.value.code == 2 and "cannot read the cutting coefficient '5_0MPa'" in capsys.readouterr().err
+    code, _, err = run(capsys, *base, "--kt", "5_0MPa", "--kr", "0.8e9")     # argparse's own one-line usage error
+    assert code == 2 and "cannot read the cutting coefficient '5_0MPa'" in err
 
 
 def test_one_node_is_the_tool_point_and_several_need_naming(tmp_path, capsys):

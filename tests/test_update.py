@@ -8,7 +8,6 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from boringbar.cli import main
 from boringbar.errors import InputError
 from boringbar.modes import Modes
 from boringbar.modal.identify import identify
@@ -30,6 +29,7 @@ from boringbar.rig.update import (
 )
 from boringbar.rig.update import _Problem
 from boringbar.spectral.pipeline import frf_from_time
+from cli_run import run
 
 TIED = ("kt_along", "kt_across", "kr_along", "kr_across", "angle")
 LINEAR = replace(SETUP_1, softening_slack=0.0)    # the joint model is linear: no softening bias
@@ -229,10 +229,7 @@ def test_standard_errors_match_the_spread_over_noisy_shapes():
 
 
 # ---------------------------------------------------------------------------- CLI
-def _run(capsys, *argv):
-    code = main(list(map(str, argv)))
-    out, err = capsys.readouterr()
-    return code, out, err
+_run = run
 
 
 def test_cli_json_on_identified_modes(twin_modes_json, capsys):

@@ -4,8 +4,6 @@ The inputs are made as a user makes them (twin time data at 10 and 30 N m, frf, 
 update --bar), then the report is written, read back, opened in headless Chromium, and
 refused where its inputs are wrong."""
 
-import contextlib
-import io
 import json
 import re
 import subprocess
@@ -17,13 +15,12 @@ import pytest
 
 from boringbar.chatter import CuttingProcess
 from boringbar.chatter.zoa import zoa_stability
-from boringbar.cli import main
 from boringbar.description.toml import load_description
 from boringbar.description.twin import description_modes
 from boringbar.report.user import MeasurementFiles, _read_measurement, _rerun
 from boringbar.report.user_checks import rerun_check
 
-from cli_run import refused, run
+from cli_run import quiet, refused, run
 from test_campaign import _chromium
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "bar-32.toml"
@@ -32,11 +29,7 @@ RPM = (300.0, 1600.0)
 CUT = ["--kt", "2e9", "--kr", "0.8e9", "--rpm", "300", "1600"]
 
 
-def _quiet(*argv) -> str:
-    buffer = io.StringIO()
-    with contextlib.redirect_stdout(buffer), contextlib.redirect_stderr(io.StringIO()):
-        assert main([str(a) for a in argv]) == 0
-    return buffer.getvalue()
+_quiet = quiet
 
 
 @pytest.fixture(scope="module")
