@@ -6,6 +6,8 @@ part, e.g. ``boringbar.io.uff``, does not load every other part and its dependen
 
 from importlib import import_module
 
+# the version's one source: pyproject.toml reads it (setuptools' dynamic version), the campaign
+# fingerprint and `boringbar --version` use it; a literal, so that the build reads it unimported
 __version__ = "0.1.0"
 
 _EXPORTS = {

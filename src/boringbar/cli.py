@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import __version__
 from .errors import BoringBarError, InputError, OutputExistsError
 from .report.text import format_table
 
@@ -1258,6 +1259,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .presets import BEAM_PRESETS
 
     parser = _Parser(prog="boringbar", description="Dynamics of clamped boring bars.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     beam = sub.add_parser("beam", help="natural frequencies and mode shapes of a clamped bar")
