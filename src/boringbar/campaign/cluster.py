@@ -35,6 +35,10 @@ from pathlib import Path
 
 from ..cores import LIMIT, available_cores
 from ..errors import InputError
+from ..extras import missing, require
+
+CLUSTER = "a dask cluster"      # what needs boringbar[cluster], in its messages
+IN_PROCESS = "or measure in this process: --workers 1"     # a local cluster's alternative
 
 CONNECT_TIMEOUT = 30.0     # s, to reach an existing scheduler
 BLAS_ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")}
@@ -96,8 +100,7 @@ def check_scheduler(scheduler: str | None, security=None) -> None:
     if security is not None and not scheduler.startswith("tls://"):
         raise InputError(f"scheduler {scheduler}: TLS credentials need a tls://HOST:PORT address")
     if security is None and scheduler.startswith("tls://"):
-        import dask
-
+        dask = require("dask", CLUSTER)
         tls = dask.config.get("distributed.comm.tls", default={}) or {}
         if not (tls.get("ca-file") and (tls.get("client") or {}).get("cert")):
             raise InputError(f"scheduler {scheduler}: a tls:// cluster needs this client's credentials: give "
@@ -123,20 +126,17 @@ def credentials(*, ca_file: str | None = None, cert: str | None = None, key: str
                 Path(path).read_bytes()
             except OSError as exc:
                 raise InputError(f"TLS {what} {path}: cannot read ({exc.strerror})") from None
-    from distributed.security import Security
-
+    Security = require("distributed.security", CLUSTER).Security
     return Security(tls_ca_file=ca_file, tls_client_cert=cert, tls_client_key=key, require_encryption=True)
 
 
 def _local_security():
     """TLS credentials made for one local cluster (see the module's description)."""
-    from distributed.security import Security
-
+    Security = require("distributed.security", CLUSTER).Security
     try:
         return Security.temporary()
     except ImportError:
-        raise InputError("the local dask cluster runs with TLS, which needs the 'cryptography' package: "
-                         "pip install cryptography (or measure in this process: --workers 1)") from None
+        raise missing("cryptography", "the local dask cluster's TLS", IN_PROCESS) from None
 
 
 def wait_for_workers(client, where: str) -> None:
@@ -154,9 +154,10 @@ def connect(*, workers: int | None = None, scheduler: str | None = None, securit
     credentials of its own), or on the cluster of ``scheduler`` (with ``security``, see
     :func:`credentials`) once one of its workers has joined; the local cluster is closed on
     leaving (also on an error or an interruption)."""
-    import dask
-    from distributed import Client, LocalCluster
-
+    hint = IN_PROCESS if workers is not None else ""
+    dask = require("dask", CLUSTER, hint)
+    distributed = require("distributed", CLUSTER, hint)
+    Client, LocalCluster = distributed.Client, distributed.LocalCluster
     if (workers is None) == (scheduler is None):
         raise InputError("a cluster needs either a number of local workers or a scheduler's address")
     check_scheduler(scheduler, security)
@@ -192,7 +193,7 @@ def mapper(client, *, progress=None):
     """A ``map(f, *iterables)`` that runs each call as a task on ``client``'s cluster and
     returns the results in order, calling ``progress(done, total)`` as tasks finish (for
     :func:`~boringbar.spectral.split.estimate_split`'s parts)."""
-    from distributed import as_completed
+    as_completed = require("distributed", CLUSTER).as_completed
 
     def run(f, *iterables):
         futures = client.map(f, *iterables, pure=False)

@@ -29,6 +29,7 @@ from pathlib import Path
 
 from .. import __version__
 from ..errors import BoringBarError, ConvergenceError, InputError
+from ..extras import require
 from ..cores import available_cores, one_blas_thread
 from . import store
 from .config import Campaign
@@ -132,8 +133,9 @@ def _distributed(campaign: Campaign, pending: list[int], client, done: Callable,
     """Submit a task per pending measurement (``into(index)``: where its worker writes its data
     files, see :func:`task`) and hand each to ``done(index, result, error)`` as it finishes, in
     the order they finish."""
-    from distributed import as_completed
+    from .cluster import CLUSTER
 
+    as_completed = require("distributed", CLUSTER).as_completed
     running = as_completed()
     index_of = {}
     for index in pending:

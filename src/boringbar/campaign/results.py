@@ -37,13 +37,21 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
-import xarray as xr
 
 from ..errors import InputError
+from ..extras import require
 from . import store
+
+DATA = "a campaign's results as labelled data"      # what needs boringbar[data], in its messages
+if TYPE_CHECKING:
+    import pandas as pd
+    import xarray as xr
+else:       # boringbar[data]: refused in one line naming the extra when missing
+    pd = require("pandas", DATA)
+    xr = require("xarray", DATA)
 
 # CSV column -> (coordinate name, units) of the matrix's parameters, in dimension order
 PARAMETERS = {"setup": ("setup", ""), "bar": ("bar", ""), "torque_nm": ("torque", "N m"), "level": ("level", ""),

@@ -9,10 +9,13 @@ mode was identified, and how many those were (``n``) of how many were measured
 
 from __future__ import annotations
 
-import pandas as pd
+from typing import TYPE_CHECKING
 
 from ..errors import InputError
-from .results import PARAMETERS
+from .results import PARAMETERS     # and pandas, or one line naming boringbar[data]
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 QUANTITIES = ("frequency_hz", "damping_pct", "angle_deg", "frequency_error_pct", "damping_error_pct",
               "angle_error_deg")
