@@ -1,6 +1,7 @@
 # boringbar: `make demo` runs the main job, `make test` the tests, `make bench` the benchmarks,
 # `make fuzz` the property tests of the file readers with many more random cases than CI's.
-# Each target creates .venv from the pinned requirements when it is missing.
+# Each target creates .venv from the pinned requirements when it is missing: everything, the
+# extras boringbar[cluster] and boringbar[data] included (requirements.txt pins them).
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
