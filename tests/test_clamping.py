@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from boringbar import reference
-from boringbar.clamping.house import ClampingHouse, clamped_bar, house_supports
+from boringbar.clamping.house import ClampingHouse
+from boringbar.description.clamped import clamped_bar, house_supports
 from boringbar.clamping.preload import preload
 from boringbar.clamping.stiffness import ScrewSpring, plane_stiffness
 from boringbar.clamping.threads import SCREW_SIZES, thread

@@ -21,7 +21,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from boringbar.beam.config import load_model, model_from_dict
+from boringbar.beam.config import model_from_dict
+from boringbar.description.toml import beam_model, beam_model_from_dict
 from boringbar.campaign.config import load_campaign
 from boringbar.errors import InputError
 from boringbar.io.uff import read_frf, read_time, read_time_records, read_uff
@@ -214,7 +215,7 @@ def test_toml_loaders_raise_only_input_errors(tmp_path, data):
     path = tmp_path / "fuzz.toml"
     path.write_bytes(data)
     (tmp_path / "ours_time_binary.uff").write_bytes((CORPUS / "ours_time_binary.uff").read_bytes())
-    _only_input_errors(load_model, path)
+    _only_input_errors(beam_model, path)
     _only_input_errors(load_campaign, path)
 
 
@@ -259,7 +260,7 @@ def mutated_tree(draw, seed: Path):
 @fuzz(100)
 @given(tree=st.one_of(mutated_tree(CORPUS / "beam.toml"), mutated_tree(CORPUS / "beam_clamping.toml")))
 def test_beam_model_from_dict_raises_only_input_errors(tree):
-    model = _only_input_errors(model_from_dict, tree, source="fuzz")
+    model = _only_input_errors(beam_model_from_dict, tree, source="fuzz")
     if model is not None:           # what it accepts is physical
         assert model.bar.length > 0 and math.isfinite(model.bar.length)
         assert all(0 <= s.z <= model.bar.length for s in model.supports)
@@ -284,7 +285,7 @@ def test_seed_corpus_is_valid(seed):
         if seed.suffix == ".uff":
             assert read_uff(seed)
         elif seed.name.startswith("beam"):
-            assert load_model(seed).bar.length == 0.3
+            assert beam_model(seed).bar.length == 0.3
         else:
             assert len(load_campaign(seed).points) == 5
 

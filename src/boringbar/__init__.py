@@ -12,7 +12,7 @@ _EXPORTS = {
     "FiniteElementModel": "beam.fe",
     "Bar": "beam.model", "BeamModel": "beam.model", "PointMass": "beam.model", "Support": "beam.model",
     "DynamicStiffnessSolver": "beam.solver", "natural_modes": "beam.solver",
-    "ClampingHouse": "clamping.house", "clamped_bar": "clamping.house", "house_supports": "clamping.house",
+    "ClampingHouse": "clamping.house", "clamped_bar": "description.clamped", "house_supports": "description.clamped",
     "preload": "clamping.preload",
     "ScrewSpring": "clamping.stiffness", "plane_stiffness": "clamping.stiffness",
     "SCREW_SIZES": "clamping.threads", "thread": "clamping.threads",

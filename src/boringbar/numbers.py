@@ -5,12 +5,17 @@ hide typing errors: ``"5_52.06"`` (underscores between digits: read as 552.06), 
 ``"inf"``, ``"Infinity"``, surrounding blanks of any kind.  :func:`parse_decimal` takes a
 decimal number only: an optional sign, digits with at most one decimal point, an optional
 exponent (``e`` or ``E``), and refuses values that overflow to infinity.
+
+:func:`positive` and :func:`non_negative` check a model's physical quantity (a length, a
+modulus, a stiffness) and raise :class:`~boringbar.errors.InputError` naming it.
 """
 
 from __future__ import annotations
 
 import math
 import re
+
+from .errors import InputError
 
 _DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")   # ASCII digits only
 
@@ -31,4 +36,20 @@ def parse_decimal(text: str) -> float:
     value = float(token)
     if not math.isfinite(value):
         raise ValueError(f"{text!r} overflows a floating-point number")
+    return value
+
+
+def positive(value: float, name: str) -> float:
+    """``value`` as a float if it is finite and > 0; else InputError naming ``name``."""
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise InputError(f"{name} must be a positive finite number, got {value!r}")
+    return value
+
+
+def non_negative(value: float, name: str) -> float:
+    """``value`` as a float if it is finite and >= 0; else InputError naming ``name``."""
+    value = float(value)
+    if not math.isfinite(value) or value < 0.0:
+        raise InputError(f"{name} must be a non-negative finite number, got {value!r}")
     return value

@@ -10,7 +10,8 @@
 from __future__ import annotations
 
 from .beam.model import Bar, BeamModel, Support
-from .clamping.house import ClampingHouse, clamped_bar
+from .clamping.house import ClampingHouse
+from .description.clamped import clamped_bar
 from .errors import InputError
 
 YOUNGS_MODULUS_30CRNIMO8 = 205e9   # Pa

@@ -24,22 +24,20 @@
     kT = 9.762e9             # N/m      (elastic)
     kR = 2.844e4             # N m/rad  (elastic)
 
-    [clamping]               # optional: supports from screws instead of listing them
-    planes = [0.035, 0.085]  # m, screw planes
-    size = "M8"
-    overhang = 1.5e-3        # m
-    kind = "elastic"         # or "pinned"
-    screws_per_plane = 2
-
     [[masses]]               # optional
     z = 0.275
     mass = 0.006             # kg
     rotary_inertia = 0.0     # kg m2, optional
+
+A layer above adds sections of its own through ``model_from_dict(supports_from=...)``:
+``beam --config`` (:func:`boringbar.description.toml.beam_model`) reads a [clamping]
+section, supports from screws, that way.
 """
 
 from __future__ import annotations
 
 import tomllib
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -52,10 +50,12 @@ _SECTION_KEYS = {"diameter", "flats", "cavities", "material"}
 _MATERIAL_KEYS = ("youngs_modulus", "density", "poissons_ratio")
 _SUPPORT_KEYS = {"z", "kind", "kT", "kR"}
 _MASS_KEYS = {"z", "mass", "rotary_inertia"}
-_CLAMPING_KEYS = {"planes", "size", "overhang", "kind", "screws_per_plane", "youngs_modulus"}
 
 
-def _table(data: dict, key: str, where: str, allowed: set[str], required: set[str]) -> dict[str, Any]:
+def table(data: Any, key: str, where: str, allowed: set[str], required: set[str]) -> dict[str, Any]:
+    """``data`` as a table of numbers, with no field outside ``allowed`` and every one of
+    ``required``; InputError naming ``where`` and the field otherwise.  Fields that hold text
+    or lists (kind, size, planes, flats, cavities, material, side) are the caller's to check."""
     if not isinstance(data, dict):
         raise InputError(f"{where}: expected a table, got {type(data).__name__}")
     unknown = sorted(set(data) - allowed)
@@ -70,7 +70,8 @@ def _table(data: dict, key: str, where: str, allowed: set[str], required: set[st
     return data
 
 
-def _build(where: str, factory, **kwargs):
+def build(where: str, factory, **kwargs):
+    """``factory(**kwargs)``, its InputError prefixed with ``where``."""
     try:
         return factory(**kwargs)
     except InputError as exc:
@@ -100,10 +101,10 @@ def bar_from_dict(data: Any, *, where: str) -> Bar:
             raise InputError(f"{where}: give 'material' or {named[0]!r}, not both")
     else:
         required |= {"youngs_modulus", "density"}
-    data = _table(data, "bar", where, allowed, required)
+    data = table(data, "bar", where, allowed, required)
     values = {k: v for k, v in data.items() if k in _BAR_KEYS}
     if "material" in data:
-        values.update(zip(_MATERIAL_KEYS, _build(f"{where}.material", material, name=data["material"])))
+        values.update(zip(_MATERIAL_KEYS, build(f"{where}.material", material, name=data["material"])))
     if geometric:
         from .section import Cavity, Flat, section_properties
 
@@ -114,22 +115,29 @@ def bar_from_dict(data: Any, *, where: str) -> Bar:
             out = []
             for i, item in enumerate(raw):
                 at = f"{where}.{key} #{i + 1}"
-                item = _table(item, key, at, set(fields_), set(fields_[:2]) if key == "cavities" else set(fields_))
-                out.append(_build(at, factory, **item))
+                item = table(item, key, at, set(fields_), set(fields_[:2]) if key == "cavities" else set(fields_))
+                out.append(build(at, factory, **item))
             return tuple(out)
 
-        section = _build(where, section_properties, diameter=data["diameter"],
+        section = build(where, section_properties, diameter=data["diameter"],
                          flats=items("flats", Flat, ("side", "depth")),
                          cavities=items("cavities", Cavity, ("width", "height", "x", "y")))
         values.update(area=section.area, Ix=section.Ix, Iy=section.Iy)
-    return _build(where, Bar, **values)
+    return build(where, Bar, **values)
 
 
-def model_from_dict(data: dict[str, Any], *, source: str = "config") -> BeamModel:
-    """A :class:`BeamModel` from parsed TOML; errors name ``source`` and the field."""
-    from ..clamping.house import ClampingHouse, house_supports
+SectionReader = Callable[[Any, Bar, str], Iterable[Support]]
 
-    unknown = sorted(set(data) - {"bar", "supports", "masses", "clamping", "name"})
+
+def model_from_dict(data: dict[str, Any], *, source: str = "config",
+                    supports_from: Mapping[str, SectionReader] | None = None) -> BeamModel:
+    """A :class:`BeamModel` from parsed TOML; errors name ``source`` and the field.
+
+    ``supports_from`` maps a further section's name to a reader ``(table, bar, where)`` that
+    returns more supports (a higher layer's sections: the [clamping] of
+    :func:`boringbar.description.toml.beam_model`); they follow the listed [[supports]]."""
+    readers = dict(supports_from or {})
+    unknown = sorted(set(data) - {"bar", "supports", "masses", "name"} - set(readers))
     if unknown:
         raise InputError(f"{source}: unknown section [{unknown[0]}]")
     if "bar" not in data:
@@ -141,31 +149,23 @@ def model_from_dict(data: dict[str, Any], *, source: str = "config") -> BeamMode
     supports = []
     for i, s in enumerate(data.get("supports", [])):
         where = f"{source}: [[supports]] #{i + 1}"
-        s = _table(s, "supports", where, _SUPPORT_KEYS, {"z"})
-        supports.append(_build(where, Support, **s))
-    if "clamping" in data:
-        where = f"{source}: [clamping]"
-        c = _table(data["clamping"], "clamping", where, _CLAMPING_KEYS, {"planes"})
-        planes = c["planes"]
-        if not isinstance(planes, list) or not all(isinstance(p, (int, float)) for p in planes):
-            raise InputError(f"{where}.planes must be a list of numbers (m)")
-        house = _build(
-            where, ClampingHouse, name="config", length=bar.length, screw_planes=tuple(float(p) for p in planes),
-            screws_per_plane=c.get("screws_per_plane", 2),
-        )
-        kwargs = {k: c[k] for k in ("size", "overhang", "youngs_modulus", "kind") if k in c}
-        supports.extend(_build(where, house_supports, house=house, **kwargs))
+        s = table(s, "supports", where, _SUPPORT_KEYS, {"z"})
+        supports.append(build(where, Support, **s))
+    for key, read in readers.items():
+        if key in data:
+            supports.extend(read(data[key], bar, f"{source}: [{key}]"))
     masses = []
     for i, m in enumerate(data.get("masses", [])):
         where = f"{source}: [[masses]] #{i + 1}"
-        m = _table(m, "masses", where, _MASS_KEYS, {"z", "mass"})
-        masses.append(_build(where, PointMass, **m))
-    return _build(source, BeamModel, bar=bar, supports=tuple(supports), masses=tuple(masses),
+        m = table(m, "masses", where, _MASS_KEYS, {"z", "mass"})
+        masses.append(build(where, PointMass, **m))
+    return build(source, BeamModel, bar=bar, supports=tuple(supports), masses=tuple(masses),
                   name=str(data.get("name", "")))
 
 
 def load_model(path: str | Path) -> BeamModel:
-    """Read a beam model from a TOML file."""
+    """Read a beam model (bar, [[supports]], [[masses]]) from a TOML file; ``beam --config``
+    (:func:`boringbar.description.toml.beam_model`) reads [clamping] too."""
     path = Path(path)
     try:
         text = path.read_bytes()

@@ -6,29 +6,15 @@ All quantities are SI: m, kg, Pa, N/m, N m/rad.  The bar axis is z, from the cla
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Literal
 
 from ..errors import InputError
+from ..numbers import non_negative, positive
 
 SupportKind = Literal["clamped", "pinned", "elastic"]
 Direction = Literal["y", "x"]
 DIRECTIONS: tuple[Direction, ...] = ("y", "x")
-
-
-def _positive(value: float, name: str) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value <= 0.0:
-        raise InputError(f"{name} must be a positive finite number, got {value!r}")
-    return value
-
-
-def _non_negative(value: float, name: str) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value < 0.0:
-        raise InputError(f"{name} must be a non-negative finite number, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -61,7 +47,7 @@ class Bar:
 
     def __post_init__(self) -> None:
         for name in ("length", "youngs_modulus", "density", "area", "Ix", "Iy"):
-            object.__setattr__(self, name, _positive(getattr(self, name), f"bar.{name}"))
+            object.__setattr__(self, name, positive(getattr(self, name), f"bar.{name}"))
         nu = float(self.poissons_ratio)
         if not -1.0 < nu < 0.5:
             raise InputError(f"bar.poissons_ratio must lie in (-1, 0.5), got {nu!r}")
@@ -113,9 +99,9 @@ class Support:
             raise InputError(
                 f"support at z={self.z}: kind must be 'clamped', 'pinned' or 'elastic', got {self.kind!r}"
             )
-        object.__setattr__(self, "z", _non_negative(self.z, "support.z"))
-        object.__setattr__(self, "kT", _non_negative(self.kT, f"support at z={self.z}: kT"))
-        object.__setattr__(self, "kR", _non_negative(self.kR, f"support at z={self.z}: kR"))
+        object.__setattr__(self, "z", non_negative(self.z, "support.z"))
+        object.__setattr__(self, "kT", non_negative(self.kT, f"support at z={self.z}: kT"))
+        object.__setattr__(self, "kR", non_negative(self.kR, f"support at z={self.z}: kR"))
         if self.kind != "elastic" and (self.kT or self.kR):
             raise InputError(f"support at z={self.z}: kT and kR apply only to kind 'elastic'")
 
@@ -132,10 +118,10 @@ class PointMass:
     rotary_inertia: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "z", _non_negative(self.z, "mass.z"))
-        object.__setattr__(self, "mass", _non_negative(self.mass, f"mass at z={self.z}: mass"))
+        object.__setattr__(self, "z", non_negative(self.z, "mass.z"))
+        object.__setattr__(self, "mass", non_negative(self.mass, f"mass at z={self.z}: mass"))
         object.__setattr__(
-            self, "rotary_inertia", _non_negative(self.rotary_inertia, f"mass at z={self.z}: rotary_inertia")
+            self, "rotary_inertia", non_negative(self.rotary_inertia, f"mass at z={self.z}: rotary_inertia")
         )
 
 

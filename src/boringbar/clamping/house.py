@@ -1,13 +1,14 @@
-"""Clamping houses: where the screw planes are, and the supports they give the bar."""
+"""Clamping houses: where the screw planes are.
+
+The supports they give a bar (a beam model of the bar in its house) are
+:mod:`boringbar.description.clamped`'s: clamping knows nothing of the beam.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
-from ..beam.model import Bar, BeamModel, PointMass, Support
 from ..errors import InputError
-from .stiffness import DEFAULT_OVERHANG, SCREW_YOUNGS_MODULUS, ScrewSpring, plane_stiffness
 
 
 @dataclass(frozen=True)
@@ -38,36 +39,3 @@ class ClampingHouse:
     @property
     def screw_count(self) -> int:
         return self.screws_per_plane * len(self.screw_planes)
-
-
-def house_supports(
-    house: ClampingHouse,
-    *,
-    kind: Literal["elastic", "pinned"] = "elastic",
-    size: str = "M8",
-    overhang: float = DEFAULT_OVERHANG,
-    youngs_modulus: float = SCREW_YOUNGS_MODULUS,
-) -> tuple[Support, ...]:
-    """One support per screw plane: pinned, or elastic springs from the screws."""
-    if kind == "pinned":
-        return tuple(Support(z, "pinned") for z in house.screw_planes)
-    if kind != "elastic":
-        raise InputError(f"support kind for a house must be 'elastic' or 'pinned', got {kind!r}")
-    k_t, k_r = plane_stiffness(ScrewSpring(size, overhang, youngs_modulus), screws_per_plane=house.screws_per_plane)
-    return tuple(Support(z, "elastic", k_t, k_r) for z in house.screw_planes)
-
-
-def clamped_bar(
-    bar: Bar,
-    house: ClampingHouse,
-    *,
-    kind: Literal["elastic", "pinned"] = "elastic",
-    size: str = "M8",
-    overhang: float = DEFAULT_OVERHANG,
-    masses: tuple[PointMass, ...] = (),
-    youngs_modulus: float = SCREW_YOUNGS_MODULUS,
-) -> BeamModel:
-    """The beam model of ``bar`` held by ``house`` (one call from screws to supports)."""
-    supports = house_supports(house, kind=kind, size=size, overhang=overhang, youngs_modulus=youngs_modulus)
-    label = f"{kind}-{house.screw_count}" + (f"-{size.upper()}" if kind == "elastic" else "")
-    return BeamModel(bar, supports, masses, name=label)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..beam.model import _positive
+from ..numbers import positive
 from .threads import Thread, thread
 
 SCREW_YOUNGS_MODULUS = 200e9  # Pa, class 8.8 steel (report section 2.3.5)
@@ -31,8 +31,8 @@ class ScrewSpring:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "size", thread(self.size).size)
-        _positive(self.overhang, "overhang")
-        _positive(self.youngs_modulus, "screw youngs_modulus")
+        positive(self.overhang, "overhang")
+        positive(self.youngs_modulus, "screw youngs_modulus")
 
     @property
     def thread(self) -> Thread:

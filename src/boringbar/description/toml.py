@@ -47,6 +47,18 @@ Every node a modes or FRF file names must be a station here
 (:meth:`~boringbar.description.model.MeasurementLayout.check_nodes`).  The same file is a
 ``beam --config`` model (:func:`beam_model`): the holder's screw planes become elastic
 supports with the screws' analytical springs, the stations point masses.
+
+A ``beam --config`` beam file (:mod:`boringbar.beam.config`) may give its supports from
+screws in place of listing them, in a [clamping] section read here
+(:func:`~boringbar.description.clamped.house_supports`)::
+
+    [clamping]
+    planes = [0.035, 0.085]  # m, screw planes
+    size = "M8"
+    overhang = 1.5e-3        # m
+    kind = "elastic"         # or "pinned"
+    screws_per_plane = 2
+    youngs_modulus = 200e9   # Pa, the screws' (optional)
 """
 
 from __future__ import annotations
@@ -56,13 +68,15 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ..beam.config import bar_from_dict, model_from_dict
-from ..beam.model import BeamModel, PointMass, Support
+from ..beam.config import bar_from_dict, build, model_from_dict, table
+from ..beam.model import Bar, BeamModel, PointMass, Support
+from ..clamping.house import ClampingHouse
 from ..clamping.stiffness import ScrewSpring, plane_stiffness
 from ..errors import InputError
 from ..rig.bar_xy import Sensor
 from ..rig.clamp import SETUP_1, ClampModel
 from ..types import Dof
+from .clamped import house_supports, screw_supports
 from .model import BarDescription, Holder, MeasurementLayout
 
 SECTIONS = {"name", "bar", "holder", "layout", "joint"}
@@ -72,6 +86,7 @@ STATION_KEYS = {"node", "z", "mass", "transducers", "excitation"}
 JOINT_KEYS = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
               "angle_deg": "angle_deg", "kt_ratio": "kt_ratio", "joint_loss_factor": "joint_loss_factor",
               "material_loss_factor": "material_loss_factor"}
+CLAMPING_KEYS = {"planes", "size", "overhang", "kind", "screws_per_plane", "youngs_modulus"}
 DEFAULT_LOSS_FACTORS = (0.05, 2e-4)   # joint, material: a start for `update`, which fits both
 
 
@@ -225,18 +240,37 @@ def load_description(path: str | Path) -> BarDescription:
     return description_from_dict(_read(path), source=str(path))
 
 
+def clamping_supports(data: Any, bar: Bar, where: str) -> tuple[Support, ...]:
+    """A beam file's [clamping] section (module docstring): one support per screw plane."""
+    c = table(data, "clamping", where, CLAMPING_KEYS, {"planes"})
+    planes = c["planes"]
+    if not isinstance(planes, list) or not all(isinstance(p, (int, float)) for p in planes):
+        raise InputError(f"{where}.planes must be a list of numbers (m)")
+    house = build(
+        where, ClampingHouse, name="config", length=bar.length, screw_planes=tuple(float(p) for p in planes),
+        screws_per_plane=c.get("screws_per_plane", 2),
+    )
+    kwargs = {k: c[k] for k in ("size", "overhang", "youngs_modulus", "kind") if k in c}
+    return build(where, house_supports, house=house, **kwargs)
+
+
+def beam_model_from_dict(data: dict[str, Any], *, source: str = "config") -> BeamModel:
+    """A beam file's model (:func:`boringbar.beam.config.model_from_dict`) with its
+    [clamping] section read too; errors name ``source`` and the field."""
+    return model_from_dict(data, source=source, supports_from={"clamping": clamping_supports})
+
+
 def beam_model(path: str | Path) -> BeamModel:
     """A ``beam --config`` file as a :class:`~boringbar.beam.model.BeamModel`: a beam file
-    (:mod:`boringbar.beam.config`), or a bar description, whose screw planes become elastic
-    supports with the screws' analytical springs (section 2.3.5) and whose stations become
-    point masses."""
+    (:mod:`boringbar.beam.config`, with a [clamping] section if any), or a bar description,
+    whose screw planes become elastic supports with the screws' analytical springs (section
+    2.3.5) and whose stations become point masses."""
     data = _read(path)
     if "holder" not in data and "layout" not in data:
-        return model_from_dict(data, source=str(path))
+        return beam_model_from_dict(data, source=str(path))
     d = description_from_dict(data, source=str(path))
     if d.holder.screw == "epoxy":
         raise InputError(f"{path}: a glued holder has no screw springs for the beam model")
-    kt, kr = plane_stiffness(ScrewSpring(d.holder.screw), screws_per_plane=d.holder.screws_per_plane)
-    supports = tuple(Support(z, "elastic", kt, kr) for z in d.holder.screw_planes)
+    supports = screw_supports(d.holder.screw_planes, size=d.holder.screw, screws_per_plane=d.holder.screws_per_plane)
     masses = tuple(PointMass(s.z, s.mass) for s in d.layout.sensors if s.mass > 0)
     return BeamModel(d.bar, supports, masses, name=f"{d.name} (the screws' analytical springs, not its [joint])")
