@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from boringbar.modal.poles import pole, synthesize
+from boringbar.poles import pole, synthesize
 from boringbar.types import FRF, Dof
 
 # in band (400-800 Hz): a pair 5 % apart and a third mode; out of band below and above

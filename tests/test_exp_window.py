@@ -15,7 +15,7 @@ from boringbar.cli import main
 from boringbar.errors import InputError
 from boringbar.io.uff import frf_functions, read_uff, write_uff
 from boringbar.modal.identify import compensate_exponential_window, identify
-from boringbar.modal.poles import pole
+from boringbar.poles import pole
 from boringbar.spectral import estimate, h1
 from boringbar.spectral.pipeline import frf_from_time, recorded_exponential_tau, write_frf_file
 from boringbar.spectral.windows import exponential_decay_time, get_window

@@ -15,7 +15,7 @@ from boringbar.errors import InputError
 from boringbar.io.uff import read_frf
 from boringbar.modal.identify import NoModeError, identify
 from boringbar.modal.lsfd import refine_poles
-from boringbar.modal.poles import damping_ratio, inside_band, natural_frequency_hz, pole
+from boringbar.poles import damping_ratio, inside_band, natural_frequency_hz, pole
 from boringbar.modal.stability import StabilityCriteria
 from boringbar.types import FRF
 from modal_models import modal_frf

@@ -7,11 +7,11 @@ import pytest
 
 from boringbar.errors import InputError
 from boringbar.modal.identify import PoorFitWarning, identify
-from boringbar.modal.mac import mac
+from boringbar.mac import mac
 from boringbar.modal.mif import cmif, multivariate_mif
-from boringbar.modal.poles import mck_from_pole, pole, synthesize
+from boringbar.poles import mck_from_pole, pole, synthesize
 from boringbar.modal.sdof import sdof_fit
-from boringbar.modal.shapes import mode_angle, mpc
+from boringbar.shapes import mode_angle, mpc
 from boringbar.types import FRF, Dof
 from modal_models import BAND, FREQS, IN_BAND, ZETAS, band, bar_dofs, modal_frf
 

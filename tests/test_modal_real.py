@@ -19,7 +19,7 @@ from boringbar.cli import main
 from boringbar.io.uff import frf_functions, write_uff
 from boringbar.modal.identify import identify
 from boringbar.modal.lsfd import lsfd
-from boringbar.modal.poles import pole
+from boringbar.poles import pole
 from boringbar.types import FRF, Dof
 
 DATA = Path(__file__).parent / "data" / "pyuff"

@@ -21,7 +21,7 @@ from scipy.signal import find_peaks
 from boringbar.io.uff import frf_functions, read_frf, write_uff
 from boringbar.modal.coverage import POOR_FIT, check_fit, explained, prominent_peaks
 from boringbar.modal.identify import PoorFitWarning, identify
-from boringbar.modal.poles import pole, synthesize
+from boringbar.poles import pole, synthesize
 from boringbar.spectral.pipeline import frf_from_time, write_frf_file
 from boringbar.types import FRF, Dof, TimeData
 

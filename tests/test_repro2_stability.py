@@ -15,7 +15,7 @@ import pytest
 
 from boringbar.chatter import CuttingProcess, sdm_stability, zoa_stability
 from boringbar.errors import InputError
-from boringbar.modal.shapes import ANGLE_CONVENTION, ANGLE_RANGE_DEG, line_angle
+from boringbar.shapes import ANGLE_CONVENTION, ANGLE_RANGE_DEG, line_angle
 from boringbar.modes import Modes
 from boringbar.types import Dof
 from cli_run import refused, run
@@ -389,7 +389,7 @@ def test_a_uff_of_frfs_or_time_records_names_the_way_to_modes(tmp_path, capsys):
 
 def test_mode_angles_are_lines_in_one_stated_range():
     """A mode put in at +30 deg comes back as -150 deg: a shape's sign is arbitrary, so angles
-    are folded into (-180, 0], stated once (modal.shapes) and in every modes JSON."""
+    are folded into (-180, 0], stated once (boringbar.shapes) and in every modes JSON."""
     assert ANGLE_RANGE_DEG == (-180.0, 0.0) and "(-180, 0]" in ANGLE_CONVENTION
     for given, folded in ((30.0, -150.0), (-30.0, -30.0), (180.0, 0.0), (-180.0, 0.0), (0.0, 0.0), (359.0, -1.0)):
         assert line_angle(given) == pytest.approx(folded, abs=1e-12)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from boringbar.beam.solver import natural_modes
-from boringbar.modal.shapes import mode_angle
+from boringbar.shapes import mode_angle
 from boringbar.presets import STANDARD_BAR, beam_preset
 from boringbar.rig.bar_xy import AnisotropicSupport, BarXY, Sensor
 

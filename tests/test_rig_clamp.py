@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from boringbar import reference
-from boringbar.modal.shapes import angle_difference
+from boringbar.shapes import angle_difference
 from boringbar.rig.calibration import comparison
 from boringbar.rig.clamp import SETUP_1
 

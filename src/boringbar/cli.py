@@ -334,7 +334,7 @@ def _cmd_identify(args: argparse.Namespace) -> int:
     if args.export_modes:
         summary["modes_file"] = str(_export_modes(args.export_modes, result.modes, force=args.force, bar=args.bar))
     if args.plot:
-        from .modal.mac import mac
+        from .mac import mac
         from .report.plots import plot_mac, plot_mode_shapes, plot_stability, plot_synthesis
 
         shapes = result.modes.shapes
@@ -451,7 +451,7 @@ def _cmd_nonlinear_fit(args: argparse.Namespace) -> int:
                 " (--setup, --torque)" if "name one setup" in str(exc) else "")
             raise InputError(f"{exc}{hint}") from None
     else:
-        from .modal.poles import SdofParameters
+        from .poles import SdofParameters
         from .nonlinear.sweeps import table_sweep
 
         if args.campaign or args.setup is not None or args.torque is not None:
@@ -742,7 +742,7 @@ def _cmd_stability(args: argparse.Namespace) -> int:
         result = zoa_stability(modes, process, tuple(args.rpm), points=args.points,
                                lobes=40 if args.lobes is None else args.lobes)
     if args.plot:
-        from .chatter.plot import plot_lobes
+        from .report.lobes import plot_lobes
 
         plot_lobes(result, args.plot, title=f"{modes.source}: Kt {args.kt:.3g}, Kr {args.kr:.3g} N/m², "
                                             f"κ {args.lead_angle:g}° ({args.method.upper()})")
@@ -971,7 +971,7 @@ def _cmd_options(args: argparse.Namespace) -> int:
     finally:
         progress.close()
     if args.plot:
-        from .chatter.plot import plot_envelopes
+        from .report.lobes import plot_envelopes
         from .description.options import figure_envelopes
 
         curves, measured = figure_envelopes(description, joint, result)

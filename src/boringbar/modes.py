@@ -20,9 +20,9 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from .errors import InputError
-from .modal.mac import mac
-from .modal.poles import pole
-from .modal.shapes import ANGLE_CONVENTION, angle_difference, mode_angle, mpc, node_angles
+from .mac import mac
+from .poles import pole
+from .shapes import ANGLE_CONVENTION, angle_difference, mode_angle, mpc, node_angles
 from .types import Dof
 
 SCALINGS = ("unit modal mass", "peak one", "unscaled")
@@ -140,7 +140,7 @@ class Modes:
     @property
     def angles_deg(self) -> np.ndarray:
         """Each mode's direction in the x-y plane, degrees from +x towards +y folded into
-        (-180, 0] (:mod:`~boringbar.modal.shapes`: a shape's sign is arbitrary, so +30 is
+        (-180, 0] (:mod:`~boringbar.shapes`: a shape's sign is arbitrary, so +30 is
         -150; NaN: no node with both an x and a y DOF); a table's own angles, as given, where
         there are no shapes."""
         if self.angles is not None:
@@ -176,7 +176,7 @@ class Modes:
     def as_dict(self) -> dict:
         """JSON-ready: the list format ``boringbar identify --json`` writes under "modes", with
         "angle_convention" saying how the modes' "angle_deg" are folded
-        (:data:`~boringbar.modal.shapes.ANGLE_CONVENTION`)."""
+        (:data:`~boringbar.shapes.ANGLE_CONVENTION`)."""
         labels = [d.label for d in self.dofs]
         angles, mpcs = self.angles_deg, self.mpc
         out = []

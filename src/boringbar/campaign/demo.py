@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import reference
 from ..beam.solver import natural_modes
-from ..modal.mac import mac
+from ..mac import mac
 from ..presets import beam_preset
 from ..report import plots
 from ..report.html import HtmlReport, checks_summary

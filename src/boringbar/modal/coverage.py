@@ -33,7 +33,7 @@ import numpy as np
 from scipy.signal import find_peaks
 
 from ..types import FRF
-from .poles import damping_ratio, natural_frequency_hz
+from ..poles import damping_ratio, natural_frequency_hz
 
 PROMINENCE_DB = 12.0   # a peak's topographic prominence in the peak indicator
 LEVEL_DB = 15.0        # a peak's height above the band's median level

@@ -1,7 +1,7 @@
 """Identification in one call: estimator over orders, stability, pole selection, LSFD, shapes.
 
 The modes' angles (``boringbar identify``'s "angle [deg]", the JSON's ``angle_deg``) are
-degrees from +x towards +y folded into (-180, 0] (:mod:`~boringbar.modal.shapes`): a shape's
+degrees from +x towards +y folded into (-180, 0] (:mod:`~boringbar.shapes`): a shape's
 sign is arbitrary, so a mode at +30 degrees is given as -150; :meth:`ModalResult.as_dict`
 states it as ``angle_convention``.
 """
@@ -22,9 +22,9 @@ from .lsce import polylsce
 from .lscf import plscf
 from .lsfd import LsfdResult, lsfd, refine_poles
 from .mif import multivariate_mif
-from .poles import damping_ratio, inside_band, natural_frequency_hz
+from ..poles import damping_ratio, inside_band, natural_frequency_hz
 from .selection import best_fitting, physical
-from .shapes import ANGLE_CONVENTION, scale_to_unit_modal_mass
+from ..shapes import ANGLE_CONVENTION, scale_to_unit_modal_mass
 from .stability import StabilityCriteria, StabilityDiagram
 from .subbands import Part, identify_parts
 

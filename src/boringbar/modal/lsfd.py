@@ -30,7 +30,7 @@ from threadpoolctl import threadpool_limits
 
 from ..errors import InputError
 from ..types import FRF, jw_power
-from .poles import damping_ratio, partial_fractions
+from ..poles import damping_ratio, partial_fractions
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..types import jw_power
-from .poles import damping_ratio, natural_frequency_hz
+from ..poles import damping_ratio, natural_frequency_hz
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ modes, the refinement of :func:`~boringbar.modal.lsfd.refine_poles`), a candidat
 reported as a mode only when the measurement shows it:
 
 * inside the band: its half-power band f_n (1 +- zeta) lies in the analysis band
-  (:func:`~boringbar.modal.poles.inside_band`).
+  (:func:`~boringbar.poles.inside_band`).
 * evidence: around its resonance its own contribution to the FRFs is more than twice
   (6 dB above) what the whole fit leaves unexplained there.  A pole that fits noise
   explains no more than the noise it fits (about once the misfit, for the best of many
@@ -42,8 +42,8 @@ import numpy as np
 
 from ..types import FRF
 from .lsfd import LsfdResult, lsfd
-from .mac import mac
-from .poles import damping_ratio, inside_band, natural_frequency_hz, synthesize
+from ..mac import mac
+from ..poles import damping_ratio, inside_band, natural_frequency_hz, synthesize
 from .stability import Cluster
 
 EVIDENCE = 2.0     # own contribution / unexplained misfit around the resonance

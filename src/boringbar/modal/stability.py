@@ -10,7 +10,7 @@ import numpy as np
 
 from ..cores import available_cores
 from ..errors import InputError
-from .poles import damping_ratio, inside_band, natural_frequency_hz
+from ..poles import damping_ratio, inside_band, natural_frequency_hz
 
 
 @dataclass(frozen=True)

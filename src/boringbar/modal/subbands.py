@@ -51,7 +51,7 @@ import numpy as np
 from ..types import FRF
 from .coverage import POOR_FIT, explained, peak_indicator
 from .lsfd import LsfdResult
-from .poles import natural_frequency_hz
+from ..poles import natural_frequency_hz
 from .stability import StabilityDiagram
 
 MAX_BANDS = 32

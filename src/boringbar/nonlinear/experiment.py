@@ -19,7 +19,7 @@ import numpy as np
 from scipy.stats import norm
 
 from ..errors import InputError
-from ..modal.poles import natural_frequency_hz
+from ..poles import natural_frequency_hz
 from ..modal.sdof import sdof_fit
 from ..spectral.coherence import ordinary_coherence
 from ..spectral.frf import h1

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.special import factorial2
 
 from ..errors import InputError
-from ..modal.poles import SdofParameters, mck_from_pole, pole, synthesize
+from ..poles import SdofParameters, mck_from_pole, pole, synthesize
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..modal.poles import SdofParameters
+from ..poles import SdofParameters
 from ..numbers import parse_decimal
 from .experiment import READINGS, REPORT_SAMPLES, force_std, report_system
 from .fit import Drive, LevelSweep

@@ -108,7 +108,7 @@ def plot_multiple_coherence(frequencies: np.ndarray, coherence: np.ndarray, resp
 def plot_stability(diagram, mif: np.ndarray, frequencies: np.ndarray, path: str | Path, *, selected=None,
                    title: str = "") -> Path:
     """Stability diagram with the multivariate MIF overlaid (Fig. 3.2 style)."""
-    from ..modal.poles import natural_frequency_hz
+    from ..poles import natural_frequency_hz
 
     fig, ax = _subplots(figsize=(8, 4.8))
     marks = {"o": ("o", "0.7", 3), "f": ("x", "tab:orange", 4), "d": ("d", "tab:blue", 4),
@@ -186,7 +186,7 @@ def plot_mode_shapes(modes, path: str | Path, *, positions: dict[int, float] | N
     scaled to max deflection 1.  ``bar_span``: (the holder's face, the bar's end) z in m,
     drawn as the zy panel's range with the holder shaded.
     """
-    from ..modal.shapes import realify
+    from ..shapes import realify
 
     if positions is None and modes.positions is not None:
         positions = {d.node: float(z) for d, z in zip(modes.dofs, modes.positions)}
@@ -273,7 +273,7 @@ def plot_level_sweep(result, prefix: str, band: tuple[float, float]) -> list[Pat
 def plot_discretisation_errors(path: str | Path, *, f0: float = 555.675, zeta: float = 0.00966,
                                fs: float = 10000.0) -> Path:
     """Relative FRF error of each discretisation of one mode, as the mode moves towards Nyquist."""
-    from ..modal.poles import pole, synthesize
+    from ..poles import pole, synthesize
     from ..nonlinear.discretize import METHODS, frequency_response, modal_sections
 
     ratios = np.linspace(0.02, 0.48, 47)            # f0 / fs

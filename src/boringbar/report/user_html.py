@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..chatter.plot import plot_envelopes
+from .lobes import plot_envelopes
 from . import plots
 from .html import HtmlReport, checks_summary
 from .joint_plot import plot_joint_law

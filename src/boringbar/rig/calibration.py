@@ -23,7 +23,7 @@ from scipy.optimize import least_squares, nnls
 
 from .. import reference
 from ..errors import InputError
-from ..modal.shapes import angle_difference
+from ..shapes import angle_difference
 from ..modes import ModeComparison, Modes, compare
 from ..nonlinear.linearisation import equivalent_stiffness
 from .acquisition import Acquisition

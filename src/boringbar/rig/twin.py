@@ -36,7 +36,7 @@ from ..beam.model import Bar
 from ..cores import available_cores
 from ..errors import InputError
 from ..modal.sdof import sdof_fit
-from ..modal.shapes import mode_angle
+from ..shapes import mode_angle
 from ..modes import Modes
 from ..nonlinear.models import ModalSystem, SaturatingSoftening
 from ..nonlinear.simulate import simulate_filter

@@ -68,7 +68,7 @@ from threadpoolctl import threadpool_limits
 
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
-from ..modal.shapes import angle_difference, realify
+from ..shapes import angle_difference, realify
 from ..modes import Modes, check_fit_quality, compare, is_uff, read_json_object, read_modes_file
 from ..presets import HOUSES, STANDARD_BAR
 from .bar_xy import AnisotropicSupport, BarXY

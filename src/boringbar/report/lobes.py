@@ -1,4 +1,6 @@
-"""The classic stability-lobe diagram, with the chatter frequency beneath on the same speeds."""
+"""Stability-lobe figures: the classic diagram, with the chatter frequency beneath on the
+same speeds (:func:`plot_lobes`), and several stability limits on one chart
+(:func:`plot_envelopes`)."""
 
 from __future__ import annotations
 
@@ -7,8 +9,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..report.plots import save_figure
-from .result import StabilityResult
+from ..chatter.result import StabilityResult
+from .plots import save_figure
 
 
 def plot_lobes(result: StabilityResult, path: str | Path, *, title: str = "") -> Path:

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputError
-from ..types import jw_power
+from .errors import InputError
+from .types import jw_power
 
 
 def pole(frequency_hz: float | np.ndarray, damping_ratio: float | np.ndarray) -> np.ndarray:

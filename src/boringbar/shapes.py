@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from .errors import InputError
 
-from ..types import Dof
+from .types import Dof
 
 ANGLE_RANGE_DEG = (-180.0, 0.0)   # half-open: (-180, 0]
 ANGLE_CONVENTION = ("degrees from +x towards +y, folded into (-180, 0]: a mode shape's sign is arbitrary, so a "
