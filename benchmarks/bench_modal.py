@@ -24,7 +24,7 @@ from threadpoolctl import threadpool_limits
 
 from boringbar.modal.lsce import polylsce
 from boringbar.modal.lscf import plscf
-from boringbar.modal.poles import natural_frequency_hz, pole, synthesize
+from boringbar.poles import natural_frequency_hz, pole, synthesize
 from boringbar.modal.stability import StabilityDiagram
 from boringbar.types import FRF, Dof
 
