@@ -240,7 +240,7 @@ def test_a_measured_file_with_nodes_the_layout_does_not_name_is_refused(tmp_path
     ('[[bar]]\nfile = "bar-32.toml"\ntorques = [10]\nscrew_counts = [4]\n', r"unknown key\(s\) screw_counts; known"),
     ('[[bar]]\nfile = "bar-32.toml"\ntorques = [10]\nstick_outs = [0.05]\n',
      r"stick_outs: .*at 50 mm stick-out the transducer at node 1 would sit inside the holder"),
-    ('[[bar]]\nfile = "bar-32.toml"\ntorques = [70]\n', r"torque must be a number in \(0, 60\] N m"),
+    ('[[bar]]\nfile = "bar-32.toml"\ntorques = [70]\n', r"torque must lie in \(0, 60\] N m"),
     ('[[measurement]]\nfrf = "bar-32.toml"\nsetup = 1\nbar = "bar-32.toml"\n', "give its setup or its bar description"),
     ('[[measurement]]\nfrf = "bar-32.toml"\nlevel = 0\n', r"level must be a whole number >= 1, got 0"),
 ])

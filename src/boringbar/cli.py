@@ -789,7 +789,7 @@ def _print_update(result) -> None:
         if e.is_angle:
             rows.append((e.name, f"{e.si:.3f}", f"± {e.standard_error:.3g} deg", f"{lo:.3f} .. {hi:.3f}", "deg"))
         else:
-            rows.append((e.name, f"{e.si:.4g}", f"± {100 * np.log(10) * e.standard_error:.3g} %",
+            rows.append((e.name, f"{e.si:.4g}", f"± {100 * e.relative_standard_error:.3g} %",
                          f"{lo:.4g} .. {hi:.4g}", unit_of(e.name)))
     print(format_table(("parameter", "value", "standard error", "2-sigma band", "unit"), rows))
     if result.scale == "residuals":
@@ -899,6 +899,7 @@ def _update_bar(args: argparse.Namespace) -> int:
 
 
 def _cmd_update(args: argparse.Namespace) -> int:
+    from .rig.clamp import check_torque
     from .rig.setups import SETUPS
     from .rig.update import Joint, combined, fit_from_starts, house_clamp, read_measured
 
@@ -918,8 +919,7 @@ def _cmd_update(args: argparse.Namespace) -> int:
         raise InputError("give --setup or --house with --screw, not both")
     if (args.house is None) != (args.screw is None):
         raise InputError("--house and --screw go together")
-    if not 0 < args.torque <= 60:
-        raise InputError(f"torque must lie in (0, 60] N m, got {args.torque:g}")
+    check_torque(args.torque)
     setup = SETUPS[args.setup if args.setup is not None else 1]
     clamp = setup.clamp if args.house is None else house_clamp(args.house, args.screw, base=SETUPS[1].clamp)
     measured = combined([read_measured(path, frequency_sd=args.sigma_frequency / 100, angle_sd_deg=args.sigma_angle,

@@ -7,7 +7,8 @@ decimal number only: an optional sign, digits with at most one decimal point, an
 exponent (``e`` or ``E``), and refuses values that overflow to infinity.
 
 :func:`positive` and :func:`non_negative` check a model's physical quantity (a length, a
-modulus, a stiffness) and raise :class:`~boringbar.errors.InputError` naming it.
+modulus, a stiffness) and raise :class:`~boringbar.errors.InputError` naming it;
+:func:`relative_error` turns a log10 standard error into a relative one.
 """
 
 from __future__ import annotations
@@ -53,3 +54,9 @@ def non_negative(value: float, name: str) -> float:
     if not math.isfinite(value) or value < 0.0:
         raise InputError(f"{name} must be a non-negative finite number, got {value!r}")
     return value
+
+
+def relative_error(log10_standard_error: float) -> float:
+    """The relative standard error of a quantity fitted as log10: ln(10) times the log10
+    standard error (first order)."""
+    return float(math.log(10.0) * log10_standard_error)

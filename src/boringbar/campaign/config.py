@@ -70,6 +70,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..io.uff import read_uff
 from ..rig.acquisition import SECONDS_PER_SAMPLE, Acquisition, duration
+from ..rig.clamp import check_torque
 from ..rig.setups import SETUPS
 from ..rig.twin import FUNDAMENTALS
 from .bars import DescribedBar, described_bar
@@ -120,9 +121,9 @@ def _list(table: dict, key: str, default: list, where: str) -> list:
 
 
 def _torque(value, where: str) -> float:
-    if not _is_number(value) or not 0 < value <= 60:
-        raise InputError(f"{where}: torque must be a number in (0, 60] N m, got {value!r}")
-    return float(value)
+    if not _is_number(value):
+        raise InputError(f"{where}: torque must be a number of N m, got {value!r}")
+    return check_torque(value, where=where)
 
 
 def _level(value, where: str) -> int:

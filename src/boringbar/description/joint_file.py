@@ -31,7 +31,7 @@ from ..modes import read_json_object
 from ..rig.clamp import ClampModel
 from ..rig.law_fit import LAW, LawEstimate, LawFit
 from .model import BarDescription
-from .twin import TORQUE_RANGE
+from ..rig.clamp import TORQUE_RANGE
 
 KIND = "boringbar joint law"
 NAMES = LAW + ("joint_loss_factor", "material_loss_factor")

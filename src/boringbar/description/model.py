@@ -22,7 +22,7 @@ from ..beam.model import Bar
 from ..clamping.threads import thread
 from ..errors import InputError
 from ..rig.bar_xy import Sensor
-from ..rig.clamp import ClampModel
+from ..rig.clamp import ClampModel, check_torque
 from ..rig.layout import Layout
 from ..types import Dof
 
@@ -56,9 +56,7 @@ class Holder:
         count = self.screws_per_plane
         if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 8:
             raise InputError(f"holder.screws_per_plane must be a whole number 1..8, got {count!r}")
-        t = self.torque_nm
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 < t <= 60:
-            raise InputError(f"holder.torque must lie in (0, 60] N m, got {t!r}")
+        check_torque(self.torque_nm, where="holder")
         if self.seated_first not in SEATINGS:
             raise InputError(f"holder.seated_first must be one of {', '.join(SEATINGS)}, got {self.seated_first!r}")
         if (self.seated_first == "-") != (self.screw == "epoxy"):

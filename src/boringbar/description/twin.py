@@ -29,20 +29,10 @@ from ..errors import InputError
 from ..modes import Modes
 from ..rig.acquisition import Acquisition
 from ..rig.calibration import linearised_modes
+from ..rig.clamp import check_torque
 from ..rig.twin import ModalModel, modal_model
 from .model import BarDescription
 from .presets import setup_description
-
-TORQUE_RANGE = (0.0, 60.0)    # N m: (exclusive, inclusive)
-
-
-def check_torque(torque) -> float:
-    """``torque`` (N m) as a float, or a one-line refusal outside (0, 60]."""
-    lo, hi = TORQUE_RANGE
-    if isinstance(torque, bool) or not isinstance(torque, (int, float)) or not lo < torque <= hi:
-        raise InputError(f"torque must lie in ({lo:g}, {hi:g}] N m, got {torque!r}")
-    return float(torque)
-
 
 def twin_model(description: BarDescription, torque: float, *, n_modes: int = 6) -> ModalModel:
     """The description's twin at ``torque`` (N m): modes at its layout's DOFs."""

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from ..numbers import relative_error
+
 
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[object]], *, title: str = "") -> str:
     """Columns padded to their widest cell; numbers right-aligned, text left-aligned."""
@@ -55,7 +57,7 @@ def law_parameter_rows(estimates) -> list[tuple]:
         if e.determined_by == "held":
             se = "held"
         elif e.log_scale:
-            se = f"± {100 * 2.302585092994046 * e.standard_error:.3g} %"
+            se = f"± {100 * relative_error(e.standard_error):.3g} %"
         else:
             se = f"± {e.standard_error:.3g}"
         rows.append((e.name, f"{e.si:.4g}", se, f"{lo:.4g} .. {hi:.4g}", e.determined_by, PARAMETER_UNITS[e.name]))

@@ -57,12 +57,13 @@ from ..description.joint_file import FittedJoint, read_joint
 from ..description.model import BarDescription
 from ..description.options import OptionsResult, figure_envelopes, options_grid, rank_options
 from ..description.toml import load_description
-from ..description.twin import TORQUE_RANGE, twin_model
+from ..description.twin import twin_model
 from ..description.update import torque_of
 from ..errors import InputError, OutputExistsError
 from ..io.atomic import check_target
 from ..modal.identify import ModalResult, PoorFitWarning, identify
 from ..modes import Modes, compare, is_uff, read_json_object, read_modes_file
+from ..rig.clamp import TORQUE_RANGE
 from ..rig.law_fit import N_MODES, TorqueMeasurement, law_comparison
 from ..rig.update import MATCH_TOLERANCE, Measured, read_measured
 from ..spectral.pipeline import read_imported_frf, recorded_exponential_tau

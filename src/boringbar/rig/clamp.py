@@ -40,6 +40,18 @@ from ..presets import HOUSE_4_SCREWS
 from .bar_xy import AnisotropicSupport
 
 
+TORQUE_RANGE = (0.0, 60.0)    # N m: (exclusive, inclusive), every screw torque a twin or a fit takes
+
+
+def check_torque(torque, *, where: str = "") -> float:
+    """``torque`` (N m) as a float, or a one-line refusal outside :data:`TORQUE_RANGE`
+    (``where`` prefixes the message)."""
+    lo, hi = TORQUE_RANGE
+    if isinstance(torque, bool) or not isinstance(torque, (int, float)) or not lo < torque <= hi:
+        raise InputError(f"{where + ': ' if where else ''}torque must lie in ({lo:g}, {hi:g}] N m, got {torque!r}")
+    return float(torque)
+
+
 @dataclass(frozen=True)
 class ClampModel:
     """Parameters of the clamp joint (SI units; angles in degrees from +x towards +y)."""

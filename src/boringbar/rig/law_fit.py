@@ -63,8 +63,9 @@ from scipy.optimize import least_squares
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
 from ..modes import compare
-from .clamp import ClampModel
+from .clamp import ClampModel, check_torque
 from .layout import Layout
+from ..numbers import relative_error
 from .update import (ANGLE_SE_LIMIT_DEG, LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLERANCE, MIN_DOF_FOR_RESIDUAL_SCALE, Joint, Measured,
                      UnidentifiableError, _Problem, fit_from_starts, joint_modes, joint_shares)
 
@@ -90,9 +91,7 @@ class TorqueMeasurement:
     torque_nm: float
 
     def __post_init__(self) -> None:
-        t = self.torque_nm
-        if isinstance(t, bool) or not isinstance(t, (int, float)) or not 0 < t <= 200:
-            raise InputError(f"{self.measured.modes.source}: torque must lie in (0, 200] N m, got {t!r}")
+        check_torque(self.torque_nm, where=str(self.measured.modes.source))
 
 
 @dataclass(frozen=True)
@@ -128,7 +127,7 @@ class LawEstimate:
                "determined_by": self.determined_by}
         if self.log_scale:
             out.update(log10_value=self.value, log10_standard_error=self.standard_error,
-                       relative_standard_error=float(np.log(10.0) * self.standard_error))
+                       relative_standard_error=relative_error(self.standard_error))
         else:
             out["standard_error"] = self.standard_error
         return out

@@ -69,6 +69,7 @@ from threadpoolctl import threadpool_limits
 from ..beam.model import Bar
 from ..errors import ConvergenceError, InputError
 from ..shapes import angle_difference, realify
+from ..numbers import relative_error
 from ..modes import Modes, check_fit_quality, compare, is_uff, read_json_object, read_modes_file
 from ..presets import HOUSES, STANDARD_BAR
 from .bar_xy import AnisotropicSupport, BarXY
@@ -528,6 +529,12 @@ class Estimate:
         """The value in SI units (N/m, N m/rad) or degrees."""
         return self.value if self.is_angle else 10.0**self.value
 
+    @property
+    def relative_standard_error(self) -> float:
+        """A stiffness's standard error relative to its value, ln(10) x its log10 standard
+        error (first order); the angle's is in degrees, not relative."""
+        return relative_error(self.standard_error)
+
     def band(self, k: float) -> tuple[float, float]:
         """value -+ k standard errors, in SI units (a stiffness: a factor 10^(k se) either way)."""
         lo, hi = self.value - k * self.standard_error, self.value + k * self.standard_error
@@ -540,7 +547,7 @@ class Estimate:
             out["standard_error_deg"] = self.standard_error
         else:
             out["log10_value"], out["log10_standard_error"] = self.value, self.standard_error
-            out["relative_standard_error"] = float(np.log(10.0) * self.standard_error)
+            out["relative_standard_error"] = self.relative_standard_error
         return out
 
 
