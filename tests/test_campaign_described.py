@@ -29,6 +29,7 @@ from boringbar.errors import InputError
 from boringbar.io.uff import time_functions, write_uff
 from boringbar.io.uff_modes import read_modes
 from boringbar.types import Dof, TimeData
+from boringbar.rig.law_fit import FIELD, LOGGED, law_value
 
 from cli_run import refused, run
 
@@ -147,15 +148,11 @@ def _joint_file(path: Path, description_file: Path, scale: float) -> Path:
     stiffness scaled by ``scale`` (only the law enters the twin)."""
     law = load_description(description_file).clamp
     law = replace(law, kr_major=scale * law.kr_major, kr_minor=scale * law.kr_minor)
-    values = {"kt": law.kt, "kr_along": law.kr_major, "kr_across": law.kr_minor, "preload_half": law.preload_half,
-              "angle": law.angle_deg, "joint_loss_factor": law.joint_loss_factor,
-              "material_loss_factor": law.material_loss_factor}
-    logged = ("kt", "kr_along", "kr_across", "preload_half")
     doc = {"kind": KIND, "version": 1, "bar": {"file": str(description_file), "sha256": file_sha256(description_file)},
            "law": {f.name: (list(v) if isinstance(v := getattr(law, f.name), tuple) else v) for f in fields(law)},
-           "parameters": [{"name": n, "value": values[n], "standard_error": 0.1, "determined_by": "data",
-                           **({"log10_value": float(np.log10(values[n])), "log10_standard_error": 0.1}
-                              if n in logged else {})} for n in NAMES],
+           "parameters": [{"name": n, "value": getattr(law, FIELD[n]), "standard_error": 0.1, "determined_by": "data",
+                           **({"log10_value": law_value(law, n), "log10_standard_error": 0.1}
+                              if n in LOGGED else {})} for n in NAMES],
            "covariance": {"names": list(NAMES), "matrix": (0.01 * np.eye(len(NAMES))).tolist()},
            "calibrated_torques_nm": [10.0, 30.0]}
     path.write_text(json.dumps(doc))

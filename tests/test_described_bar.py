@@ -32,7 +32,7 @@ from boringbar.description.presets import setup_description
 from boringbar.description.toml import beam_model, default_clamp, description_from_dict, load_description
 from boringbar.description.twin import description_modes, twin_model, twin_modes
 from boringbar.errors import InputError
-from boringbar.rig.law_fit import TorqueMeasurement, fit_law
+from boringbar.rig.law_fit import TorqueMeasurement, fit_law, law_value
 from boringbar.rig.setups import SETUPS
 from boringbar.rig.twin import modal_model
 from boringbar.rig.update import Joint, joint_modes, joint_shares, measured_from_dict
@@ -110,13 +110,9 @@ def two_torque_fit(bar):
 
 def test_law_from_two_torques_recovers_the_twins_joint_within_two_se(bar, two_torque_fit):
     truth = bar.clamp
-    values = {"kt": truth.kt, "kr_along": truth.kr_major, "kr_across": truth.kr_minor,
-              "preload_half": truth.preload_half, "angle": truth.angle_deg,
-              "joint_loss_factor": truth.joint_loss_factor, "material_loss_factor": truth.material_loss_factor}
     for e in two_torque_fit.estimates:
-        true = np.log10(values[e.name]) if e.log_scale else values[e.name]
         assert e.determined_by == "data", e.name
-        assert abs(e.value - true) <= 2 * e.standard_error, (e.name, e.si, values[e.name])
+        assert abs(e.value - law_value(truth, e.name)) <= 2 * e.standard_error, (e.name, e.si)
     assert two_torque_fit.estimate("joint_loss_factor").si == pytest.approx(truth.joint_loss_factor, rel=0.10)
 
 
@@ -494,10 +490,6 @@ def test_the_users_chain_recovers_the_twins_joint(bar, chain):
     _, _, joint_file = chain
     joint = read_joint(joint_file)
     truth = bar.clamp
-    values = {"kt": truth.kt, "kr_along": truth.kr_major, "kr_across": truth.kr_minor,
-              "preload_half": truth.preload_half, "angle": truth.angle_deg,
-              "joint_loss_factor": truth.joint_loss_factor, "material_loss_factor": truth.material_loss_factor}
     for e in joint.estimates:
-        true = np.log10(values[e.name]) if e.log_scale else values[e.name]
-        assert abs(e.value - true) <= 2 * e.standard_error, (e.name, e.si, values[e.name], e.standard_error)
+        assert abs(e.value - law_value(truth, e.name)) <= 2 * e.standard_error, (e.name, e.si, e.standard_error)
     assert joint.law.joint_loss_factor == pytest.approx(truth.joint_loss_factor, rel=0.10)

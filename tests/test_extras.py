@@ -18,18 +18,11 @@ from boringbar.errors import BoringBarError
 from boringbar.extras import MissingExtraError, require
 
 from cli_run import refused
+from test_campaign_trust import TWO
 
 ROOT = Path(__file__).resolve().parents[1]
 SRC = ROOT / "src"
-TWIN = """name = "extras"
-seed = 3
-[acquisition]
-averages = 4
-[[setup]]
-number = 1
-torques = [30]
-levels = [1, 4]
-"""
+TWIN = TWO.replace('name = "probe"', 'name = "extras"')      # a small twin campaign
 
 
 def block(monkeypatch, *packages: str) -> None:

@@ -52,10 +52,9 @@ _SUPPORT_KEYS = {"z", "kind", "kT", "kR"}
 _MASS_KEYS = {"z", "mass", "rotary_inertia"}
 
 
-def table(data: Any, key: str, where: str, allowed: set[str], required: set[str]) -> dict[str, Any]:
-    """``data`` as a table of numbers, with no field outside ``allowed`` and every one of
-    ``required``; InputError naming ``where`` and the field otherwise.  Fields that hold text
-    or lists (kind, size, planes, flats, cavities, material, side) are the caller's to check."""
+def fields_of(data: Any, where: str, allowed: set[str], required: set[str]) -> dict[str, Any]:
+    """``data`` as a TOML table with no field outside ``allowed`` and every one of
+    ``required``; InputError naming ``where`` and the field otherwise."""
     if not isinstance(data, dict):
         raise InputError(f"{where}: expected a table, got {type(data).__name__}")
     unknown = sorted(set(data) - allowed)
@@ -64,6 +63,13 @@ def table(data: Any, key: str, where: str, allowed: set[str], required: set[str]
     missing = sorted(required - set(data))
     if missing:
         raise InputError(f"{where}: missing field {missing[0]!r}")
+    return data
+
+
+def table(data: Any, key: str, where: str, allowed: set[str], required: set[str]) -> dict[str, Any]:
+    """:func:`fields_of`, and every field a number.  Fields that hold text or lists (kind,
+    size, planes, flats, cavities, material, side) are the caller's to check."""
+    fields_of(data, where, allowed, required)
     for name, value in data.items():
         if name not in ("kind", "size", "planes", "flats", "cavities", "material", "side") and (isinstance(value, bool) or not isinstance(value, (int, float))):
             raise InputError(f"{where}.{name} must be a number, got {value!r}")
@@ -163,16 +169,20 @@ def model_from_dict(data: dict[str, Any], *, source: str = "config",
                   name=str(data.get("name", "")))
 
 
-def load_model(path: str | Path) -> BeamModel:
-    """Read a beam model (bar, [[supports]], [[masses]]) from a TOML file; ``beam --config``
-    (:func:`boringbar.description.toml.beam_model`) reads [clamping] too."""
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """A TOML file's tables; a file that cannot be read or parsed is one InputError naming it."""
     path = Path(path)
     try:
         text = path.read_bytes()
     except OSError as exc:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = tomllib.loads(text.decode("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
+        return tomllib.loads(text.decode("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise InputError(f"{path}: malformed TOML: {exc}") from None
-    return model_from_dict(data, source=str(path))
+
+
+def load_model(path: str | Path) -> BeamModel:
+    """Read a beam model (bar, [[supports]], [[masses]]) from a TOML file; ``beam --config``
+    (:func:`boringbar.description.toml.beam_model`) reads [clamping] too."""
+    return model_from_dict(read_toml(path), source=str(path))

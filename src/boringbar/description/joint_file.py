@@ -29,7 +29,7 @@ from ..errors import InputError
 from ..io.atomic import write_text
 from ..modes import read_json_object
 from ..rig.clamp import ClampModel
-from ..rig.law_fit import LAW, LawEstimate, LawFit
+from ..rig.law_fit import FIELD, LAW, LawEstimate, LawFit, law_value
 from .model import BarDescription
 from ..rig.clamp import TORQUE_RANGE
 
@@ -163,12 +163,10 @@ def _check_consistent(path, raw: dict, law: ClampModel, estimates, cov: np.ndarr
                              f"got {e.determined_by!r}")
         if not (np.isfinite(e.value) and np.isfinite(e.standard_error) and e.standard_error >= 0):
             raise InputError(f"{path}: parameter {e.name} has no finite value and standard error")
-        field = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
-                 "angle": "angle_deg"}.get(e.name, e.name)
-        v = getattr(law, field)
-        expected = np.log10(v) if e.log_scale else v
+        expected = law_value(law, e.name)
         if not abs(e.value - expected) <= 1e-9 * max(1.0, abs(expected)):
-            raise InputError(f"{path}: parameter {e.name} ({e.si:.6g}) is not the law's {field} ({v:.6g})")
+            raise InputError(f"{path}: parameter {e.name} ({e.si:.6g}) is not the law's {FIELD[e.name]} "
+                             f"({getattr(law, FIELD[e.name]):.6g})")
         if e.standard_error > MAX_SE:
             raise InputError(f"{path}: parameter {e.name}'s standard error {e.standard_error:.3g} is too large for "
                              "any prediction to stand on")

@@ -63,12 +63,11 @@ screws in place of listing them, in a [clamping] section read here
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from ..beam.config import bar_from_dict, build, model_from_dict, table
+from ..beam.config import bar_from_dict, build, fields_of, model_from_dict, read_toml, table
 from ..beam.model import Bar, BeamModel, PointMass, Support
 from ..clamping.house import ClampingHouse
 from ..clamping.stiffness import ScrewSpring, plane_stiffness
@@ -101,20 +100,8 @@ def _number(value, where: str, *, positive: bool = True, signed: bool = False) -
     return float(value)
 
 
-def _fields(data: Any, where: str, allowed: set[str], required: set[str]) -> dict:
-    if not isinstance(data, dict):
-        raise InputError(f"{where}: expected a table, got {type(data).__name__}")
-    unknown = sorted(set(data) - allowed)
-    if unknown:
-        raise InputError(f"{where}: unknown field {unknown[0]!r} (allowed: {', '.join(sorted(allowed))})")
-    missing = sorted(required - set(data))
-    if missing:
-        raise InputError(f"{where}: missing field {missing[0]!r}")
-    return data
-
-
 def _holder(data: Any, where: str) -> Holder:
-    h = _fields(data, where, HOLDER_KEYS, {"clamped_length", "screw_planes", "screw"})
+    h = fields_of(data, where, HOLDER_KEYS, {"clamped_length", "screw_planes", "screw"})
     planes = h["screw_planes"]
     if not isinstance(planes, list) or not planes:
         raise InputError(f"{where}.screw_planes must be a list of stations (m)")
@@ -146,14 +133,14 @@ def _dofs(items: Any, node: int, where: str) -> tuple[Dof, ...]:
 
 
 def _layout(data: Any, where: str) -> MeasurementLayout:
-    lay = _fields(data, where, {"tool_point", "tool_mass", "station"}, {"tool_point", "station"})
+    lay = fields_of(data, where, {"tool_point", "tool_mass", "station"}, {"tool_point", "station"})
     stations = lay["station"]
     if not isinstance(stations, list) or not stations:
         raise InputError(f"{where}: list the stations as [[layout.station]] tables")
     sensors, refs, resp = [], [], []
     for i, st in enumerate(stations):
         at = f"{where}.station #{i + 1}"
-        st = _fields(st, at, STATION_KEYS, {"node", "z"})
+        st = fields_of(st, at, STATION_KEYS, {"node", "z"})
         node = st["node"]
         if isinstance(node, bool) or not isinstance(node, int) or not 1 <= node <= 99999999:
             raise InputError(f"{at}.node must be a UFF node number (a positive whole number), got {node!r}")
@@ -186,7 +173,7 @@ def _joint(data: Any, where: str, holder: Holder) -> ClampModel:
     clamp = default_clamp(holder)
     if data is None:
         return clamp
-    j = _fields(data, where, set(JOINT_KEYS), set())
+    j = fields_of(data, where, set(JOINT_KEYS), set())
     values = {}
     for key, name in JOINT_KEYS.items():
         if key in j:
@@ -223,21 +210,9 @@ def description_from_dict(data: dict, *, source: str = "bar description") -> Bar
         raise InputError(str(exc) if str(exc).startswith(source) else f"{source}: {exc}") from None
 
 
-def _read(path: str | Path) -> dict:
-    path = Path(path)
-    try:
-        text = path.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
-    try:
-        return tomllib.loads(text.decode("utf-8-sig"))   # a byte-order mark (Windows editors) is no TOML
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: malformed TOML: {exc}") from None
-
-
 def load_description(path: str | Path) -> BarDescription:
     """Read a bar description (module docstring) from a TOML file."""
-    return description_from_dict(_read(path), source=str(path))
+    return description_from_dict(read_toml(path), source=str(path))
 
 
 def clamping_supports(data: Any, bar: Bar, where: str) -> tuple[Support, ...]:
@@ -265,7 +240,7 @@ def beam_model(path: str | Path) -> BeamModel:
     (:mod:`boringbar.beam.config`, with a [clamping] section if any), or a bar description,
     whose screw planes become elastic supports with the screws' analytical springs (section
     2.3.5) and whose stations become point masses."""
-    data = _read(path)
+    data = read_toml(path)
     if "holder" not in data and "layout" not in data:
         return beam_model_from_dict(data, source=str(path))
     d = description_from_dict(data, source=str(path))

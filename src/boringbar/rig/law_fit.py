@@ -70,8 +70,10 @@ from .update import (ANGLE_SE_LIMIT_DEG, LOG10_SE_LIMIT, LOG10_SPAN, MATCH_TOLER
                      UnidentifiableError, _Problem, fit_from_starts, joint_modes, joint_shares)
 
 LAW = ("kt", "kr_along", "kr_across", "preload_half", "angle")
+# a law parameter -> its ClampModel field; the first four are fitted as log10
 FIELD = {"kt": "kt", "kr_along": "kr_major", "kr_across": "kr_minor", "preload_half": "preload_half",
-         "angle": "angle_deg"}
+         "angle": "angle_deg", "joint_loss_factor": "joint_loss_factor", "material_loss_factor": "material_loss_factor"}
+LOGGED = ("kt", "kr_along", "kr_across", "preload_half")
 UNITS = {"kt": "N/m", "kr_along": "N m/rad", "kr_across": "N m/rad", "preload_half": "N", "angle": "deg",
          "joint_loss_factor": "1", "material_loss_factor": "1"}
 PRIOR_TORQUE = 30.0       # N m: the joint is half locked near the nominal torque ...
@@ -108,7 +110,7 @@ class LawEstimate:
 
     @property
     def log_scale(self) -> bool:
-        return self.name in ("kt", "kr_along", "kr_across", "preload_half")
+        return self.name in LOGGED
 
     @property
     def si(self) -> float:
@@ -173,18 +175,16 @@ class LawFit:
 
 
 def law_value(law: ClampModel, name: str) -> float:
+    """Law parameter ``name`` of ``law`` in fit units (log10 of SI for :data:`LOGGED`)."""
     v = getattr(law, FIELD[name])
-    return float(v) if name == "angle" else float(np.log10(v))
+    return float(np.log10(v)) if name in LOGGED else float(v)
 
 
 def with_law_values(law: ClampModel, values: dict[str, float]) -> ClampModel:
     """``law`` with parameters in fit units (log10 of SI, degrees; loss factors as they are)."""
     out = {}
     for name, v in values.items():
-        if name in FIELD:
-            out[FIELD[name]] = float(v) if name == "angle" else float(10.0**v)
-        else:
-            out[name] = float(v)
+        out[FIELD[name]] = float(10.0**v) if name in LOGGED else float(v)
     return replace(law, **out)
 
 
