@@ -17,6 +17,7 @@ RUNS = {
     "hammer_test.py": (("hits_x.uff", "hits_y.uff"), ("hits_x.uff", "hits_y.uff"), "true minimum stable depth"),
     "synthetic_measurement.py": (("time.uff",), ("time.uff",), ""),
     "table_3_15_ode45.py": (("1",), (), "report 3.14"),     # one average: the method, not the statistics
+    "bar_32_predictions.py": (("20",), (), "30 N m alone"),  # 20 averages: the chain, not its accuracy
 }
 
 
